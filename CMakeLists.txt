@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(helmcal VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(HELMCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HELMCAL_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(HELMCAL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(HELMCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
+pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+
+# Include roots: "calibration/...", "sequencer/...", "report/...", "common/..." from src,
+# and "hardware/..." from the project root.
+set(HELMCAL_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+
+# Source folders are listed by glob so that a new file in a module needs no edit here.
+function(helmcal_module name dir)
+  file(GLOB _sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  add_library(${name} STATIC ${_sources} ${PROJECT_SOURCE_DIR}/src/common/version.cpp)
+  target_include_directories(${name} PUBLIC ${HELMCAL_INCLUDE_DIRS})
+endfunction()
+
+add_subdirectory(src/calibration)
+add_subdirectory(hardware)
+add_subdirectory(src/sequencer)
+add_subdirectory(src/report)
+add_subdirectory(src/app)
+
+enable_testing()
+add_subdirectory(tests)
+if(HELMCAL_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${_benches})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${HELMCAL_INCLUDE_DIRS})
+  target_link_libraries(${name} PRIVATE helmcal_sequencer helmcal_sim benchmark::benchmark)
+endforeach()

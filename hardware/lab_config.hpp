@@ -1,0 +1,37 @@
+#pragma once
+// A lab configuration file (config/*.yaml), parsed and checked before any hardware is touched.
+// The full reference of every key is docs/lab-config.md.
+#include <optional>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "hardware/modbus/supply_config.hpp"
+#include "hardware/serial/magnetometer_config.hpp"
+#include "hardware/units.hpp"
+
+namespace helmcal::hardware {
+
+struct CoilConfig {
+  Mat3 matrix_ut_per_a = Mat3::Identity() * 40.0;  // nominal K: field at the centre per ampere
+  double earth_field_max_ut = 65.0;                // largest ambient field the coils must cancel
+};
+
+struct LabConfig {
+  std::string name;
+  std::string source_path;          // the file it was read from, for messages and the run folder
+  CoilConfig coils;
+  SupplyConfig supply;
+  SensorConfig sensor;              // the HMC5883L behind its bridge
+  ReferenceConfig reference;        // the reference magnetometer at the centre
+  // Set only for a simulated lab: where its simulation control listens (tcp://127.0.0.1:PORT).
+  // The simulated operator turns the fixture through it.
+  std::optional<std::string> simulation_control;
+  YAML::Node simulation;            // the `simulation:` section, for hardware/sim; may be null
+};
+
+// Throws InputError naming file:line:column for any unknown key, wrong type or missing value.
+LabConfig load_lab_config(const std::string& path);
+LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path);
+
+}  // namespace helmcal::hardware

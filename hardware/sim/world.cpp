@@ -1,0 +1,55 @@
+#include "hardware/sim/world.hpp"
+
+#include <cmath>
+
+namespace helmcal::sim {
+
+World::World(WorldConfig config) : config_(std::move(config)), orientation_(config_.orientation) {}
+
+Vec3 World::coil_current_locked(Clock::time_point now) const {
+  const double tau = config_.coil_time_constant_s;
+  if (tau <= 0.0) return drive_a_;
+  const double t = std::chrono::duration<double>(now - changed_at_).count();
+  const double remaining = std::exp(-t / tau);
+  return drive_a_ + (current_at_change_a_ - drive_a_) * remaining;
+}
+
+void World::set_drive_current(const Vec3& current_a) {
+  std::lock_guard lock(mutex_);
+  const auto now = Clock::now();
+  current_at_change_a_ = coil_current_locked(now);
+  drive_a_ = current_a;
+  changed_at_ = now;
+}
+
+Vec3 World::drive_current_a() const {
+  std::lock_guard lock(mutex_);
+  return drive_a_;
+}
+
+Vec3 World::coil_current_a() const {
+  std::lock_guard lock(mutex_);
+  return coil_current_locked(Clock::now());
+}
+
+Vec3 World::field_at_centre_ut() const {
+  return config_.earth_field_ut + config_.coil_matrix_ut_per_a * coil_current_a();
+}
+
+Vec3 World::field_in_sensor_frame_ut() const {
+  const Vec3 b = field_at_centre_ut();
+  // R is diagonal with entries +-1, so R^T = R.
+  return hardware::rotation(orientation()).transpose() * b;
+}
+
+void World::set_orientation(Orientation o) {
+  std::lock_guard lock(mutex_);
+  orientation_ = o;
+}
+
+Orientation World::orientation() const {
+  std::lock_guard lock(mutex_);
+  return orientation_;
+}
+
+}  // namespace helmcal::sim

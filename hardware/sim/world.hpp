@@ -1,0 +1,59 @@
+#pragma once
+// The one physical world of the simulated lab: coils, ambient field, fixture and time.
+// Everything the simulated instruments serve is derived from here, so the supply, the sensor and
+// the reference always agree. Thread-safe: the Modbus server and the serial devices run on
+// different threads.
+#include <chrono>
+#include <mutex>
+
+#include "hardware/orientation.hpp"
+#include "hardware/units.hpp"
+
+namespace helmcal::sim {
+
+using hardware::Mat3;
+using hardware::Orientation;
+using hardware::Vec3;
+
+struct WorldConfig {
+  // True coil matrix K (uT/A): diagonal = coil constants, off-diagonal = cross-coupling.
+  Mat3 coil_matrix_ut_per_a = Mat3::Identity() * 40.0;
+  Vec3 earth_field_ut{20.0, 1.5, 43.5};        // ambient field in the coil frame
+  double coil_time_constant_s = 0.005;         // L/R of the coils: current settles as 1 - e^(-t/tau)
+  Orientation orientation = Orientation::initial;
+};
+
+class World {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit World(WorldConfig config);
+
+  const WorldConfig& config() const { return config_; }
+
+  // The current the supply drives now (A, signed, coil frame). The coil current follows it with
+  // the L/R time constant.
+  void set_drive_current(const Vec3& current_a);
+  Vec3 drive_current_a() const;
+  // The coil current at this moment.
+  Vec3 coil_current_a() const;
+  // E + K I at the coil centre, coil frame (what the reference sees, before its own errors).
+  Vec3 field_at_centre_ut() const;
+  // The same field in the frame of the satellite's sensor: R^T (E + K I).
+  Vec3 field_in_sensor_frame_ut() const;
+
+  void set_orientation(Orientation o);
+  Orientation orientation() const;
+
+ private:
+  Vec3 coil_current_locked(Clock::time_point now) const;
+
+  const WorldConfig config_;
+  mutable std::mutex mutex_;
+  Vec3 drive_a_ = Vec3::Zero();
+  Vec3 current_at_change_a_ = Vec3::Zero();  // coil current when the drive last changed
+  Clock::time_point changed_at_ = Clock::now();
+  Orientation orientation_;
+};
+
+}  // namespace helmcal::sim

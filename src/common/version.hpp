@@ -1,0 +1,5 @@
+#pragma once
+namespace helmcal {
+// The software version recorded in run folders and reports.
+const char* version();
+}  // namespace helmcal

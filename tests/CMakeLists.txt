@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per folder, so a module's tests build alone: test_calibration, ...
+function(helmcal_tests name dir)
+  file(GLOB _tests CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT _tests)
+    return()
+  endif()
+  add_executable(${name} ${_tests})
+  target_include_directories(${name} PRIVATE ${HELMCAL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    HELMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HELMCAL_BINARY="$<TARGET_FILE:helmcal>")
+  add_dependencies(${name} helmcal)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+helmcal_tests(test_calibration ${CMAKE_CURRENT_SOURCE_DIR}/calibration helmcal_calibration)
+helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_sim)
+helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
+helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
+helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_sim)
