@@ -17,6 +17,7 @@ packages=(
   libbenchmark-dev
   mbpoll          # a third-party Modbus client, used by the tests against the simulated supply
   chromium fonts-dejavu-core   # headless browser that renders report.html in the tests
+  libpng-dev zlib1g-dev      # the report test decodes the browser screenshot
   libxml2-utils   # xmllint: the tests check that every SVG figure is well-formed XML
   clang libclang-rt-14-dev   # fuzzers and sanitizer builds
 )
