@@ -1,0 +1,44 @@
+#pragma once
+// The three-axis coil supply over Modbus (TCP or RTU), driven through a configurable register map.
+// Limits are enforced here: per-channel current limit, slew-rate ramp, readback check. Polarity
+// relays are switched only at zero current with the output off. Only registers in the map are
+// ever written. With a device watchdog in the map, a keep-alive thread feeds it while outputs are
+// on, so if this process dies the device turns its outputs off by itself.
+#include <memory>
+
+#include "hardware/coil_supply.hpp"
+#include "hardware/modbus/supply_config.hpp"
+
+namespace helmcal::hardware {
+
+class ModbusCoilSupply final : public CoilSupply {
+ public:
+  // Throws InputError if the config fails validate_supply_config (e.g. a register missing).
+  explicit ModbusCoilSupply(SupplyConfig config);
+  ~ModbusCoilSupply() override;  // deactivates if active
+
+  std::string describe() const override;
+  const SupplyLimits& limits() const override;
+
+  void configure() override;
+  void activate() override;
+  void deactivate() noexcept override;
+
+  void set_currents(const Vec3& current_a) override;
+  Vec3 read_currents() override;
+  SupplyStatus status() override;
+
+  // Link statistics, for the report and for fault tests.
+  struct LinkStats {
+    std::uint64_t requests = 0;
+    std::uint64_t failures = 0;    // failed attempts (timeouts, exceptions, broken link)
+    std::uint64_t reconnects = 0;
+  };
+  LinkStats link_stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace helmcal::hardware

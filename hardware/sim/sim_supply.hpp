@@ -1,0 +1,92 @@
+#pragma once
+// The simulated coil supply: a bipolar three-channel current source with device-side slew,
+// readback noise, protection trips and a communication watchdog, driving World's coil current.
+// Its register map (docs/modbus.md, config/presets/simulated-supply.yaml), unit id 1:
+//   holding 0..2  current setpoint x, y, z   int16, 0.1 mA per count
+//   holding 3     outputs enabled (0 or 1); writing 1 clears latched trips
+//   holding 4     watchdog timeout in ms (0 = off)
+//   input   0..2  measured coil current x, y, z  int16, 0.1 mA per count
+//   input   3..5  coil voltage x, y, z  int16, mV
+//   input   6     status bits: 0 over-current trip, 1 over-temperature, 2 interlock open,
+//                 3 watchdog expired
+// Thread-safe: the Modbus server, the simulation control and tests call it from their threads; a
+// tick thread of its own advances the slew and the watchdog.
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "hardware/sim/world.hpp"
+
+namespace helmcal::sim {
+
+struct SimSupplyConfig {
+  double max_current_a = 3.0;          // setpoints beyond are refused (illegal data value)
+  double slew_a_per_s = 50.0;          // device-side output slew; 0 = instant
+  double readback_noise_a = 0.0002;    // standard deviation of the measured current
+  double trip_current_a = 3.2;         // output beyond this trips bit 0; 0 = never
+  double coil_resistance_ohm = 4.0;    // for the voltage readback
+  std::uint64_t seed = 1;
+  int unit_id = 1;
+  std::chrono::milliseconds tick{2};   // how often slew and watchdog advance
+};
+
+// Keys: max_current_a, slew_a_per_s, readback_noise_a, trip_current_a, coil_resistance_ohm,
+// seed, unit_id, tick_ms. Missing keys keep the defaults; a null node gives the defaults.
+// Throws InputError naming file:line:column.
+SimSupplyConfig parse_sim_supply_config(const YAML::Node& node, const std::string& file);
+
+class SimSupply {
+ public:
+  static constexpr int kHoldingCount = 5;
+  static constexpr int kInputCount = 7;
+  static constexpr double kAmpsPerCount = 1e-4;
+  enum FaultBitIndex { kOverCurrent = 0, kOverTemperature = 1, kInterlockOpen = 2, kWatchdogExpired = 3 };
+
+  SimSupply(World& world, SimSupplyConfig config);
+  ~SimSupply();
+  SimSupply(const SimSupply&) = delete;
+  SimSupply& operator=(const SimSupply&) = delete;
+
+  const SimSupplyConfig& config() const { return config_; }
+  int unit_id() const { return config_.unit_id; }
+
+  // --- register level, for the Modbus server ---
+  // A request arrived: feeds the watchdog.
+  void touch();
+  std::array<std::uint16_t, kHoldingCount> holding_registers() const;
+  std::array<std::uint16_t, kInputCount> input_registers();  // draws readback noise
+  // Why a write of `value` to holding `address` would be refused (nullopt: accepted).
+  std::optional<std::string> check_write(int address, std::uint16_t value) const;
+  // Applies an accepted write.
+  void write_holding(int address, std::uint16_t value);
+
+  // --- state, for tests and the simulation control ---
+  bool outputs_on() const;
+  Vec3 setpoint_a() const;           // as written (quantised to 0.1 mA)
+  Vec3 output_a() const;             // what the device drives now (after its slew)
+  Vec3 measured_a();                 // coil current + readback noise, A
+  std::uint16_t status_bits() const;
+  std::chrono::milliseconds watchdog_timeout() const;
+  void set_outputs(bool on);
+  void set_setpoint_a(const Vec3& current_a);  // clamps to max_current_a
+
+  // Latches a fault bit (0 over-current, 1 over-temperature, 2 interlock open, 3 watchdog
+  // expired): outputs off, setpoints 0, the drive drops to 0 (the coils decay by L/R).
+  void trip(int fault_bit);
+  void clear_faults();
+
+ private:
+  struct State;
+  void tick_loop();
+
+  World& world_;
+  const SimSupplyConfig config_;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace helmcal::sim
