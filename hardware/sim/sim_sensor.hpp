@@ -1,0 +1,58 @@
+#pragma once
+// The skCUBE's HMC5883L and its serial bridge, simulated on a pseudo-terminal. It speaks the
+// bridge protocol of docs/protocols.md, so the real driver (Hmc5883lBridge) runs against it.
+// Physics: raw = distort(truth, f / truth_field_ut) * truth_field_ut + bias + noise, quantised by
+// the gain, -4096 beyond the range, at the output rate.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "calibration/constants.hpp"
+#include "hardware/sim/serial_faults.hpp"
+#include "hardware/sim/world.hpp"
+
+namespace helmcal::sim {
+
+struct SimSensorConfig {
+  calibration::Constants truth = calibration::Constants::paper_table1();
+  double truth_field_ut = 60;
+  double noise_ut = 0.15;                 // per axis, 1 sigma, before on-chip averaging
+  double rate_hz = 75;                    // start-up rate; RATE changes it (up to 1000 Hz here)
+  int gain_lsb_per_gauss = 1090;          // start-up gain; GAIN changes it
+  std::uint64_t seed = 1;
+  // The order and signs the bridge forwards: line value k is chip axis emit_order[k] * emit_sign[k].
+  // {0, 2, 1} is the chip's register order X, Z, Y (what the shipped sketch sends).
+  std::array<int, 3> emit_order{0, 2, 1};
+  std::array<int, 3> emit_sign{1, 1, 1};
+  Vec3 self_test_bias_gauss{1.16, 1.16, 1.08};  // set to 0 to simulate a chip failing self-test
+  bool checksum = true;                   // sample lines end in *HH
+  std::string link_path;                  // optional stable symlink to the slave
+  SerialFaults faults;                    // faults from the start
+};
+
+// The `simulation.sensor:` section (docs/simulation.md). Unknown keys are InputErrors.
+SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file);
+
+class SimSensorDevice {
+ public:
+  SimSensorDevice(World& world, SimSensorConfig config);
+  ~SimSensorDevice();
+  SimSensorDevice(const SimSensorDevice&) = delete;
+  SimSensorDevice& operator=(const SimSensorDevice&) = delete;
+
+  void start();
+  void stop();
+  std::string path() const;  // e.g. /dev/pts/7 (or the link path)
+  void set_faults(const SerialFaults& f);
+  SerialFaults faults() const;
+  const SimSensorConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace helmcal::sim
