@@ -1,0 +1,128 @@
+#pragma once
+// A campaign procedure (procedures/*.yaml) as typed steps. docs/procedures.md is the reference of
+// every step and key. Loading checks syntax, keys, types and order; check_physics() checks the
+// currents against a lab. Both run before any hardware is touched.
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "hardware/orientation.hpp"
+#include "hardware/units.hpp"
+
+namespace helmcal::sequencer {
+
+using hardware::Mat3;
+using hardware::Orientation;
+using hardware::Vec3;
+using Millis = std::chrono::milliseconds;
+
+struct Metadata {
+  std::string name;        // required: names the run folder
+  std::string satellite;
+  std::string sensor;
+  std::string operator_name;
+};
+
+// Every instrument answers (configure + identification + one sample each).
+struct CheckStep {};
+
+// Reversed-current estimate of E and K, then a verification of the compensation.
+struct EarthFieldStep {
+  double current_a = 0.5;             // |I| of each reversal
+  int samples = 8;                    // reference samples per state
+  Millis settle{200};
+  std::vector<Vec3> verify_ut{Vec3::Zero(), Vec3(30, 0, 0), Vec3(0, 30, 0), Vec3(0, 0, 30)};
+  double max_error_ut = 0.5;          // verification passes when every |error| is below
+  double matrix_tolerance = 0.05;     // estimated vs configured K, relative to the diagonal
+  double max_cross_coupling = 0.10;
+  bool use_estimated_matrix = true;   // sweeps use the estimated K (else the configured one)
+  bool fail_on_check = true;          // a failed check stops the run (else it is recorded)
+};
+
+// Asks the operator for something; names the orientation when the fixture has to turn.
+struct PromptStep {
+  std::string message;
+  std::optional<Orientation> orientation;
+};
+
+enum class PointDistribution { equal_area, uniform_random };
+
+struct SweepStep {
+  Orientation orientation = Orientation::initial;
+  int points = 200;
+  double field_ut = 60.0;
+  int samples = 4;
+  Millis settle{100};
+  PointDistribution distribution = PointDistribution::equal_area;
+  std::uint64_t seed = 1;             // for uniform_random
+  Millis sample_timeout{2000};
+};
+
+struct SelfTestStep {
+  bool required = true;               // a failed self test fails the run
+};
+
+enum class CombineMethod { three_orientation_average, four_orientation_average };
+
+struct CombineStep {
+  CombineMethod use = CombineMethod::three_orientation_average;  // which becomes dataset.csv
+  bool joint_fit = true;
+};
+
+struct CalibrateStep {
+  std::string solver = "lm";
+  double learning_rate = 0.01;
+  int max_epochs = 5000;
+  int max_iterations = 100;
+  std::uint64_t seed = 1;
+  bool huber = false;
+  double huber_k = 1.345;
+  std::optional<double> noise_ut;
+};
+
+struct ZeroStep {};
+
+struct WaitStep {
+  Millis duration{0};
+  std::string reason;
+};
+
+using StepBody = std::variant<CheckStep, EarthFieldStep, PromptStep, SweepStep, SelfTestStep, CombineStep,
+                              CalibrateStep, ZeroStep, WaitStep>;
+
+struct Step {
+  std::string kind;      // "sweep", ...
+  std::string location;  // "procedures/x.yaml:12:5", for messages
+  StepBody body;
+};
+
+struct Procedure {
+  std::string source_path;
+  std::string text;      // the file as read: copied into the run folder and hashed
+  Metadata metadata;
+  std::vector<Step> steps;
+};
+
+// Throws InputError "file:line:column: what, and what to do".
+Procedure load_procedure(const std::string& path);
+Procedure parse_procedure(const std::string& text, const std::string& source_path);
+
+// What the physics check needs to know of the lab.
+struct LabLimits {
+  Mat3 matrix_ut_per_a = Mat3::Identity() * 40.0;  // configured K
+  double earth_field_max_ut = 65.0;
+  double max_current_a = 0.0;
+  std::string config_path;                          // for messages
+};
+
+// Every current any step can command must be within max_current_a with the configured K and any
+// ambient field up to earth_field_max_ut. Throws InputError naming the step's file:line:column.
+void check_physics(const Procedure& procedure, const LabLimits& limits);
+
+std::string_view to_string(CombineMethod m);
+std::string_view to_string(PointDistribution d);
+
+}  // namespace helmcal::sequencer
