@@ -61,6 +61,8 @@ struct CalibrationReport {
   ErrorStats after;
   double noise_floor_ut = 0.0;
   double residual_to_floor = 0.0;  // after.std_ut / noise_floor_ut
+  double noise_sigma_ut = 0.0;     // per-axis sensor noise of one sample used for the floor
+  std::string noise_source;        // 'repeats' (scatter within points), 'option' or 'datasheet'
   std::optional<HeadingStats> heading_before;
   std::optional<HeadingStats> heading_offsets_only;
   std::optional<HeadingStats> heading_after;

@@ -1,0 +1,84 @@
+#include "calibration/acceptance.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace helmcal::calibration {
+
+namespace {
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+double smallest_spread(const std::vector<Vec3>& points) {
+  if (points.size() < 2) return 0.0;
+  Vec3 mean = Vec3::Zero();
+  for (const Vec3& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : points) cov += (p - mean) * (p - mean).transpose();
+  cov /= static_cast<double>(points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
+}
+
+Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double residual_to_floor,
+              const AcceptanceBounds& b) {
+  Verdict v;
+  auto& r = v.reasons;
+  const ParameterVector p = fit.constants.to_vector();
+  if (!p.allFinite()) {
+    r.push_back("the fit diverged: constants are not finite (" + fit.stop_reason + ")");
+    return v;
+  }
+  if (!fit.converged) r.push_back("the solver did not converge: " + fit.stop_reason);
+  if (!fit.sigma.to_vector().allFinite())
+    r.push_back("the constants' uncertainty is not finite: the data do not determine all 12 "
+                "constants (cover the whole sphere)");
+  static const char* axes = "xyz";
+  for (int i = 0; i < 3; ++i) {
+    const double scale = fit.constants.B(i);
+    if (scale < b.scale_min || scale > b.scale_max) {
+      r.push_back(std::string("scale B") + axes[i] +
+                 fmt(" = %.4f is outside [%.2f, %.2f]: check the sensor gain setting and --field-ut",
+                     scale, b.scale_min, b.scale_max));
+    }
+    if (std::abs(fit.constants.C(i)) > b.cubic_abs_max)
+      r.push_back(std::string("cubic C") + axes[i] +
+                  fmt(" = %.4f exceeds +-%.3f: the sensor saturates or the field is not the same "
+                      "magnitude at every point",
+                      fit.constants.C(i), b.cubic_abs_max));
+    if (std::abs(fit.constants.A(i)) > b.offset_abs_max)
+      r.push_back(std::string("offset A") + axes[i] +
+                  fmt(" = %.4f exceeds +-%.2f of the field: the data sphere does not enclose zero; "
+                      "remove the magnetised part or null the Earth field first",
+                      fit.constants.A(i), b.offset_abs_max));
+  }
+  const std::pair<const char*, double> orth[] = {
+      {"Oyx", fit.constants.O_yx}, {"Ozy", fit.constants.O_zy}, {"Ozx", fit.constants.O_zx}};
+  for (const auto& [name, value] : orth)
+    if (std::abs(value) > b.orthogonality_abs_max)
+      r.push_back(std::string("orthogonality ") + name +
+                  fmt(" = %.4f exceeds +-%.2f (11 deg): check the sensor mounting and axis order",
+                      value, b.orthogonality_abs_max));
+  if (!(residual_to_floor <= b.residual_to_floor_max))
+    r.push_back(fmt("calibrated std is %.2f times the noise floor (limit %.1f): the field was not "
+                    "steady, the data have outliers (try --huber) or the coil constants are wrong",
+                    residual_to_floor, b.residual_to_floor_max));
+  const double spread = smallest_spread(corrected);
+  if (spread < b.spread_min)
+    r.push_back(fmt("corrected points span only %.3f (need %.2f) in their narrowest direction: "
+                    "the fit collapsed the data to a patch, or the points do not cover the sphere",
+                    spread, b.spread_min));
+  v.accepted = r.empty();
+  return v;
+}
+
+}  // namespace helmcal::calibration

@@ -1,0 +1,42 @@
+#pragma once
+// Whether a fit may be used, with the reasons when not (after ArduPilot's CompassCalibrator:
+// explicit physical bounds, one reason per violated bound). The bounds and why:
+//   B in [0.5, 2]   the HMC5883L gain is specified to a few %; a scale off by 2x means a wrong
+//                   gain setting or --field-ut, or a degenerate fit.
+//   |C| <= 0.05     the datasheet's linearity is 0.1 % of full scale; a 5 % cubic term at the
+//                   field magnitude means saturation or a fit absorbing something else
+//                   (Table I: 0.008 at most).
+//   |O| <= 0.2      0.2 is 11 deg of axis misalignment, beyond any fixture and sensor die
+//                   (Table I: 0.099, 5.7 deg).
+//   |A| <= 1        an offset larger than the field puts the origin outside the data sphere:
+//                   the fit is no longer constrained on all sides (Table I: 0.45).
+//   residual/floor <= 3   a calibrated std three times what noise explains is unmodelled
+//                   error: a drifting field, outliers, wrong coil constants.
+//   spread >= 0.25  the corrected points must span the sphere: if the smallest principal std of
+//                   the corrected cloud (1/sqrt(3) = 0.58 for a full sphere) is below 0.25, the
+//                   scale constants have shrunk the data to a patch where |T| = 1 is trivially
+//                   met, or the data never covered the sphere.
+// Also rejected: non-finite constants or sigma, and a solver that did not converge.
+#include <vector>
+
+#include "calibration/result.hpp"
+
+namespace helmcal::calibration {
+
+struct AcceptanceBounds {
+  double scale_min = 0.5;
+  double scale_max = 2.0;
+  double cubic_abs_max = 0.05;
+  double orthogonality_abs_max = 0.2;
+  double offset_abs_max = 1.0;
+  double residual_to_floor_max = 3.0;
+  double spread_min = 0.25;
+};
+
+// The smallest principal standard deviation of a point cloud (normalised units).
+double smallest_spread(const std::vector<Vec3>& points);
+
+Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double residual_to_floor,
+              const AcceptanceBounds& bounds = {});
+
+}  // namespace helmcal::calibration

@@ -1,0 +1,87 @@
+#include "calibration/calibrate.hpp"
+
+#include <limits>
+#include <string>
+
+#include "calibration/acceptance.hpp"
+#include "calibration/error_stats.hpp"
+#include "calibration/heading.hpp"
+#include "calibration/inverse_model.hpp"
+#include "calibration/noise_floor.hpp"
+#include "calibration/preprocess.hpp"
+#include "calibration/solvers.hpp"
+#include "common/error.hpp"
+
+namespace helmcal::calibration {
+
+namespace {
+
+void add_heading(CalibrationReport& report, const PreparedData& data, const Constants& k) {
+  std::vector<Vec3> applied;
+  for (const auto& a : data.applied) {
+    if (!a) return;  // heading error only where every point's applied field is known
+    applied.push_back(*a);
+  }
+  const Vec3 hard_iron = distort(k, Vec3::Zero());
+  std::vector<Vec3> offsets_only, full;
+  for (const Vec3& x : data.raw) {
+    offsets_only.push_back(x - hard_iron);
+    full.push_back(correct(k, x));
+  }
+  report.heading_before = heading_error(data.raw, applied);
+  report.heading_offsets_only = heading_error(offsets_only, applied);
+  report.heading_after = heading_error(full, applied);
+}
+
+}  // namespace
+
+CalibrationReport calibrate(const std::vector<Sample>& samples, const CalibrationOptions& options) {
+  validate(options);
+  const PreparedData data = prepare(samples, options.field_ut, options.seed);
+  if (data.rows_used == 0)
+    throw InputError("no usable rows (" + std::to_string(samples.size()) + " read, " +
+                     std::to_string(data.rejected_non_finite) + " not finite, " +
+                     std::to_string(data.rejected_overflow) +
+                     " overflowed): measure a sweep of field vectors over the sphere");
+  const int points = static_cast<int>(data.raw.size());
+  if (points < kMinimumPoints)
+    throw InputError(std::to_string(points) + " distinct points, fewer than the " +
+                     std::to_string(kMinimumPoints) + " the 12 constants need (12 + 1 for the noise); " +
+                     "measure more field directions over the sphere (the paper uses 200)");
+
+  CalibrationReport report;
+  report.field_ut = options.field_ut;
+  report.samples_used = data.rows_used;
+  report.points = points;
+  report.rejected_non_finite = data.rejected_non_finite;
+  report.rejected_overflow = data.rejected_overflow;
+  report.fit = options.solver == "sgd" ? solve_sgd(data.raw, options) : solve_lm(data.raw, options);
+
+  std::vector<Vec3> corrected;
+  corrected.reserve(data.raw.size());
+  for (const Vec3& x : data.raw) corrected.push_back(correct(report.fit.constants, x));
+  report.before = error_stats(magnitude_deltas(data.raw), options.field_ut);
+  report.after = error_stats(magnitude_deltas(corrected), options.field_ut);
+
+  if (options.noise_ut) {
+    report.noise_sigma_ut = *options.noise_ut;
+    report.noise_source = "option";
+  } else if (data.repeat_noise_ut && *data.repeat_noise_ut > 0.0 && data.repeat_noise_dof >= 30) {
+    // 30 degrees of freedom: the estimate is then good to about 13 %.
+    report.noise_sigma_ut = *data.repeat_noise_ut;
+    report.noise_source = "repeats";
+  } else {
+    report.noise_sigma_ut = kDatasheetNoiseUt;
+    report.noise_source = "datasheet";
+  }
+  report.noise_floor_ut = noise_floor_ut(report.fit.constants, data.raw, data.samples_per_point,
+                                         report.noise_sigma_ut, kParameterCount);
+  report.residual_to_floor = report.noise_floor_ut > 0.0
+                                 ? report.after.std_ut / report.noise_floor_ut
+                                 : std::numeric_limits<double>::infinity();
+  add_heading(report, data, report.fit.constants);
+  report.verdict = judge(report.fit, corrected, report.residual_to_floor);
+  return report;
+}
+
+}  // namespace helmcal::calibration

@@ -1,0 +1,26 @@
+#pragma once
+// The residual of the scalar calibration, r_i = |correct(k, x_i)| - 1, as a row function for
+// levenberg_marquardt(), and the step that turns a solution into a FitResult with uncertainty.
+#include <vector>
+
+#include "calibration/levenberg_marquardt.hpp"
+#include "calibration/model_gradient.hpp"
+#include "calibration/result.hpp"
+
+namespace helmcal::calibration {
+
+struct ScalarResidual {
+  const std::vector<Vec3>* raw;
+  void operator()(const ParameterVector& p, std::size_t i, double& r, ParameterVector& j) const {
+    const MagnitudeGradient g = magnitude_gradient(Constants::from_vector(p), (*raw)[i]);
+    r = g.magnitude - 1.0;
+    j = g.d_params;
+  }
+};
+
+// Fills constants, sigma, covariance, correlation and residual_sigma of `fit` from the normal
+// equations at p (weights as in the fit, or null).
+void attach_solution(FitResult& fit, const ParameterVector& p, const std::vector<Vec3>& raw,
+                     const std::vector<double>* weights);
+
+}  // namespace helmcal::calibration

@@ -1,0 +1,85 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "calibration/scalar_residual.hpp"
+#include "calibration/solvers.hpp"
+
+namespace helmcal::calibration {
+
+FitResult solve_sgd(const std::vector<Vec3>& raw, const CalibrationOptions& options) {
+  FitResult fit;
+  fit.solver = "sgd";
+  // Plain doubles in parameter order (Cx Cy Cz Bx By Bz Ax Ay Az Oyx Ozy Ozx): the update below
+  // is the inner loop and must stay free of temporaries.
+  std::array<double, kParameterCount> k{0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0};
+  const double alpha = options.learning_rate;
+  std::vector<double> weights(raw.size(), 1.0);
+  std::vector<double> epoch_residuals(options.huber ? raw.size() : 0);
+  fit.stop_reason = "epoch cap reached before the constants settled";
+  bool diverged = false;
+  for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
+    const std::array<double, kParameterCount> start = k;
+    double r_min = std::numeric_limits<double>::infinity(), r_max = -r_min, r_sum = 0, r_sq = 0;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const double x = raw[i].x(), y = raw[i].y(), z = raw[i].z();
+      const double x3 = x * x * x, y3 = y * y * y, z3 = z * z * z;
+      const double vx = k[0] * x3 + k[3] * x + k[6];
+      const double vy = k[1] * y3 + k[4] * y + k[7] + k[9] * x;
+      const double vz = k[2] * z3 + k[5] * z + k[8] + k[10] * y + k[11] * x;
+      const double t = std::sqrt(vx * vx + vy * vy + vz * vz);
+      const double delta = t - 1.0;
+      r_min = std::min(r_min, delta);
+      r_max = std::max(r_max, delta);
+      r_sum += delta;
+      r_sq += delta * delta;
+      if (options.huber) epoch_residuals[i] = delta;
+      // dE/dk = (T - 1) dT/dk, dT/dk = (v / T) . dv/dk.
+      const double c = t > 0.0 ? alpha * weights[i] * delta / t : 0.0;
+      const double gx = c * vx, gy = c * vy, gz = c * vz;
+      k[0] -= gx * x3;
+      k[3] -= gx * x;
+      k[6] -= gx;
+      k[1] -= gy * y3;
+      k[4] -= gy * y;
+      k[7] -= gy;
+      k[9] -= gy * x;
+      k[2] -= gz * z3;
+      k[5] -= gz * z;
+      k[8] -= gz;
+      k[10] -= gz * y;
+      k[11] -= gz * x;
+    }
+    const double dn = static_cast<double>(std::max<std::size_t>(1, raw.size()));
+    const double mean = r_sum / dn;
+    fit.history.push_back({epoch, r_min, r_max, std::sqrt(std::max(0.0, r_sq / dn - mean * mean)),
+                           0.5 * r_sq / dn});
+    fit.iterations = epoch;
+    double largest_move = 0.0;
+    bool finite = true;
+    for (int j = 0; j < kParameterCount; ++j) {
+      finite = finite && std::isfinite(k[j]);
+      largest_move = std::max(largest_move, std::abs(k[j] - start[j]));
+    }
+    if (!finite || !(std::max(std::abs(r_min), std::abs(r_max)) < 1e3)) {
+      diverged = true;
+      fit.stop_reason = "diverged (constants not finite or |delta| > 1000): lower the learning rate";
+      break;
+    }
+    if (largest_move <= kSgdStepTolerance) {
+      fit.converged = true;
+      fit.stop_reason = "no constant moved by more than 1e-9 over an epoch";
+      break;
+    }
+    // Huber: weights for the next epoch from this epoch's residuals.
+    if (options.huber) weights = huber_weights(epoch_residuals, options.huber_k);
+  }
+  ParameterVector p;
+  for (int j = 0; j < kParameterCount; ++j) p(j) = k[j];
+  attach_solution(fit, p, raw, options.huber ? &weights : nullptr);
+  if (diverged) fit.converged = false;
+  return fit;
+}
+
+}  // namespace helmcal::calibration
