@@ -1,0 +1,23 @@
+#pragma once
+// calibration.h for the flight software: the constants and a C99 `static inline` function that
+// applies the inverse model (eq. 2.1) to a raw vector.
+#include <string>
+
+#include "calibration/constants.hpp"
+
+namespace helmcal::report {
+
+struct CHeaderInfo {
+  std::string satellite;  // for the comment block only; may be empty
+  std::string sensor;
+  std::string source;     // where the constants came from (run folder, file)
+};
+
+// The header text. Input and output of helmcal_correct_ut() are in uT, the unit of the sensor's
+// reading after its gain (LSB / (LSB/Gauss) * 100); the function divides by HELMCAL_FIELD_UT, applies
+// the model in the paper's normalised units and multiplies back. helmcal_correct_normalised() takes
+// and returns normalised units, for code that normalises itself.
+std::string c_header(const calibration::Constants& constants, double field_ut,
+                     const CHeaderInfo& info = {});
+
+}  // namespace helmcal::report
