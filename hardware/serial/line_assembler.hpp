@@ -18,16 +18,12 @@ class LineAssembler {
   std::optional<std::string> next_line();
   // Drops the complete lines and keeps the line in progress (the newest bytes).
   void drop_complete_lines();
-  // Drops everything up to and including the next terminator: after opening a port mid-stream
-  // the first bytes are the tail of a line.
-  void resync();
   void clear();
 
  private:
   std::deque<std::string> lines_;
   std::string partial_;
   bool skip_lf_ = false;      // a "\r" ended the last line: a "\n" right after it belongs to it
-  bool resyncing_ = false;
 };
 
 }  // namespace helmcal::hardware

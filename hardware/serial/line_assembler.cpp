@@ -1,0 +1,42 @@
+#include "hardware/serial/line_assembler.hpp"
+
+namespace helmcal::hardware {
+
+void LineAssembler::feed(std::string_view bytes) {
+  for (const char c : bytes) {
+    if (skip_lf_) {
+      skip_lf_ = false;
+      if (c == '\n') continue;
+    }
+    if (c == '\n' || c == '\r') {
+      // A "\r" completes its line at once (a device that ends lines with "\r" alone must not
+      // wait for the next line); the "\n" of a "\r\n" is swallowed when it arrives.
+      skip_lf_ = (c == '\r');
+      if (!partial_.empty()) lines_.push_back(std::move(partial_));
+      partial_.clear();
+      continue;
+    }
+    partial_.push_back(c);
+    if (partial_.size() >= kMaxLineBytes) {
+      lines_.push_back(std::move(partial_));
+      partial_.clear();
+    }
+  }
+}
+
+std::optional<std::string> LineAssembler::next_line() {
+  if (lines_.empty()) return std::nullopt;
+  std::string line = std::move(lines_.front());
+  lines_.pop_front();
+  return line;
+}
+
+void LineAssembler::drop_complete_lines() { lines_.clear(); }
+
+void LineAssembler::clear() {
+  lines_.clear();
+  partial_.clear();
+  skip_lf_ = false;
+}
+
+}  // namespace helmcal::hardware
