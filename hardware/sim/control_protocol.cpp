@@ -1,0 +1,186 @@
+#include "hardware/sim/control_protocol.hpp"
+
+#include <charconv>
+#include <sstream>
+#include <vector>
+
+#include "common/version.hpp"
+
+namespace helmcal::sim {
+
+namespace {
+
+using hardware::SimModbusFaults;
+
+const char* kHelp =
+    "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | field? | faults? "
+    "| fault modbus [drop=P] [late=P] [late_ms=N] [exception=P] | fault modbus close "
+    "| fault supply trip=BIT | fault sensor|reference [garbage=P] [partial=P] [stall=on|off] "
+    "[unplug|replug] [overflow=on|off] | fault clear";
+
+// A bad request: its text becomes the "error ..." reply.
+struct Refusal {
+  std::string reason;
+};
+
+std::vector<std::string> split(std::string_view line) {
+  std::vector<std::string> words;
+  std::istringstream in{std::string(line)};
+  std::string w;
+  while (in >> w) words.push_back(w);
+  return words;
+}
+
+std::string number(double v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << v;
+  return out.str();
+}
+
+std::string vec(const hardware::Vec3& v) {
+  std::ostringstream out;
+  out.precision(9);
+  out << v(0) << ',' << v(1) << ',' << v(2);
+  return out.str();
+}
+
+double probability(const std::string& key, const std::string& text) {
+  double v = 0.0;
+  const auto* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || !(v >= 0.0 && v <= 1.0)) {
+    throw Refusal{key + " must be a probability between 0 and 1 (got '" + text + "')"};
+  }
+  return v;
+}
+
+int integer(const std::string& key, const std::string& text, int lo, int hi) {
+  int v = 0;
+  const auto* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || v < lo || v > hi) {
+    throw Refusal{key + " must be an integer from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                  " (got '" + text + "')"};
+  }
+  return v;
+}
+
+bool on_off(const std::string& key, const std::string& text) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw Refusal{key + " must be on or off (got '" + text + "')"};
+}
+
+std::pair<std::string, std::string> key_value(const std::string& word) {
+  const auto eq = word.find('=');
+  if (eq == std::string::npos) return {word, {}};
+  return {word.substr(0, eq), word.substr(eq + 1)};
+}
+
+std::string fault_modbus(ControlTarget& t, const std::vector<std::string>& w) {
+  if (w.size() == 3 && w[2] == "close") {
+    t.close_modbus_connections();
+    return "ok modbus connections closed";
+  }
+  if (w.size() < 3) throw Refusal{"fault modbus needs drop=P, late=P, late_ms=N, exception=P or close"};
+  SimModbusFaults f = t.modbus_faults();
+  for (std::size_t i = 2; i < w.size(); ++i) {
+    const auto [key, value] = key_value(w[i]);
+    if (key == "drop") f.drop_probability = probability(key, value);
+    else if (key == "late") f.late_probability = probability(key, value);
+    else if (key == "late_ms") f.late_ms = integer(key, value, 0, 60000);
+    else if (key == "exception") f.exception_probability = probability(key, value);
+    else throw Refusal{"unknown modbus fault '" + w[i] + "'; use drop=P late=P late_ms=N exception=P or close"};
+  }
+  t.set_modbus_faults(f);
+  return "ok modbus " + describe(f);
+}
+
+std::string fault_serial(ControlTarget& t, SerialDevice device, const std::vector<std::string>& w) {
+  if (w.size() < 3) throw Refusal{"fault " + w[1] + " needs garbage=P, partial=P, stall=on|off, unplug, replug or overflow=on|off"};
+  SerialFaultState f = t.serial_faults(device);
+  for (std::size_t i = 2; i < w.size(); ++i) {
+    const auto [key, value] = key_value(w[i]);
+    if (key == "garbage") f.garbage_probability = probability(key, value);
+    else if (key == "partial") f.partial_probability = probability(key, value);
+    else if (key == "stall") f.stalled = on_off(key, value);
+    else if (key == "overflow") f.overflow = on_off(key, value);
+    else if (w[i] == "unplug") f.unplugged = true;
+    else if (w[i] == "replug") f.unplugged = false;
+    else throw Refusal{"unknown serial fault '" + w[i] + "'; use garbage=P partial=P stall=on|off unplug replug overflow=on|off"};
+  }
+  t.set_serial_faults(device, f);
+  return "ok " + w[1] + " " + describe(f);
+}
+
+std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
+  if (w.empty()) throw Refusal{"empty request; try help"};
+  const std::string& verb = w[0];
+  if (verb == "ping" && w.size() == 1) return std::string("ok helmcal simulated lab ") + version();
+  if (verb == "help" && w.size() == 1) return std::string("ok ") + kHelp;
+  if (verb == "orient") {
+    if (w.size() != 2) throw Refusal{"orient needs one of initial, z180, y180, x180"};
+    const auto o = hardware::parse_orientation(w[1]);
+    if (!o) throw Refusal{"unknown orientation '" + w[1] + "'; use initial, z180, y180 or x180"};
+    t.set_orientation(*o);
+    return "ok orientation " + std::string(hardware::to_string(*o));
+  }
+  if (verb == "orientation?" && w.size() == 1) return "ok " + std::string(hardware::to_string(t.orientation()));
+  if (verb == "supply?" && w.size() == 1) {
+    const auto s = t.supply_state();
+    return std::string("ok outputs=") + (s.outputs_on ? "on" : "off") + " setpoint_a=" + vec(s.setpoint_a) +
+           " output_a=" + vec(s.output_a) + " status_bits=" + std::to_string(s.status_bits);
+  }
+  if (verb == "field?" && w.size() == 1) {
+    return "ok centre_ut=" + vec(t.field_at_centre_ut()) + " sensor_ut=" + vec(t.field_in_sensor_frame_ut());
+  }
+  if (verb == "faults?" && w.size() == 1) {
+    return "ok modbus " + describe(t.modbus_faults()) + " | sensor " + describe(t.serial_faults(SerialDevice::sensor)) +
+           " | reference " + describe(t.serial_faults(SerialDevice::reference));
+  }
+  if (verb == "fault" && w.size() >= 2) {
+    if (w[1] == "modbus") return fault_modbus(t, w);
+    if (w[1] == "sensor") return fault_serial(t, SerialDevice::sensor, w);
+    if (w[1] == "reference") return fault_serial(t, SerialDevice::reference, w);
+    if (w[1] == "supply") {
+      const auto [key, value] = w.size() == 3 ? key_value(w[2]) : std::pair<std::string, std::string>{};
+      if (key != "trip") throw Refusal{"fault supply needs trip=BIT (0 over-current, 1 over-temperature, 2 interlock, 3 watchdog)"};
+      const int bit = integer("trip", value, 0, 15);
+      t.trip_supply(bit);
+      return "ok supply tripped bit " + std::to_string(bit);
+    }
+    if (w[1] == "clear" && w.size() == 2) {
+      t.set_modbus_faults({});
+      t.set_serial_faults(SerialDevice::sensor, {});
+      t.set_serial_faults(SerialDevice::reference, {});
+      return "ok faults cleared";
+    }
+  }
+  throw Refusal{"unknown request '" + verb + (w.size() > 1 ? " " + w[1] : std::string()) + "'; try help"};
+}
+
+}  // namespace
+
+std::string describe(const SimModbusFaults& f) {
+  return "drop=" + number(f.drop_probability) + " late=" + number(f.late_probability) +
+         " late_ms=" + std::to_string(f.late_ms) + " exception=" + number(f.exception_probability);
+}
+
+std::string describe(const SerialFaultState& f) {
+  return "garbage=" + number(f.garbage_probability) + " partial=" + number(f.partial_probability) +
+         " stall=" + (f.stalled ? "on" : "off") + " unplugged=" + (f.unplugged ? "yes" : "no") +
+         " overflow=" + (f.overflow ? "on" : "off");
+}
+
+std::string handle_control_line(ControlTarget& target, std::string_view line) {
+  try {
+    return dispatch(target, split(line));
+  } catch (const Refusal& r) {
+    return "error " + r.reason;
+  } catch (const std::exception& e) {
+    return std::string("error ") + e.what();
+  }
+}
+
+}  // namespace helmcal::sim

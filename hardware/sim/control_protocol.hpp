@@ -1,0 +1,48 @@
+#pragma once
+// What the simulation control's request lines mean (docs/simulation.md, "Control protocol").
+// The interpreter works on a ControlTarget, so it is tested without sockets or a whole lab;
+// SimulatedLab is the real target.
+#include <string>
+#include <string_view>
+
+#include "hardware/orientation.hpp"
+#include "hardware/sim_control_client.hpp"
+#include "hardware/units.hpp"
+
+namespace helmcal::sim {
+
+enum class SerialDevice { sensor, reference };
+
+// The injected faults of one simulated serial instrument.
+struct SerialFaultState {
+  double garbage_probability = 0.0;  // a line replaced by noise, per line
+  double partial_probability = 0.0;  // a line cut short, per line
+  bool stalled = false;              // the device stops sending (the line stays open)
+  bool unplugged = false;            // the device vanishes (the pty is closed)
+  bool overflow = false;             // every axis reads the overflow mark (-4096)
+};
+
+class ControlTarget {
+ public:
+  virtual ~ControlTarget() = default;
+  virtual void set_orientation(hardware::Orientation o) = 0;
+  virtual hardware::Orientation orientation() const = 0;
+  virtual hardware::SimSupplyState supply_state() const = 0;
+  virtual hardware::Vec3 field_at_centre_ut() const = 0;
+  virtual hardware::Vec3 field_in_sensor_frame_ut() const = 0;
+  virtual void set_modbus_faults(const hardware::SimModbusFaults& faults) = 0;
+  virtual hardware::SimModbusFaults modbus_faults() const = 0;
+  virtual void close_modbus_connections() = 0;
+  virtual void trip_supply(int fault_bit) = 0;
+  virtual void set_serial_faults(SerialDevice device, const SerialFaultState& faults) = 0;
+  virtual SerialFaultState serial_faults(SerialDevice device) const = 0;
+};
+
+// One request line -> one reply line, "ok ..." or "error ...". Never throws.
+std::string handle_control_line(ControlTarget& target, std::string_view line);
+
+// The reply fragments, shared with tests: "drop=0.1 late=0 late_ms=0 exception=0".
+std::string describe(const hardware::SimModbusFaults& f);
+std::string describe(const SerialFaultState& f);
+
+}  // namespace helmcal::sim

@@ -1,0 +1,88 @@
+#pragma once
+// A client of the simulated lab's control channel (docs/simulation.md): the simulated operator
+// that turns the fixture, and the hand that injects faults and reads the simulated supply's
+// true state. Works from any process that knows the endpoint ("tcp://127.0.0.1:PORT"), so the
+// fault tests can drive a `helmcal simulate` running elsewhere. Lives in helmcal_hardware (not
+// sim) because a second process links only the drivers.
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "hardware/fixture_control.hpp"
+#include "hardware/units.hpp"
+
+namespace helmcal::hardware {
+
+// The simulated supply as the simulator knows it (not as the Modbus driver reads it).
+struct SimSupplyState {
+  bool outputs_on = false;
+  Vec3 setpoint_a = Vec3::Zero();
+  Vec3 output_a = Vec3::Zero();   // what the supply drives now (after slew)
+  std::uint16_t status_bits = 0;  // bit 0 over-current trip, 1 over-temperature, 2 interlock, 3 watchdog
+};
+
+// Probabilities per request, 0..1.
+struct SimModbusFaults {
+  double drop_probability = 0.0;
+  double late_probability = 0.0;
+  int late_ms = 0;
+  double exception_probability = 0.0;
+};
+
+// Fields left empty are not changed.
+struct SimSerialFaults {
+  std::optional<double> garbage_probability;
+  std::optional<double> partial_probability;
+  std::optional<bool> stalled;
+  std::optional<bool> unplugged;
+  std::optional<bool> overflow;
+};
+
+class SimControlClient final : public FixtureControl {
+ public:
+  explicit SimControlClient(std::string endpoint,
+                            std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
+  ~SimControlClient() override;
+  SimControlClient(const SimControlClient&) = delete;
+  SimControlClient& operator=(const SimControlClient&) = delete;
+
+  const std::string& endpoint() const { return endpoint_; }
+
+  // FixtureControl
+  void set_orientation(Orientation o) override;
+  Orientation orientation() override;
+
+  SimSupplyState supply_state();
+  // The true field at the coil centre (coil frame) and in the sensor frame, uT.
+  std::pair<Vec3, Vec3> field_ut();
+  void set_modbus_faults(const SimModbusFaults& faults);
+  void close_modbus_connections();
+  void trip_supply(int fault_bit);
+  // device: "sensor" or "reference"
+  void set_serial_faults(const std::string& device, const SimSerialFaults& faults);
+  void clear_faults();
+
+  // Sends one request line; returns the text after "ok " or throws HardwareError with the
+  // simulator's "error ..." reason, or if the simulator does not answer within the timeout.
+  std::string command(const std::string& line);
+
+ private:
+  void connect_locked();
+  void disconnect_locked();
+  std::string exchange_locked(const std::string& line);
+
+  std::string endpoint_;
+  std::string host_;
+  int port_ = 0;
+  std::chrono::milliseconds timeout_;
+  std::mutex mutex_;
+  int fd_ = -1;
+  std::string pending_;  // bytes received after the last reply line
+};
+
+// "tcp://HOST:PORT" -> {HOST, PORT}; throws InputError for anything else.
+std::pair<std::string, int> parse_tcp_endpoint(const std::string& endpoint);
+
+}  // namespace helmcal::hardware
