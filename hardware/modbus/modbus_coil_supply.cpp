@@ -1,0 +1,421 @@
+#include "hardware/modbus/modbus_coil_supply.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <tuple>
+
+#include "hardware/hardware_error.hpp"
+#include "hardware/modbus/modbus_link.hpp"
+#include "hardware/modbus/register_codec.hpp"
+
+namespace helmcal::hardware {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Key = std::tuple<int, RegisterTable, int>;  // unit, table, address: one physical register
+
+std::string amps(double a) {
+  std::ostringstream s;
+  s.precision(4);
+  s << std::fixed << a << " A";
+  return s.str();
+}
+
+std::string channel_name(int i) { return kAxisNames[static_cast<std::size_t>(i)]; }
+
+}  // namespace
+
+struct ModbusCoilSupply::Impl {
+  explicit Impl(SupplyConfig c) : config(resolve(std::move(c))), link(config.link, config.name) {}
+
+  // Every register gets its explicit unit id, so nothing below has to remember the default.
+  static SupplyConfig resolve(SupplyConfig c) {
+    validate_supply_config(c);
+    for (auto& ch : c.channels) {
+      for (RegisterRef* r : {&ch.setpoint.ref, &ch.readback.ref, &ch.output_enable.ref}) {
+        if (r->unit_id < 0) r->unit_id = ch.unit_id;
+      }
+      if (ch.polarity && ch.polarity->ref.unit_id < 0) ch.polarity->ref.unit_id = ch.unit_id;
+      if (ch.status && ch.status->ref.unit_id < 0) ch.status->ref.unit_id = ch.unit_id;
+    }
+    if (c.watchdog && c.watchdog->ref.unit_id < 0) c.watchdog->ref.unit_id = c.channels[0].unit_id;
+    return c;
+  }
+
+  const SupplyConfig config;
+  mutable std::mutex mutex;  // one request at a time on the link, from any thread
+  ModbusLink link;
+  bool configured = false;
+  bool active = false;
+  Vec3 setpoint_a = Vec3::Zero();
+  std::array<int, 3> polarity_sign{1, 1, 1};
+
+  // Keep-alive for the device watchdog.
+  std::thread keepalive;
+  std::mutex keepalive_mutex;
+  std::condition_variable keepalive_cv;
+  bool keepalive_stop = false;
+
+  // --- register access (callers hold `mutex`) ---
+
+  void write_switch(const SwitchRegister& sw, bool on, const std::string& what) {
+    const std::uint16_t v = on ? sw.on_value : sw.off_value;
+    const auto& r = sw.ref;
+    if (r.table == RegisterTable::coil) {
+      link.write_coil(r.unit_id, r.address, v != 0, what);
+    } else {
+      const std::uint16_t w[1] = {v};
+      link.write_registers(r.unit_id, r.address, w, false, what);
+    }
+  }
+
+  bool read_switch(const SwitchRegister& sw, const std::string& what) {
+    const auto& r = sw.ref;
+    if (is_bit_table(r.table)) return link.read_bit(r.unit_id, r.table, r.address, what) == (sw.on_value != 0);
+    return link.read_registers(r.unit_id, r.table, r.address, 1, what)[0] == sw.on_value;
+  }
+
+  // Output enables, deduplicated: a supply with one enable for all channels gets one write.
+  void write_outputs(const std::set<int>& channels, bool on) {
+    std::set<Key> done;
+    for (int i : channels) {
+      const auto& sw = config.channels[i].output_enable;
+      if (!done.insert({sw.ref.unit_id, sw.ref.table, sw.ref.address}).second) continue;
+      write_switch(sw, on, channel_name(i) + " output enable");
+    }
+  }
+
+  void write_setpoint(int i, double signed_a) {
+    const auto& ch = config.channels[i];
+    const double value_a = ch.polarity ? std::abs(signed_a) : signed_a;
+    RegisterWords w;
+    try {
+      w = encode_counts(value_a / ch.setpoint.scale_a_per_count, ch.setpoint.type, ch.setpoint.word_order);
+    } catch (const std::range_error& e) {
+      throw LimitError(config.name + ": " + channel_name(i) + " setpoint " + amps(signed_a) +
+                       " cannot be written as " + std::string(to_string(ch.setpoint.type)) + " (" + e.what() +
+                       "): check supply.channels." + channel_name(i) + ".setpoint in " + config.source);
+    }
+    link.write_registers(ch.setpoint.ref.unit_id, ch.setpoint.ref.address,
+                         std::span<const std::uint16_t>(w.words.data(), static_cast<std::size_t>(w.count)),
+                         ch.setpoint.write_multiple, channel_name(i) + " setpoint");
+  }
+
+  double read_readback(int i) {
+    const auto& rb = config.channels[i].readback;
+    const auto words = link.read_registers(rb.ref.unit_id, rb.ref.table, rb.ref.address, register_count(rb.type),
+                                           channel_name(i) + " readback");
+    const double a = decode_counts(words, rb.type, rb.word_order) * rb.scale_a_per_count;
+    return config.channels[i].polarity ? std::abs(a) * polarity_sign[i] : a;
+  }
+
+  Vec3 read_all() {
+    Vec3 v;
+    for (int i = 0; i < 3; ++i) v(i) = read_readback(i);
+    return v;
+  }
+
+  std::vector<std::string> read_faults() {
+    std::vector<std::string> faults;
+    std::set<Key> done;
+    for (int i = 0; i < 3; ++i) {
+      const auto& st = config.channels[i].status;
+      if (!st || !done.insert({st->ref.unit_id, st->ref.table, st->ref.address}).second) continue;
+      const std::uint16_t bits =
+          link.read_registers(st->ref.unit_id, st->ref.table, st->ref.address, 1, channel_name(i) + " status")[0];
+      for (const auto& f : st->faults) {
+        if (bits & (1u << f.bit)) {
+          faults.push_back(f.name + " (unit " + std::to_string(st->ref.unit_id) + ")");
+        }
+      }
+    }
+    return faults;
+  }
+
+  void throw_if_faulted(const std::string& when) {
+    const auto faults = read_faults();
+    if (faults.empty()) return;
+    std::string list;
+    for (const auto& f : faults) list += (list.empty() ? "" : ", ") + f;
+    throw HardwareError(config.name + " (" + link.describe() + ") reports " + list + " " + when +
+                        ": check the coils, the interlock and the supply's front panel, then run again");
+  }
+
+  // Steps the setpoints from where they are to `to_a` at the slew limit. Channels whose value does
+  // not change are not written.
+  void ramp(const Vec3& to_a) {
+    const double step_a = config.limits.max_slew_a_per_s * std::chrono::duration<double>(config.ramp_step).count();
+    const Vec3 from = setpoint_a;
+    const double span = (to_a - from).cwiseAbs().maxCoeff();
+    const int steps = std::max(1, static_cast<int>(std::ceil(span / step_a - 1e-9)));
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 s = k == steps ? to_a : Vec3(from + (to_a - from) * (static_cast<double>(k) / steps));
+      for (int i = 0; i < 3; ++i) {
+        if (s(i) != setpoint_a(i)) {
+          write_setpoint(i, s(i));
+          setpoint_a(i) = s(i);
+        }
+      }
+      if (k < steps) std::this_thread::sleep_for(config.ramp_step);
+    }
+  }
+
+  // Polls the readback until every channel in `channels` is within tolerance of its setpoint.
+  void settle(const std::set<int>& channels, const std::string& when) {
+    const auto deadline = Clock::now() + config.settle_timeout;
+    Vec3 rb = Vec3::Zero();
+    while (true) {
+      bool ok = true;
+      for (int i : channels) {
+        rb(i) = read_readback(i);
+        ok = ok && std::abs(rb(i) - setpoint_a(i)) <= config.limits.readback_tolerance_a;
+      }
+      if (ok) return;
+      if (Clock::now() >= deadline) break;
+      std::this_thread::sleep_for(config.poll_interval);
+    }
+    throw_if_faulted(when);
+    std::string detail;
+    for (int i : channels) {
+      if (std::abs(rb(i) - setpoint_a(i)) > config.limits.readback_tolerance_a) {
+        detail += (detail.empty() ? "" : "; ") + channel_name(i) + " reads " + amps(rb(i)) + " for " +
+                  amps(setpoint_a(i));
+      }
+    }
+    throw HardwareError(config.name + " (" + link.describe() + "): readback not within " +
+                        amps(config.limits.readback_tolerance_a) + " " + when + " after " +
+                        std::to_string(config.settle_timeout.count()) + " ms: " + detail +
+                        ": check the coil wiring (open circuit?), the supply's voltage limit, and "
+                        "supply.settle_timeout_ms against the coils' L/R time");
+  }
+
+  void check_request(const Vec3& target_a) const {
+    for (int i = 0; i < 3; ++i) {
+      const double t = target_a(i);
+      const auto& ch = config.channels[i];
+      if (!std::isfinite(t)) {
+        throw LimitError(config.name + ": " + channel_name(i) + " current is not a number: nothing was written");
+      }
+      if (std::abs(t) > config.limits.max_current_a) {
+        throw LimitError(config.name + ": " + channel_name(i) + " current " + amps(t) + " is over the limit of " +
+                         amps(config.limits.max_current_a) + " (supply.limits.max_current_a in " + config.source +
+                         "): nothing was written; lower the field or check the coil matrix");
+      }
+      if (t < 0 && !ch.polarity && !is_signed(ch.setpoint.type)) {
+        throw LimitError(config.name + ": " + channel_name(i) + " current " + amps(t) +
+                         " is negative, but its setpoint is " + std::string(to_string(ch.setpoint.type)) +
+                         " and the map has no polarity register: nothing was written; add "
+                         "supply.channels." + channel_name(i) + ".polarity (docs/modbus.md)");
+      }
+    }
+  }
+
+  void set_currents(const Vec3& target_a) {
+    check_request(target_a);
+    if (!active) {
+      throw HardwareError(config.name + ": outputs are not active: activate() the supply before setting currents");
+    }
+    throw_if_faulted("before the change");
+    // Polarity relays are switched only at zero current with the output off: find the channels
+    // that must change direction, and those sharing an output enable with them.
+    std::set<int> flip;
+    for (int i = 0; i < 3; ++i) {
+      if (config.channels[i].polarity && target_a(i) != 0 && (target_a(i) > 0 ? 1 : -1) != polarity_sign[i]) {
+        flip.insert(i);
+      }
+    }
+    std::set<int> all{0, 1, 2};
+    if (!flip.empty()) {
+      std::set<int> zeroed = flip;
+      for (int i : all) {
+        for (int f : flip) {
+          const auto& a = config.channels[i].output_enable.ref;
+          const auto& b = config.channels[f].output_enable.ref;
+          if (a.unit_id == b.unit_id && a.table == b.table && a.address == b.address) zeroed.insert(i);
+        }
+      }
+      Vec3 intermediate = target_a;
+      for (int i : zeroed) intermediate(i) = 0;
+      ramp(intermediate);
+      settle(zeroed, "before switching polarity");
+      write_outputs(zeroed, false);
+      for (int i : flip) {
+        const int sign = target_a(i) > 0 ? 1 : -1;
+        write_switch(*config.channels[i].polarity, sign < 0, channel_name(i) + " polarity");
+        polarity_sign[i] = sign;
+      }
+      write_outputs(zeroed, true);
+    }
+    ramp(target_a);
+    settle(all, "after the ramp");
+    throw_if_faulted("after the change");
+  }
+
+  void activate() {
+    if (!configured) configure();
+    const auto before = read_faults();
+    for (const auto& f : before) spdlog::warn("{}: {} was latched before activation", config.name, f);
+    if (config.watchdog) {
+      const auto& w = *config.watchdog;
+      const std::uint16_t v[1] = {static_cast<std::uint16_t>(std::lround(w.timeout.count() / w.ms_per_count))};
+      link.write_registers(w.ref.unit_id, w.ref.address, v, false, "watchdog timeout");
+    }
+    for (int i = 0; i < 3; ++i) {
+      write_setpoint(i, 0.0);
+      setpoint_a(i) = 0.0;
+    }
+    for (int i = 0; i < 3; ++i) {
+      if (config.channels[i].polarity) {
+        write_switch(*config.channels[i].polarity, false, channel_name(i) + " polarity");
+        polarity_sign[i] = 1;
+      }
+    }
+    write_outputs({0, 1, 2}, true);
+    active = true;
+    try {
+      throw_if_faulted("after turning the outputs on");
+    } catch (...) {
+      safe_zero();
+      throw;
+    }
+  }
+
+  void configure() {
+    link.connect();
+    // The device answers for every unit id of the map: read each channel's readback once.
+    for (int i = 0; i < 3; ++i) (void)read_readback(i);
+    configured = true;
+  }
+
+  // Best effort, never throws: ramp down if the link works, else zero at once; outputs off.
+  void safe_zero() noexcept {
+    try {
+      ramp(Vec3::Zero());
+    } catch (const std::exception& e) {
+      spdlog::warn("{}: ramp to zero failed ({}); writing zero directly", config.name, e.what());
+      for (int i = 0; i < 3; ++i) {
+        try {
+          write_setpoint(i, 0.0);
+          setpoint_a(i) = 0.0;
+        } catch (const std::exception& e2) {
+          spdlog::error("{}: could not zero channel {}: {}", config.name, channel_name(i), e2.what());
+        }
+      }
+    }
+    try {
+      write_outputs({0, 1, 2}, false);
+    } catch (const std::exception& e) {
+      spdlog::error("{}: could not turn the outputs off: {}; turn them off at the supply", config.name, e.what());
+    }
+    active = false;
+  }
+
+  void start_keepalive() {
+    if (!config.watchdog || config.watchdog->timeout.count() == 0 || keepalive.joinable()) return;
+    keepalive_stop = false;
+    const auto interval = std::max(std::chrono::milliseconds(5), config.watchdog->timeout / 4);
+    keepalive = std::thread([this, interval] {
+      std::unique_lock lk(keepalive_mutex);
+      while (!keepalive_cv.wait_for(lk, interval, [this] { return keepalive_stop; })) {
+        std::unique_lock link_lock(mutex, std::try_to_lock);
+        if (!link_lock.owns_lock()) continue;  // a request is in progress: that feeds it too
+        if (!active || Clock::now() - link.last_success() < interval) continue;
+        try {
+          const auto& w = config.watchdog->ref;
+          (void)link.read_registers(w.unit_id, w.table, w.address, 1, "watchdog keep-alive");
+        } catch (const std::exception& e) {
+          spdlog::warn("{}: watchdog keep-alive failed: {}", config.name, e.what());
+        }
+      }
+    });
+  }
+
+  void stop_keepalive() noexcept {
+    {
+      std::lock_guard lk(keepalive_mutex);
+      keepalive_stop = true;
+    }
+    keepalive_cv.notify_all();
+    if (keepalive.joinable()) keepalive.join();
+  }
+};
+
+ModbusCoilSupply::ModbusCoilSupply(SupplyConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+
+ModbusCoilSupply::~ModbusCoilSupply() {
+  if (impl_->active) deactivate();
+  impl_->stop_keepalive();
+}
+
+std::string ModbusCoilSupply::describe() const {
+  std::set<int> units;
+  for (const auto& ch : impl_->config.channels) units.insert(ch.unit_id);
+  std::string u;
+  for (int id : units) u += (u.empty() ? "" : ",") + std::to_string(id);
+  return impl_->config.name + ", " + impl_->link.describe() + " unit" + (units.size() > 1 ? "s " : " ") + u;
+}
+
+const SupplyLimits& ModbusCoilSupply::limits() const { return impl_->config.limits; }
+
+void ModbusCoilSupply::configure() {
+  std::lock_guard lock(impl_->mutex);
+  impl_->configure();
+}
+
+void ModbusCoilSupply::activate() {
+  {
+    std::lock_guard lock(impl_->mutex);
+    impl_->activate();
+  }
+  impl_->start_keepalive();
+}
+
+void ModbusCoilSupply::deactivate() noexcept {
+  impl_->stop_keepalive();
+  try {
+    std::lock_guard lock(impl_->mutex);
+    if (!impl_->configured) return;  // never touched the device
+    impl_->safe_zero();
+  } catch (...) {
+    // safe_zero does not throw; the lock cannot fail here. Nothing may escape the safe state.
+  }
+}
+
+void ModbusCoilSupply::set_currents(const Vec3& current_a) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->set_currents(current_a);
+}
+
+Vec3 ModbusCoilSupply::read_currents() {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->read_all();
+}
+
+SupplyStatus ModbusCoilSupply::status() {
+  std::lock_guard lock(impl_->mutex);
+  SupplyStatus s;
+  s.outputs_on = true;
+  for (int i = 0; i < 3; ++i) {
+    s.outputs_on = s.outputs_on && impl_->read_switch(impl_->config.channels[i].output_enable, channel_name(i) + " output enable");
+  }
+  s.setpoint_a = impl_->setpoint_a;
+  s.readback_a = impl_->read_all();
+  s.faults = impl_->read_faults();
+  return s;
+}
+
+ModbusCoilSupply::LinkStats ModbusCoilSupply::link_stats() const {
+  std::lock_guard lock(impl_->mutex);
+  return {impl_->link.requests(), impl_->link.failures(), impl_->link.reconnects()};
+}
+
+}  // namespace helmcal::hardware

@@ -1,0 +1,201 @@
+#include "hardware/modbus/modbus_link.hpp"
+
+#include <modbus/modbus.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <thread>
+
+#include "hardware/hardware_error.hpp"
+
+namespace helmcal::hardware {
+
+namespace {
+
+using namespace std::chrono_literals;
+
+bool is_exception(int err) { return err > MODBUS_ENOBASE && err <= EMBXGTAR; }
+
+// The device understood the request and refused it: retrying cannot help, the map is wrong.
+bool is_refusal(int err) { return err == EMBXILFUN || err == EMBXILADD || err == EMBXILVAL; }
+
+// The connection itself is unusable until closed and opened again (libmodbus 3.1.6 will not).
+bool is_broken_link(int err) {
+  return err == EPIPE || err == ECONNRESET || err == EBADF || err == ENOTCONN || err == ECONNREFUSED ||
+         err == ECONNABORTED || err == EIO;
+}
+
+// A reply that did not come, or came garbled or for an earlier request: the stream may hold a
+// stale reply, so it is resynchronised before the next attempt.
+bool is_desync(int err) {
+  return err == ETIMEDOUT || err == EMBBADDATA || err == EMBBADCRC || err == EMBBADEXC || err == EMBUNKEXC ||
+         err == EMBMDATA || err == EMBBADSLAVE;
+}
+
+void set_timeout(modbus_t* ctx, std::chrono::milliseconds t, int (*setter)(modbus_t*, uint32_t, uint32_t)) {
+  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t).count();
+  setter(ctx, static_cast<uint32_t>(us / 1000000), static_cast<uint32_t>(us % 1000000));
+}
+
+}  // namespace
+
+ModbusLink::ModbusLink(ModbusLinkConfig config, std::string device_name)
+    : config_(std::move(config)), device_name_(std::move(device_name)) {}
+
+ModbusLink::~ModbusLink() {
+  close();
+  if (ctx_) modbus_free(ctx_);
+}
+
+std::string ModbusLink::describe() const {
+  if (config_.kind == ModbusLinkConfig::Kind::tcp) {
+    return "Modbus TCP " + config_.tcp.host + ":" + std::to_string(config_.tcp.port);
+  }
+  const auto& r = config_.rtu;
+  return "Modbus RTU " + r.device + " " + std::to_string(r.baud) + " " + std::to_string(r.data_bits) + r.parity +
+         std::to_string(r.stop_bits);
+}
+
+std::string ModbusLink::where(int unit, RegisterTable table, int address, const std::string& what) const {
+  return device_name_ + " (" + describe() + ") unit " + std::to_string(unit) + " " + std::string(to_string(table)) +
+         " " + std::to_string(address) + " (" + what + ")";
+}
+
+void ModbusLink::open_context() {
+  if (ctx_) return;
+  if (config_.kind == ModbusLinkConfig::Kind::tcp) {
+    ctx_ = modbus_new_tcp_pi(config_.tcp.host.c_str(), std::to_string(config_.tcp.port).c_str());
+  } else {
+    const auto& r = config_.rtu;
+    ctx_ = modbus_new_rtu(r.device.c_str(), r.baud, r.parity, r.data_bits, r.stop_bits);
+  }
+  if (!ctx_) {
+    throw HardwareError(device_name_ + ": cannot create a Modbus context for " + describe() + " (" +
+                        modbus_strerror(errno) + "): check supply.link in the lab config");
+  }
+  modbus_set_error_recovery(ctx_, MODBUS_ERROR_RECOVERY_NONE);
+  set_timeout(ctx_, config_.response_timeout, modbus_set_response_timeout);
+  set_timeout(ctx_, config_.response_timeout, modbus_set_byte_timeout);
+}
+
+void ModbusLink::connect() {
+  if (connected_) return;
+  open_context();
+  const int attempts = std::max(1, config_.reconnect_attempts);
+  auto backoff = config_.reconnect_backoff;
+  std::string last;
+  for (int a = 0; a < attempts; ++a) {
+    if (a > 0) {
+      std::this_thread::sleep_for(backoff);
+      backoff = std::min(backoff * 2, config_.reconnect_backoff_max);
+    }
+    if (modbus_connect(ctx_) == 0) {
+      connected_ = true;
+      return;
+    }
+    last = modbus_strerror(errno);
+  }
+  const std::string check = config_.kind == ModbusLinkConfig::Kind::tcp
+                                ? "check the supply is powered and on the network, and supply.link.host/port"
+                                : "check the serial adapter is plugged in and supply.link.device";
+  throw HardwareError(device_name_ + ": cannot connect to " + describe() + " after " + std::to_string(attempts) +
+                      " attempt(s) (" + last + "): " + check);
+}
+
+void ModbusLink::close() noexcept {
+  if (ctx_ && connected_) modbus_close(ctx_);
+  connected_ = false;
+}
+
+template <typename Op>
+void ModbusLink::run(int unit, RegisterTable table, int address, const std::string& what, Op op) {
+  const int attempts = 1 + std::max(0, config_.retries);
+  std::string last;
+  int consecutive_timeouts = 0;
+  for (int a = 0; a < attempts; ++a) {
+    if (!connected_) {
+      try {
+        if (ctx_) ++reconnects_;
+        connect();
+      } catch (const HardwareError& e) {
+        throw HardwareError(where(unit, table, address, what) + ": " + e.what());
+      }
+    }
+    modbus_set_slave(ctx_, unit);
+    ++requests_;
+    errno = 0;
+    const int rc = op(ctx_);
+    if (rc >= 0) {
+      last_success_ = std::chrono::steady_clock::now();
+      return;
+    }
+    const int err = errno;
+    ++failures_;
+    last = modbus_strerror(err);
+    if (is_refusal(err)) {
+      throw HardwareError(where(unit, table, address, what) + ": the device refused the request (" + last +
+                          "): check the register map (docs/modbus.md) against the device's manual");
+    }
+    if (a + 1 == attempts) break;
+    if (is_broken_link(err)) {
+      close();  // reconnected at the top of the next attempt, with backoff
+    } else if (is_desync(err)) {
+      if (err == ETIMEDOUT) ++consecutive_timeouts;
+      // Over TCP a fresh connection is the one sure way to drop a late reply still in flight;
+      // on a serial line, wait it out and flush, and reopen after repeated timeouts.
+      if (config_.kind == ModbusLinkConfig::Kind::tcp || consecutive_timeouts >= 2) {
+        close();
+      } else {
+        std::this_thread::sleep_for(std::min(config_.response_timeout, std::chrono::milliseconds(100)));
+        modbus_flush(ctx_);
+      }
+    } else if (is_exception(err)) {
+      // Busy or failing device: give it a moment.
+      std::this_thread::sleep_for(config_.reconnect_backoff);
+    } else {
+      close();
+    }
+  }
+  throw HardwareError(where(unit, table, address, what) + ": no valid reply after " + std::to_string(attempts) +
+                      " attempt(s) (last: " + last +
+                      "): check the supply is powered, the link, the unit id and supply.link.response_timeout_ms");
+}
+
+std::vector<std::uint16_t> ModbusLink::read_registers(int unit, RegisterTable table, int address, int count,
+                                                      const std::string& what) {
+  std::vector<std::uint16_t> out(static_cast<std::size_t>(count));
+  run(unit, table, address, what, [&](modbus_t* ctx) {
+    const int n = table == RegisterTable::input ? modbus_read_input_registers(ctx, address, count, out.data())
+                                                : modbus_read_registers(ctx, address, count, out.data());
+    if (n >= 0 && n != count) {
+      errno = EMBBADDATA;
+      return -1;
+    }
+    return n;
+  });
+  return out;
+}
+
+bool ModbusLink::read_bit(int unit, RegisterTable table, int address, const std::string& what) {
+  std::uint8_t bit = 0;
+  run(unit, table, address, what, [&](modbus_t* ctx) {
+    return table == RegisterTable::discrete_input ? modbus_read_input_bits(ctx, address, 1, &bit)
+                                                  : modbus_read_bits(ctx, address, 1, &bit);
+  });
+  return bit != 0;
+}
+
+void ModbusLink::write_registers(int unit, int address, std::span<const std::uint16_t> words, bool multiple,
+                                 const std::string& what) {
+  run(unit, RegisterTable::holding, address, what, [&](modbus_t* ctx) {
+    if (words.size() == 1 && !multiple) return modbus_write_register(ctx, address, words[0]);
+    return modbus_write_registers(ctx, address, static_cast<int>(words.size()), words.data());
+  });
+}
+
+void ModbusLink::write_coil(int unit, int address, bool on, const std::string& what) {
+  run(unit, RegisterTable::coil, address, what,
+      [&](modbus_t* ctx) { return modbus_write_bit(ctx, address, on ? 1 : 0); });
+}
+
+}  // namespace helmcal::hardware

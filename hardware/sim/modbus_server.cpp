@@ -1,0 +1,318 @@
+#include "hardware/sim/modbus_server.hpp"
+
+#include <modbus/modbus.h>
+#include <netinet/in.h>
+#include <sys/select.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <condition_variable>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "common/yaml_error.hpp"
+#include "hardware/config_yaml.hpp"
+#include "hardware/hardware_error.hpp"
+
+namespace helmcal::sim {
+
+namespace cy = hardware::config_yaml;
+
+ModbusFaults parse_modbus_faults(const YAML::Node& node, const std::string& file) {
+  ModbusFaults f;
+  if (!node || node.IsNull()) return f;
+  const std::string p = "simulation.faults.modbus";
+  cy::check_keys(node,
+                 {"drop_probability", "late_probability", "late_ms", "exception_probability", "exception_code",
+                  "close_after_requests", "seed"},
+                 file, p);
+  cy::read(node, "drop_probability", f.drop_probability, file, p);
+  cy::read(node, "late_probability", f.late_probability, file, p);
+  cy::read(node, "late_ms", f.late_ms, file, p);
+  cy::read(node, "exception_probability", f.exception_probability, file, p);
+  cy::read(node, "exception_code", f.exception_code, file, p);
+  cy::read(node, "close_after_requests", f.close_after_requests, file, p);
+  int seed = static_cast<int>(f.seed);
+  cy::read(node, "seed", seed, file, p);
+  f.seed = static_cast<std::uint64_t>(seed);
+  for (const char* key : {"drop_probability", "late_probability", "exception_probability"}) {
+    const double v = key[0] == 'd' ? f.drop_probability : key[0] == 'l' ? f.late_probability : f.exception_probability;
+    if (v < 0 || v > 1) throw yaml_error(file, node[key], p + "." + key + " must be 0..1");
+  }
+  if (f.late_ms < 0 || f.late_ms > 60000) throw yaml_error(file, node["late_ms"], p + ".late_ms must be 0..60000");
+  if (f.exception_code < 1 || f.exception_code > 11)
+    throw yaml_error(file, node["exception_code"], p + ".exception_code must be a Modbus exception code 1..11");
+  if (f.close_after_requests < 0)
+    throw yaml_error(file, node["close_after_requests"], p + ".close_after_requests must be >= 0");
+  return f;
+}
+
+namespace {
+
+struct Write {
+  int address;
+  std::uint16_t value;
+};
+
+std::uint16_t word_at(const std::uint8_t* q, int i) {
+  return static_cast<std::uint16_t>((q[i] << 8) | q[i + 1]);
+}
+
+// The holding-register writes a request makes, so the supply can refuse bad values before the
+// reply and apply accepted ones after it. `h` is the offset of the function code.
+std::vector<Write> decode_writes(const std::uint8_t* q, int length, int h) {
+  std::vector<Write> out;
+  const int function = q[h];
+  if (function == MODBUS_FC_WRITE_SINGLE_REGISTER && length >= h + 5) {
+    out.push_back({word_at(q, h + 1), word_at(q, h + 3)});
+  } else if (function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS && length >= h + 6) {
+    const int address = word_at(q, h + 1);
+    const int count = word_at(q, h + 3);
+    for (int i = 0; i < count && h + 6 + 2 * i + 1 < length; ++i) out.push_back({address + i, word_at(q, h + 6 + 2 * i)});
+  } else if (function == MODBUS_FC_WRITE_AND_READ_REGISTERS && length >= h + 10) {
+    const int address = word_at(q, h + 5);
+    const int count = word_at(q, h + 7);
+    for (int i = 0; i < count && h + 10 + 2 * i + 1 < length; ++i) out.push_back({address + i, word_at(q, h + 10 + 2 * i)});
+  }
+  return out;
+}
+
+}  // namespace
+
+struct ModbusServer::Impl {
+  Impl(SimSupply& s, std::string h, int p) : supply(s), host(std::move(h)), requested_port(p) {}
+
+  SimSupply& supply;
+  const std::string host;
+  const int requested_port;
+  int bound_port = 0;
+
+  modbus_t* ctx = nullptr;
+  modbus_mapping_t* mapping = nullptr;
+  int listen_fd = -1;
+  struct Client {
+    int fd;
+    int requests = 0;
+  };
+  std::vector<Client> clients;  // server thread only
+  std::thread thread;
+
+  std::mutex mutex;  // faults, stats, stop and close requests
+  std::condition_variable cv;
+  bool stopping = false;
+  std::uint64_t close_requested = 0;
+  std::uint64_t close_done = 0;
+  ModbusFaults faults;
+  std::mt19937_64 rng{7};
+  Stats stats;
+
+  void close_clients() {
+    for (auto& c : clients) ::close(c.fd);
+    clients.clear();
+  }
+
+  // Sleeps unless stop() comes first; false if stopping.
+  bool wait_ms(int ms) {
+    std::unique_lock lock(mutex);
+    return !cv.wait_for(lock, std::chrono::milliseconds(ms), [this] { return stopping; });
+  }
+
+  enum class Action { reply, drop, late, exception, close };
+
+  Action draw(Client& c, int& late_ms, int& code) {
+    std::lock_guard lock(mutex);
+    ++stats.requests;
+    ++c.requests;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    if (faults.close_after_requests > 0 && c.requests >= faults.close_after_requests) return Action::close;
+    if (faults.drop_probability > 0 && u(rng) < faults.drop_probability) {
+      ++stats.dropped;
+      return Action::drop;
+    }
+    if (faults.exception_probability > 0 && u(rng) < faults.exception_probability) {
+      ++stats.exceptions;
+      code = faults.exception_code;
+      return Action::exception;
+    }
+    if (faults.late_probability > 0 && u(rng) < faults.late_probability) {
+      ++stats.late;
+      late_ms = faults.late_ms;
+      return Action::late;
+    }
+    return Action::reply;
+  }
+
+  // One request from one client; false when the connection is to be closed.
+  bool serve_one(Client& c) {
+    std::uint8_t query[MODBUS_TCP_MAX_ADU_LENGTH];
+    modbus_set_socket(ctx, c.fd);
+    const int rc = modbus_receive(ctx, query);
+    if (rc < 0) return false;  // peer closed or garbage
+    if (rc == 0) return true;
+    supply.touch();  // any request feeds the watchdog, as on the real device
+    int late_ms = 0;
+    int code = 0;
+    switch (draw(c, late_ms, code)) {
+      case Action::close: return false;
+      case Action::drop: return true;
+      case Action::exception: modbus_reply_exception(ctx, query, static_cast<unsigned>(code)); return true;
+      case Action::late:
+        if (!wait_ms(late_ms)) return false;
+        break;
+      case Action::reply: break;
+    }
+    const int h = modbus_get_header_length(ctx);
+    if (query[h - 1] != supply.unit_id()) {
+      modbus_reply_exception(ctx, query, MODBUS_EXCEPTION_GATEWAY_TARGET);
+      return true;
+    }
+    if (query[h] == MODBUS_FC_MASK_WRITE_REGISTER) {
+      modbus_reply_exception(ctx, query, MODBUS_EXCEPTION_ILLEGAL_FUNCTION);
+      return true;
+    }
+    const auto writes = decode_writes(query, rc, h);
+    bool in_range = true;
+    for (const auto& w : writes) {
+      in_range = in_range && w.address < SimSupply::kHoldingCount;
+      if (w.address < SimSupply::kHoldingCount && supply.check_write(w.address, w.value)) {
+        modbus_reply_exception(ctx, query, MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE);
+        return true;
+      }
+    }
+    const auto holding = supply.holding_registers();
+    const auto input = supply.input_registers();
+    std::copy(holding.begin(), holding.end(), mapping->tab_registers);
+    std::copy(input.begin(), input.end(), mapping->tab_input_registers);
+    modbus_reply(ctx, query, rc, mapping);
+    if (in_range) {
+      for (const auto& w : writes) supply.write_holding(w.address, w.value);
+    }
+    return true;
+  }
+
+  void loop() {
+    while (true) {
+      {
+        std::lock_guard lock(mutex);
+        if (stopping) break;
+        if (close_done < close_requested) {
+          close_clients();
+          close_done = close_requested;
+          cv.notify_all();
+        }
+      }
+      fd_set set;
+      FD_ZERO(&set);
+      FD_SET(listen_fd, &set);
+      int max_fd = listen_fd;
+      for (const auto& c : clients) {
+        FD_SET(c.fd, &set);
+        max_fd = std::max(max_fd, c.fd);
+      }
+      timeval tv{0, 20000};  // wake regularly to see stop and close requests
+      const int n = select(max_fd + 1, &set, nullptr, nullptr, &tv);
+      if (n <= 0) continue;
+      if (FD_ISSET(listen_fd, &set)) {
+        const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);
+        if (fd >= 0) {
+          if (clients.size() >= 16) {
+            ::close(fd);
+          } else {
+            clients.push_back({fd});
+            std::lock_guard lock(mutex);
+            ++stats.connections;
+          }
+        }
+      }
+      for (std::size_t i = 0; i < clients.size();) {
+        if (FD_ISSET(clients[i].fd, &set) && !serve_one(clients[i])) {
+          ::close(clients[i].fd);
+          clients.erase(clients.begin() + static_cast<std::ptrdiff_t>(i));
+          continue;
+        }
+        ++i;
+      }
+    }
+    close_clients();
+  }
+};
+
+ModbusServer::ModbusServer(SimSupply& supply, std::string host, int port)
+    : impl_(std::make_unique<Impl>(supply, std::move(host), port)) {}
+
+ModbusServer::~ModbusServer() { stop(); }
+
+void ModbusServer::start() {
+  auto& m = *impl_;
+  if (m.thread.joinable()) return;
+  const std::string where = m.host + ":" + std::to_string(m.requested_port);
+  m.ctx = modbus_new_tcp(m.host.c_str(), m.requested_port);
+  if (!m.ctx) throw hardware::HardwareError("simulated supply: cannot create a Modbus server for " + where);
+  m.listen_fd = modbus_tcp_listen(m.ctx, 4);
+  if (m.listen_fd < 0) {
+    const std::string why = modbus_strerror(errno);
+    modbus_free(m.ctx);
+    m.ctx = nullptr;
+    throw hardware::HardwareError("simulated supply: cannot listen on " + where + " (" + why +
+                                  "): pick another port or stop what uses it");
+  }
+  sockaddr_in addr{};
+  socklen_t len = sizeof addr;
+  getsockname(m.listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  m.bound_port = ntohs(addr.sin_port);
+  m.mapping = modbus_mapping_new(0, 0, SimSupply::kHoldingCount, SimSupply::kInputCount);
+  modbus_set_byte_timeout(m.ctx, 0, 500000);
+  {
+    std::lock_guard lock(m.mutex);
+    m.stopping = false;
+    m.rng.seed(m.faults.seed);
+  }
+  m.thread = std::thread([&m] { m.loop(); });
+}
+
+void ModbusServer::stop() {
+  auto& m = *impl_;
+  {
+    std::lock_guard lock(m.mutex);
+    m.stopping = true;
+  }
+  m.cv.notify_all();
+  if (m.thread.joinable()) m.thread.join();
+  if (m.listen_fd >= 0) ::close(m.listen_fd);
+  m.listen_fd = -1;
+  if (m.mapping) modbus_mapping_free(m.mapping);
+  m.mapping = nullptr;
+  if (m.ctx) modbus_free(m.ctx);
+  m.ctx = nullptr;
+}
+
+int ModbusServer::port() const { return impl_->bound_port; }
+
+std::string ModbusServer::endpoint() const { return impl_->host + ":" + std::to_string(impl_->bound_port); }
+
+void ModbusServer::set_faults(const ModbusFaults& faults) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->faults = faults;
+  impl_->rng.seed(faults.seed);
+}
+
+void ModbusServer::close_connections() {
+  auto& m = *impl_;
+  std::unique_lock lock(m.mutex);
+  if (!m.thread.joinable()) return;
+  const auto ticket = ++m.close_requested;
+  m.cv.wait_for(lock, std::chrono::seconds(2), [&] { return m.close_done >= ticket || m.stopping; });
+}
+
+ModbusServer::Stats ModbusServer::stats() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->stats;
+}
+
+}  // namespace helmcal::sim

@@ -1,0 +1,247 @@
+#include "hardware/sim/sim_supply.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <random>
+#include <thread>
+
+#include "common/yaml_error.hpp"
+#include "hardware/config_yaml.hpp"
+
+namespace helmcal::sim {
+
+namespace cy = hardware::config_yaml;
+using Clock = std::chrono::steady_clock;
+
+SimSupplyConfig parse_sim_supply_config(const YAML::Node& node, const std::string& file) {
+  SimSupplyConfig c;
+  if (!node || node.IsNull()) return c;
+  const std::string p = "simulation.supply";
+  cy::check_keys(node,
+                 {"max_current_a", "slew_a_per_s", "readback_noise_a", "trip_current_a", "coil_resistance_ohm", "seed",
+                  "unit_id", "tick_ms"},
+                 file, p);
+  cy::read(node, "max_current_a", c.max_current_a, file, p);
+  cy::read(node, "slew_a_per_s", c.slew_a_per_s, file, p);
+  cy::read(node, "readback_noise_a", c.readback_noise_a, file, p);
+  cy::read(node, "trip_current_a", c.trip_current_a, file, p);
+  cy::read(node, "coil_resistance_ohm", c.coil_resistance_ohm, file, p);
+  int seed = static_cast<int>(c.seed);
+  cy::read(node, "seed", seed, file, p);
+  c.seed = static_cast<std::uint64_t>(seed);
+  cy::read(node, "unit_id", c.unit_id, file, p);
+  int tick_ms = static_cast<int>(c.tick.count());
+  cy::read(node, "tick_ms", tick_ms, file, p);
+  c.tick = std::chrono::milliseconds(tick_ms);
+
+  auto bad = [&](const char* key, const std::string& why) { return yaml_error(file, node[key] ? node[key] : node, p + "." + key + " " + why); };
+  const double register_max_a = 32767 * SimSupply::kAmpsPerCount;
+  if (!(c.max_current_a > 0) || c.max_current_a > register_max_a)
+    throw bad("max_current_a", "must be > 0 and at most " + std::to_string(register_max_a) + " A (int16 at 0.1 mA)");
+  if (c.slew_a_per_s < 0) throw bad("slew_a_per_s", "must be >= 0 (0 = instant)");
+  if (c.readback_noise_a < 0) throw bad("readback_noise_a", "must be >= 0");
+  if (c.trip_current_a < 0) throw bad("trip_current_a", "must be >= 0 (0 = never trips)");
+  if (c.coil_resistance_ohm < 0) throw bad("coil_resistance_ohm", "must be >= 0");
+  if (c.unit_id < 1 || c.unit_id > 247) throw bad("unit_id", "must be 1..247");
+  if (tick_ms < 1 || tick_ms > 100) throw bad("tick_ms", "must be 1..100");
+  return c;
+}
+
+struct SimSupply::State {
+  mutable std::mutex mutex;
+  bool outputs_on = false;
+  std::array<std::int16_t, 3> setpoint_counts{0, 0, 0};
+  Vec3 output_a = Vec3::Zero();
+  std::uint16_t status = 0;
+  std::uint16_t watchdog_ms = 0;
+  Clock::time_point last_request = Clock::now();
+  Clock::time_point last_tick = Clock::now();
+  std::mt19937_64 rng;
+  std::normal_distribution<double> noise{0.0, 1.0};
+
+  std::thread thread;
+  std::condition_variable cv;
+  bool stop = false;
+
+  Vec3 setpoint_a() const {
+    return Vec3(setpoint_counts[0], setpoint_counts[1], setpoint_counts[2]) * kAmpsPerCount;
+  }
+};
+
+namespace {
+
+std::int16_t to_counts(double value, double per_count) {
+  const double c = std::round(value / per_count);
+  return static_cast<std::int16_t>(std::clamp(c, -32768.0, 32767.0));
+}
+
+}  // namespace
+
+SimSupply::SimSupply(World& world, SimSupplyConfig config)
+    : world_(world), config_(std::move(config)), state_(std::make_unique<State>()) {
+  state_->rng.seed(config_.seed);
+  world_.set_drive_current(Vec3::Zero());
+  state_->thread = std::thread([this] { tick_loop(); });
+}
+
+SimSupply::~SimSupply() {
+  {
+    std::lock_guard lock(state_->mutex);
+    state_->stop = true;
+  }
+  state_->cv.notify_all();
+  state_->thread.join();
+}
+
+// Advances the device-side slew, the over-current protection and the watchdog.
+void SimSupply::tick_loop() {
+  std::unique_lock lock(state_->mutex);
+  while (!state_->cv.wait_for(lock, config_.tick, [this] { return state_->stop; })) {
+    auto& s = *state_;
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - s.last_tick).count();
+    s.last_tick = now;
+    if (s.watchdog_ms > 0 && s.outputs_on && now - s.last_request > std::chrono::milliseconds(s.watchdog_ms)) {
+      lock.unlock();
+      trip(kWatchdogExpired);
+      lock.lock();
+      continue;
+    }
+    const Vec3 target = s.outputs_on ? s.setpoint_a() : Vec3::Zero();
+    Vec3 next = target;
+    if (config_.slew_a_per_s > 0) {
+      const double max_step = config_.slew_a_per_s * dt;
+      next = s.output_a + (target - s.output_a).cwiseMax(-max_step).cwiseMin(max_step);
+    }
+    if (next != s.output_a) {
+      s.output_a = next;
+      world_.set_drive_current(next);
+    }
+    if (config_.trip_current_a > 0 && s.output_a.cwiseAbs().maxCoeff() > config_.trip_current_a) {
+      lock.unlock();
+      trip(kOverCurrent);
+      lock.lock();
+    }
+  }
+}
+
+void SimSupply::touch() {
+  std::lock_guard lock(state_->mutex);
+  state_->last_request = Clock::now();
+}
+
+std::array<std::uint16_t, SimSupply::kHoldingCount> SimSupply::holding_registers() const {
+  std::lock_guard lock(state_->mutex);
+  const auto& s = *state_;
+  return {static_cast<std::uint16_t>(s.setpoint_counts[0]), static_cast<std::uint16_t>(s.setpoint_counts[1]),
+          static_cast<std::uint16_t>(s.setpoint_counts[2]), static_cast<std::uint16_t>(s.outputs_on ? 1 : 0),
+          s.watchdog_ms};
+}
+
+std::array<std::uint16_t, SimSupply::kInputCount> SimSupply::input_registers() {
+  const Vec3 coil_a = world_.coil_current_a();
+  std::lock_guard lock(state_->mutex);
+  auto& s = *state_;
+  std::array<std::uint16_t, kInputCount> r{};
+  for (int i = 0; i < 3; ++i) {
+    const double measured = coil_a(i) + config_.readback_noise_a * s.noise(s.rng);
+    r[i] = static_cast<std::uint16_t>(to_counts(measured, kAmpsPerCount));
+    r[3 + i] = static_cast<std::uint16_t>(to_counts(coil_a(i) * config_.coil_resistance_ohm, 1e-3));
+  }
+  r[6] = s.status;
+  return r;
+}
+
+std::optional<std::string> SimSupply::check_write(int address, std::uint16_t value) const {
+  if (address >= 0 && address <= 2) {
+    const double a = static_cast<std::int16_t>(value) * kAmpsPerCount;
+    if (std::abs(a) > config_.max_current_a + 0.5 * kAmpsPerCount) {
+      return "setpoint " + std::to_string(a) + " A is beyond the supply's " + std::to_string(config_.max_current_a) + " A";
+    }
+    return std::nullopt;
+  }
+  if (address == 3) {
+    if (value > 1) return "outputs enabled takes 0 or 1";
+    return std::nullopt;
+  }
+  if (address == 4) return std::nullopt;
+  return "no holding register " + std::to_string(address);
+}
+
+void SimSupply::write_holding(int address, std::uint16_t value) {
+  std::lock_guard lock(state_->mutex);
+  auto& s = *state_;
+  if (address >= 0 && address <= 2) {
+    s.setpoint_counts[static_cast<std::size_t>(address)] = static_cast<std::int16_t>(value);
+  } else if (address == 3) {
+    if (value == 1 && !s.outputs_on) {
+      s.status = 0;  // re-enabling acknowledges latched trips, as on a real supply's front panel
+      s.last_request = Clock::now();
+    }
+    s.outputs_on = value == 1;
+  } else if (address == 4) {
+    s.watchdog_ms = value;
+    s.last_request = Clock::now();
+  }
+}
+
+bool SimSupply::outputs_on() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->outputs_on;
+}
+
+Vec3 SimSupply::setpoint_a() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->setpoint_a();
+}
+
+Vec3 SimSupply::output_a() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->output_a;
+}
+
+Vec3 SimSupply::measured_a() {
+  const auto r = input_registers();
+  return Vec3(static_cast<std::int16_t>(r[0]), static_cast<std::int16_t>(r[1]), static_cast<std::int16_t>(r[2])) *
+         kAmpsPerCount;
+}
+
+std::uint16_t SimSupply::status_bits() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->status;
+}
+
+std::chrono::milliseconds SimSupply::watchdog_timeout() const {
+  std::lock_guard lock(state_->mutex);
+  return std::chrono::milliseconds(state_->watchdog_ms);
+}
+
+void SimSupply::set_outputs(bool on) { write_holding(3, on ? 1 : 0); }
+
+void SimSupply::set_setpoint_a(const Vec3& current_a) {
+  std::lock_guard lock(state_->mutex);
+  for (int i = 0; i < 3; ++i) {
+    const double a = std::clamp(current_a(i), -config_.max_current_a, config_.max_current_a);
+    state_->setpoint_counts[static_cast<std::size_t>(i)] = to_counts(a, kAmpsPerCount);
+  }
+}
+
+void SimSupply::trip(int fault_bit) {
+  {
+    std::lock_guard lock(state_->mutex);
+    auto& s = *state_;
+    s.status = static_cast<std::uint16_t>(s.status | (1u << (fault_bit & 15)));
+    s.outputs_on = false;
+    s.setpoint_counts = {0, 0, 0};
+    s.output_a = Vec3::Zero();
+  }
+  world_.set_drive_current(Vec3::Zero());
+}
+
+void SimSupply::clear_faults() {
+  std::lock_guard lock(state_->mutex);
+  state_->status = 0;
+}
+
+}  // namespace helmcal::sim
