@@ -1,0 +1,113 @@
+#include "hardware/sim/sim_reference.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include "hardware/serial/line_checksum.hpp"
+#include "hardware/sim/pty_device.hpp"
+#include "hardware/sim/sim_serial_yaml.hpp"
+
+namespace helmcal::sim {
+namespace {
+
+using namespace std::chrono;
+
+nanoseconds period_of(double rate_hz) { return duration_cast<nanoseconds>(duration<double>(1.0 / rate_hz)); }
+
+}  // namespace
+
+SimReferenceConfig parse_sim_reference_config(const YAML::Node& node, const std::string& file) {
+  SimReferenceConfig c;
+  if (!node || node.IsNull()) return c;
+  const hardware::YamlFields f(node, file, "simulation.reference");
+  f.allow_only({"offset_ut", "noise_ut", "rate_hz", "seed", "streaming", "link_path", "faults"});
+  c.offset_ut = read_vec3(f, "offset_ut", c.offset_ut);
+  f.read("noise_ut", c.noise_ut, "a noise in uT");
+  if (!(c.noise_ut >= 0)) f.fail("noise_ut", "must not be negative");
+  f.read("rate_hz", c.rate_hz, "a rate in Hz");
+  if (!(c.rate_hz > 0 && c.rate_hz <= 1000)) f.fail("rate_hz", "must be in 0..1000 Hz");
+  f.read("seed", c.seed, "a whole number");
+  f.read("streaming", c.streaming, "true or false");
+  f.read("link_path", c.link_path, "a file path");
+  c.faults = parse_serial_faults(f.get("faults"), file, "simulation.reference.faults");
+  return c;
+}
+
+struct SimReferenceDevice::Impl {
+  Impl(World& w, SimReferenceConfig c)
+      : world(w), config(std::move(c)), pty("reference", config.seed, config.link_path), rng(config.seed + 1) {
+    streaming = config.streaming;
+    pty.set_faults(config.faults);
+  }
+
+  World& world;
+  const SimReferenceConfig config;
+  PtyDevice pty;
+  std::mt19937_64 rng;  // device thread only
+  bool streaming;
+
+  void send_sample() {
+    std::normal_distribution<double> noise(0.0, config.noise_ut);
+    Vec3 b = world.field_at_centre_ut() + config.offset_ut;
+    if (config.noise_ut > 0) b += Vec3(noise(rng), noise(rng), noise(rng));
+    const Vec3 nt = b * 1000.0;
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, "R,%.1f,%.1f,%.1f", nt.x(), nt.y(), nt.z());
+    pty.send_line(hardware::with_checksum(buffer));
+  }
+
+  void on_line(const std::string& line) {
+    std::istringstream in(line);
+    std::string cmd;
+    std::string arg;
+    in >> cmd >> arg;
+    for (char& ch : cmd) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    for (char& ch : arg) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    if (cmd == "ID?") {
+      pty.send_line("#ID VEMA-SIM helmcal 1.0");
+    } else if (cmd == "Q") {
+      send_sample();
+    } else if (cmd == "STREAM" && (arg == "ON" || arg == "OFF")) {
+      streaming = arg == "ON";
+      pty.send_line("#OK STREAM " + arg);
+    } else if (cmd == "RATE") {
+      double r = 0;
+      try {
+        r = std::stod(arg);
+      } catch (const std::exception&) {
+      }
+      if (!(r > 0 && r <= 1000)) {
+        pty.send_line("#ERR RATE " + arg + ": use 0.1 to 1000 Hz");
+        return;
+      }
+      pty.set_tick_period(period_of(r));
+      pty.send_line("#OK RATE " + arg);
+    } else if (!cmd.empty()) {
+      pty.send_line("#ERR UNKNOWN " + line.substr(0, 40));
+    }
+  }
+
+  void on_tick() {
+    if (streaming) send_sample();
+  }
+};
+
+SimReferenceDevice::SimReferenceDevice(World& world, SimReferenceConfig config)
+    : impl_(std::make_unique<Impl>(world, std::move(config))) {}
+
+SimReferenceDevice::~SimReferenceDevice() { stop(); }
+
+void SimReferenceDevice::start() {
+  Impl* d = impl_.get();
+  d->pty.start([d](const std::string& line) { d->on_line(line); }, [d] { d->on_tick(); }, period_of(d->config.rate_hz));
+}
+
+void SimReferenceDevice::stop() { impl_->pty.stop(); }
+std::string SimReferenceDevice::path() const { return impl_->pty.path(); }
+void SimReferenceDevice::set_faults(const SerialFaults& f) { impl_->pty.set_faults(f); }
+SerialFaults SimReferenceDevice::faults() const { return impl_->pty.faults(); }
+const SimReferenceConfig& SimReferenceDevice::config() const { return impl_->config; }
+
+}  // namespace helmcal::sim

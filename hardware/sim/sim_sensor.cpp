@@ -1,0 +1,211 @@
+#include "hardware/sim/sim_sensor.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "calibration/inverse_model.hpp"
+#include "hardware/serial/hmc5883l_bridge.hpp"
+#include "hardware/serial/line_checksum.hpp"
+#include "hardware/serial/magnetometer_config.hpp"
+#include "hardware/sim/pty_device.hpp"
+#include "hardware/sim/sim_serial_yaml.hpp"
+
+namespace helmcal::sim {
+namespace {
+
+using namespace std::chrono;
+using hardware::kHmcGains;
+using hardware::kHmcOverflow;
+using hardware::kUtPerGauss;
+
+constexpr double kMaxSimRateHz = 1000.0;
+
+nanoseconds period_of(double rate_hz) { return duration_cast<nanoseconds>(duration<double>(1.0 / rate_hz)); }
+
+std::vector<std::string> tokens(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> out;
+  for (std::string t; in >> t;) {
+    for (char& c : t) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file) {
+  SimSensorConfig c;
+  if (!node || node.IsNull()) return c;
+  const hardware::YamlFields f(node, file, "simulation.sensor");
+  f.allow_only({"truth", "truth_field_ut", "noise_ut", "rate_hz", "gain_lsb_per_gauss", "seed", "axis_order",
+                "axis_signs", "self_test_bias_gauss", "checksum", "link_path", "faults"});
+  if (f.has("truth")) {
+    const YAML::Node t = f.get("truth");
+    if (t.IsScalar() && t.Scalar() == "paper_table1") {
+      c.truth = calibration::Constants::paper_table1();
+    } else if (t.IsScalar() && t.Scalar() == "identity") {
+      c.truth = calibration::Constants::identity();
+    } else {
+      const hardware::YamlFields tf(t, file, "simulation.sensor.truth");
+      tf.allow_only({"C", "B", "A", "O_yx", "O_zy", "O_zx"});
+      c.truth.C = read_vec3(tf, "C", c.truth.C);
+      c.truth.B = read_vec3(tf, "B", c.truth.B);
+      c.truth.A = read_vec3(tf, "A", c.truth.A);
+      tf.read("O_yx", c.truth.O_yx, "a number");
+      tf.read("O_zy", c.truth.O_zy, "a number");
+      tf.read("O_zx", c.truth.O_zx, "a number");
+      if ((c.truth.B.array() <= 0.0).any() || (c.truth.C.array() < 0.0).any()) {
+        f.fail("truth", "must have B > 0 and C >= 0 on every axis (a monotonic sensor)");
+      }
+    }
+  }
+  f.read("truth_field_ut", c.truth_field_ut, "a field in uT");
+  if (!(c.truth_field_ut > 0)) f.fail("truth_field_ut", "must be positive (the paper's 60 uT)");
+  f.read("noise_ut", c.noise_ut, "a noise in uT");
+  if (!(c.noise_ut >= 0)) f.fail("noise_ut", "must not be negative");
+  f.read("rate_hz", c.rate_hz, "a rate in Hz");
+  if (!(c.rate_hz > 0 && c.rate_hz <= kMaxSimRateHz)) f.fail("rate_hz", "must be in 0..1000 Hz");
+  f.read("gain_lsb_per_gauss", c.gain_lsb_per_gauss, "a gain in LSB/gauss");
+  if (hardware::hmc_gain_index(c.gain_lsb_per_gauss) < 0) {
+    f.fail("gain_lsb_per_gauss", "must be one of 1370 1090 820 660 440 390 330 230");
+  }
+  f.read("seed", c.seed, "a whole number");
+  if (f.has("axis_order") || f.has("axis_signs")) {
+    const hardware::AxisMap m = hardware::parse_axis_map(node, file);
+    if (f.has("axis_order")) c.emit_order = m.order;
+    if (f.has("axis_signs")) c.emit_sign = m.sign;
+  }
+  c.self_test_bias_gauss = read_vec3(f, "self_test_bias_gauss", c.self_test_bias_gauss);
+  f.read("checksum", c.checksum, "true or false");
+  f.read("link_path", c.link_path, "a file path");
+  c.faults = parse_serial_faults(f.get("faults"), file, "simulation.sensor.faults");
+  return c;
+}
+
+struct SimSensorDevice::Impl {
+  enum class Bias { normal, positive, negative };
+
+  Impl(World& w, SimSensorConfig c)
+      : world(w), config(std::move(c)), pty("sensor", config.seed, config.link_path), rng(config.seed + 1) {
+    gain = config.gain_lsb_per_gauss;
+    rate_hz = config.rate_hz;
+    pty.set_faults(config.faults);
+  }
+
+  World& world;
+  const SimSensorConfig config;
+  PtyDevice pty;
+  // State of the simulated bridge: touched only on the device thread.
+  std::mt19937_64 rng;
+  int gain;
+  double rate_hz;
+  int averaging = 1;
+  Bias bias = Bias::normal;
+  bool streaming = true;
+
+  void reply(const std::string& text) { pty.send_line(text); }
+
+  void on_line(const std::string& line) {
+    const auto t = tokens(line);
+    if (t.empty()) return;
+    const std::string& cmd = t[0];
+    const std::string arg = t.size() > 1 ? t[1] : std::string();
+    if (cmd == "ID?") {
+      reply("#ID HMC5883L-BRIDGE 1.0 SIM CHIP=H43");
+    } else if (cmd == "GAIN" && t.size() == 2) {
+      int g = 0;
+      try {
+        g = std::stoi(arg);
+      } catch (const std::exception&) {
+      }
+      if (hardware::hmc_gain_index(g) < 0) {
+        reply("#ERR GAIN " + arg + ": use 1370 1090 820 660 440 390 330 230");
+        return;
+      }
+      gain = g;
+      reply("#OK GAIN " + arg);
+    } else if (cmd == "RATE" && t.size() == 2) {
+      double r = 0;
+      try {
+        r = std::stod(arg);
+      } catch (const std::exception&) {
+      }
+      if (!(r > 0 && r <= kMaxSimRateHz)) {
+        reply("#ERR RATE " + arg + ": use 0.75 1.5 3 7.5 15 30 75");
+        return;
+      }
+      rate_hz = r;
+      pty.set_tick_period(period_of(r));
+      reply("#OK RATE " + arg);
+    } else if (cmd == "AVG" && t.size() == 2) {
+      if (arg != "1" && arg != "2" && arg != "4" && arg != "8") {
+        reply("#ERR AVG " + arg + ": use 1 2 4 8");
+        return;
+      }
+      averaging = std::stoi(arg);
+      reply("#OK AVG " + arg);
+    } else if (cmd == "BIAS" && t.size() == 2 && (arg == "NORMAL" || arg == "POS" || arg == "NEG")) {
+      bias = arg == "POS" ? Bias::positive : arg == "NEG" ? Bias::negative : Bias::normal;
+      reply("#OK BIAS " + arg);
+    } else if (cmd == "STREAM" && t.size() == 2 && (arg == "ON" || arg == "OFF")) {
+      streaming = arg == "ON";
+      reply("#OK STREAM " + arg);
+    } else {
+      reply("#ERR UNKNOWN " + line.substr(0, 40));
+    }
+  }
+
+  std::array<std::int32_t, 3> chip_counts() {
+    const Vec3 f = world.field_in_sensor_frame_ut();
+    const double F = config.truth_field_ut;
+    Vec3 raw_ut = calibration::distort(config.truth, f / F) * F;
+    if (bias != Bias::normal) {
+      // The on-chip strap adds its field to the sensor element, after the distortion.
+      raw_ut += config.self_test_bias_gauss * kUtPerGauss * (bias == Bias::positive ? 1.0 : -1.0);
+    }
+    std::normal_distribution<double> noise(0.0, config.noise_ut / std::sqrt(static_cast<double>(averaging)));
+    const int gi = hardware::hmc_gain_index(gain);
+    const double range_gauss = hardware::kHmcRangeGauss[static_cast<std::size_t>(gi)];
+    const bool forced_overflow = pty.faults().overflow;
+    std::array<std::int32_t, 3> counts{};
+    for (int a = 0; a < 3; ++a) {
+      const double gauss = (raw_ut[a] + (config.noise_ut > 0 ? noise(rng) : 0.0)) / kUtPerGauss;
+      const long c = std::lround(gauss * gain);
+      const bool over = forced_overflow || std::abs(gauss) > range_gauss || c > 2047 || c < -2048;
+      counts[static_cast<std::size_t>(a)] = over ? kHmcOverflow : static_cast<std::int32_t>(c);
+    }
+    return counts;
+  }
+
+  void on_tick() {
+    if (!streaming) return;
+    const auto chip = chip_counts();
+    std::string line = "S";
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::int32_t c = chip[static_cast<std::size_t>(config.emit_order[k])];
+      line += "," + std::to_string(c == kHmcOverflow ? c : config.emit_sign[k] * c);
+    }
+    reply(config.checksum ? hardware::with_checksum(line) : line);
+  }
+};
+
+SimSensorDevice::SimSensorDevice(World& world, SimSensorConfig config)
+    : impl_(std::make_unique<Impl>(world, std::move(config))) {}
+
+SimSensorDevice::~SimSensorDevice() { stop(); }
+
+void SimSensorDevice::start() {
+  Impl* d = impl_.get();
+  d->pty.start([d](const std::string& line) { d->on_line(line); }, [d] { d->on_tick(); }, period_of(d->rate_hz));
+}
+
+void SimSensorDevice::stop() { impl_->pty.stop(); }
+std::string SimSensorDevice::path() const { return impl_->pty.path(); }
+void SimSensorDevice::set_faults(const SerialFaults& f) { impl_->pty.set_faults(f); }
+SerialFaults SimSensorDevice::faults() const { return impl_->pty.faults(); }
+const SimSensorConfig& SimSensorDevice::config() const { return impl_->config; }
+
+}  // namespace helmcal::sim
