@@ -1,0 +1,279 @@
+#include "sequencer/engine.hpp"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "common/version.hpp"
+#include "hardware/hardware_error.hpp"
+#include "sequencer/json_eigen.hpp"
+#include "sequencer/time_text.hpp"
+
+namespace helmcal::sequencer {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+// Steps whose effect is in the world or on disk: done once, skipped on resume. combine and
+// calibrate are pure computation on the recorded data and simply run again.
+bool skipped_when_done(const Step& s) {
+  return !std::holds_alternative<CombineStep>(s.body) && !std::holds_alternative<CalibrateStep>(s.body);
+}
+
+std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console, bool tty) {
+  std::vector<spdlog::sink_ptr> sinks;
+  sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / "campaign.log").string()));
+  if (console) {
+    auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
+    // With the live bar on a terminal, per-point chatter would tear it: info and up only.
+    err->set_level(tty ? spdlog::level::info : spdlog::level::info);
+    sinks.push_back(err);
+  }
+  auto log = std::make_shared<spdlog::logger>("campaign", sinks.begin(), sinks.end());
+  log->set_level(spdlog::level::debug);
+  log->flush_on(spdlog::level::info);
+  return log;
+}
+}  // namespace
+
+JournalSummary check_resumable(const std::string& run_dir, const Procedure& procedure, const std::string& config_text) {
+  if (!fs::is_directory(run_dir)) throw InputError("--resume " + run_dir + ": no such run folder");
+  JournalSummary j = read_journal((fs::path(run_dir) / "journal.jsonl").string());
+  if (j.procedure_hash && *j.procedure_hash != text_hash(procedure.text)) {
+    throw InputError("--resume " + run_dir + ": the procedure " + procedure.source_path +
+                     " differs from the one this run started with (" + run_dir +
+                     "/procedure.yaml): resume with that procedure, or start a new run");
+  }
+  if (j.config_hash && *j.config_hash != text_hash(config_text)) {
+    throw InputError("--resume " + run_dir + ": the lab config differs from the one this run started with (" +
+                     run_dir + "/lab.yaml): resume with that config, or start a new run");
+  }
+  if (j.outcome && *j.outcome == "done") {
+    throw InputError("--resume " + run_dir + ": this run already completed: nothing to resume");
+  }
+  return j;
+}
+
+Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
+    : procedure_(procedure),
+      lab_(lab),
+      options_(std::move(options)),
+      state_([this](RunState from, RunState to, const std::string& reason) {
+        if (log_) log_->info("state {} -> {}{}{}", to_string(from), to_string(to), reason.empty() ? "" : ": ", reason);
+        if (journal_) {
+          try {
+            journal_->append({{"event", "state"}, {"from", to_string(from)}, {"to", to_string(to)}, {"reason", reason},
+                              {"time", iso_utc_now()}});
+          } catch (const std::exception& e) {
+            if (log_) log_->error("journal: {}", e.what());
+          }
+        }
+      }) {
+  if (!lab_.supply || !lab_.sensor) throw std::invalid_argument("Engine needs a supply and a sensor");
+  if (!options_.operator_io || !options_.interrupts) throw std::invalid_argument("Engine needs operator io and interrupts");
+  log_ = make_logger(options_.run_dir, options_.console_log, options_.tty_progress);
+  progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
+}
+
+Engine::~Engine() {
+  // Last line of defence: whatever happened, the coils end at zero with outputs off.
+  make_safe("engine destroyed");
+}
+
+void Engine::make_safe(const char* why) noexcept {
+  try {
+    lab_.supply->deactivate();
+    if (outputs_active_ && log_) log_->info("coils ramped to zero, outputs off ({})", why);
+  } catch (const std::exception& e) {
+    if (log_) log_->error("could not bring the supply to a safe state ({}): {}: switch it off by hand", why, e.what());
+  }
+  outputs_active_ = false;
+}
+
+void Engine::ensure_active() {
+  if (outputs_active_) return;
+  lab_.supply->activate();
+  outputs_active_ = true;
+}
+
+void Engine::safe_point(const std::string& where) {
+  Interrupts& irq = *options_.interrupts;
+  if (irq.abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM) " + where};
+  if (!irq.pause_requested()) return;
+  state_.to(RunState::pausing, "Ctrl-C " + where);
+  make_safe("pause");
+  state_.to(RunState::paused, where);
+  const bool resume = options_.operator_io->ask_resume(where);
+  irq.clear_pause();
+  if (!resume || irq.abort_requested()) throw Aborted{"aborted by the operator at the pause " + where};
+  state_.to(RunState::running, "resumed by the operator");
+}
+
+void Engine::sleep_interruptible(Millis duration) {
+  const auto end = std::chrono::steady_clock::now() + duration;
+  for (;;) {
+    if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= end) return;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(end - now, Millis(20)));
+  }
+}
+
+void Engine::confirm(const std::string& instruction, std::optional<Orientation> orientation) {
+  make_safe("operator handles the satellite");
+  if (orientation && lab_.fixture) {
+    lab_.fixture->set_orientation(*orientation);
+    log_->info("simulated operator: satellite {} ({})", hardware::describe(*orientation), instruction);
+    options_.operator_io->tell("[simulated operator] " + instruction + " -> done");
+    return;
+  }
+  std::string text = instruction;
+  if (orientation) text += " [fixture: satellite " + std::string(hardware::describe(*orientation)) + "]";
+  log_->info("prompt: {}", text);
+  if (!options_.operator_io->confirm(text)) throw Aborted{"the operator did not confirm: " + instruction};
+  log_->info("operator confirmed");
+}
+
+void Engine::open_instruments() {
+  lab_.supply->configure();
+  instruments_.push_back({{"role", "supply"}, {"device", lab_.supply->describe()}});
+  const std::string sensor_id = lab_.sensor->open();
+  instruments_.push_back({{"role", "sensor"}, {"device", lab_.sensor->describe()}, {"identification", sensor_id}});
+  if (lab_.reference) {
+    const std::string ref_id = lab_.reference->open();
+    instruments_.push_back({{"role", "reference"}, {"device", lab_.reference->describe()}, {"identification", ref_id}});
+  }
+  for (const auto& i : instruments_) log_->info("instrument {}: {}", i["role"].get<std::string>(), i.dump());
+}
+
+void Engine::restore_from_journal() {
+  const fs::path dir(options_.run_dir);
+  resumed_ = read_journal((dir / "journal.jsonl").string());
+  const std::string csv = (dir / "measurements.csv").string();
+  // Rows written after the last journaled point belong to a point the journal never confirmed:
+  // drop them, so that point is measured again exactly once.
+  if (fs::exists(csv) && fs::file_size(csv) > resumed_.csv_bytes && resumed_.csv_bytes > 0) {
+    truncate_file(csv, resumed_.csv_bytes);
+  }
+  if (fs::exists(csv) && resumed_.csv_bytes > 0) {
+    for (const MeasurementRow& row : read_measurements(csv)) {
+      const auto o = hardware::parse_orientation(row.orientation);
+      if (!o) throw InputError(csv + ": unknown orientation '" + row.orientation + "'");
+      auto& sweep = sweeps_[*o];
+      sweep.orientation = row.orientation;
+      sweep.rotation = hardware::rotation(*o);
+      if (sweep.points.empty() || sweep.points.back().point != row.point) {
+        sweep.points.push_back({row.point, row.target_sensor_ut, {}});
+      }
+      if (!row.overflow && !row.invalid) sweep.points.back().readings_ut.push_back(row.field_ut);
+    }
+  }
+  for (const auto& [index, rec] : resumed_.step_results) {
+    if (rec.contains("earth_field_ut")) {
+      earth_field_ut_ = vec3_from_json(rec["earth_field_ut"]);
+      matrix_used_ut_per_a_ = mat3_from_json(rec["matrix_used_ut_per_a"]);
+      have_earth_field_ = true;
+    }
+  }
+}
+
+void Engine::write_run_json(bool final_write) {
+  json run = {
+      {"procedure", {{"name", procedure_.metadata.name}, {"path", procedure_.source_path}, {"hash", text_hash(procedure_.text)}}},
+      {"config", {{"path", options_.config_path}, {"hash", text_hash(options_.config_text)}}},
+      {"metadata",
+       {{"name", procedure_.metadata.name},
+        {"satellite", procedure_.metadata.satellite},
+        {"sensor", procedure_.metadata.sensor},
+        {"operator", procedure_.metadata.operator_name}}},
+      {"instruments", instruments_},
+      {"started", started_},
+      {"ended", final_write ? json(iso_utc_now()) : json(nullptr)},
+      {"outcome", final_write ? json(std::string(to_string(state_.state()))) : json("running")},
+      {"reason", state_.reason()},
+      {"resumed", options_.resume},
+      {"simulated", lab_.fixture != nullptr},
+      {"software", {{"name", "helmcal"}, {"version", helmcal::version()}}},
+  };
+  write_file_replacing((fs::path(options_.run_dir) / "run.json").string(), run.dump(2) + "\n");
+}
+
+RunSummary Engine::run() {
+  summary_.run_dir = options_.run_dir;
+  started_ = iso_utc_now();
+  const fs::path dir(options_.run_dir);
+  try {
+    if (options_.resume) restore_from_journal();
+    journal_ = std::make_unique<Journal>((dir / "journal.jsonl").string());
+    const std::vector<std::pair<std::string, std::string>> meta{
+        {"procedure", procedure_.metadata.name}, {"satellite", procedure_.metadata.satellite},
+        {"sensor", procedure_.metadata.sensor},  {"operator", procedure_.metadata.operator_name},
+        {"software", std::string("helmcal ") + helmcal::version()}, {"started", started_}};
+    measurements_ = std::make_unique<MeasurementsFile>((dir / "measurements.csv").string(), measurements_header(meta));
+    journal_->append({{"event", "start"},
+                      {"procedure_hash", text_hash(procedure_.text)},
+                      {"config_hash", text_hash(options_.config_text)},
+                      {"resume", options_.resume},
+                      {"time", started_},
+                      {"csv_bytes", measurements_->size()}});
+    state_.to(RunState::running, options_.resume ? "resuming" : "");
+    write_run_json(false);
+    open_instruments();
+
+    long total = 0, done = 0;
+    for (std::size_t i = 0; i < procedure_.steps.size(); ++i) {
+      if (const auto* s = std::get_if<SweepStep>(&procedure_.steps[i].body)) {
+        total += s->points;
+        auto it = resumed_.points_done.find(static_cast<int>(i));
+        if (it != resumed_.points_done.end()) done += static_cast<long>(it->second.size());
+      }
+    }
+    progress_->begin_campaign(total, done);
+
+    bool first_to_run = true;
+    Orientation fixture = Orientation::initial;
+    for (std::size_t i = 0; i < procedure_.steps.size(); ++i) {
+      const Step& step = procedure_.steps[i];
+      const int index = static_cast<int>(i);
+      if (skipped_when_done(step) && resumed_.steps_done.count(index)) {
+        if (const auto* p = std::get_if<PromptStep>(&step.body); p && p->orientation) fixture = *p->orientation;
+        continue;
+      }
+      if (options_.resume && first_to_run && !std::holds_alternative<PromptStep>(step.body)) {
+        confirm("Resuming run " + options_.run_dir + ": make sure the satellite is " +
+                    std::string(hardware::describe(fixture)),
+                fixture);
+      }
+      first_to_run = false;
+      safe_point("before step " + std::to_string(index + 1) + " (" + step.kind + ", " + step.location + ")");
+      log_->info("step {}/{}: {} ({})", index + 1, procedure_.steps.size(), step.kind, step.location);
+      run_step(index, step);
+    }
+    make_safe("campaign complete");
+    state_.to(RunState::done);
+  } catch (const Aborted& a) {
+    make_safe("abort");
+    if (state_.state() != RunState::aborting) state_.to(RunState::aborting, a.reason);
+    state_.to(RunState::aborted, a.reason);
+  } catch (const std::exception& e) {
+    make_safe("failure");
+    if (log_) log_->error("{}", e.what());
+    if (!is_final(state_.state())) state_.to(RunState::failed, e.what());
+  }
+  summary_.outcome = state_.state();
+  summary_.reason = state_.reason();
+  try {
+    write_run_json(true);
+    if (journal_) journal_->append({{"event", "end"}, {"outcome", to_string(state_.state())}, {"reason", state_.reason()},
+                                    {"time", iso_utc_now()}});
+  } catch (const std::exception& e) {
+    if (log_) log_->error("could not record the end of the run: {}", e.what());
+  }
+  if (log_) log_->flush();
+  return summary_;
+}
+
+}  // namespace helmcal::sequencer

@@ -1,0 +1,138 @@
+#pragma once
+// The engine that runs a procedure's steps against a lab, in one run folder.
+//
+// States change in one place (StateMachine). Every way out — done, a failed step, an abort, an
+// exception — ramps the coils to zero and turns the outputs off (CoilSupply::deactivate()) and
+// records the outcome in run.json and the journal. Ctrl-C once pauses at the next safe point
+// (between points and steps) with the outputs off and asks resume or abort; twice, or SIGTERM,
+// aborts. Outputs are off while the operator handles the satellite.
+#include <spdlog/logger.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibration/combine.hpp"
+#include "calibration/earth_field.hpp"
+#include "calibration/result.hpp"
+#include "hardware/coil_supply.hpp"
+#include "hardware/fixture_control.hpp"
+#include "hardware/magnetometer.hpp"
+#include "sequencer/interrupts.hpp"
+#include "sequencer/journal.hpp"
+#include "sequencer/measurements.hpp"
+#include "sequencer/operator_io.hpp"
+#include "sequencer/procedure.hpp"
+#include "sequencer/progress.hpp"
+#include "sequencer/run_state.hpp"
+
+namespace helmcal::sequencer {
+
+// The instruments, borrowed: the caller owns them (a hardware::Lab) and keeps them alive.
+struct EngineLab {
+  hardware::CoilSupply* supply = nullptr;
+  hardware::Magnetometer* sensor = nullptr;
+  hardware::Magnetometer* reference = nullptr;    // needed by earth_field steps
+  hardware::FixtureControl* fixture = nullptr;    // non-null: the simulated operator turns it
+  Mat3 configured_matrix_ut_per_a = Mat3::Identity() * 40.0;
+  double earth_field_max_ut = 65.0;
+};
+
+struct EngineOptions {
+  std::string run_dir;           // exists; the engine writes its files there
+  bool resume = false;           // continue the run in run_dir from its journal
+  std::string config_text;       // the lab config as read (copied as lab.yaml, hashed)
+  std::string config_path;
+  OperatorIo* operator_io = nullptr;
+  Interrupts* interrupts = nullptr;
+  bool tty_progress = false;
+  bool console_log = true;       // also log to stderr (tests turn it off)
+  // Called after each point is on disk and journaled (tests use it to interrupt mid-sweep).
+  std::function<void(int step, long point)> after_point;
+};
+
+struct RunSummary {
+  RunState outcome = RunState::idle;   // done, failed or aborted
+  std::string reason;
+  std::string run_dir;
+  long points_measured = 0;            // in this invocation
+  std::optional<calibration::EarthFieldEstimate> earth_field;
+  std::optional<calibration::CalibrationReport> calibration;
+  std::optional<double> max_verification_error_ut;
+};
+
+// Refuses (InputError, exit 2) to resume run_dir when its journal's hashes differ from this
+// procedure and config, or the run already ended done. Touches no hardware.
+JournalSummary check_resumable(const std::string& run_dir, const Procedure& procedure,
+                               const std::string& config_text);
+
+class Engine {
+ public:
+  Engine(const Procedure& procedure, EngineLab lab, EngineOptions options);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  RunSummary run();
+
+ private:
+  struct Aborted {
+    std::string reason;
+  };
+
+  // Control and safety (engine.cpp).
+  void open_instruments();
+  void make_safe(const char* why) noexcept;
+  void ensure_active();
+  void safe_point(const std::string& where);
+  void sleep_interruptible(Millis duration);
+  void confirm(const std::string& instruction, std::optional<Orientation> orientation);
+  void restore_from_journal();
+  void write_run_json(bool final_write);
+
+  // Steps (step_*.cpp).
+  void run_step(int index, const Step& step);
+  void step_check();
+  void step_earth_field(int index, const EarthFieldStep& s);
+  void step_prompt(const PromptStep& s);
+  void step_sweep(int index, const SweepStep& s);
+  void step_self_test(const SelfTestStep& s);
+  void step_combine(int index, const CombineStep& s);
+  void step_calibrate(int index, const CalibrateStep& s);
+
+  // Helpers for sampling.
+  struct Averaged {
+    Vec3 mean_ut = Vec3::Zero();
+    Vec3 sem_ut = Vec3::Zero();
+    int used = 0;
+  };
+  Averaged read_reference(int samples, Millis settle);
+  std::optional<CalibrateStep> calibrate_options_after(int index) const;
+
+  const Procedure& procedure_;
+  EngineLab lab_;
+  EngineOptions options_;
+  std::shared_ptr<spdlog::logger> log_;
+  std::unique_ptr<Journal> journal_;
+  std::unique_ptr<MeasurementsFile> measurements_;
+  std::unique_ptr<Progress> progress_;
+  StateMachine state_;
+  JournalSummary resumed_;              // empty unless resuming
+  bool outputs_active_ = false;
+  std::string started_;
+  nlohmann::json instruments_ = nlohmann::json::array();
+  RunSummary summary_;
+
+  // What the steps produced, in memory (restored from disk on resume).
+  Vec3 earth_field_ut_ = Vec3::Zero();
+  Mat3 matrix_used_ut_per_a_ = Mat3::Identity();
+  bool have_earth_field_ = false;
+  std::map<Orientation, calibration::OrientationSweep> sweeps_;
+  std::vector<calibration::CombinedSample> dataset_;
+  bool have_dataset_ = false;
+};
+
+}  // namespace helmcal::sequencer

@@ -1,0 +1,49 @@
+#pragma once
+// journal.jsonl: the run's state journal, one JSON object a line, each fsync'd before the engine
+// moves on. Resume reads it to know which steps and points are complete. Records:
+//   {"event":"start", "procedure_hash":..., "config_hash":..., "time":...}
+//   {"event":"state", "from":..., "to":..., "reason":...}
+//   {"event":"point", "step":i, "orientation":..., "point":n, "csv_bytes":N}   after the rows are on disk
+//   {"event":"step_done", "step":i, "kind":..., ...step results needed on resume}
+//   {"event":"end", "outcome":..., "reason":...}
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "sequencer/durable_file.hpp"
+
+namespace helmcal::sequencer {
+
+class Journal {
+ public:
+  explicit Journal(const std::string& path) : file_(path) {}
+  void append(nlohmann::json record);
+
+ private:
+  DurableFile file_;
+};
+
+// What a journal says about a run, for --resume.
+struct JournalSummary {
+  std::optional<std::string> procedure_hash;
+  std::optional<std::string> config_hash;
+  std::set<int> steps_done;
+  std::map<int, nlohmann::json> step_results;       // step index -> its step_done record
+  std::map<int, std::set<long>> points_done;        // sweep step index -> points on disk
+  std::uint64_t csv_bytes = 0;                      // measurements.csv size at the last confirmed point
+  std::optional<std::string> outcome;               // of the last end record
+};
+
+// Reads the journal; a torn last line (a crash mid-write) is ignored. Throws InputError when the
+// file is missing or a complete line is not JSON.
+JournalSummary read_journal(const std::string& path);
+
+// FNV-1a 64-bit of a text as 16 hex digits: detects an edited procedure or config on resume
+// (a change detector, not a security measure).
+std::string text_hash(const std::string& text);
+
+}  // namespace helmcal::sequencer

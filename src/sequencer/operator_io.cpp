@@ -1,0 +1,51 @@
+#include "sequencer/operator_io.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <istream>
+#include <ostream>
+
+namespace helmcal::sequencer {
+
+namespace {
+std::string lower_trimmed(std::string s) {
+  s.erase(std::remove_if(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); }), s.end());
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+}  // namespace
+
+ConsoleOperator::ConsoleOperator(std::istream& in, std::ostream& out, bool assume_yes)
+    : in_(in), out_(out), assume_yes_(assume_yes) {}
+
+bool ConsoleOperator::confirm(const std::string& instruction) {
+  out_ << "\n>>> " << instruction << "\n";
+  if (assume_yes_) {
+    out_ << "    (confirmed by --yes)\n";
+    return true;
+  }
+  for (;;) {
+    out_ << "    Press Enter (or type 'yes') when done, 'abort' to stop: " << std::flush;
+    std::string line;
+    if (!std::getline(in_, line)) return false;
+    const std::string answer = lower_trimmed(line);
+    if (answer.empty() || answer == "y" || answer == "yes") return true;
+    if (answer == "abort" || answer == "a" || answer == "n" || answer == "no") return false;
+  }
+}
+
+bool ConsoleOperator::ask_resume(const std::string& where) {
+  out_ << "\n||| Paused " << where << ". Coils are at zero with outputs off.\n";
+  for (;;) {
+    out_ << "    Type 'resume' (or r) to continue, 'abort' (or a) to stop: " << std::flush;
+    std::string line;
+    if (!std::getline(in_, line)) return false;
+    const std::string answer = lower_trimmed(line);
+    if (answer == "resume" || answer == "r") return true;
+    if (answer == "abort" || answer == "a") return false;
+  }
+}
+
+void ConsoleOperator::tell(const std::string& line) { out_ << line << "\n" << std::flush; }
+
+}  // namespace helmcal::sequencer

@@ -1,0 +1,89 @@
+// sweep: n field vectors over the sphere in one fixture orientation. For target b (sensor frame)
+// the coils command R b, so the currents are I = K^-1 (R b - E_hat): the orientation's flips.
+// Each point's samples are on disk (fsync) and journaled before the next point starts.
+#include <algorithm>
+#include <set>
+
+#include "calibration/earth_field.hpp"
+#include "calibration/sphere_points.hpp"
+#include "common/error.hpp"
+#include "hardware/hardware_error.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/time_text.hpp"
+
+namespace helmcal::sequencer {
+
+void Engine::step_sweep(int index, const SweepStep& s) {
+  if (!have_earth_field_) throw JobError("sweep: no Earth-field estimate (the earth_field step did not run)");
+  const std::string name(hardware::to_string(s.orientation));
+  const Mat3 r = hardware::rotation(s.orientation);
+  const std::vector<Vec3> directions = s.distribution == PointDistribution::equal_area
+                                           ? calibration::equal_area_points(s.points)
+                                           : calibration::uniform_random_points(s.points, s.seed);
+  std::set<long> done;
+  if (auto it = resumed_.points_done.find(index); it != resumed_.points_done.end()) done = it->second;
+
+  auto& sweep = sweeps_[s.orientation];
+  sweep.orientation = name;
+  sweep.rotation = r;
+  progress_->begin_sweep(name, s.points, static_cast<long>(done.size()));
+  log_->info("sweep {}: {} points of {} uT, {} samples each, settle {} ms{}", name, s.points, s.field_ut, s.samples,
+             s.settle.count(), done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
+
+  const double max_a = lab_.supply->limits().max_current_a;
+  for (long p = 0; p < s.points; ++p) {
+    if (done.count(p)) continue;
+    safe_point("in sweep " + name + " before point " + std::to_string(p));
+    const Vec3 target_sensor = s.field_ut * directions[static_cast<std::size_t>(p)];
+    const Vec3 target_coil = r * target_sensor;
+    const Vec3 current = calibration::compensation_currents_a(matrix_used_ut_per_a_, earth_field_ut_, target_coil);
+    if (current.cwiseAbs().maxCoeff() > max_a) {
+      throw JobError("sweep " + name + " point " + std::to_string(p) + " needs more than the supply's " +
+                     std::to_string(max_a) + " A: the measured Earth field is larger than the config's "
+                     "coils.earth_field_max_ut allows; lower field_ut or check the estimate");
+    }
+    ensure_active();
+    lab_.supply->set_currents(current);
+    sleep_interruptible(s.settle);
+    lab_.sensor->flush();
+
+    std::vector<MeasurementRow> rows;
+    calibration::PointSamples point{p, target_sensor, {}};
+    Vec3 last = Vec3::Zero();
+    for (int k = 0; k < s.samples; ++k) {
+      const hardware::MagSample m = lab_.sensor->read(s.sample_timeout);
+      MeasurementRow row;
+      row.orientation = name;
+      row.point = p;
+      row.sample = k;
+      row.target_coil_ut = target_coil;
+      row.target_sensor_ut = target_sensor;
+      row.set_a = current;
+      row.raw = m.raw;
+      row.field_ut = m.field_ut;
+      row.overflow = m.overflow;
+      row.invalid = m.invalid || !m.field_ut.allFinite();
+      row.time = iso_utc(m.time);
+      if (!row.overflow && !row.invalid) point.readings_ut.push_back(m.field_ut);
+      last = m.field_ut;
+      rows.push_back(row);
+    }
+    const Vec3 readback = lab_.supply->read_currents();
+    for (auto& row : rows) row.readback_a = readback;
+
+    const std::uint64_t bytes = measurements_->append_point(rows);
+    journal_->append({{"event", "point"}, {"step", index}, {"orientation", name}, {"point", p}, {"csv_bytes", bytes}});
+    sweep.points.push_back(std::move(point));
+    ++summary_.points_measured;
+    progress_->point_done(p, target_sensor, last);
+    log_->debug("point {} {}: target ({:.2f}, {:.2f}, {:.2f}) uT, I ({:.4f}, {:.4f}, {:.4f}) A", name, p,
+                target_sensor(0), target_sensor(1), target_sensor(2), current(0), current(1), current(2));
+    if (options_.after_point) options_.after_point(index, p);
+  }
+  progress_->end_sweep();
+  // Points restored on resume came first in file order, but keep the sweep in point order.
+  std::sort(sweep.points.begin(), sweep.points.end(),
+            [](const calibration::PointSamples& a, const calibration::PointSamples& b) { return a.point < b.point; });
+}
+
+}  // namespace helmcal::sequencer
