@@ -1,0 +1,245 @@
+#include "report/calibration_json.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "common/version.hpp"
+#include "report/atomic_write.hpp"
+
+namespace helmcal::report {
+
+using nlohmann::json;
+using namespace calibration;
+
+namespace {
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json vec3(const Vec3& v) { return json::array({num(v.x()), num(v.y()), num(v.z())}); }
+
+json constants_json(const Constants& k) {
+  return {{"C", vec3(k.C)},
+          {"B", vec3(k.B)},
+          {"A", vec3(k.A)},
+          {"O", {{"yx", num(k.O_yx)}, {"zy", num(k.O_zy)}, {"zx", num(k.O_zx)}}}};
+}
+
+json stats_json(const ErrorStats& s) {
+  return {{"delta_min", num(s.delta_min)}, {"delta_max", num(s.delta_max)},
+          {"pp_ut", num(s.pp_ut)},         {"std_ut", num(s.std_ut)},
+          {"mean_ut", num(s.mean_ut)}};
+}
+
+json matrix_json(const ParameterMatrix& m) {
+  json rows = json::array();
+  for (int i = 0; i < kParameterCount; ++i) {
+    json row = json::array();
+    for (int j = 0; j < kParameterCount; ++j) row.push_back(num(m(i, j)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json heading_json(const HeadingStats& h) {
+  return {{"max_deg", num(h.max_deg)}, {"rms_deg", num(h.rms_deg)}};
+}
+
+// Reading: every access names the key path in the error.
+struct Reader {
+  const std::string& path;
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw InputError(path + ": key '" + key + "' " + what +
+                     "; the file is not a calibration.json written by helmcal calibrate");
+  }
+  const json& at(const json& j, const std::string& key, const std::string& where) const {
+    if (!j.is_object() || !j.contains(key)) fail(where + key, "is missing");
+    return j.at(key);
+  }
+  double number(const json& j, const std::string& key, const std::string& where = "") const {
+    const json& v = at(j, key, where);
+    if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!v.is_number()) fail(where + key, "must be a number");
+    return v.get<double>();
+  }
+  Vec3 vec(const json& j, const std::string& key, const std::string& where) const {
+    const json& v = at(j, key, where);
+    if (!v.is_array() || v.size() != 3) fail(where + key, "must be an array of 3 numbers");
+    Vec3 out;
+    for (int i = 0; i < 3; ++i) {
+      if (v[i].is_null()) out(i) = std::numeric_limits<double>::quiet_NaN();
+      else if (v[i].is_number()) out(i) = v[i].get<double>();
+      else fail(where + key, "must be an array of 3 numbers");
+    }
+    return out;
+  }
+  Constants constants(const json& j, const std::string& key) const {
+    const json& c = at(j, key, "");
+    Constants k;
+    k.C = vec(c, "C", key + ".");
+    k.B = vec(c, "B", key + ".");
+    k.A = vec(c, "A", key + ".");
+    const json& o = at(c, "O", key + ".");
+    k.O_yx = number(o, "yx", key + ".O.");
+    k.O_zy = number(o, "zy", key + ".O.");
+    k.O_zx = number(o, "zx", key + ".O.");
+    return k;
+  }
+  ErrorStats stats(const json& j, const std::string& key) const {
+    const json& s = at(j, key, "metrics.");
+    const std::string w = "metrics." + key + ".";
+    ErrorStats e;
+    e.delta_min = number(s, "delta_min", w);
+    e.delta_max = number(s, "delta_max", w);
+    e.pp_ut = number(s, "pp_ut", w);
+    e.std_ut = number(s, "std_ut", w);
+    if (s.contains("mean_ut")) e.mean_ut = number(s, "mean_ut", w);
+    return e;
+  }
+  ParameterMatrix matrix(const json& j, const std::string& key) const {
+    ParameterMatrix m = ParameterMatrix::Zero();
+    if (!j.contains(key)) return m;  // optional for hand-written files
+    const json& v = j.at(key);
+    if (!v.is_array() || v.size() != kParameterCount) fail(key, "must be a 12x12 array");
+    for (int i = 0; i < kParameterCount; ++i) {
+      if (!v[i].is_array() || v[i].size() != kParameterCount) fail(key, "must be a 12x12 array");
+      for (int c = 0; c < kParameterCount; ++c)
+        m(i, c) = v[i][c].is_number() ? v[i][c].get<double>()
+                                      : std::numeric_limits<double>::quiet_NaN();
+    }
+    return m;
+  }
+};
+
+}  // namespace
+
+std::string calibration_json_text(const CalibrationReport& r) {
+  json j;
+  j["helmcal_version"] = helmcal::version();
+  j["field_ut"] = num(r.field_ut);
+  j["solver"] = {{"name", r.fit.solver},
+                 {"iterations", r.fit.iterations},
+                 {"converged", r.fit.converged},
+                 {"stop_reason", r.fit.stop_reason}};
+  j["constants"] = constants_json(r.fit.constants);
+  j["sigma"] = constants_json(r.fit.sigma);
+  j["metrics"] = {{"before", stats_json(r.before)}, {"after", stats_json(r.after)}};
+  j["noise_floor_ut"] = num(r.noise_floor_ut);
+  j["noise_sigma_ut"] = num(r.noise_sigma_ut);
+  j["noise_source"] = r.noise_source;
+  j["residual_to_floor"] = num(r.residual_to_floor);
+  j["residual_sigma"] = num(r.fit.residual_sigma);
+  j["accepted"] = r.verdict.accepted;
+  j["reasons"] = r.verdict.reasons;
+  j["points"] = r.points;
+  j["samples_used"] = r.samples_used;
+  j["rejected"] = {{"non_finite", r.rejected_non_finite}, {"overflow", r.rejected_overflow}};
+  json order = json::array();
+  for (int i = 0; i < kParameterCount; ++i) order.push_back(parameter_name(i));
+  j["parameter_order"] = order;
+  j["covariance"] = matrix_json(r.fit.covariance);
+  j["correlation"] = matrix_json(r.fit.correlation);
+  json history = json::array();
+  for (const HistoryEntry& h : r.fit.history)
+    history.push_back({{"iteration", h.iteration},
+                       {"delta_min", num(h.delta_min)},
+                       {"delta_max", num(h.delta_max)},
+                       {"delta_std", num(h.delta_std)},
+                       {"loss", num(h.loss)}});
+  j["history"] = history;
+  if (r.heading_before || r.heading_offsets_only || r.heading_after) {
+    json h = json::object();
+    if (r.heading_before) h["before"] = heading_json(*r.heading_before);
+    if (r.heading_offsets_only) h["offsets_only"] = heading_json(*r.heading_offsets_only);
+    if (r.heading_after) h["after"] = heading_json(*r.heading_after);
+    j["heading"] = h;
+  }
+  return j.dump(2) + "\n";
+}
+
+void write_calibration_json(const std::string& path, const CalibrationReport& report) {
+  write_file_atomically(path, calibration_json_text(report));
+}
+
+CalibrationReport read_calibration_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the calibration file; check the path");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw InputError(path + ": not valid JSON (" + std::string(e.what()) +
+                     "); use the calibration.json that helmcal calibrate wrote");
+  }
+  const Reader rd{path};
+  CalibrationReport r;
+  r.field_ut = rd.number(j, "field_ut");
+  const json& solver = rd.at(j, "solver", "");
+  const json& name = rd.at(solver, "name", "solver.");
+  if (!name.is_string()) rd.fail("solver.name", "must be a string");
+  r.fit.solver = name.get<std::string>();
+  r.fit.iterations = static_cast<int>(rd.number(solver, "iterations", "solver."));
+  const json& converged = rd.at(solver, "converged", "solver.");
+  if (!converged.is_boolean()) rd.fail("solver.converged", "must be true or false");
+  r.fit.converged = converged.get<bool>();
+  if (solver.contains("stop_reason") && solver["stop_reason"].is_string())
+    r.fit.stop_reason = solver["stop_reason"].get<std::string>();
+  r.fit.constants = rd.constants(j, "constants");
+  r.fit.sigma = rd.constants(j, "sigma");
+  const json& metrics = rd.at(j, "metrics", "");
+  r.before = rd.stats(metrics, "before");
+  r.after = rd.stats(metrics, "after");
+  r.noise_floor_ut = rd.number(j, "noise_floor_ut");
+  const json& accepted = rd.at(j, "accepted", "");
+  if (!accepted.is_boolean()) rd.fail("accepted", "must be true or false");
+  r.verdict.accepted = accepted.get<bool>();
+  const json& reasons = rd.at(j, "reasons", "");
+  if (!reasons.is_array()) rd.fail("reasons", "must be a list of strings");
+  for (const json& s : reasons) {
+    if (!s.is_string()) rd.fail("reasons", "must be a list of strings");
+    r.verdict.reasons.push_back(s.get<std::string>());
+  }
+  // The rest is optional, so a hand-written file with the keys still applies.
+  if (j.contains("noise_sigma_ut")) r.noise_sigma_ut = rd.number(j, "noise_sigma_ut");
+  if (j.contains("noise_source") && j["noise_source"].is_string())
+    r.noise_source = j["noise_source"].get<std::string>();
+  if (j.contains("residual_to_floor")) r.residual_to_floor = rd.number(j, "residual_to_floor");
+  if (j.contains("residual_sigma")) r.fit.residual_sigma = rd.number(j, "residual_sigma");
+  if (j.contains("points")) r.points = static_cast<int>(rd.number(j, "points"));
+  if (j.contains("samples_used")) r.samples_used = static_cast<int>(rd.number(j, "samples_used"));
+  if (j.contains("rejected")) {
+    r.rejected_non_finite = static_cast<int>(rd.number(j["rejected"], "non_finite", "rejected."));
+    r.rejected_overflow = static_cast<int>(rd.number(j["rejected"], "overflow", "rejected."));
+  }
+  r.fit.covariance = rd.matrix(j, "covariance");
+  r.fit.correlation = rd.matrix(j, "correlation");
+  if (j.contains("history")) {
+    const json& h = j["history"];
+    if (!h.is_array()) rd.fail("history", "must be a list");
+    for (const json& e : h) {
+      HistoryEntry entry;
+      entry.iteration = static_cast<int>(rd.number(e, "iteration", "history[]."));
+      entry.delta_min = rd.number(e, "delta_min", "history[].");
+      entry.delta_max = rd.number(e, "delta_max", "history[].");
+      entry.delta_std = rd.number(e, "delta_std", "history[].");
+      entry.loss = rd.number(e, "loss", "history[].");
+      r.fit.history.push_back(entry);
+    }
+  }
+  if (j.contains("heading")) {
+    const json& h = j["heading"];
+    auto one = [&](const char* key) -> std::optional<HeadingStats> {
+      if (!h.contains(key)) return std::nullopt;
+      const std::string w = std::string("heading.") + key + ".";
+      return HeadingStats{rd.number(h[key], "max_deg", w), rd.number(h[key], "rms_deg", w)};
+    };
+    r.heading_before = one("before");
+    r.heading_offsets_only = one("offsets_only");
+    r.heading_after = one("after");
+  }
+  return r;
+}
+
+}  // namespace helmcal::report
