@@ -28,6 +28,9 @@ struct LabConfig {
   // The simulated operator turns the fixture through it.
   std::optional<std::string> simulation_control;
   YAML::Node simulation;            // the `simulation:` section, for hardware/sim; may be null
+  // The whole document as read, so a simulated lab can write it back with its endpoints filled
+  // in (SimulatedLab::write_lab_config). A YAML::Node shares its data: YAML::Clone before editing.
+  YAML::Node document;
 };
 
 // Throws InputError naming file:line:column for any unknown key, wrong type or missing value.

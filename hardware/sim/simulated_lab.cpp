@@ -1,0 +1,316 @@
+#include "hardware/sim/simulated_lab.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+
+#include <unistd.h>
+
+#include "common/error.hpp"
+#include "common/yaml_error.hpp"
+#include "hardware/config_yaml.hpp"
+#include "hardware/sim/control_protocol.hpp"
+#include "hardware/sim/control_server.hpp"
+#include "hardware/sim/sim_reference.hpp"
+#include "hardware/sim/sim_sensor.hpp"
+#include "hardware/sim/world_config.hpp"
+
+namespace helmcal::sim {
+
+namespace cy = hardware::config_yaml;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Settings {
+  std::string bind = "127.0.0.1";
+  int modbus_port = 0;   // 0: a free port
+  int control_port = 0;
+  WorldConfig world;
+  SimSupplyConfig supply;
+  SimSensorConfig sensor;
+  SimReferenceConfig reference;
+  ModbusFaults modbus_faults;
+};
+
+Settings parse_settings(const hardware::LabConfig& config) {
+  Settings s;
+  const std::string& file = config.source_path;
+  const YAML::Node& node = config.simulation;
+  if (!node || node.IsNull()) {
+    throw InputError(file + ": no 'simulation:' section, so there is no simulated lab to start; "
+                            "use config/simulated.yaml or add the section (docs/simulation.md)");
+  }
+  const std::string p = "simulation";
+  cy::check_keys(node, {"bind", "modbus_port", "control_port", "world", "supply", "sensor", "reference", "faults"},
+                 file, p);
+  cy::read(node, "bind", s.bind, file, p);
+  cy::read(node, "modbus_port", s.modbus_port, file, p);
+  cy::read(node, "control_port", s.control_port, file, p);
+  for (const char* key : {"modbus_port", "control_port"}) {
+    const int port = std::string(key) == "modbus_port" ? s.modbus_port : s.control_port;
+    if (port < 0 || port > 65535) throw yaml_error(file, node[key], p + "." + key + " must be 0 (a free port) to 65535");
+  }
+  s.world = parse_world_config(node["world"], file);
+  s.supply = parse_sim_supply_config(node["supply"], file);
+  s.sensor = parse_sim_sensor_config(node["sensor"], file);
+  s.reference = parse_sim_reference_config(node["reference"], file);
+  if (const auto faults = node["faults"]; faults && !faults.IsNull()) {
+    cy::check_keys(faults, {"modbus"}, file, "simulation.faults");
+    s.modbus_faults = parse_modbus_faults(faults["modbus"], file);
+  }
+  return s;
+}
+
+// Clients cannot connect to the wildcard address; they reach a server bound to it on loopback.
+std::string connect_host(const std::string& bind) {
+  if (bind == "0.0.0.0") return "127.0.0.1";
+  if (bind == "::") return "::1";
+  return bind;
+}
+
+std::string make_temp_dir() {
+  const char* base = std::getenv("TMPDIR");
+  std::string templ = std::string(base && *base ? base : "/tmp") + "/helmcal-sim-XXXXXX";
+  if (!::mkdtemp(templ.data())) {
+    throw JobError("simulated lab: cannot create a folder for the device links in " + templ +
+                   "; check that TMPDIR is writable");
+  }
+  return templ;
+}
+
+void write_atomically(const std::string& path, const std::string& text, const char* what) {
+  // Another process may be polling for this file: it must never see half of it.
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw JobError(std::string("cannot write the ") + what + " to " + tmp + "; check the folder exists and is writable");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw JobError(std::string("cannot write the ") + what + " to " + path + " (" + ec.message() + ")");
+  }
+}
+
+SerialFaultState to_state(const SerialFaults& f) {
+  return {f.garbage_probability, f.partial_probability, f.stalled, f.unplugged, f.overflow};
+}
+SerialFaults to_faults(const SerialFaultState& f) {
+  SerialFaults out;
+  out.garbage_probability = f.garbage_probability;
+  out.partial_probability = f.partial_probability;
+  out.stalled = f.stalled;
+  out.unplugged = f.unplugged;
+  out.overflow = f.overflow;
+  return out;
+}
+
+}  // namespace
+
+struct SimulatedLab::Impl : ControlTarget {
+  hardware::LabConfig config;
+  Settings settings;
+  std::string link_dir;
+  std::unique_ptr<World> world;
+  std::unique_ptr<SimSupply> supply;
+  std::unique_ptr<ModbusServer> modbus;
+  std::unique_ptr<SimSensorDevice> sensor;
+  std::unique_ptr<SimReferenceDevice> reference;
+  std::unique_ptr<ControlServer> control;
+  mutable std::mutex faults_mutex;
+  ModbusFaults current_modbus_faults;
+  bool running = false;
+
+  // --- ControlTarget: what the simulation control may do ---
+  void set_orientation(hardware::Orientation o) override { world->set_orientation(o); }
+  hardware::Orientation orientation() const override { return world->orientation(); }
+  hardware::SimSupplyState supply_state() const override {
+    return {supply->outputs_on(), supply->setpoint_a(), supply->output_a(), supply->status_bits()};
+  }
+  Vec3 field_at_centre_ut() const override { return world->field_at_centre_ut(); }
+  Vec3 field_in_sensor_frame_ut() const override { return world->field_in_sensor_frame_ut(); }
+  void set_modbus_faults(const hardware::SimModbusFaults& f) override {
+    std::lock_guard lock(faults_mutex);
+    current_modbus_faults.drop_probability = f.drop_probability;
+    current_modbus_faults.late_probability = f.late_probability;
+    current_modbus_faults.late_ms = f.late_ms;
+    current_modbus_faults.exception_probability = f.exception_probability;
+    modbus->set_faults(current_modbus_faults);
+  }
+  hardware::SimModbusFaults modbus_faults_view() const {
+    std::lock_guard lock(faults_mutex);
+    return {current_modbus_faults.drop_probability, current_modbus_faults.late_probability,
+            current_modbus_faults.late_ms, current_modbus_faults.exception_probability};
+  }
+  hardware::SimModbusFaults modbus_faults() const override { return modbus_faults_view(); }
+  void close_modbus_connections() override { modbus->close_connections(); }
+  void trip_supply(int bit) override { supply->trip(bit); }
+  void set_serial_faults(SerialDevice d, const SerialFaultState& f) override {
+    if (d == SerialDevice::sensor) sensor->set_faults(to_faults(f));
+    else reference->set_faults(to_faults(f));
+  }
+  SerialFaultState serial_faults(SerialDevice d) const override {
+    return to_state(d == SerialDevice::sensor ? sensor->faults() : reference->faults());
+  }
+};
+
+SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_unique<Impl>()) {
+  auto& m = *impl_;
+  m.config = config;
+  m.settings = parse_settings(config);
+  m.current_modbus_faults = m.settings.modbus_faults;
+  m.link_dir = make_temp_dir();
+  // Stable names for the pseudo-terminals: after an unplug the kernel hands out a new /dev/pts/N,
+  // and a driver reopening its configured path must still find the device.
+  if (m.settings.sensor.link_path.empty()) m.settings.sensor.link_path = m.link_dir + "/sensor";
+  if (m.settings.reference.link_path.empty()) m.settings.reference.link_path = m.link_dir + "/reference";
+  m.world = std::make_unique<World>(m.settings.world);
+  m.supply = std::make_unique<SimSupply>(*m.world, m.settings.supply);
+  m.modbus = std::make_unique<ModbusServer>(*m.supply, m.settings.bind, m.settings.modbus_port);
+  m.modbus->set_faults(m.current_modbus_faults);
+  m.sensor = std::make_unique<SimSensorDevice>(*m.world, m.settings.sensor);
+  m.reference = std::make_unique<SimReferenceDevice>(*m.world, m.settings.reference);
+  Impl* target = impl_.get();
+  m.control = std::make_unique<ControlServer>(
+      [target](std::string_view line) { return handle_control_line(*target, line); }, m.settings.bind,
+      m.settings.control_port);
+}
+
+SimulatedLab::~SimulatedLab() {
+  stop();
+  std::error_code ec;
+  if (impl_ && !impl_->link_dir.empty()) fs::remove_all(impl_->link_dir, ec);
+}
+
+void SimulatedLab::start() {
+  auto& m = *impl_;
+  if (m.running) return;
+  try {
+    m.modbus->start();
+    m.sensor->start();
+    m.reference->start();
+    m.control->start();
+  } catch (...) {
+    stop();
+    throw;
+  }
+  m.running = true;
+}
+
+void SimulatedLab::stop() {
+  if (!impl_) return;
+  auto& m = *impl_;
+  // Control first (nobody may turn things back on), then the supply to zero, then the devices.
+  if (m.control) m.control->stop();
+  if (m.supply) {
+    m.supply->set_setpoint_a(Vec3::Zero());
+    m.supply->set_outputs(false);
+  }
+  if (m.modbus) m.modbus->stop();
+  if (m.sensor) m.sensor->stop();
+  if (m.reference) m.reference->stop();
+  m.running = false;
+}
+
+bool SimulatedLab::running() const { return impl_->running; }
+
+Endpoints SimulatedLab::endpoints() const {
+  const auto& m = *impl_;
+  Endpoints e;
+  e.modbus = connect_host(m.settings.bind) + ":" + std::to_string(m.modbus->port());
+  e.sensor = m.sensor->path();
+  e.reference = m.reference->path();
+  e.control = "tcp://" + connect_host(m.settings.bind) + ":" + std::to_string(m.control->port());
+  return e;
+}
+
+hardware::LabConfig SimulatedLab::lab_config() const {
+  const auto& m = *impl_;
+  hardware::LabConfig c = m.config;
+  const Endpoints e = endpoints();
+  c.supply.link.kind = hardware::ModbusLinkConfig::Kind::tcp;
+  c.supply.link.tcp.host = connect_host(m.settings.bind);
+  c.supply.link.tcp.port = m.modbus->port();
+  c.sensor.serial.path = e.sensor;
+  c.sensor.serial.backend = "auto";
+  c.reference.serial.path = e.reference;
+  c.reference.serial.backend = "auto";
+  c.simulation_control = e.control;
+  return c;
+}
+
+void SimulatedLab::write_lab_config(const std::string& path) const {
+  const auto& m = *impl_;
+  const Endpoints e = endpoints();
+  if (!m.config.document || !m.config.document.IsMap()) {
+    throw JobError("simulated lab: the lab config was not read from a YAML document, so it cannot be written back");
+  }
+  YAML::Node doc = YAML::Clone(m.config.document);
+  doc.remove("simulation");
+  doc["simulation_control"] = e.control;
+  const std::string name = m.config.name.empty() ? "simulated lab" : m.config.name;
+  doc["name"] = name + " (running, written by helmcal simulate)";
+
+  YAML::Node supply = doc["supply"];
+  YAML::Node link = supply["link"] && supply["link"].IsMap() ? supply["link"] : YAML::Node(YAML::NodeType::Map);
+  for (const char* rtu_key : {"device", "baud", "parity", "data_bits", "stop_bits"}) link.remove(rtu_key);
+  link["type"] = "tcp";
+  link["host"] = connect_host(m.settings.bind);
+  link["port"] = m.modbus->port();
+  supply["link"] = link;
+  // A preset path is relative to the file it is written in: make it absolute for the new file.
+  if (const auto preset = supply["register_map"]; preset && preset.IsScalar()) {
+    fs::path p(preset.Scalar());
+    if (p.is_relative()) {
+      p = fs::absolute(fs::path(m.config.source_path).parent_path() / p).lexically_normal();
+      supply["register_map"] = p.string();
+    }
+  }
+  for (const auto& [key, device_path] : {std::pair<const char*, std::string>{"sensor", e.sensor}, {"reference", e.reference}}) {
+    YAML::Node section = doc[key];
+    if (section["serial"] && section["serial"].IsMap()) {
+      section["serial"]["path"] = device_path;
+      section["serial"].remove("backend");
+    } else {
+      section["serial"] = device_path;
+    }
+  }
+  YAML::Emitter out;
+  out << doc;
+  const std::string header = "# Written by `helmcal simulate` for the simulated lab now running; valid while it runs.\n"
+                             "# Use it as --config from another process (docs/simulation.md).\n";
+  write_atomically(path, header + out.c_str() + "\n", "lab config");
+}
+
+void SimulatedLab::write_endpoints_json(const std::string& path) const {
+  const Endpoints e = endpoints();
+  const nlohmann::json j = {{"modbus", e.modbus}, {"sensor", e.sensor}, {"reference", e.reference}, {"control", e.control}};
+  write_atomically(path, j.dump(2) + "\n", "endpoints file");
+}
+
+World& SimulatedLab::world() { return *impl_->world; }
+SimSupply& SimulatedLab::supply() { return *impl_->supply; }
+
+void SimulatedLab::set_modbus_faults(const ModbusFaults& faults) {
+  std::lock_guard lock(impl_->faults_mutex);
+  impl_->current_modbus_faults = faults;
+  impl_->modbus->set_faults(faults);
+}
+ModbusFaults SimulatedLab::modbus_faults() const {
+  std::lock_guard lock(impl_->faults_mutex);
+  return impl_->current_modbus_faults;
+}
+void SimulatedLab::close_modbus_connections() { impl_->modbus->close_connections(); }
+void SimulatedLab::set_sensor_faults(const SerialFaults& faults) { impl_->sensor->set_faults(faults); }
+void SimulatedLab::set_reference_faults(const SerialFaults& faults) { impl_->reference->set_faults(faults); }
+SerialFaults SimulatedLab::sensor_faults() const { return impl_->sensor->faults(); }
+SerialFaults SimulatedLab::reference_faults() const { return impl_->reference->faults(); }
+
+}  // namespace helmcal::sim

@@ -1,0 +1,63 @@
+#pragma once
+// The simulated lab assembled: one World behind a Modbus TCP supply, two pseudo-terminal
+// magnetometers and the simulation control, all built from a lab config's `simulation:` section
+// (docs/simulation.md). Drivers reach it exactly as they reach a real lab, through lab_config().
+#include <memory>
+#include <string>
+
+#include "hardware/lab_config.hpp"
+#include "hardware/sim/modbus_server.hpp"
+#include "hardware/sim/serial_faults.hpp"
+#include "hardware/sim/sim_supply.hpp"
+#include "hardware/sim/world.hpp"
+
+namespace helmcal::sim {
+
+struct Endpoints {
+  std::string modbus;     // "127.0.0.1:PORT"
+  std::string sensor;     // pseudo-terminal (a stable symlink to it)
+  std::string reference;  // pseudo-terminal (a stable symlink to it)
+  std::string control;    // "tcp://127.0.0.1:PORT"
+};
+
+class SimulatedLab {
+ public:
+  // Reads config.simulation (keys in docs/simulation.md); throws InputError naming file:line:col.
+  explicit SimulatedLab(const hardware::LabConfig& config);
+  ~SimulatedLab();  // stops everything
+  SimulatedLab(const SimulatedLab&) = delete;
+  SimulatedLab& operator=(const SimulatedLab&) = delete;
+
+  // Binds the loopback ports, opens the pseudo-terminals, starts the threads. Throws JobError /
+  // HardwareError if a port cannot be bound.
+  void start();
+  // Idempotent. The supply's outputs go off first, so the coils end at zero.
+  void stop();
+  bool running() const;
+
+  Endpoints endpoints() const;
+  // `config` with the endpoints filled in and simulation_control set (valid after start()).
+  hardware::LabConfig lab_config() const;
+  // The same as YAML, for a second process to use as --config (without the `simulation:`
+  // section: that process drives a running lab, it does not start one).
+  void write_lab_config(const std::string& path) const;
+  // {"modbus": "127.0.0.1:PORT", "sensor": "/...", "reference": "/...", "control": "tcp://..."}
+  void write_endpoints_json(const std::string& path) const;
+
+  World& world();
+  SimSupply& supply();
+
+  void set_modbus_faults(const ModbusFaults& faults);
+  ModbusFaults modbus_faults() const;
+  void close_modbus_connections();
+  void set_sensor_faults(const SerialFaults& faults);
+  void set_reference_faults(const SerialFaults& faults);
+  SerialFaults sensor_faults() const;
+  SerialFaults reference_faults() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace helmcal::sim
