@@ -1,11 +1,132 @@
-// PLACEHOLDER until its owner writes it: registers the subcommand so the executable links.
+// `helmcal calibrate DATA.csv`: the offline scalar calibration of one data set.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
 #include "app/commands.hpp"
+#include "calibration/calibrate.hpp"
 #include "common/error.hpp"
+#include "report/calibration_json.hpp"
+#include "report/dataset_csv.hpp"
 
 namespace helmcal::app {
-void add_calibrate_command(CLI::App& app, Runner& runner) {
-  app.add_subcommand("calibrate", "(not built yet)")->callback([&runner] {
-    runner.run = []() -> int { throw JobError("'calibrate' is not built yet"); };
-  });
+
+namespace {
+
+struct CalibrateArgs {
+  std::string data_path;
+  std::string out_dir = ".";
+  calibration::CalibrationOptions options;
+  double noise_ut = 0.0;
+  CLI::Option* noise_option = nullptr;  // given or not: without it the noise is estimated
+};
+
+void print_summary(const calibration::CalibrationReport& r, const std::string& json_path) {
+  using calibration::parameter_name;
+  const calibration::ParameterVector k = r.fit.constants.to_vector();
+  const calibration::ParameterVector s = r.fit.sigma.to_vector();
+  std::printf("solver %s: %d %s, %s (%s)\n", r.fit.solver.c_str(), r.fit.iterations,
+              r.fit.solver == "sgd" ? "epochs" : "iterations",
+              r.fit.converged ? "converged" : "NOT converged", r.fit.stop_reason.c_str());
+  std::printf("%d points from %d rows (%d non-finite, %d overflow rejected)\n", r.points,
+              r.samples_used, r.rejected_non_finite, r.rejected_overflow);
+  std::printf("\n  constant      value       sigma\n");
+  for (int i = 0; i < calibration::kParameterCount; ++i)
+    std::printf("  %-8s %10.5f  %10.5f\n", parameter_name(i), k(i), s(i));
+  std::printf("\n             delta_min  delta_max    p-p uT     std uT\n");
+  std::printf("  before    %9.5f  %9.5f  %9.3f  %9.4f\n", r.before.delta_min, r.before.delta_max,
+              r.before.pp_ut, r.before.std_ut);
+  std::printf("  after     %9.5f  %9.5f  %9.3f  %9.4f\n", r.after.delta_min, r.after.delta_max,
+              r.after.pp_ut, r.after.std_ut);
+  std::printf("\nnoise floor %.4f uT (per-axis noise %.4f uT from %s); after/floor = %.2f\n",
+              r.noise_floor_ut, r.noise_sigma_ut, r.noise_source.c_str(), r.residual_to_floor);
+  if (r.heading_before && r.heading_after)
+    std::printf("heading error max: raw %.2f deg, offsets only %.2f deg, calibrated %.3f deg\n",
+                r.heading_before->max_deg,
+                r.heading_offsets_only ? r.heading_offsets_only->max_deg : 0.0,
+                r.heading_after->max_deg);
+  if (r.verdict.accepted) {
+    std::printf("verdict: ACCEPTED\n");
+  } else {
+    std::printf("verdict: REJECTED\n");
+    for (const std::string& reason : r.verdict.reasons) std::printf("  - %s\n", reason.c_str());
+  }
+  std::printf("wrote %s\n", json_path.c_str());
 }
+
+int run_calibrate(const CalibrateArgs& args) {
+  calibration::CalibrationOptions options = args.options;
+  if (args.noise_option && args.noise_option->count() > 0) options.noise_ut = args.noise_ut;
+  calibration::validate(options);  // option errors name the option, not the file
+
+  const std::filesystem::path out_dir(args.out_dir);
+  std::error_code ec;
+  if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
+    throw InputError("--out " + args.out_dir + " is a file, not a folder; give a folder");
+
+  const auto samples = report::read_dataset_csv(args.data_path);
+  calibration::CalibrationReport result;
+  try {
+    result = calibration::calibrate(samples, options);
+  } catch (const InputError& e) {
+    throw InputError(args.data_path + ": " + e.what());
+  }
+
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec)
+    throw JobError("cannot create the output folder " + args.out_dir + " (" + ec.message() +
+                   "); check the path and permissions");
+  const std::string json_path = (out_dir / "calibration.json").string();
+  report::write_calibration_json(json_path, result);
+  print_summary(result, json_path);
+  if (!result.verdict.accepted) {
+    std::cerr << "helmcal: the fit was rejected (calibration.json has accepted=false):\n";
+    for (const std::string& reason : result.verdict.reasons) std::cerr << "  - " << reason << "\n";
+    return kExitFailed;
+  }
+  return kExitDone;
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app, Runner& runner) {
+  auto args = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Fit the paper's 12-constant inverse model to a CSV of sensor readings (uT) taken at one\n"
+      "field magnitude over the sphere; writes DIR/calibration.json. Exit 0 accepted, 1 fit\n"
+      "rejected (the file is still written, accepted=false), 2 bad input.");
+  cmd->add_option("data", args->data_path,
+                  "CSV with a header row: x,y,z (sensor reading, uT) required; point (rows of one "
+                  "point are averaged), bx,by,bz (applied field, uT, sensor frame), overflow "
+                  "(0/1) optional; '#' lines are comments")
+      ->required();
+  cmd->add_option("--field-ut", args->options.field_ut,
+                  "magnitude of the applied field in uT; data are divided by it (default 60)")
+      ->capture_default_str();
+  cmd->add_option("--solver", args->options.solver,
+                  "lm: Levenberg-Marquardt (default; the least-squares optimum in a few iterations); sgd: the paper's "
+                  "per-sample gradient descent")
+      ->check(CLI::IsMember({"lm", "sgd"}))
+      ->capture_default_str();
+  cmd->add_option("--learning-rate", args->options.learning_rate,
+                  "sgd learning rate alpha, dimensionless (paper: 0.01)")
+      ->capture_default_str();
+  cmd->add_option("--epochs", args->options.max_epochs,
+                  "sgd: most passes over the data before stopping unconverged (default 5000)")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->options.seed,
+                  "seed of the random reordering of the points (default 1)")
+      ->capture_default_str();
+  cmd->add_flag("--huber", args->options.huber,
+                "robust Huber weighting (k = 1.345 robust sigma) against outlying points");
+  args->noise_option = cmd->add_option("--noise-ut", args->noise_ut,
+                  "per-axis sensor noise of one sample, uT, for the noise floor; default: "
+                  "estimated from repeats within points, else the datasheet's 0.15");
+  cmd->add_option("--out", args->out_dir, "folder for calibration.json (default: current folder)")
+      ->capture_default_str();
+  cmd->callback([&runner, args] { runner.run = [args] { return run_calibrate(*args); }; });
+}
+
 }  // namespace helmcal::app
