@@ -88,6 +88,12 @@ struct PtyDevice::Impl {
     if (slave_fd >= 0) ::close(slave_fd);
     slave_fd = -1;
     plugged = false;
+    // Unplugged means gone: a dangling link could name a pseudo-terminal the kernel gives to
+    // someone else next.
+    if (!link_path.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(link_path, ec);
+    }
   }
 
   void update_link(const std::string& target) {
@@ -231,10 +237,6 @@ void PtyDevice::stop() {
   d.tick_timer.cancel(ignored);
   d.retry_timer.cancel(ignored);
   d.close_pty();
-  if (!d.link_path.empty()) {
-    std::error_code ec;
-    std::filesystem::remove(d.link_path, ec);
-  }
 }
 
 bool PtyDevice::running() const {
