@@ -67,10 +67,12 @@ simulation:
     rate_hz: 75
     gain_lsb_per_gauss: 1090
     seed: 1
+    faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false, overflow: false}
   reference:
     offset_ut: [0.2, -0.15, 0.1]   # the reference's own error: the residual the paper discusses
     noise_ut: 0.01
     rate_hz: 20
     seed: 2
+    faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false}
   faults:
     modbus: {drop_probability: 0, late_probability: 0, late_ms: 0, exception_probability: 0}
