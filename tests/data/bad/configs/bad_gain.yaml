@@ -1,0 +1,71 @@
+# Bad lab config (a gain the chip does not have): helmcal must refuse it with exit 2 before touching hardware.
+name: simulated lab
+
+# Nominal coil constants, as a lab would know them from its coil data sheet. The simulated
+# world's true matrix (simulation.world) differs slightly, with cross-coupling, so that a dry
+# run exercises the coil-matrix estimate against a truth it does not know.
+coils:
+  matrix_ut_per_a: [40.0, 40.0, 40.0]
+  earth_field_max_ut: 65.0
+
+supply:
+  name: simulated coil supply
+  register_map: ../../../../config/presets/simulated-supply.yaml
+  link:
+    type: tcp
+    host: 127.0.0.1
+    port: 1502                 # placeholder: the simulator listens on a free port
+    response_timeout_ms: 200
+    retries: 2
+  limits:
+    max_current_a: 3.0         # 60 uT against a 48 uT Earth field needs up to ~2.7 A
+    max_slew_a_per_s: 20.0
+    readback_tolerance_a: 0.005
+
+sensor:
+  serial: {path: simulated}    # placeholder: the simulator's pseudo-terminal
+  gain_lsb_per_gauss: 1000
+  rate_hz: 75
+  averaging: 1
+  open_timeout_ms: 1000
+
+reference:
+  serial: {path: simulated}    # placeholder: the simulator's pseudo-terminal
+  open_timeout_ms: 1000
+
+simulation:
+  bind: 127.0.0.1              # loopback only; `helmcal simulate --bind` changes it
+  modbus_port: 0               # 0: a free port
+  control_port: 0
+  world:
+    # True K (uT/A): row i is the field along coil axis i per ampere in coils x, y, z.
+    coil_matrix_ut_per_a:
+      - [40.30, 0.35, -0.20]
+      - [-0.25, 39.60, 0.30]
+      - [0.15, -0.30, 40.80]
+    earth_field_ut: [20.0, 1.5, 43.5]   # |E| = 47.9 uT
+    coil_time_constant_s: 0.005         # L/R: the field settles within ~25 ms of a step
+    orientation: initial
+  supply:
+    max_current_a: 3.2         # the device refuses setpoints beyond this
+    slew_a_per_s: 50
+    readback_noise_a: 0.0002
+    trip_current_a: 3.25       # output beyond this trips status bit 0
+    coil_resistance_ohm: 4.0
+    seed: 1
+  sensor:
+    # Truth: the paper's Table I inverse model at 60 uT (the default), 0.15 uT noise per axis.
+    truth_field_ut: 60
+    noise_ut: 0.15
+    rate_hz: 75
+    gain_lsb_per_gauss: 1090
+    seed: 1
+    faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false, overflow: false}
+  reference:
+    offset_ut: [0.2, -0.15, 0.1]   # the reference's own error: the residual the paper discusses
+    noise_ut: 0.01
+    rate_hz: 20
+    seed: 2
+    faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false}
+  faults:
+    modbus: {drop_probability: 0, late_probability: 0, late_ms: 0, exception_probability: 0}
