@@ -1,13 +1,291 @@
-// PLACEHOLDER until its owner writes it: registers the subcommands so the executable links.
+// Bring-up commands: `helmcal ports`, `check`, `field`, `read` (docs/lab-config.md). They talk
+// to one instrument at a time, so an operator can find what is wrong before a campaign.
+#include <Eigen/LU>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "app/commands.hpp"
+#include "app/lab_session.hpp"
+#include "app/stop_signal.hpp"
 #include "common/error.hpp"
+#include "hardware/hardware_error.hpp"
+#include "hardware/lab.hpp"
+#include "hardware/serial/port_list.hpp"
 
 namespace helmcal::app {
-void add_bringup_commands(CLI::App& app, Runner& runner) {
-  for (const char* name : {"ports", "check", "field", "read"}) {
-    app.add_subcommand(name, "(not built yet)")->callback([&runner] {
-      runner.run = []() -> int { throw JobError("not built yet"); };
-    });
-  }
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using hardware::Vec3;
+
+std::optional<std::string> optional_path(const std::string& s) {
+  return s.empty() ? std::nullopt : std::optional<std::string>(s);
 }
+
+std::string fixed(double v, int decimals) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(decimals) << v;
+  return out.str();
+}
+
+std::string vec(const Vec3& v, int decimals) {
+  return fixed(v(0), decimals) + " " + fixed(v(1), decimals) + " " + fixed(v(2), decimals);
+}
+
+void print_table(const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width;
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (width.size() <= i) width.push_back(0);
+      width[i] = std::max(width[i], r[i].size());
+    }
+  }
+  for (const auto& r : rows) {
+    std::string line;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      line += r[i];
+      if (i + 1 < r.size()) line += std::string(width[i] - r[i].size() + 2, ' ');
+    }
+    std::cout << line << "\n";
+  }
+  std::cout.flush();
+}
+
+// --- ports ---
+
+int run_ports() {
+  const auto ports = hardware::list_serial_ports();
+  if (ports.empty()) {
+    std::cout << "no serial ports found (pseudo-terminals are not listed; plug in the USB adapters and retry)\n";
+    return kExitDone;
+  }
+  std::vector<std::vector<std::string>> rows{{"PORT", "DESCRIPTION", "USB VID:PID", "SERIAL NUMBER"}};
+  for (const auto& p : ports) {
+    rows.push_back({p.path, p.description, p.usb_vid_pid.empty() ? "-" : p.usb_vid_pid,
+                    p.serial_number.empty() ? "-" : p.serial_number});
+  }
+  print_table(rows);
+  return kExitDone;
+}
+
+// --- check ---
+
+struct CheckOptions {
+  std::string config;
+  int samples = 10;
+  int timeout_ms = 2000;
+};
+
+// Reads n samples after the first and reports their rate and mean magnitude.
+std::string stream_detail(hardware::Magnetometer& m, int n, std::chrono::milliseconds timeout) {
+  m.flush();
+  m.read(timeout);
+  const auto start = Clock::now();
+  Vec3 sum = Vec3::Zero();
+  int overflow = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto s = m.read(timeout);
+    sum += s.field_ut;
+    overflow += s.overflow ? 1 : 0;
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double rate = seconds > 0 ? n / seconds : 0.0;
+  const Vec3 mean = sum / n;
+  std::string d = std::to_string(n) + " samples at " + fixed(rate, 1) + " Hz (nominal " + fixed(m.rate_hz(), 1) +
+                  "), mean " + vec(mean, 2) + " uT, |B| " + fixed(mean.norm(), 2) + " uT";
+  if (overflow) d += ", " + std::to_string(overflow) + " overflowed";
+  return d;
+}
+
+int run_check(const CheckOptions& o) {
+  LabSession session(optional_path(o.config));
+  std::cout << "checking " << session.config().name << " from " << session.describe() << "\n";
+  auto lab = hardware::make_lab(session.config());
+  const std::chrono::milliseconds timeout(o.timeout_ms);
+  std::vector<std::vector<std::string>> rows{{"INSTRUMENT", "RESULT", "DETAIL"}};
+  bool all_ok = true;
+  auto check = [&](const std::string& name, const std::function<std::string()>& probe) {
+    try {
+      rows.push_back({name, "ok", probe()});
+    } catch (const std::exception& e) {
+      all_ok = false;
+      rows.push_back({name, "FAILED", e.what()});
+    }
+  };
+  check("supply", [&] {
+    lab.supply->configure();
+    const auto s = lab.supply->status();
+    std::string d = lab.supply->describe() + "; outputs " + (s.outputs_on ? "on" : "off") + "; readback " +
+                    vec(s.readback_a, 4) + " A; limit " + fixed(lab.supply->limits().max_current_a, 2) + " A";
+    d += s.faults.empty() ? "; no faults" : "; FAULTS:";
+    for (const auto& f : s.faults) d += " " + f;
+    if (!s.faults.empty()) throw hardware::HardwareError(d + " (clear the fault on the supply, then retry)");
+    return d;
+  });
+  check("sensor", [&] {
+    const std::string id = lab.sensor->open();
+    const std::string d = lab.sensor->describe() + ": " + id + "; " + stream_detail(*lab.sensor, o.samples, timeout);
+    lab.sensor->close();
+    return d;
+  });
+  check("reference", [&] {
+    const std::string id = lab.reference->open();
+    const std::string d =
+        lab.reference->describe() + ": " + id + "; " + stream_detail(*lab.reference, o.samples, timeout);
+    lab.reference->close();
+    return d;
+  });
+  if (lab.fixture) {
+    check("fixture", [&] {
+      return "simulated operator at " + *session.config().simulation_control + ", satellite " +
+             std::string(hardware::describe(lab.fixture->orientation()));
+    });
+  } else {
+    rows.push_back({"fixture", "-", "turned by hand (no simulation control)"});
+  }
+  print_table(rows);
+  std::cout << (all_ok ? "all instruments answer\n" : "some instruments failed: see DETAIL above\n");
+  return all_ok ? kExitDone : kExitFailed;
+}
+
+// --- field ---
+
+struct FieldOptions {
+  std::string config;
+  std::vector<double> field_ut;
+  std::vector<double> ambient_ut;
+  double hold_s = -1.0;
+};
+
+int run_field(const FieldOptions& o) {
+  LabSession session(optional_path(o.config));
+  const auto& config = session.config();
+  const Vec3 target(o.field_ut[0], o.field_ut[1], o.field_ut[2]);
+  const Vec3 ambient = o.ambient_ut.size() == 3 ? Vec3(o.ambient_ut[0], o.ambient_ut[1], o.ambient_ut[2]) : Vec3::Zero();
+  // I = K^-1 (b - E): the coils make b - E, the ambient field E adds to it.
+  const Vec3 current_a = config.coils.matrix_ut_per_a.inverse() * (target - ambient);
+  const double limit = config.supply.limits.max_current_a;
+  if (current_a.cwiseAbs().maxCoeff() > limit) {
+    throw InputError("field " + vec(target, 2) + " uT needs " + vec(current_a, 4) + " A, beyond the supply limit of " +
+                     fixed(limit, 2) + " A per channel (supply.limits.max_current_a); ask for a smaller field");
+  }
+  auto lab = hardware::make_lab(config);
+  StopSignal stop;
+  std::cout << "field " << vec(target, 2) << " uT (coil frame) from " << session.describe() << ": currents "
+            << vec(current_a, 4) << " A via K^-1 of coils.matrix_ut_per_a"
+            << (o.ambient_ut.size() == 3 ? " minus the ambient " + vec(ambient, 2) + " uT" : std::string()) << "\n";
+  lab.supply->configure();
+  int code = kExitDone;
+  try {
+    lab.supply->activate();
+    lab.supply->set_currents(current_a);
+    std::cout << "holding; readback " << vec(lab.supply->read_currents(), 4) << " A; "
+              << (o.hold_s >= 0 ? "for " + fixed(o.hold_s, 1) + " s" : std::string("press Enter or Ctrl-C to stop"))
+              << std::endl;
+    const auto limit_ms = o.hold_s >= 0 ? std::optional<std::chrono::milliseconds>(
+                                              std::chrono::milliseconds(static_cast<long long>(o.hold_s * 1000)))
+                                        : std::nullopt;
+    stop.wait(limit_ms, o.hold_s < 0);
+  } catch (...) {
+    // Whatever failed, the coils must not be left energised.
+    try {
+      lab.supply->deactivate();
+    } catch (const std::exception& e) {
+      std::cerr << "helmcal: could not ramp the supply down: " << e.what() << "\n";
+    }
+    throw;
+  }
+  lab.supply->deactivate();
+  std::cout << "ramped to zero, outputs off" << std::endl;
+  return code;
+}
+
+// --- read ---
+
+struct ReadOptions {
+  std::string config;
+  std::string which;
+  int count = 10;
+  int timeout_ms = 2000;
+};
+
+int run_read(const ReadOptions& o) {
+  LabSession session(optional_path(o.config));
+  auto lab = hardware::make_lab(session.config());
+  hardware::Magnetometer& m = o.which == "sensor" ? *lab.sensor : *lab.reference;
+  const std::string id = m.open();
+  std::cout << "# " << m.describe() << ": " << id << "\n"
+            << "# t_s,raw_0,raw_1,raw_2,bx_ut,by_ut,bz_ut,b_ut,flags\n";
+  const auto start = std::chrono::system_clock::now();
+  for (int i = 0; i < o.count; ++i) {
+    const auto s = m.read(std::chrono::milliseconds(o.timeout_ms));
+    const double t = std::chrono::duration<double>(s.time - start).count();
+    std::string flags = s.overflow ? "overflow" : "";
+    if (s.invalid) flags += flags.empty() ? "invalid" : "|invalid";
+    std::cout << fixed(t, 4) << "," << s.raw[0] << "," << s.raw[1] << "," << s.raw[2] << "," << fixed(s.field_ut(0), 3)
+              << "," << fixed(s.field_ut(1), 3) << "," << fixed(s.field_ut(2), 3) << "," << fixed(s.field_ut.norm(), 3)
+              << "," << flags << "\n";
+  }
+  const auto st = m.stats();
+  std::cout << "# " << st.samples << " samples, " << st.garbage_lines << " garbage lines, " << st.timeouts
+            << " timeouts, " << st.reconnects << " reconnects" << std::endl;
+  m.close();
+  return kExitDone;
+}
+
+const char* kConfigHelp = "Lab config (default: the built-in simulated lab, config/simulated.yaml)";
+
+}  // namespace
+
+void add_bringup_commands(CLI::App& app, Runner& runner) {
+  auto* ports = app.add_subcommand("ports", "List this machine's serial ports with their USB descriptions.");
+  ports->callback([&runner] { runner.run = [] { return run_ports(); }; });
+
+  auto check_opts = std::make_shared<CheckOptions>();
+  auto* check = app.add_subcommand(
+      "check", "Check each instrument: connects, identifies itself and reads; a table; exit 1 if any fails.");
+  check->add_option("--config", check_opts->config, kConfigHelp);
+  check->add_option("--samples", check_opts->samples, "Samples read from each magnetometer (count)")
+      ->check(CLI::Range(1, 100000));
+  check->add_option("--timeout-ms", check_opts->timeout_ms, "Longest wait for one sample (ms)")
+      ->check(CLI::Range(10, 600000));
+  check->callback([check_opts, &runner] { runner.run = [check_opts] { return run_check(*check_opts); }; });
+
+  auto field_opts = std::make_shared<FieldOptions>();
+  auto* field = app.add_subcommand(
+      "field", "Set a field in the coil frame (uT) through K^-1 of the config, hold it, then ramp to zero.");
+  field->add_option("--config", field_opts->config, kConfigHelp);
+  field->add_option("field", field_opts->field_ut, "BX BY BZ: the field to make, coil frame (uT)")
+      ->expected(3)
+      ->required();
+  field->add_option("--ambient", field_opts->ambient_ut,
+                    "AX AY AZ: the ambient (Earth) field to cancel, coil frame (uT); default 0")
+      ->expected(3);
+  field->add_option("--hold-s", field_opts->hold_s,
+                    "Hold for this long (s), then ramp to zero; default: until Enter or Ctrl-C")
+      ->check(CLI::Range(0.0, 86400.0));
+  field->callback([field_opts, &runner] { runner.run = [field_opts] { return run_field(*field_opts); }; });
+
+  auto read_opts = std::make_shared<ReadOptions>();
+  auto* read = app.add_subcommand("read", "Print samples of one magnetometer as CSV (fields in uT).");
+  read->add_option("--config", read_opts->config, kConfigHelp);
+  read->add_option("instrument", read_opts->which, "sensor or reference")
+      ->required()
+      ->check(CLI::IsMember({"sensor", "reference"}));
+  read->add_option("--count", read_opts->count, "Samples to print (count)")->check(CLI::Range(1, 10000000));
+  read->add_option("--timeout-ms", read_opts->timeout_ms, "Longest wait for one sample (ms)")
+      ->check(CLI::Range(10, 600000));
+  read->callback([read_opts, &runner] { runner.run = [read_opts] { return run_read(*read_opts); }; });
+}
+
 }  // namespace helmcal::app

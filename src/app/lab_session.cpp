@@ -1,0 +1,53 @@
+#include "app/lab_session.hpp"
+
+#include <filesystem>
+
+#include <unistd.h>
+
+#include "common/error.hpp"
+#include "hardware/sim/simulated_lab.hpp"
+
+namespace helmcal::app {
+
+namespace fs = std::filesystem;
+
+std::string default_lab_config_path() {
+  std::vector<fs::path> candidates;
+#ifdef HELMCAL_SOURCE_DIR
+  candidates.emplace_back(fs::path(HELMCAL_SOURCE_DIR) / "config" / "simulated.yaml");
+#endif
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / "config" / "simulated.yaml");
+    candidates.push_back(exe.parent_path().parent_path() / "share" / "helmcal" / "config" / "simulated.yaml");
+  }
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return c.string();
+  }
+  std::string looked;
+  for (const auto& c : candidates) looked += (looked.empty() ? "" : ", ") + c.string();
+  throw InputError("no --config given and the built-in simulated lab config is missing (looked in " + looked +
+                   "); give --config FILE");
+}
+
+LabSession::LabSession(const std::optional<std::string>& config_path) {
+  source_ = config_path ? *config_path : default_lab_config_path();
+  hardware::LabConfig loaded = hardware::load_lab_config(source_);
+  const bool has_simulation = loaded.simulation && loaded.simulation.IsMap();
+  if (has_simulation && !loaded.simulation_control) {
+    sim_ = std::make_unique<sim::SimulatedLab>(loaded);
+    sim_->start();
+    config_ = sim_->lab_config();
+  } else {
+    config_ = std::move(loaded);
+  }
+}
+
+LabSession::~LabSession() = default;
+
+std::string LabSession::describe() const {
+  return source_ + (sim_ ? " (simulated in this process)" : "");
+}
+
+}  // namespace helmcal::app
