@@ -1,0 +1,149 @@
+#pragma once
+// A small campaign against an in-process simulated lab (the real drivers over loopback Modbus TCP
+// and pseudo-terminals), for the fault matrix: a fast sensor, zero settle, few points. Also the
+// checks every fault case ends with: coils at zero with outputs off on the simulated supply,
+// measurements.csv holding only complete rows, and after a resume every point exactly once.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "hardware/lab.hpp"
+#include "hardware/sim/simulated_lab.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/measurements.hpp"
+#include "sequencer/procedure.hpp"
+#include "tests/reliability/subprocess.hpp"
+
+namespace helmcal::reliability {
+
+using namespace std::chrono_literals;
+
+inline constexpr int kPointsPerSweep = 5;
+inline constexpr int kSamplesPerPoint = 2;
+
+inline std::string campaign_procedure_text() {
+  const std::string sweep = "points: " + std::to_string(kPointsPerSweep) +
+                            ", samples: " + std::to_string(kSamplesPerPoint) + ", settle_s: 0.01, sample_timeout_s: 0.5}\n";
+  return "metadata: {name: fault-matrix}\n"
+         "steps:\n"
+         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
+         "  - prompt: {message: Mount the satellite, orientation: initial}\n"
+         "  - sweep: {orientation: initial, " + sweep +
+         "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
+         "  - sweep: {orientation: z180, " + sweep;
+}
+
+// The shipped simulated lab, made fast: sensor at 500 Hz, reference at 200 Hz, a quick slew.
+inline hardware::LabConfig fast_simulated_config() {
+  hardware::LabConfig c = hardware::load_lab_config(std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml");
+  c.simulation = YAML::Clone(c.simulation);
+  c.simulation["sensor"]["rate_hz"] = 500;
+  c.simulation["reference"]["rate_hz"] = 200;
+  c.simulation["supply"]["slew_a_per_s"] = 2000;
+  return c;
+}
+
+inline void make_driver_config_fast(hardware::LabConfig& c) {
+  c.sensor.rate_hz = 500;
+  c.reference.rate_hz = 200;
+  c.supply.limits.max_slew_a_per_s = 500;
+}
+
+class SilentOperator : public sequencer::OperatorIo {
+ public:
+  bool confirm(const std::string&) override { return true; }
+  bool ask_resume(const std::string&) override { return resume_after_pause; }
+  void tell(const std::string&) override {}
+  bool resume_after_pause = true;
+};
+
+struct RunOutcome {
+  sequencer::RunSummary summary;
+  std::string error;  // an exception that escaped Engine::run (should not happen)
+};
+
+// Runs the campaign once in `run_dir` with the lab's drivers seen through `wrap` (which may put
+// probes in front of them).
+struct Instruments {
+  hardware::CoilSupply* supply;
+  hardware::Magnetometer* sensor;
+  hardware::Magnetometer* reference;
+  hardware::FixtureControl* fixture;
+};
+
+inline RunOutcome run_campaign(const sequencer::Procedure& procedure, const hardware::LabConfig& driven,
+                               const std::string& run_dir, bool resume, const Instruments& instruments,
+                               sequencer::Interrupts& interrupts, SilentOperator& op) {
+  sequencer::EngineOptions o;
+  o.run_dir = run_dir;
+  o.resume = resume;
+  o.config_text = "fault-matrix lab";  // stands for the config file; the same on resume
+  o.config_path = "fault-matrix-lab.yaml";
+  o.operator_io = &op;
+  o.interrupts = &interrupts;
+  o.console_log = false;
+  sequencer::EngineLab lab{instruments.supply, instruments.sensor, instruments.reference, instruments.fixture,
+                           driven.coils.matrix_ut_per_a, driven.coils.earth_field_max_ut};
+  RunOutcome out;
+  try {
+    out.summary = sequencer::Engine(procedure, lab, o).run();
+  } catch (const std::exception& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+// The simulated supply itself (not the driver's view): outputs off, coils at zero.
+inline void expect_coils_safe(sim::SimulatedLab& lab) {
+  const auto deadline = std::chrono::steady_clock::now() + 1s;  // the device slews down
+  while (lab.supply().output_a().cwiseAbs().maxCoeff() > 1e-3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
+  EXPECT_FALSE(lab.supply().outputs_on()) << "the simulated supply's outputs are still on";
+  EXPECT_LT(lab.supply().output_a().cwiseAbs().maxCoeff(), 1e-3) << lab.supply().output_a().transpose();
+  EXPECT_LT(lab.supply().setpoint_a().cwiseAbs().maxCoeff(), 1e-3) << lab.supply().setpoint_a().transpose();
+}
+
+// Every line ends in a newline and every data row has as many fields as the column header.
+inline void expect_complete_rows(const std::filesystem::path& csv) {
+  if (!std::filesystem::exists(csv)) return;  // the run stopped before its first point
+  const std::string text = read_text(csv);
+  if (text.empty()) return;
+  EXPECT_EQ(text.back(), '\n') << csv << " ends in a partial line";
+  std::istringstream in(text);
+  std::string line;
+  long header_commas = -1;
+  int row = 0;
+  while (std::getline(in, line)) {
+    ++row;
+    if (line.empty() || line[0] == '#') continue;
+    const long commas = std::count(line.begin(), line.end(), ',');
+    if (header_commas < 0) {
+      header_commas = commas;
+      continue;
+    }
+    EXPECT_EQ(commas, header_commas) << csv << ":" << row << " is not a complete row: " << line;
+  }
+  EXPECT_NO_THROW(sequencer::read_measurements(csv.string()));
+}
+
+// After a completed (possibly resumed) run: each point of each sweep exactly once, with all its
+// samples.
+inline void expect_every_point_once(const std::filesystem::path& csv, int orientations) {
+  std::vector<sequencer::MeasurementRow> rows;
+  ASSERT_NO_THROW(rows = sequencer::read_measurements(csv.string()));
+  std::map<std::pair<std::string, long>, std::set<int>> seen;
+  for (const auto& r : rows) {
+    const bool fresh = seen[{r.orientation, r.point}].insert(r.sample).second;
+    EXPECT_TRUE(fresh) << r.orientation << " point " << r.point << " sample " << r.sample << " twice";
+  }
+  EXPECT_EQ(seen.size(), static_cast<std::size_t>(orientations * kPointsPerSweep));
+  for (const auto& [key, samples] : seen)
+    EXPECT_EQ(samples.size(), static_cast<std::size_t>(kSamplesPerPoint)) << key.first << " point " << key.second;
+  EXPECT_EQ(rows.size(), static_cast<std::size_t>(orientations * kPointsPerSweep * kSamplesPerPoint));
+}
+
+}  // namespace helmcal::reliability

@@ -1,0 +1,183 @@
+// Faults that need whole processes: a `helmcal run` subprocess drives a `helmcal simulate`
+// subprocess through the config the simulator writes, exactly as an operator's second terminal
+// would. SIGKILL mid-point leaves nothing to clean up: the supply's device watchdog must turn the
+// outputs off by itself; SIGINT (with no operator at stdin to answer) aborts safely. In both
+// cases measurements.csv holds only complete rows and `helmcal run --resume` completes the
+// campaign with every point exactly once.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "hardware/sim_control_client.hpp"
+#include "tests/reliability/campaign_rig.hpp"
+
+namespace {
+
+using namespace helmcal;
+using namespace helmcal::reliability;
+namespace fs = std::filesystem;
+
+constexpr int kWatchdogMs = 300;
+
+// The shipped simulated lab, made fast, with the supply's watchdog at kWatchdogMs.
+void write_fast_sim_config(const fs::path& path) {
+  const std::string source = std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml";
+  YAML::Node doc = YAML::LoadFile(source);
+  doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/simulated-supply.yaml";
+  doc["supply"]["watchdog"]["table"] = "holding";
+  doc["supply"]["watchdog"]["address"] = 4;
+  doc["supply"]["watchdog"]["timeout_ms"] = kWatchdogMs;
+  doc["supply"]["watchdog"]["ms_per_count"] = 1;
+  doc["supply"]["limits"]["max_slew_a_per_s"] = 500;
+  doc["sensor"]["rate_hz"] = 500;
+  doc["simulation"]["sensor"]["rate_hz"] = 500;
+  doc["simulation"]["reference"]["rate_hz"] = 200;
+  doc["simulation"]["supply"]["slew_a_per_s"] = 2000;
+  YAML::Emitter out;
+  out << doc;
+  std::ofstream(path) << out.c_str() << "\n";
+}
+
+std::string procedure_text(int points) {
+  const std::string sweep = "points: " + std::to_string(points) + ", samples: " + std::to_string(kSamplesPerPoint) +
+                            ", settle_s: 0.02, sample_timeout_s: 0.5}\n";
+  return "metadata: {name: process-faults}\n"
+         "steps:\n"
+         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
+         "  - prompt: {message: Mount the satellite, orientation: initial}\n"
+         "  - sweep: {orientation: initial, " + sweep +
+         "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
+         "  - sweep: {orientation: z180, " + sweep;
+}
+
+long data_rows(const fs::path& csv) {
+  const std::string text = read_text(csv);
+  long rows = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') ++rows;
+  return rows > 0 ? rows - 1 : 0;  // minus the column header
+}
+
+class ProcessFaults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    write_fast_sim_config(dir.path() / "sim.yaml");
+    std::ofstream(dir.path() / "procedure.yaml") << procedure_text(kPoints);
+    simulator = std::make_unique<Child>(
+        std::vector<std::string>{HELMCAL_BINARY, "simulate", "--config", (dir.path() / "sim.yaml").string(),
+                                 "--write-config", (dir.path() / "lab.yaml").string(), "--endpoints",
+                                 (dir.path() / "endpoints.json").string()},
+        dir.path(), dir.path() / "simulate.log");
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    while (!fs::exists(dir.path() / "endpoints.json") && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+    ASSERT_TRUE(fs::exists(dir.path() / "endpoints.json")) << simulator->output();
+    std::this_thread::sleep_for(50ms);  // the file is written whole; give the writer its close
+    const auto endpoints = nlohmann::json::parse(read_text(dir.path() / "endpoints.json"));
+    control = std::make_unique<hardware::SimControlClient>(endpoints.at("control").get<std::string>());
+  }
+  void TearDown() override {
+    if (simulator) {
+      simulator->signal(SIGINT);
+      simulator->wait(10s);
+    }
+  }
+
+  std::unique_ptr<Child> start_run(const std::vector<std::string>& extra) {
+    std::vector<std::string> args{HELMCAL_BINARY, "run", (dir.path() / "procedure.yaml").string(), "--config",
+                                  (dir.path() / "lab.yaml").string(), "--yes"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return std::make_unique<Child>(args, dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"));
+  }
+
+  // Waits until the campaign has written at least `rows` data rows.
+  bool wait_for_rows(const Child& run, long rows) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    while (std::chrono::steady_clock::now() < deadline && !run.exited()) {
+      if (data_rows(run_dir / "measurements.csv") >= rows) return true;
+      std::this_thread::sleep_for(2ms);
+    }
+    return false;
+  }
+
+  void expect_supply_safe(std::chrono::milliseconds within) {
+    const auto deadline = std::chrono::steady_clock::now() + within;
+    hardware::SimSupplyState s = control->supply_state();
+    while ((s.outputs_on || s.output_a.cwiseAbs().maxCoeff() > 1e-3) && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(10ms);
+      s = control->supply_state();
+    }
+    EXPECT_FALSE(s.outputs_on);
+    EXPECT_LT(s.output_a.cwiseAbs().maxCoeff(), 1e-3) << s.output_a.transpose();
+    last_state = s;
+  }
+
+  void resume_and_check() {
+    auto resumed = start_run({"--resume", run_dir.string()});
+    const ExitStatus st = resumed->wait(120s);
+    EXPECT_EQ(st.code, 0) << resumed->output();
+    expect_supply_safe(2s);
+    expect_complete_rows(run_dir / "measurements.csv");
+    std::vector<sequencer::MeasurementRow> rows;
+    ASSERT_NO_THROW(rows = sequencer::read_measurements((run_dir / "measurements.csv").string()));
+    std::map<std::pair<std::string, long>, std::set<int>> seen;
+    for (const auto& r : rows)
+      EXPECT_TRUE(seen[{r.orientation, r.point}].insert(r.sample).second) << r.orientation << " " << r.point;
+    EXPECT_EQ(seen.size(), static_cast<std::size_t>(2 * kPoints));
+    EXPECT_EQ(rows.size(), static_cast<std::size_t>(2 * kPoints * kSamplesPerPoint));
+  }
+
+  static constexpr int kPoints = 12;
+  TempDir dir{"process"};
+  fs::path run_dir = dir.path() / "run";
+  std::unique_ptr<Child> simulator;
+  std::unique_ptr<hardware::SimControlClient> control;
+  hardware::SimSupplyState last_state;
+  int runs = 0;
+};
+
+TEST_F(ProcessFaults, SigkillMidPointTheWatchdogTurnsTheOutputsOff) {
+  auto run = start_run({"--out", run_dir.string()});
+  ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
+  // Mid-sweep: the outputs are on and current flows; nothing of the run process survives this.
+  const hardware::SimSupplyState before = control->supply_state();
+  run->signal(SIGKILL);
+  const ExitStatus st = run->wait(5s);
+  EXPECT_EQ(st.signal, SIGKILL);
+  EXPECT_TRUE(before.outputs_on) << "the kill did not land mid-sweep";
+  // The device watchdog (kWatchdogMs without a request) must bring the coils to zero.
+  expect_supply_safe(std::chrono::milliseconds(kWatchdogMs * 3 + 1000));
+  EXPECT_TRUE(last_state.status_bits & (1u << 3)) << "watchdog-expired bit not set: status " << last_state.status_bits;
+  expect_complete_rows(run_dir / "measurements.csv");
+  resume_and_check();
+}
+
+TEST_F(ProcessFaults, SigintMidSweepWithNoOperatorAbortsSafely) {
+  auto run = start_run({"--out", run_dir.string()});
+  ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
+  run->signal(SIGINT);  // pause at the next safe point; stdin is /dev/null: no one answers, abort
+  const ExitStatus st = run->wait(30s);
+  EXPECT_FALSE(run->timed_out()) << run->output();
+  EXPECT_NE(st.code, 0) << run->output();
+  EXPECT_NE(st.code, -1) << "ended by a signal, not by the engine";
+  expect_supply_safe(1s);
+  expect_complete_rows(run_dir / "measurements.csv");
+  resume_and_check();
+}
+
+TEST_F(ProcessFaults, AnExistingRunFolderIsNeverClobbered) {
+  fs::create_directories(run_dir);
+  std::ofstream(run_dir / "measurements.csv") << "precious\n";
+  auto run = start_run({"--out", run_dir.string()});
+  const ExitStatus st = run->wait(30s);
+  EXPECT_EQ(st.code, 2) << run->output();
+  EXPECT_EQ(read_text(run_dir / "measurements.csv"), "precious\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(run_dir), fs::directory_iterator()), 1);
+  const hardware::SimSupplyState s = control->supply_state();
+  EXPECT_FALSE(s.outputs_on) << "the refused run touched the supply";
+}
+
+}  // namespace
