@@ -1,0 +1,147 @@
+// `helmcal calibrate` as an operator runs it: the real executable in a subprocess.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "simulated_data.hpp"
+
+namespace helmcal::calibration {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  const std::string command = std::string(HELMCAL_BINARY) + " calibrate " + args + " 2>&1";
+  Outcome o;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return o;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) o.output += buf.data();
+  const int status = pclose(pipe);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+class CalibrateCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("helmcal_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "out");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  std::string good_csv(const std::string& name, int points = 200) {
+    testing::SimulationSpec spec;
+    spec.points = points;
+    std::string text = "# simulated Table I sensor, 60 uT\nz,point,y,x,bx,by,bz,comment\n";
+    char line[256];
+    for (const Sample& s : testing::simulate(spec)) {
+      std::snprintf(line, sizeof line, "%.6f,%ld,%.6f,%.6f,%.6f,%.6f,%.6f,ok\n", s.reading_ut.z(),
+                    s.point, s.reading_ut.y(), s.reading_ut.x(), s.applied_ut->x(),
+                    s.applied_ut->y(), s.applied_ut->z());
+      text += line;
+    }
+    return write(name, text);
+  }
+  std::string out() const { return (dir_ / "out").string(); }
+  bool json_written() const { return fs::exists(dir_ / "out" / "calibration.json"); }
+  std::string json() const {
+    std::ifstream in(dir_ / "out" / "calibration.json");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CalibrateCli, GoodDataIsAcceptedAndWritten) {
+  const Outcome o = run(good_csv("d.csv") + " --field-ut 60 --out " + out());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("ACCEPTED"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("noise floor"), std::string::npos);
+  ASSERT_TRUE(json_written());
+  const std::string j = json();
+  for (const char* key : {"\"field_ut\"", "\"solver\"", "\"constants\"", "\"sigma\"",
+                          "\"metrics\"", "\"noise_floor_ut\"", "\"accepted\": true", "\"reasons\"",
+                          "\"history\"", "\"correlation\"", "\"heading\"", "\"noise_source\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_ / "out"))
+    EXPECT_EQ(e.path().filename(), "calibration.json");  // no temp file left behind
+}
+
+TEST_F(CalibrateCli, RejectedFitStillWritesTheFileAndExitsOne) {
+  // Claiming a 0.01 uT sensor makes the honest residual 15x the floor.
+  const Outcome o = run(good_csv("d.csv") + " --noise-ut 0.01 --out " + out());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("noise floor"), std::string::npos) << o.output;
+  ASSERT_TRUE(json_written());
+  EXPECT_NE(json().find("\"accepted\": false"), std::string::npos);
+}
+
+TEST_F(CalibrateCli, SgdSolverRuns) {
+  const Outcome o = run(good_csv("d.csv") + " --solver sgd --epochs 20000 --out " + out());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(json().find("\"name\": \"sgd\""), std::string::npos);
+}
+
+void expect_bad_input(const Outcome& o, const std::string& message, bool written) {
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find(message), std::string::npos) << "wanted: " << message << "\ngot: " << o.output;
+  EXPECT_FALSE(written);
+}
+
+TEST_F(CalibrateCli, MissingColumnIsNamed) {
+  const std::string p = write("m.csv", "# c\nx,y,point\n1,2,3\n");
+  expect_bad_input(run(p + " --out " + out()), p + ":2: missing column 'z'", json_written());
+}
+
+TEST_F(CalibrateCli, BadNumberGivesFileLineAndText) {
+  const std::string p = write("b.csv", "x,y,z\n1,2,3\n# comment\n4,5x,6\n");
+  expect_bad_input(run(p + " --out " + out()), p + ":4: column 'y': '5x' is not a number",
+                   json_written());
+}
+
+TEST_F(CalibrateCli, FewerPointsThanParameters) {
+  const Outcome o = run(good_csv("f.csv", 10) + " --out " + out());
+  expect_bad_input(o, "10 distinct points, fewer than the 13", json_written());
+}
+
+TEST_F(CalibrateCli, EmptyFile) {
+  const std::string p = write("e.csv", "# only a comment\n\n");
+  expect_bad_input(run(p + " --out " + out()), p + ": the file is empty", json_written());
+  const std::string h = write("h.csv", "x,y,z\n");
+  expect_bad_input(run(h + " --out " + out()), h + ": the file has a header but no data rows",
+                   json_written());
+}
+
+TEST_F(CalibrateCli, MissingFileAndBadOptions) {
+  expect_bad_input(run((dir_ / "nope.csv").string() + " --out " + out()), "cannot open",
+                   json_written());
+  const std::string p = good_csv("d.csv");
+  expect_bad_input(run(p + " --field-ut -5 --out " + out()), "--field-ut must be a positive",
+                   json_written());
+  expect_bad_input(run(p + " --solver adam --out " + out()), "--solver", json_written());
+  expect_bad_input(run(p + " --noise-ut 0 --out " + out()), "--noise-ut must be", json_written());
+  expect_bad_input(run(p + " --epochs 0 --solver sgd --out " + out()), "--epochs", json_written());
+}
+
+}  // namespace
+}  // namespace helmcal::calibration
