@@ -23,3 +23,9 @@ helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_seque
 helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
 helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_sim)
 helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim)
+
+# The report test decodes the browser's screenshot of report.html (libpng, from install-deps).
+find_package(PNG REQUIRED)
+if(TARGET test_report)
+  target_link_libraries(test_report PRIVATE PNG::PNG)
+endif()

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 
 #include "calibration/heading.hpp"
@@ -64,40 +63,6 @@ std::optional<HeadingWorstCase> heading_worst_case(const std::vector<PointError>
   }
   if (w.points == 0) return std::nullopt;
   return w;
-}
-
-std::vector<PointSample> average_by_point(const std::vector<int>& ids,
-                                          const std::vector<PointSample>& samples) {
-  if (ids.size() != samples.size()) return samples;
-  struct Sum {
-    Vec3 raw = Vec3::Zero();
-    Vec3 applied = Vec3::Zero();
-    bool has_applied = true;
-    int count = 0;
-  };
-  std::vector<Sum> sums;
-  std::map<int, std::size_t> index_of;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    auto [it, inserted] = index_of.try_emplace(ids[i], sums.size());
-    if (inserted) sums.emplace_back();
-    Sum& s = sums[it->second];
-    s.raw += samples[i].raw_ut;
-    if (samples[i].applied_ut) {
-      s.applied += *samples[i].applied_ut;
-    } else {
-      s.has_applied = false;
-    }
-    ++s.count;
-  }
-  std::vector<PointSample> out;
-  out.reserve(sums.size());
-  for (const Sum& s : sums) {
-    PointSample p;
-    p.raw_ut = s.raw / s.count;
-    if (s.has_applied) p.applied_ut = s.applied / s.count;
-    out.push_back(p);
-  }
-  return out;
 }
 
 }  // namespace helmcal::report

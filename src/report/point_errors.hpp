@@ -48,9 +48,4 @@ struct HeadingWorstCase {
 };
 std::optional<HeadingWorstCase> heading_worst_case(const std::vector<PointError>& points);
 
-// Samples sharing a point id are averaged (the paper averages 4 samples per point), in order of
-// first appearance. `ids` may be empty: then every sample is its own point.
-std::vector<PointSample> average_by_point(const std::vector<int>& ids,
-                                          const std::vector<PointSample>& samples);
-
 }  // namespace helmcal::report

@@ -1,0 +1,44 @@
+#include "report/run_report.hpp"
+
+#include <filesystem>
+
+#include "common/error.hpp"
+#include "report/atomic_write.hpp"
+#include "report/c_header.hpp"
+#include "report/html_report.hpp"
+#include "report/run_view.hpp"
+
+namespace helmcal::report {
+
+void write_run_report(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  const RunView view = load_run_view(run_dir);
+  const RenderedReport rendered = render_report(view);
+  const fs::path dir(run_dir);
+  const fs::path figures = dir / "figures";
+  std::error_code ec;
+  fs::create_directories(figures, ec);
+  if (ec) {
+    throw JobError("cannot create " + figures.string() + ": " + ec.message() +
+                   "; check that the run folder is writable");
+  }
+  // Figures first: report.html links to them, so when it appears they are already there.
+  for (const auto& [name, svg] : rendered.figures) write_file_atomically(figures / name, svg);
+  if (view.calibration) {
+    CHeaderInfo info;
+    if (view.run && view.run->contains("metadata") && (*view.run)["metadata"].is_object()) {
+      const auto& m = (*view.run)["metadata"];
+      auto text = [&m](const char* key) {
+        return m.contains(key) && m[key].is_string() ? m[key].get<std::string>() : std::string();
+      };
+      info.satellite = text("satellite");
+      info.sensor = text("sensor");
+    }
+    info.source = (dir / "calibration.json").string();
+    write_file_atomically(dir / "calibration.h",
+                          c_header(view.calibration->fit.constants, view.calibration->field_ut, info));
+  }
+  write_file_atomically(dir / "report.html", rendered.html);
+}
+
+}  // namespace helmcal::report

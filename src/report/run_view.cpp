@@ -1,0 +1,83 @@
+#include "report/run_view.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+#include "calibration/preprocess.hpp"
+#include "common/error.hpp"
+#include "report/calibration_json.hpp"
+#include "report/dataset_csv.hpp"
+
+namespace helmcal::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A JSON file of the run folder, or nothing (with a note saying why) when missing or malformed.
+std::optional<nlohmann::json> load_json(const fs::path& file, bool expected,
+                                        std::vector<std::string>& notes) {
+  if (!fs::exists(file)) {
+    if (expected) notes.push_back(file.filename().string() + " is missing");
+    return std::nullopt;
+  }
+  std::ifstream in(file);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    notes.push_back(file.filename().string() + " is not valid JSON (" + e.what() + ")");
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+RunView load_run_view(const std::string& run_dir) {
+  const fs::path dir(run_dir);
+  if (!fs::is_directory(dir)) {
+    throw InputError(run_dir + ": not a folder; give the run folder (runs/<stamp>-<name>/) or the "
+                     "output folder of 'helmcal calibrate'");
+  }
+  RunView v;
+  v.run_dir = run_dir;
+  v.run = load_json(dir / "run.json", true, v.notes);
+  v.earth_field = load_json(dir / "earth_field.json", true, v.notes);
+  v.combine = load_json(dir / "combine.json", false, v.notes);
+  v.self_test = load_json(dir / "self_test.json", false, v.notes);
+
+  const fs::path calibration_file = dir / "calibration.json";
+  if (fs::exists(calibration_file)) {
+    try {
+      v.calibration = read_calibration_json(calibration_file.string());
+    } catch (const std::exception& e) {
+      v.notes.push_back(std::string("calibration.json is unreadable: ") + e.what());
+    }
+  } else {
+    v.notes.push_back("calibration.json is missing");
+  }
+
+  const fs::path dataset_file = dir / "dataset.csv";
+  v.dataset_present = fs::exists(dataset_file);
+  if (!v.dataset_present) {
+    v.notes.push_back("dataset.csv is missing");
+  } else if (v.calibration) {
+    try {
+      const auto samples = read_dataset_csv(dataset_file.string());
+      // The same preprocessing as the fit (rejections, averaging per point), so the per-point
+      // errors are those the metrics summarise.
+      const double field_ut = v.calibration->field_ut;
+      const calibration::PreparedData data = calibration::prepare(samples, field_ut, 1);
+      std::vector<PointSample> points;
+      for (std::size_t i = 0; i < data.raw.size(); ++i) {
+        PointSample p{data.raw[i] * field_ut, std::nullopt};
+        if (data.applied[i]) p.applied_ut = *data.applied[i] * field_ut;
+        points.push_back(p);
+      }
+      v.points = compute_point_errors(v.calibration->fit.constants, field_ut, points);
+    } catch (const std::exception& e) {
+      v.notes.push_back(std::string("dataset.csv is unreadable: ") + e.what());
+    }
+  }
+  return v;
+}
+
+}  // namespace helmcal::report

@@ -1,0 +1,195 @@
+#include "report/run_report.hpp"
+
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cstdlib>
+
+#include "report/calibration_json.hpp"
+#include "report/dataset_csv.hpp"
+#include "report_test_support.hpp"
+
+namespace helmcal::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kRunJson = R"({
+  "procedure": "procedures/paper.yaml", "config": "config/simulated.yaml",
+  "metadata": {"name": "skcube-fm", "satellite": "skCUBE", "sensor": "HMC5883L", "operator": "T. K."},
+  "instruments": {"supply": "simulated Modbus TCP 127.0.0.1", "sensor": "/dev/pts/7"},
+  "started": "2026-12-12T15:00:00Z", "ended": "2026-12-12T15:20:00Z",
+  "outcome": "done", "reason": "", "software_version": "0.1.0"
+})";
+
+const char* kEarthFieldJson = R"({
+  "earth_field_ut": [20.1, -1.2, -43.9], "earth_field_sigma_ut": [0.05, 0.05, 0.05],
+  "coil_matrix_ut_per_a": [[101.2, 0.3, -0.1], [0.2, 99.8, 0.4], [-0.3, 0.1, 100.5]],
+  "configured_matrix_ut_per_a": [[100, 0, 0], [0, 100, 0], [0, 0, 100]],
+  "verification": [{"target_ut": [60, 0, 0], "measured_ut": [60.05, 0.02, -0.01], "error_ut": 0.055}],
+  "max_verification_error_ut": 0.055,
+  "checks": [{"name": "coil matrix within 5 % of configured", "passed": true, "detail": "1.2 %"}]
+})";
+
+// A whole run folder as the sequencer leaves it, from the simulated paper sensor.
+void make_run_folder(const fs::path& dir, bool accepted = true) {
+  const auto samples = test::simulated_samples(200, 0.15);
+  auto result = test::simulated_report(samples);
+  if (!accepted) {
+    result.verdict.accepted = false;
+    result.verdict.reasons = {"residual 9.1 times the noise floor: check the fixture"};
+  }
+  write_calibration_json((dir / "calibration.json").string(), result);
+  write_dataset_csv((dir / "dataset.csv").string(), samples);
+  test::write_text(dir / "run.json", kRunJson);
+  test::write_text(dir / "earth_field.json", kEarthFieldJson);
+}
+
+const std::vector<std::string> kFigures = {"learning.svg",          "learning_std.svg",
+                                           "error_map_before.svg",  "error_map_after.svg",
+                                           "residual_histogram.svg", "heading_error.svg",
+                                           "heading_worst_case.svg"};
+
+TEST(RunReport, WritesHtmlFiguresAndHeaderForACompleteRun) {
+  test::TempDir dir("run-report");
+  make_run_folder(dir.path());
+  write_run_report(dir.path().string());
+  for (const auto& f : kFigures) {
+    const fs::path p = dir.path() / "figures" / f;
+    ASSERT_TRUE(fs::exists(p)) << f;
+    EXPECT_GT(fs::file_size(p), 2000u) << f;
+    EXPECT_EQ(test::xml_problems(p), "") << f;
+  }
+  const std::string html = test::read_text(dir.path() / "report.html");
+  // The verdict comes before everything else a reader scrolls to.
+  const auto verdict = html.find("ACCEPTED");
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.find("<h2>"));
+  for (const char* text : {"skCUBE", "HMC5883L", "procedures/paper.yaml", "Table I", "O<sub>yx</sub>",
+                           "peak-to-peak (µT)", "Coil matrix K, measured (µT/A)", "20.100",
+                           "71.9°", "<svg", "T. K."}) {
+    EXPECT_NE(html.find(text), std::string::npos) << text;
+  }
+  // Self-contained: no scripts, nothing fetched from elsewhere.
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  const std::string header = test::read_text(dir.path() / "calibration.h");
+  EXPECT_NE(header.find("helmcal_correct_ut"), std::string::npos);
+  EXPECT_NE(header.find("skCUBE"), std::string::npos);
+  // Nothing temporary left behind.
+  for (const auto& e : fs::recursive_directory_iterator(dir.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+  }
+}
+
+TEST(RunReport, RejectedCalibrationShowsTheReason) {
+  test::TempDir dir("run-report-rejected");
+  make_run_folder(dir.path(), false);
+  write_run_report(dir.path().string());
+  const std::string html = test::read_text(dir.path() / "report.html");
+  const auto verdict = html.find("REJECTED");
+  ASSERT_NE(verdict, std::string::npos);
+  EXPECT_LT(verdict, html.find("<h2>"));
+  EXPECT_NE(html.find("residual 9.1 times the noise floor"), std::string::npos);
+  EXPECT_EQ(html.find("ACCEPTED"), std::string::npos);
+}
+
+TEST(RunReport, FailedPartialRunSaysWhatIsMissing) {
+  test::TempDir dir("run-report-partial");
+  test::write_text(dir.path() / "run.json",
+                   R"({"outcome": "failed", "reason": "coil supply: no answer on 127.0.0.1:1502"})");
+  test::write_text(dir.path() / "earth_field.json", "{ not json");
+  write_run_report(dir.path().string());
+  const std::string html = test::read_text(dir.path() / "report.html");
+  EXPECT_NE(html.find("RUN failed"), std::string::npos);
+  EXPECT_NE(html.find("coil supply: no answer"), std::string::npos);
+  EXPECT_NE(html.find("calibration.json is missing"), std::string::npos);
+  EXPECT_NE(html.find("dataset.csv is missing"), std::string::npos);
+  EXPECT_NE(html.find("earth_field.json is not valid JSON"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path() / "calibration.h"));
+}
+
+TEST(RunReport, CalibrateOutputFolderWithoutDatasetStillReports) {
+  test::TempDir dir("run-report-calibrate");
+  write_calibration_json((dir.path() / "calibration.json").string(),
+                         test::simulated_report(test::simulated_samples(60, 0.15)));
+  write_run_report(dir.path().string());
+  const std::string html = test::read_text(dir.path() / "report.html");
+  EXPECT_NE(html.find("ACCEPTED"), std::string::npos);
+  EXPECT_NE(html.find("No per-point data (dataset.csv missing)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir.path() / "figures" / "learning.svg"));
+  EXPECT_FALSE(fs::exists(dir.path() / "figures" / "error_map_after.svg"));
+}
+
+TEST(RunReportCli, RemakesTheReportAndRejectsAMissingFolder) {
+  test::TempDir dir("run-report-cli");
+  make_run_folder(dir.path());
+  const auto ok = test::run_command(std::string(HELMCAL_BINARY) + " report " + test::quoted(dir.path()));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_TRUE(fs::exists(dir.path() / "report.html"));
+  const auto missing = test::run_command(std::string(HELMCAL_BINARY) + " report " +
+                                         test::quoted(dir.path() / "no-such-run"));
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("no-such-run: not a folder"), std::string::npos) << missing.output;
+}
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> rgb;
+};
+
+std::optional<Image> read_png(const fs::path& file) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, file.c_str())) return std::nullopt;
+  image.format = PNG_FORMAT_RGB;
+  Image out;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) return std::nullopt;
+  return out;
+}
+
+// The report as a person sees it: headless Chromium renders it; the screenshot must show content
+// and the verdict banner's colour in the first 800 pixel rows (a laptop screen, no scrolling).
+TEST(RunReportBrowser, ChromiumRendersTheVerdictAndTheFigures) {
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh)";
+  test::TempDir dir("run-report-browser");
+  make_run_folder(dir.path());
+  write_run_report(dir.path().string());
+  const fs::path profile = dir.path() / "chromium-profile";
+  const fs::path png = dir.path() / "screenshot.png";
+  const auto shot = test::run_command(
+      "HOME=" + test::quoted(dir.path()) + " timeout 120 /usr/bin/chromium --headless --no-sandbox "
+      "--disable-gpu --disable-background-networking --disable-component-update --disable-sync "
+      "--disable-quic --no-first-run --user-data-dir=" + test::quoted(profile) +
+      " --screenshot=" + test::quoted(png) + " --window-size=1280,1600 " +
+      test::quoted("file://" + (dir.path() / "report.html").string()));
+  ASSERT_TRUE(fs::exists(png)) << shot.output;
+  const auto image = read_png(png);
+  ASSERT_TRUE(image) << "screenshot is not a readable PNG";
+  EXPECT_EQ(image->width, 1280);
+  ASSERT_GE(image->height, 800);
+  long non_white = 0, banner = 0, blue = 0;
+  for (int y = 0; y < image->height; ++y) {
+    for (int x = 0; x < image->width; ++x) {
+      const unsigned char* p = &image->rgb[3 * (static_cast<std::size_t>(y) * image->width + x)];
+      if (p[0] < 240 || p[1] < 240 || p[2] < 240) ++non_white;
+      // The accepted banner's background, #e6f4ea.
+      if (y < 800 && std::abs(p[0] - 0xe6) < 6 && std::abs(p[1] - 0xf4) < 6 && std::abs(p[2] - 0xea) < 6) ++banner;
+      // The figures' calibrated blue, #2166ac, somewhere on the page.
+      if (std::abs(p[0] - 0x21) < 24 && std::abs(p[1] - 0x66) < 24 && std::abs(p[2] - 0xac) < 24) ++blue;
+    }
+  }
+  const long total = static_cast<long>(image->width) * image->height;
+  EXPECT_GT(non_white, total / 50) << "the screenshot is (nearly) blank";
+  EXPECT_GT(banner, 20000) << "no verdict banner in the first screen";
+  EXPECT_GT(blue, 200) << "no figure drawn";
+  if (const char* keep = std::getenv("HELMCAL_KEEP_SCREENSHOT")) fs::copy_file(png, keep, fs::copy_options::overwrite_existing);
+}
+
+}  // namespace
+}  // namespace helmcal::report
