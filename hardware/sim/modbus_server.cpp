@@ -185,14 +185,16 @@ struct ModbusServer::Impl {
         return true;
       }
     }
+    // Applied before the reply, so a client that has its answer sees the supply changed.
+    // Out-of-range writes are left to modbus_reply, which answers "illegal data address".
+    if (in_range) {
+      for (const auto& w : writes) supply.write_holding(w.address, w.value);
+    }
     const auto holding = supply.holding_registers();
     const auto input = supply.input_registers();
     std::copy(holding.begin(), holding.end(), mapping->tab_registers);
     std::copy(input.begin(), input.end(), mapping->tab_input_registers);
     modbus_reply(ctx, query, rc, mapping);
-    if (in_range) {
-      for (const auto& w : writes) supply.write_holding(w.address, w.value);
-    }
     return true;
   }
 

@@ -1,0 +1,148 @@
+// The `supply:` section: presets, inline overrides, and refusals that name file:line:column.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "common/error.hpp"
+#include "hardware/modbus/modbus_coil_supply.hpp"
+#include "hardware/modbus/supply_config.hpp"
+#include "modbus_sim_fixture.hpp"
+
+namespace helmcal::hardware {
+namespace {
+
+std::string error_of(const std::string& yaml, const std::string& file = "lab.yaml") {
+  try {
+    parse_supply_config(YAML::Load(yaml), file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ModbusConfig, SimulatedPresetGivesTheIssueMap) {
+  const auto c = testing::sim_supply_config(1502);
+  for (int i = 0; i < 3; ++i) {
+    const auto& ch = c.channels[i];
+    EXPECT_EQ(ch.unit_id, 1);
+    EXPECT_EQ(ch.setpoint.ref.table, RegisterTable::holding);
+    EXPECT_EQ(ch.setpoint.ref.address, i);
+    EXPECT_EQ(ch.setpoint.type, ValueType::int16);
+    EXPECT_DOUBLE_EQ(ch.setpoint.scale_a_per_count, 1e-4);
+    EXPECT_EQ(ch.readback.ref.table, RegisterTable::input);
+    EXPECT_EQ(ch.readback.ref.address, i);
+    EXPECT_EQ(ch.output_enable.ref.address, 3);
+    ASSERT_TRUE(ch.status);
+    EXPECT_EQ(ch.status->ref.address, 6);
+    ASSERT_EQ(ch.status->faults.size(), 4u);
+    EXPECT_EQ(ch.status->faults[3].name, "watchdog expired");
+    EXPECT_FALSE(ch.polarity);
+  }
+  ASSERT_TRUE(c.watchdog);
+  EXPECT_EQ(c.watchdog->ref.address, 4);
+  EXPECT_EQ(c.link.tcp.port, 1502);
+  EXPECT_EQ(c.link.response_timeout, std::chrono::milliseconds(100));
+  EXPECT_NE(c.source.find("simulated-supply.yaml"), std::string::npos);
+}
+
+TEST(ModbusConfig, InlineKeysOverrideThePresetAtAnyDepth) {
+  const auto c = testing::sim_supply_config(
+      1502, "channels: {y: {setpoint: {address: 40, type: int32, word_order: low_first}}}\nwatchdog: null");
+  EXPECT_EQ(c.channels[1].setpoint.ref.address, 40);
+  EXPECT_EQ(c.channels[1].setpoint.type, ValueType::int32);
+  EXPECT_EQ(c.channels[1].setpoint.word_order, WordOrder::low_first);
+  EXPECT_DOUBLE_EQ(c.channels[1].setpoint.scale_a_per_count, 1e-4) << "kept from the preset";
+  EXPECT_EQ(c.channels[0].setpoint.ref.address, 0);
+  EXPECT_FALSE(c.watchdog);
+}
+
+TEST(ModbusConfig, RidenPresetHasThreeUnitsAndPolarityRelays) {
+  const auto c = parse_supply_config(
+      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
+                 "\nlimits: {max_current_a: 5.0, max_slew_a_per_s: 2.0, readback_tolerance_a: 0.02}"),
+      "lab.yaml");
+  EXPECT_EQ(c.link.kind, ModbusLinkConfig::Kind::rtu);
+  EXPECT_EQ(c.link.rtu.baud, 115200);
+  for (int i = 0; i < 3; ++i) {
+    const auto& ch = c.channels[i];
+    EXPECT_EQ(ch.unit_id, i + 1);
+    EXPECT_EQ(ch.setpoint.ref.address, 9);
+    EXPECT_EQ(ch.setpoint.type, ValueType::uint16);
+    EXPECT_DOUBLE_EQ(ch.setpoint.scale_a_per_count, 1e-3);
+    EXPECT_EQ(ch.readback.ref.address, 11);
+    EXPECT_EQ(ch.output_enable.ref.address, 18);
+    ASSERT_TRUE(ch.polarity);
+    EXPECT_EQ(ch.polarity->ref.unit_id, 4);
+    EXPECT_EQ(ch.polarity->ref.table, RegisterTable::coil);
+    EXPECT_EQ(ch.polarity->ref.address, i);
+    ASSERT_TRUE(ch.status);
+    EXPECT_EQ(ch.status->ref.address, 16);
+  }
+  EXPECT_FALSE(c.watchdog);
+}
+
+TEST(ModbusConfig, UnknownKeyNamesFileLineAndColumn) {
+  const auto e = error_of("link: {type: tcp, host: 127.0.0.1, port: 502}\nlimitz: {}\n");
+  EXPECT_NE(e.find("lab.yaml:2:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("limitz"), std::string::npos) << e;
+}
+
+TEST(ModbusConfig, WrongTypeNamesTheKey) {
+  const auto e = error_of("limits:\n  max_current_a: two\n");
+  EXPECT_NE(e.find("lab.yaml:2:18"), std::string::npos) << e;
+  EXPECT_NE(e.find("supply.limits.max_current_a"), std::string::npos) << e;
+  EXPECT_NE(error_of("channels: {x: {setpoint: {type: int64}}}").find("int16, uint16"), std::string::npos);
+  EXPECT_NE(error_of("channels: {x: {setpoint: {word_order: middle}}}").find("high_first"), std::string::npos);
+  EXPECT_NE(error_of("link: {type: udp}").find("tcp or rtu"), std::string::npos);
+}
+
+TEST(ModbusConfig, MissingRegisterIsRefused) {
+  const auto e = error_of("channels: {x: {setpoint: {address: 0}}}");
+  EXPECT_NE(e.find("supply.channels.x.readback has no address"), std::string::npos) << e;
+  // A map built in code with a register missing: the driver refuses to exist.
+  auto c = testing::sim_supply_config(1502);
+  c.channels[2].output_enable.ref.address = -1;
+  try {
+    ModbusCoilSupply supply(c);
+    FAIL() << "constructed with no z output enable";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("supply.channels.z.output_enable has no address"), std::string::npos)
+        << err.what();
+  }
+}
+
+TEST(ModbusConfig, LimitTheRegisterCannotHoldIsRefused) {
+  const auto e = error_of("register_map: " + testing::preset_path("simulated-supply.yaml") +
+                          "\nlimits: {max_current_a: 5.0}");
+  EXPECT_NE(e.find("cannot hold supply.limits.max_current_a"), std::string::npos) << e;
+}
+
+TEST(ModbusConfig, WriteOnlyTableForReadbackIsRefused) {
+  const auto e = error_of("register_map: " + testing::preset_path("simulated-supply.yaml") +
+                          "\nchannels: {x: {setpoint: {table: input}}}");
+  EXPECT_NE(e.find("supply.channels.x.setpoint.table must be holding"), std::string::npos) << e;
+}
+
+TEST(ModbusConfig, PresetIsFoundRelativeToTheConfigFile) {
+  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-preset-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "presets");
+  std::filesystem::copy_file(testing::preset_path("simulated-supply.yaml"), dir / "presets" / "sim.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  const auto file = (dir / "lab.yaml").string();
+  const auto c = parse_supply_config(YAML::Load("register_map: presets/sim.yaml"), file);
+  EXPECT_EQ(c.channels[2].setpoint.ref.address, 2);
+  const auto e = error_of("register_map: presets/none.yaml", file);
+  EXPECT_NE(e.find("not found"), std::string::npos) << e;
+  EXPECT_NE(e.find((dir / "presets" / "none.yaml").string()), std::string::npos) << e;
+  // An error inside the preset names the preset file.
+  std::ofstream(dir / "presets" / "bad.yaml") << "channels:\n  x: {setpoint: {adress: 1}}\n";
+  const auto e2 = error_of("register_map: presets/bad.yaml", file);
+  EXPECT_NE(e2.find("bad.yaml:2:"), std::string::npos) << e2;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace helmcal::hardware

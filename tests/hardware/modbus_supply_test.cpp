@@ -1,0 +1,242 @@
+// The Modbus coil supply driver against the simulated supply over real loopback TCP: lifecycle,
+// limits, slew, readback, trips, and the Riden map against a recording server.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <thread>
+
+#include "hardware/hardware_error.hpp"
+#include "hardware/modbus/modbus_coil_supply.hpp"
+#include "modbus_sim_fixture.hpp"
+#include "modbus_test_server.hpp"
+
+namespace helmcal::hardware {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::SimSupplyRig;
+using testing::sim_supply_config;
+
+TEST(ModbusSupply, SetsReadsAndDeactivates) {
+  SimSupplyRig rig;
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port()));
+  EXPECT_NE(supply.describe().find(rig.server.endpoint()), std::string::npos) << supply.describe();
+  supply.configure();
+  supply.activate();
+  EXPECT_TRUE(rig.supply.outputs_on());
+  const Vec3 target(0.5, -0.25, 1.0);
+  supply.set_currents(target);
+  EXPECT_TRUE(rig.supply.setpoint_a().isApprox(target, 1e-9)) << rig.supply.setpoint_a().transpose();
+  EXPECT_LT((supply.read_currents() - target).cwiseAbs().maxCoeff(), 0.005);
+  EXPECT_LT((rig.world.coil_current_a() - target).cwiseAbs().maxCoeff(), 0.005);
+  const auto st = supply.status();
+  EXPECT_TRUE(st.outputs_on);
+  EXPECT_TRUE(st.faults.empty());
+  EXPECT_TRUE(st.setpoint_a.isApprox(target));
+  supply.deactivate();
+  EXPECT_FALSE(rig.supply.outputs_on());
+  EXPECT_EQ(rig.supply.setpoint_a(), Vec3::Zero());
+  supply.deactivate();  // again: still safe
+  EXPECT_FALSE(supply.status().outputs_on);
+}
+
+TEST(ModbusSupply, OverLimitIsRefusedBeforeAnyWrite) {
+  SimSupplyRig rig;
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port(), "limits: {max_current_a: 1.0, max_slew_a_per_s: 100, "
+                                                               "readback_tolerance_a: 0.005}"));
+  supply.activate();
+  supply.set_currents({0.3, 0.0, 0.0});
+  const auto before = rig.server.stats().requests;
+  EXPECT_THROW(supply.set_currents({0.3, 1.01, 0.0}), LimitError);
+  EXPECT_THROW(supply.set_currents({std::nan(""), 0.0, 0.0}), LimitError);
+  EXPECT_EQ(rig.server.stats().requests, before) << "nothing sent for a refused request";
+  EXPECT_DOUBLE_EQ(rig.supply.setpoint_a()(1), 0.0);
+  try {
+    supply.set_currents({0.0, 0.0, -1.5});
+  } catch (const LimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("over the limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_current_a"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModbusSupply, SettingCurrentsNeedsActivation) {
+  SimSupplyRig rig;
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port()));
+  supply.configure();
+  EXPECT_THROW(supply.set_currents({0.1, 0, 0}), HardwareError);
+  EXPECT_FALSE(rig.supply.outputs_on());
+}
+
+TEST(ModbusSupply, RampsAtTheSlewLimit) {
+  // A recording server plays the device so every setpoint write is seen in order.
+  testing::ModbusTestServer server({1});
+  server.on_write([](int, modbus_mapping_t& m) {
+    for (int i = 0; i < 3; ++i) m.tab_input_registers[i] = m.tab_registers[3] ? m.tab_registers[i] : 0;
+  });
+  const double slew = 20.0;  // A/s, at 10 ms steps: 0.2 A per step
+  ModbusCoilSupply supply(sim_supply_config(
+      server.port(), "limits: {max_current_a: 2.0, max_slew_a_per_s: 20.0, readback_tolerance_a: 0.001}\n"
+                     "ramp_step_ms: 10\nwatchdog: null"));
+  supply.activate();
+  server.clear_requests();
+  const auto t0 = std::chrono::steady_clock::now();
+  supply.set_currents({1.0, -0.5, 0.0});
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<double> x;
+  for (const auto& r : server.requests()) {
+    if (r.function == MODBUS_FC_WRITE_SINGLE_REGISTER && r.address == 0) x.push_back(static_cast<std::int16_t>(r.values[0]) * 1e-4);
+  }
+  ASSERT_EQ(x.size(), 5u) << "1 A at 0.2 A per step";
+  double prev = 0;
+  for (double v : x) {
+    EXPECT_LE(v - prev, slew * 0.010 + 1e-4);
+    EXPECT_GT(v, prev);
+    prev = v;
+  }
+  EXPECT_DOUBLE_EQ(x.back(), 1.0);
+  EXPECT_GE(elapsed_s, 4 * 0.010) << "four waits between five steps";
+}
+
+TEST(ModbusSupply, WaitsForTheCoilToSettle) {
+  // L/R = 30 ms: the readback trails the setpoint, and the driver polls until it is in tolerance.
+  SimSupplyRig rig(SimSupplyRig::quiet(), 0.030);
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port()));
+  supply.activate();
+  supply.set_currents({1.5, 0.0, -1.5});
+  const Vec3 rb = supply.read_currents();
+  EXPECT_NEAR(rb(0), 1.5, 0.006);
+  EXPECT_NEAR(rb(2), -1.5, 0.006);
+}
+
+TEST(ModbusSupply, ReadbackOutOfToleranceIsAClearError) {
+  // A coil that takes seconds to settle (or an open circuit) against a 100 ms settle timeout.
+  SimSupplyRig rig(SimSupplyRig::quiet(), 5.0);
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port(), "settle_timeout_ms: 100"));
+  supply.activate();
+  try {
+    supply.set_currents({1.0, 0.0, 0.0});
+    FAIL() << "no readback error";
+  } catch (const HardwareError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("readback not within"), std::string::npos) << m;
+    EXPECT_NE(m.find("x reads"), std::string::npos) << m;
+    EXPECT_NE(m.find("check the coil wiring"), std::string::npos) << m;
+  }
+  supply.deactivate();
+  EXPECT_FALSE(rig.supply.outputs_on());
+}
+
+TEST(ModbusSupply, TripIsReportedByName) {
+  SimSupplyRig rig;
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port()));
+  supply.activate();
+  supply.set_currents({0.4, 0.4, 0.4});
+  rig.supply.trip(sim::SimSupply::kOverTemperature);
+  try {
+    supply.set_currents({0.5, 0.4, 0.4});
+    FAIL() << "trip not reported";
+  } catch (const HardwareError& e) {
+    EXPECT_NE(std::string(e.what()).find("over-temperature"), std::string::npos) << e.what();
+  }
+  const auto st = supply.status();
+  EXPECT_FALSE(st.outputs_on);
+  ASSERT_EQ(st.faults.size(), 1u);
+  EXPECT_NE(st.faults[0].find("over-temperature"), std::string::npos);
+  // Activating again acknowledges the trip (the simulated supply clears latched bits on enable).
+  supply.activate();
+  supply.set_currents({0.1, 0.0, 0.0});
+  EXPECT_TRUE(supply.status().faults.empty());
+}
+
+TEST(ModbusSupply, KeepAliveFeedsTheDeviceWatchdog) {
+  SimSupplyRig rig;
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port(),
+                                            "watchdog: {table: holding, address: 4, timeout_ms: 80}"));
+  supply.activate();
+  EXPECT_EQ(rig.supply.watchdog_timeout(), 80ms);
+  supply.set_currents({0.2, 0.0, 0.0});
+  std::this_thread::sleep_for(400ms);  // idle for five watchdog periods: only the keep-alive talks
+  EXPECT_TRUE(rig.supply.outputs_on());
+  EXPECT_EQ(rig.supply.status_bits() & (1u << sim::SimSupply::kWatchdogExpired), 0u);
+}
+
+// The Riden map against a recording server playing three RD6006 and a relay board: the driver
+// writes only I-SET (9), output enable (18) and the relay coils, and reverses a channel only as
+// ramp to 0, output off, flip, output on, ramp up.
+TEST(ModbusSupply, RidenMapWritesOnlyItsRegistersAndFlipsSafely) {
+  testing::ModbusTestServer server({1, 2, 3, 4});
+  server.on_write([](int unit, modbus_mapping_t& m) {
+    if (unit <= 3) m.tab_registers[11] = m.tab_registers[18] ? m.tab_registers[9] : 0;  // I-OUT follows I-SET
+  });
+  auto c = parse_supply_config(
+      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
+                 "\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(server.port()) +
+                 "}\nlimits: {max_current_a: 3.0, max_slew_a_per_s: 50.0, readback_tolerance_a: 0.002}\n"
+                 "ramp_step_ms: 2\nsettle_timeout_ms: 300\npoll_interval_ms: 1"),
+      "lab.yaml");
+  {
+    ModbusCoilSupply supply(c);
+    supply.activate();
+    supply.set_currents({0.5, 0.3, 0.2});
+    server.clear_requests();
+    supply.set_currents({-0.5, 0.3, 0.2});  // x reverses
+    const auto flip = server.requests();
+    const Vec3 rb = supply.read_currents();
+    EXPECT_NEAR(rb(0), -0.5, 0.002);
+    EXPECT_TRUE(server.coil(4, 0));
+    EXPECT_FALSE(server.coil(4, 1));
+
+    // Sequence for unit 1 (x): I-SET down to 0, output off, relay, output on, I-SET up.
+    int stage = 0;  // 0 ramping down, 1 at zero, 2 off, 3 flipped, 4 on
+    for (const auto& r : flip) {
+      if (r.values.empty()) continue;
+      if (r.unit == 1 && r.address == 9) {
+        if (stage == 0 && r.values[0] == 0) stage = 1;
+        else EXPECT_TRUE(stage == 0 || stage == 4) << "I-SET written with the output off or unflipped";
+      } else if (r.unit == 1 && r.address == 18) {
+        if (r.values[0] == 0) {
+          EXPECT_EQ(stage, 1) << "output off only at zero current";
+          stage = 2;
+        } else {
+          EXPECT_EQ(stage, 3) << "output on only after the relay";
+          stage = 4;
+        }
+      } else if (r.unit == 4 && r.address == 0) {
+        EXPECT_EQ(stage, 2) << "relay switched only with the output off";
+        stage = 3;
+      }
+    }
+    EXPECT_EQ(stage, 4);
+    supply.deactivate();
+  }
+  bool saw_write = false;
+  for (const auto& r : server.requests()) {
+    if (r.values.empty()) continue;
+    saw_write = true;
+    const bool riden = r.unit >= 1 && r.unit <= 3 && (r.address == 9 || r.address == 18);
+    const bool relay = r.unit == 4 && r.function == MODBUS_FC_WRITE_SINGLE_COIL && r.address <= 2;
+    EXPECT_TRUE(riden || relay) << "wrote unit " << r.unit << " address " << r.address;
+  }
+  EXPECT_TRUE(saw_write);
+  for (int u = 1; u <= 3; ++u) EXPECT_EQ(server.holding(u, 18), 0) << "unit " << u << " output off";
+}
+
+TEST(ModbusSupply, UnipolarMapWithoutPolarityRefusesNegativeCurrents) {
+  testing::ModbusTestServer server({1, 2, 3, 4});
+  auto c = parse_supply_config(
+      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
+                 "\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(server.port()) +
+                 "}\nchannels: {y: {polarity: null}}"),
+      "lab.yaml");
+  ModbusCoilSupply supply(c);
+  try {
+    supply.set_currents({0.0, -0.1, 0.0});
+    FAIL() << "negative current accepted";
+  } catch (const LimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("no polarity register"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(server.requests().empty());
+}
+
+}  // namespace
+}  // namespace helmcal::hardware
