@@ -1,5 +1,7 @@
 #include "sequencer/procedure.hpp"
 
+#include <Eigen/LU>
+
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -21,6 +23,7 @@ Millis seconds_to_ms(double s) { return Millis(static_cast<long>(s * 1000.0 + 0.
 
 Orientation orientation_or_throw(YamlFields& f, const char* key) {
   auto text = f.choice(key, {"initial", "z180", "y180", "x180"});
+  if (!text) throw f.error_at(f.node(key), std::string(key) + " needs a value: initial, z180, y180 or x180");
   return *hardware::parse_orientation(*text);
 }
 

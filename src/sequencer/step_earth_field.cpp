@@ -1,5 +1,7 @@
 // earth_field: the reversed-current estimate of E and K with the reference at the centre, its
 // checks, and a verification of the compensation with a few test vectors (zero among them).
+#include <Eigen/LU>
+
 #include <cmath>
 #include <filesystem>
 

@@ -31,14 +31,20 @@ InputError YamlFields::error_at(const YAML::Node& where, const std::string& what
 
 YAML::Node YamlFields::present(const char* key) const {
   if (!node_ || !node_.IsMap()) return YAML::Node();
-  YAML::Node v = node_[key];
-  if (!v || v.IsNull()) return YAML::Node();
+  const YAML::Node& map = node_;  // const: a lookup must not insert the key
+  YAML::Node v = map[key];
+  if (!v.IsDefined() || v.IsNull()) return YAML::Node();
   return v;
+}
+
+YAML::Node YamlFields::at(const char* key) const {
+  const YAML::Node& map = node_;
+  return map[key];
 }
 
 std::optional<double> YamlFields::number(const char* key) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   double out = 0.0;
   if (!v.IsScalar() || !YAML::convert<double>::decode(v, out) || !std::isfinite(out)) {
     throw error_at(v, what_ + "." + key + " must be a number (got '" + (v.IsScalar() ? v.Scalar() : "a list or map") + "')");
@@ -48,19 +54,19 @@ std::optional<double> YamlFields::number(const char* key) {
 
 std::optional<double> YamlFields::positive(const char* key) {
   auto v = number(key);
-  if (v && !(*v > 0.0)) throw error_at(node_[key], what_ + "." + key + " must be greater than 0 (got " + node_[key].Scalar() + ")");
+  if (v && !(*v > 0.0)) throw error_at(at(key), what_ + "." + key + " must be greater than 0 (got " + at(key).Scalar() + ")");
   return v;
 }
 
 std::optional<double> YamlFields::non_negative(const char* key) {
   auto v = number(key);
-  if (v && *v < 0.0) throw error_at(node_[key], what_ + "." + key + " must not be negative (got " + node_[key].Scalar() + ")");
+  if (v && *v < 0.0) throw error_at(at(key), what_ + "." + key + " must not be negative (got " + at(key).Scalar() + ")");
   return v;
 }
 
 std::optional<long> YamlFields::integer(const char* key, long min_value) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   long out = 0;
   if (!v.IsScalar() || !YAML::convert<long>::decode(v, out)) {
     throw error_at(v, what_ + "." + key + " must be a whole number (got '" + (v.IsScalar() ? v.Scalar() : "a list or map") + "')");
@@ -73,7 +79,7 @@ std::optional<long> YamlFields::integer(const char* key, long min_value) {
 
 std::optional<bool> YamlFields::boolean(const char* key) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   bool out = false;
   if (!v.IsScalar() || !YAML::convert<bool>::decode(v, out)) {
     throw error_at(v, what_ + "." + key + " must be true or false (got '" + (v.IsScalar() ? v.Scalar() : "a list or map") + "')");
@@ -83,14 +89,14 @@ std::optional<bool> YamlFields::boolean(const char* key) {
 
 std::optional<std::string> YamlFields::text(const char* key) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   if (!v.IsScalar()) throw error_at(v, what_ + "." + key + " must be text, not a list or map");
   return v.Scalar();
 }
 
 std::optional<hardware::Vec3> YamlFields::vec3(const char* key) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   hardware::Vec3 out;
   if (!v.IsSequence() || v.size() != 3) throw error_at(v, what_ + "." + key + " must be a list of three numbers [x, y, z]");
   for (int i = 0; i < 3; ++i) {
@@ -103,7 +109,7 @@ std::optional<hardware::Vec3> YamlFields::vec3(const char* key) {
 
 std::optional<std::vector<hardware::Vec3>> YamlFields::vec3_list(const char* key) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   if (!v.IsSequence()) throw error_at(v, what_ + "." + key + " must be a list of [x, y, z] vectors");
   std::vector<hardware::Vec3> out;
   for (std::size_t k = 0; k < v.size(); ++k) {
@@ -124,7 +130,7 @@ std::optional<std::vector<hardware::Vec3>> YamlFields::vec3_list(const char* key
 
 std::optional<std::vector<std::string>> YamlFields::text_list(const char* key) {
   YAML::Node v = present(key);
-  if (!v) return std::nullopt;
+  if (v.IsNull()) return std::nullopt;
   if (!v.IsSequence()) throw error_at(v, what_ + "." + key + " must be a list");
   std::vector<std::string> out;
   for (const auto& item : v) {
@@ -142,7 +148,7 @@ std::optional<std::string> YamlFields::choice(const char* key, std::initializer_
     if (*v == c) return v;
     list += (list.empty() ? "" : ", ") + std::string(c);
   }
-  throw error_at(node_[key], what_ + "." + key + " must be one of " + list + " (got '" + *v + "')");
+  throw error_at(at(key), what_ + "." + key + " must be one of " + list + " (got '" + *v + "')");
 }
 
 }  // namespace helmcal::sequencer

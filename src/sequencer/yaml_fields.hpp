@@ -31,11 +31,13 @@ class YamlFields {
   // A text value that must be one of `choices`.
   std::optional<std::string> choice(const char* key, std::initializer_list<const char*> choices);
 
-  YAML::Node node(const char* key) const { return node_[key]; }
+  // The value under key (undefined when absent), for messages and custom checks.
+  YAML::Node node(const char* key) const { return at(key); }
   InputError error_at(const YAML::Node& where, const std::string& what) const;
   const std::string& file() const { return file_; }
 
  private:
+  YAML::Node at(const char* key) const;
   YAML::Node present(const char* key) const;  // null Node when absent or explicitly null
   std::string allowed_list() const;
 

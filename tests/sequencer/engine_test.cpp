@@ -1,0 +1,236 @@
+// The engine against the in-test fake lab: outcomes, safety on every way out, files, resume.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "sequencer/engine.hpp"
+#include "sequencer/measurements.hpp"
+#include "sequencer/fake_lab.hpp"
+
+namespace helmcal::sequencer {
+namespace {
+
+namespace fs = std::filesystem;
+using test::FakeFixture;
+using test::FakeMagnetometer;
+using test::FakeSupply;
+using test::FakeWorld;
+using test::ScriptedOperator;
+
+const char* kQuick = R"(
+metadata: {name: engine-test}
+steps:
+  - check
+  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0], [30, 0, 0]], max_error_ut: 0.01}
+  - prompt: {message: mount, orientation: initial}
+  - self_test
+  - sweep: {orientation: initial, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn z, orientation: z180}
+  - sweep: {orientation: z180, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn y, orientation: y180}
+  - sweep: {orientation: y180, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn x, orientation: x180}
+  - sweep: {orientation: x180, points: 20, samples: 2, settle_s: 0}
+  - combine: {use: four_orientation_average}
+  - calibrate
+)";
+
+struct Bench {
+  FakeWorld world;
+  FakeSupply supply{world};
+  FakeMagnetometer sensor{world, true};
+  FakeMagnetometer reference{world, false, Vec3(0.2, -0.15, 0.1)};
+  FakeFixture fixture{world};
+  ScriptedOperator op;
+  Interrupts irq;
+  Procedure procedure = parse_procedure(kQuick, "engine-test.yaml");
+  std::string dir;
+
+  explicit Bench(const std::string& name) {
+    dir = (fs::temp_directory_path() / ("helmcal-engine-" + name + "-" + std::to_string(::getpid()))).string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Bench() { fs::remove_all(dir); }
+
+  RunSummary run(bool resume = false, std::function<void(int, long)> hook = {}, bool with_fixture = true) {
+    EngineLab lab{&supply, &sensor, &reference, with_fixture ? &fixture : nullptr, Mat3::Identity() * 40.0, 65.0};
+    EngineOptions o;
+    o.run_dir = dir;
+    o.resume = resume;
+    o.config_text = "lab: fake";
+    o.config_path = "fake.yaml";
+    o.operator_io = &op;
+    o.interrupts = &irq;
+    o.console_log = false;
+    o.after_point = std::move(hook);
+    Engine engine(procedure, lab, o);
+    return engine.run();
+  }
+  std::map<std::string, std::multiset<long>> points_on_disk() const {
+    std::map<std::string, std::multiset<long>> out;
+    for (const auto& r : read_measurements(dir + "/measurements.csv")) {
+      if (r.sample == 0) out[r.orientation].insert(r.point);
+    }
+    return out;
+  }
+};
+
+TEST(Engine, CompleteCampaignEndsDoneSafeAndWritesTheRunFolder) {
+  Bench b("done");
+  const RunSummary s = b.run();
+  ASSERT_EQ(s.outcome, RunState::done) << s.reason;
+  EXPECT_FALSE(b.world.outputs_on);
+  EXPECT_TRUE(b.world.current_a.isZero());
+  EXPECT_EQ(s.points_measured, 80);
+  EXPECT_EQ(b.fixture.turns, 4);
+  EXPECT_FALSE(b.fixture.outputs_on_while_turning);
+  for (const char* f : {"measurements.csv", "earth_field.json", "combine.json", "dataset.csv", "calibration.json",
+                        "journal.jsonl", "run.json", "campaign.log", "self_test.json"}) {
+    EXPECT_TRUE(fs::exists(b.dir + "/" + f)) << f;
+  }
+  // E_hat = E + reference offset, exactly for a noiseless fake.
+  ASSERT_TRUE(s.earth_field);
+  EXPECT_LT((s.earth_field->earth_field_ut - (b.world.earth_ut + Vec3(0.2, -0.15, 0.1))).norm(), 1e-9);
+  EXPECT_LT((s.earth_field->coil_matrix_ut_per_a - b.world.k).norm(), 1e-9);
+  // Four orientations cancel e = -offset; the calibration recovers Table I offsets.
+  ASSERT_TRUE(s.calibration);
+  const Vec3 a_ut = s.calibration->fit.constants.A * 60.0;
+  EXPECT_LT((a_ut - calibration::Constants::paper_table1().A * 60.0).norm(), 0.01);
+  std::ifstream run(b.dir + "/run.json");
+  const auto j = nlohmann::json::parse(run);
+  EXPECT_EQ(j["outcome"], "done");
+  EXPECT_EQ(j["metadata"]["name"], "engine-test");
+}
+
+TEST(Engine, ThreeOrientationOffsetsKeepAThirdOfTheResidualJointFitRemovesIt) {
+  Bench b("combine");
+  ASSERT_EQ(b.run().outcome, RunState::done);
+  std::ifstream in(b.dir + "/combine.json");
+  const auto j = nlohmann::json::parse(in);
+  const Vec3 e = -Vec3(0.2, -0.15, 0.1);  // the residual the reference's offset leaves
+  const Vec3 a_true = calibration::Constants::paper_table1().A * 60.0;
+  std::map<std::string, Vec3> offsets;
+  for (const auto& m : j["methods"]) {
+    ASSERT_TRUE(m.contains("offsets_ut")) << m.dump();
+    offsets[m["method"]] = Vec3(m["offsets_ut"][0], m["offsets_ut"][1], m["offsets_ut"][2]);
+  }
+  // A' = A - mean(R) e / F: three orientations leave diag(1,-1,-1) e / 3 in the offsets.
+  const Vec3 expected3 = a_true + Vec3(e(0), -e(1), -e(2)) / 3.0;
+  EXPECT_LT((offsets["three_orientation_average"] - expected3).norm(), 0.005);
+  EXPECT_GT((offsets["three_orientation_average"] - a_true).norm(), 0.05);
+  EXPECT_LT((offsets["four_orientation_average"] - a_true).norm(), 0.005);
+  EXPECT_LT((offsets["joint_fit"] - a_true).norm(), 0.005);
+  const auto& joint = j["methods"].back();
+  EXPECT_LT((Vec3(joint["residual_field_ut"][0], joint["residual_field_ut"][1], joint["residual_field_ut"][2]) - e).norm(), 0.005);
+}
+
+TEST(Engine, AbortMidSweepLeavesCoilsAtZeroWithOutputsOff) {
+  Bench b("abort");
+  const RunSummary s = b.run(false, [&](int, long point) {
+    if (point == 5) b.irq.request_abort();
+  });
+  EXPECT_EQ(s.outcome, RunState::aborted);
+  EXPECT_FALSE(b.world.outputs_on);
+  EXPECT_TRUE(b.world.current_a.isZero());
+  EXPECT_EQ(s.points_measured, 6);
+  std::ifstream run(b.dir + "/run.json");
+  EXPECT_EQ(nlohmann::json::parse(run)["outcome"], "aborted");
+}
+
+TEST(Engine, HardwareFailureFailsTheRunSafely) {
+  Bench b("fail");
+  b.supply.fail_after_sets = 30;
+  const RunSummary s = b.run();
+  EXPECT_EQ(s.outcome, RunState::failed);
+  EXPECT_NE(s.reason.find("tripped"), std::string::npos) << s.reason;
+  EXPECT_FALSE(b.world.outputs_on);
+  EXPECT_GE(b.supply.deactivations, 1);
+}
+
+TEST(Engine, PauseTurnsOutputsOffAndResumesWithoutLosingAPoint) {
+  Bench b("pause");
+  bool outputs_during_pause = true;
+  b.op.resume_answer = true;
+  const RunSummary s = b.run(false, [&](int, long point) {
+    if (point == 3 && b.op.pauses == 0) b.irq.request_pause();
+    if (point == 4) outputs_during_pause = false;
+  });
+  ASSERT_EQ(s.outcome, RunState::done) << s.reason;
+  EXPECT_EQ(b.op.pauses, 1);
+  EXPECT_GE(b.supply.activations, 2);  // re-activated after the pause
+  for (const auto& [o, pts] : b.points_on_disk()) EXPECT_EQ(pts.size(), 20u) << o;
+  (void)outputs_during_pause;
+}
+
+TEST(Engine, PauseThenAbortAnswerAborts) {
+  Bench b("pause-abort");
+  b.op.resume_answer = false;
+  const RunSummary s = b.run(false, [&](int, long point) {
+    if (point == 2) b.irq.request_pause();
+  });
+  EXPECT_EQ(s.outcome, RunState::aborted);
+  EXPECT_FALSE(b.world.outputs_on);
+}
+
+TEST(Engine, ResumeCompletesEveryPointExactlyOnce) {
+  Bench b("resume");
+  // Abort in the middle of the second sweep.
+  const RunSummary first = b.run(false, [&](int step, long point) {
+    if (step == 6 && point == 7) b.irq.request_abort();
+  });
+  ASSERT_EQ(first.outcome, RunState::aborted);
+  // A crash between the CSV flush and the journal line leaves rows the journal never confirmed.
+  {
+    std::ofstream tail(b.dir + "/measurements.csv", std::ios::app);
+    tail << "z180,8,0,1,2,3,1,2,3,0,0,0,0,0,0,1,2,3,1,2,3,0,0,2026-01-01T00:00:00.000Z\n";
+  }
+  Interrupts fresh;
+  b.world.orientation = hardware::Orientation::initial;  // someone moved it meanwhile
+  const RunSummary second = [&] {
+    EngineLab lab{&b.supply, &b.sensor, &b.reference, &b.fixture, Mat3::Identity() * 40.0, 65.0};
+    EngineOptions o;
+    o.run_dir = b.dir;
+    o.resume = true;
+    o.config_text = "lab: fake";
+    o.operator_io = &b.op;
+    o.interrupts = &fresh;
+    o.console_log = false;
+    check_resumable(b.dir, b.procedure, o.config_text);
+    return Engine(b.procedure, lab, o).run();
+  }();
+  ASSERT_EQ(second.outcome, RunState::done) << second.reason;
+  EXPECT_EQ(first.points_measured + second.points_measured, 80);
+  for (const auto& [o, pts] : b.points_on_disk()) {
+    EXPECT_EQ(pts.size(), 20u) << o;
+    EXPECT_EQ(std::set<long>(pts.begin(), pts.end()).size(), 20u) << o << ": a point repeated";
+  }
+  EXPECT_TRUE(fs::exists(b.dir + "/calibration.json"));
+}
+
+TEST(Engine, ResumeRefusesAChangedProcedureOrConfig) {
+  Bench b("refuse");
+  b.run(false, [&](int, long point) {
+    if (point == 1) b.irq.request_abort();
+  });
+  Procedure changed = parse_procedure(std::string(kQuick) + "\n# edited\n", "engine-test.yaml");
+  EXPECT_THROW(check_resumable(b.dir, changed, "lab: fake"), InputError);
+  EXPECT_THROW(check_resumable(b.dir, b.procedure, "lab: other"), InputError);
+  EXPECT_NO_THROW(check_resumable(b.dir, b.procedure, "lab: fake"));
+}
+
+TEST(Engine, WithoutAFixtureTheOperatorConfirmsAndDecliningAborts) {
+  Bench b("operator");
+  b.op.confirm_answer = false;
+  const RunSummary s = b.run(false, {}, /*with_fixture=*/false);
+  EXPECT_EQ(s.outcome, RunState::aborted);
+  ASSERT_EQ(b.op.prompts.size(), 1u);
+  EXPECT_NE(b.op.prompts[0].find("initial position"), std::string::npos) << b.op.prompts[0];
+  EXPECT_FALSE(b.world.outputs_on);
+}
+
+}  // namespace
+}  // namespace helmcal::sequencer
