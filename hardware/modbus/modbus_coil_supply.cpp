@@ -264,14 +264,29 @@ struct ModbusCoilSupply::Impl {
     if (!configured) configure();
     const auto before = read_faults();
     for (const auto& f : before) spdlog::warn("{}: {} was latched before activation", config.name, f);
+    // The device may still drive current (a previous run that died, someone at the front panel):
+    // ramp down from what it measures, then outputs off and wait for the coils to reach zero, so
+    // that the polarity relays below never switch under current.
+    if (!active) {
+      const Vec3 rb = read_all();
+      for (int i = 0; i < 3; ++i) {
+        setpoint_a(i) = std::abs(rb(i)) > config.limits.readback_tolerance_a
+                            ? std::clamp(rb(i), -config.limits.max_current_a, config.limits.max_current_a)
+                            : 0.0;
+      }
+    }
+    ramp(Vec3::Zero());
+    for (int i = 0; i < 3; ++i) {
+      write_setpoint(i, 0.0);
+      setpoint_a(i) = 0.0;
+    }
+    active = false;
+    write_outputs({0, 1, 2}, false);
+    settle({0, 1, 2}, "with the outputs off, before activation");
     if (config.watchdog) {
       const auto& w = *config.watchdog;
       const std::uint16_t v[1] = {static_cast<std::uint16_t>(std::lround(w.timeout.count() / w.ms_per_count))};
       link.write_registers(w.ref.unit_id, w.ref.address, v, false, "watchdog timeout");
-    }
-    for (int i = 0; i < 3; ++i) {
-      write_setpoint(i, 0.0);
-      setpoint_a(i) = 0.0;
     }
     for (int i = 0; i < 3; ++i) {
       if (config.channels[i].polarity) {

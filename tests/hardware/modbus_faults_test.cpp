@@ -190,6 +190,12 @@ TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
   char* argv[] = {exe.data(), filter.data(), nullptr};
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv, envp.data()), 0);
+  struct Reaper {  // never leave the child behind, whatever fails below
+    pid_t pid;
+    ~Reaper() {
+      if (pid > 0 && ::kill(pid, SIGKILL) == 0) ::waitpid(pid, nullptr, 0);
+    }
+  } reaper{pid};
 
   auto deadline = Clock::now() + 15s;
   while (Clock::now() < deadline && !(rig.supply.outputs_on() && rig.supply.setpoint_a()(0) > 0.69)) {
@@ -201,6 +207,7 @@ TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
+  reaper.pid = 0;
   EXPECT_TRUE(WIFSIGNALED(status));
 
   deadline = Clock::now() + 5s;

@@ -221,6 +221,42 @@ TEST(ModbusSupply, RidenMapWritesOnlyItsRegistersAndFlipsSafely) {
   for (int u = 1; u <= 3; ++u) EXPECT_EQ(server.holding(u, 18), 0) << "unit " << u << " output off";
 }
 
+// A device left driving current (a previous run died): activate() ramps
+// it down from what it measures and turns the output off before it touches the relay.
+TEST(ModbusSupply, ActivationRampsDownALiveOutputBeforeTouchingTheRelay) {
+  testing::ModbusTestServer server({1, 2, 3, 4});
+  server.on_write([](int unit, modbus_mapping_t& m) {
+    if (unit <= 3) m.tab_registers[11] = m.tab_registers[18] ? m.tab_registers[9] : 0;
+  });
+  server.set_holding(1, 9, 1000);  // 1 A
+  server.set_holding(1, 18, 1);
+  server.set_holding(1, 11, 1000);
+  auto c = parse_supply_config(
+      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
+                 "\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(server.port()) +
+                 "}\nlimits: {max_current_a: 3.0, max_slew_a_per_s: 50.0, readback_tolerance_a: 0.002}\n"
+                 "ramp_step_ms: 2\nsettle_timeout_ms: 300\npoll_interval_ms: 1"),
+      "lab.yaml");
+  ModbusCoilSupply supply(c);
+  supply.activate();
+  std::vector<int> iset;
+  bool off_seen = false;
+  for (const auto& r : server.requests()) {
+    if (r.values.empty()) continue;
+    if (r.unit == 1 && r.address == 9) iset.push_back(r.values[0]);
+    if (r.unit == 1 && r.address == 18 && r.values[0] == 0) off_seen = true;
+    if (r.unit == 4 && r.address == 0) {
+      EXPECT_TRUE(off_seen) << "relay switched with the output on";
+    }
+  }
+  ASSERT_GE(iset.size(), 5u) << "ramped, not dropped: 1 A at 0.1 A per step";
+  EXPECT_EQ(iset.front(), 900);
+  EXPECT_EQ(iset.back(), 0);
+  EXPECT_TRUE(std::is_sorted(iset.rbegin(), iset.rend()));
+  EXPECT_EQ(server.holding(1, 18), 1) << "outputs on at zero current after activation";
+  EXPECT_EQ(server.holding(1, 9), 0);
+}
+
 TEST(ModbusSupply, UnipolarMapWithoutPolarityRefusesNegativeCurrents) {
   testing::ModbusTestServer server({1, 2, 3, 4});
   auto c = parse_supply_config(
