@@ -1,0 +1,127 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "common/error.hpp"
+#include "report/calibration_json.hpp"
+
+namespace helmcal::report {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace calibration;
+
+CalibrationReport sample_report() {
+  CalibrationReport r;
+  r.field_ut = 60.0;
+  r.samples_used = 800;
+  r.points = 200;
+  r.rejected_non_finite = 2;
+  r.rejected_overflow = 1;
+  r.fit.solver = "lm";
+  r.fit.iterations = 6;
+  r.fit.converged = true;
+  r.fit.stop_reason = "done";
+  r.fit.constants = Constants::paper_table1();
+  r.fit.sigma.C = Vec3(1e-4, 2e-4, 3e-4);
+  r.fit.sigma.O_zx = std::nan("");  // non-finite survives as null -> NaN
+  for (int i = 0; i < kParameterCount; ++i)
+    for (int j = 0; j < kParameterCount; ++j) r.fit.correlation(i, j) = i == j ? 1.0 : 0.01 * (i - j);
+  r.fit.covariance = 1e-6 * r.fit.correlation;
+  r.fit.history = {{0, -0.47, 0.43, 0.25, 0.03}, {1, -0.001, 0.001, 0.0005, 1e-7}};
+  r.before = {-0.4753, 0.4284, 54.2, 15.3, -0.5};
+  r.after = {-0.003, 0.004, 0.47, 0.076, 0.0};
+  r.noise_floor_ut = 0.0785;
+  r.residual_to_floor = 0.97;
+  r.noise_sigma_ut = 0.149;
+  r.noise_source = "repeats";
+  r.heading_before = HeadingStats{56.2, 20.1};
+  r.heading_after = HeadingStats{0.26, 0.08};
+  r.verdict = {false, {"reason one", "reason two"}};
+  return r;
+}
+
+class CalibrationJson : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("helmcal_json_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CalibrationJson, HasTheIssueKeysInTheirShapes) {
+  const nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
+  EXPECT_EQ(j["field_ut"], 60.0);
+  EXPECT_EQ(j["solver"]["name"], "lm");
+  EXPECT_EQ(j["solver"]["iterations"], 6);
+  EXPECT_EQ(j["solver"]["converged"], true);
+  EXPECT_EQ(j["constants"]["A"][0], -0.4535);
+  EXPECT_EQ(j["constants"]["O"]["yx"], 0.0992);
+  EXPECT_TRUE(j["sigma"]["O"]["zx"].is_null());
+  EXPECT_EQ(j["metrics"]["before"]["pp_ut"], 54.2);
+  EXPECT_EQ(j["metrics"]["after"]["std_ut"], 0.076);
+  EXPECT_EQ(j["accepted"], false);
+  EXPECT_EQ(j["reasons"].size(), 2u);
+  EXPECT_EQ(j["parameter_order"][9], "Oyx");
+  EXPECT_EQ(j["correlation"].size(), 12u);
+  EXPECT_EQ(j["history"][1]["iteration"], 1);
+  EXPECT_EQ(j["rejected"]["overflow"], 1);
+  EXPECT_EQ(j["noise_source"], "repeats");
+  EXPECT_EQ(j["heading"]["before"]["max_deg"], 56.2);
+  EXPECT_FALSE(j["heading"].contains("offsets_only"));
+}
+
+TEST_F(CalibrationJson, WriteThenReadRoundTrips) {
+  const std::string p = (dir_ / "calibration.json").string();
+  const CalibrationReport a = sample_report();
+  write_calibration_json(p, a);
+  const CalibrationReport b = read_calibration_json(p);
+  EXPECT_EQ(b.fit.constants.to_vector(), a.fit.constants.to_vector());
+  EXPECT_TRUE(std::isnan(b.fit.sigma.O_zx));
+  EXPECT_EQ(b.fit.sigma.C, a.fit.sigma.C);
+  EXPECT_EQ(b.fit.correlation, a.fit.correlation);
+  EXPECT_EQ(b.fit.covariance, a.fit.covariance);
+  EXPECT_EQ(b.fit.history.size(), 2u);
+  EXPECT_EQ(b.fit.history[0].delta_min, -0.47);
+  EXPECT_EQ(b.before.pp_ut, a.before.pp_ut);
+  EXPECT_EQ(b.after.std_ut, a.after.std_ut);
+  EXPECT_EQ(b.verdict.reasons, a.verdict.reasons);
+  EXPECT_FALSE(b.verdict.accepted);
+  EXPECT_EQ(b.points, 200);
+  EXPECT_EQ(b.rejected_non_finite, 2);
+  EXPECT_EQ(b.noise_source, "repeats");
+  ASSERT_TRUE(b.heading_after);
+  EXPECT_EQ(b.heading_after->rms_deg, 0.08);
+  EXPECT_FALSE(b.heading_offsets_only);
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir_)) ++files;
+  EXPECT_EQ(files, 1);  // the temp file was renamed, not left behind
+}
+
+TEST_F(CalibrationJson, BadFilesAreInputErrorsNamingTheKey) {
+  const std::string p = (dir_ / "bad.json").string();
+  std::ofstream(p) << "{ not json";
+  EXPECT_THROW(read_calibration_json(p), InputError);
+  nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
+  j["constants"].erase("B");
+  std::ofstream(p, std::ios::trunc) << j.dump();
+  try {
+    read_calibration_json(p);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(p + ": key 'constants.B' is missing"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(read_calibration_json((dir_ / "none.json").string()), InputError);
+}
+
+}  // namespace
+}  // namespace helmcal::report
