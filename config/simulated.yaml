@@ -13,7 +13,7 @@ name: simulated lab
 # run exercises the coil-matrix estimate against a truth it does not know.
 coils:
   matrix_ut_per_a: [40.0, 40.0, 40.0]
-  earth_field_max_ut: 65.0
+  earth_field_max_ut: 55.0   # margin over the simulated |E| = 47.9 uT; (60 + 55) uT / 40 uT/A = 2.9 A < 3.0 A
 
 supply:
   name: simulated coil supply

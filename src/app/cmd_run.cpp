@@ -1,11 +1,138 @@
-// PLACEHOLDER until its owner writes it: registers the subcommand so the executable links.
+// `helmcal run PROCEDURE [--config FILE] [--out DIR] [--resume DIR] [--yes]`: one calibration
+// campaign. Everything is validated before any hardware is touched; without --config the
+// built-in simulated lab runs in this process (still over loopback Modbus TCP and ptys).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
 #include "app/commands.hpp"
+#include "app/lab_session.hpp"
+#include "app/run_inputs.hpp"
 #include "common/error.hpp"
+#include "hardware/lab.hpp"
+#include "report/run_report.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/interrupts.hpp"
+#include "sequencer/operator_io.hpp"
+#include "sequencer/run_folder.hpp"
 
 namespace helmcal::app {
+
+namespace {
+
+struct RunArgs {
+  std::string procedure;
+  std::optional<std::string> config;
+  std::optional<std::string> out;
+  std::optional<std::string> resume;
+  bool yes = false;
+};
+
+void print_results(const sequencer::RunSummary& s) {
+  std::printf("\nrun %s: %s%s%s\n", s.run_dir.c_str(), std::string(sequencer::to_string(s.outcome)).c_str(),
+              s.reason.empty() ? "" : ": ", s.reason.c_str());
+  if (s.earth_field) {
+    const auto& e = *s.earth_field;
+    std::printf("  Earth field   (%.3f, %.3f, %.3f) +- (%.3f, %.3f, %.3f) uT, |E| %.3f uT\n", e.earth_field_ut(0),
+                e.earth_field_ut(1), e.earth_field_ut(2), e.earth_field_sigma_ut(0), e.earth_field_sigma_ut(1),
+                e.earth_field_sigma_ut(2), e.earth_field_ut.norm());
+  }
+  if (s.max_verification_error_ut) {
+    std::printf("  field error   %.3f uT at most over the verification vectors\n", *s.max_verification_error_ut);
+  }
+  if (s.calibration) {
+    const auto& c = *s.calibration;
+    std::printf("  before        p-p %.3f uT, std %.3f uT\n", c.before.pp_ut, c.before.std_ut);
+    std::printf("  after         p-p %.3f uT, std %.3f uT (noise floor %.3f uT)\n", c.after.pp_ut, c.after.std_ut,
+                c.noise_floor_ut);
+    std::printf("  verdict       %s\n", c.verdict.accepted ? "accepted" : "REJECTED");
+    for (const auto& r : c.verdict.reasons) std::printf("                %s\n", r.c_str());
+  }
+  std::printf("  results in    %s (report.html, calibration.json, measurements.csv)\n", s.run_dir.c_str());
+}
+
+int run_campaign(const RunArgs& a) {
+  // 1. Everything the operator could have got wrong, before anything is opened.
+  const RunInputs in = load_and_validate(a.procedure, a.config);
+  std::string run_dir;
+  if (a.resume) {
+    sequencer::check_resumable(*a.resume, in.procedure, in.config_text);
+    run_dir = *a.resume;
+  } else {
+    run_dir = sequencer::create_run_folder(a.out, "runs", in.procedure.metadata.name, std::chrono::system_clock::now());
+    sequencer::copy_inputs(run_dir, in.procedure.text, in.config_text);
+  }
+
+  // 2. The lab (started here when simulated), its instruments, and the engine.
+  LabSession session(in.config_path);
+  hardware::Lab lab = hardware::make_lab(session.config());
+  sequencer::EngineLab engine_lab;
+  engine_lab.supply = lab.supply.get();
+  engine_lab.sensor = lab.sensor.get();
+  engine_lab.reference = lab.reference.get();
+  engine_lab.fixture = lab.fixture.get();
+  engine_lab.configured_matrix_ut_per_a = in.config.coils.matrix_ut_per_a;
+  engine_lab.earth_field_max_ut = in.config.coils.earth_field_max_ut;
+
+  sequencer::Interrupts interrupts;
+  sequencer::SignalScope signals(interrupts);
+  sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
+  sequencer::EngineOptions options;
+  options.run_dir = run_dir;
+  options.resume = a.resume.has_value();
+  options.config_text = in.config_text;
+  options.config_path = in.config_path;
+  options.operator_io = &console;
+  options.interrupts = &interrupts;
+  options.tty_progress = ::isatty(STDERR_FILENO) == 1;
+  std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << session.describe() << " -> " << run_dir
+            << "\n";
+
+  sequencer::RunSummary summary;
+  {
+    sequencer::Engine engine(in.procedure, engine_lab, options);
+    summary = engine.run();
+  }
+  if (summary.outcome == sequencer::RunState::done) {
+    try {
+      report::write_run_report(run_dir);
+    } catch (const std::exception& e) {
+      std::cerr << "helmcal: the report could not be written (" << e.what() << "); run `helmcal report " << run_dir
+                << "` to retry\n";
+    }
+  }
+  print_results(summary);
+  if (summary.outcome != sequencer::RunState::done) {
+    std::cerr << "helmcal: the run " << sequencer::to_string(summary.outcome) << "; continue it with `helmcal run "
+              << a.procedure << (a.config ? " --config " + *a.config : std::string()) << " --resume " << run_dir
+              << "`\n";
+    return kExitFailed;
+  }
+  return kExitDone;
+}
+
+}  // namespace
+
 void add_run_command(CLI::App& app, Runner& runner) {
-  app.add_subcommand("run", "(not built yet)")->callback([&runner] {
-    runner.run = []() -> int { throw JobError("'run' is not built yet"); };
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Run a calibration campaign from a procedure file (procedures/*.yaml) and write a run folder.\n"
+             "Without --config the built-in simulated lab runs in this process (a dry run).\n"
+             "Ctrl-C once pauses at the next safe point (outputs off); twice, or SIGTERM, aborts.");
+  cmd->add_option("procedure", args->procedure, "procedure YAML file")->required();
+  cmd->add_option("--config", args->config, "lab config (default: the built-in simulated lab)");
+  cmd->add_option("--out", args->out, "run folder to create (default: runs/<YYYYmmdd-HHMMSS>-<name>)");
+  cmd->add_option("--resume", args->resume, "continue the run in this folder from its first incomplete point");
+  cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking (unattended scripted runs)");
+  cmd->callback([&runner, args] {
+    if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
+    runner.run = [args]() -> int { return run_campaign(*args); };
   });
 }
+
 }  // namespace helmcal::app

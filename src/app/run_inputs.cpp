@@ -1,0 +1,27 @@
+#include "app/run_inputs.hpp"
+
+#include "app/lab_session.hpp"
+#include "sequencer/run_folder.hpp"
+
+namespace helmcal::app {
+
+sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
+  sequencer::LabLimits l;
+  l.matrix_ut_per_a = config.coils.matrix_ut_per_a;
+  l.earth_field_max_ut = config.coils.earth_field_max_ut;
+  l.max_current_a = config.supply.limits.max_current_a;
+  l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
+  return l;
+}
+
+RunInputs load_and_validate(const std::string& procedure_path, const std::optional<std::string>& config_path) {
+  RunInputs in;
+  in.procedure = sequencer::load_procedure(procedure_path);
+  in.config_path = config_path ? *config_path : default_lab_config_path();
+  in.config_text = sequencer::read_text_file(in.config_path, "lab config");
+  in.config = hardware::load_lab_config(in.config_path);
+  sequencer::check_physics(in.procedure, lab_limits(in.config));
+  return in;
+}
+
+}  // namespace helmcal::app
