@@ -225,8 +225,10 @@ std::string figure_heading_error(const std::vector<PointError>& points) {
       hi = std::max(hi, std::abs(e));
     }
   }
-  const double ymin = std::pow(10.0, std::floor(std::log10(lo)));
   const double ymax = std::pow(10.0, std::ceil(std::log10(hi * 1.01)));
+  // Four decades are enough to read raw, offsets-only and calibrated apart; smaller errors sit on
+  // the bottom axis.
+  const double ymin = std::max(std::pow(10.0, std::floor(std::log10(lo))), ymax * 1e-4);
   plot.set_axes({"heading of the applied field, atan2(by, bx) (deg)", 0.0, 360.0},
                 {"|heading error| (deg, log scale)", ymin, ymax, true});
   const auto floor_at = [ymin](double e) { return std::max(std::abs(e), ymin); };
@@ -265,7 +267,7 @@ std::string figure_heading_worst_case(const HeadingWorstCase& worst) {
   }
   plot.legend({{"this run (" + std::to_string(worst.points) + " points)", kCalibratedColour,
                 LegendEntry::Kind::Band},
-               {"paper (Kliment et al. 2016)", "#222", LegendEntry::Kind::Line}});
+               {"paper, Kliment et al. 2016 (white bars)", "#222", LegendEntry::Kind::Line}});
   return plot.render();
 }
 

@@ -160,12 +160,12 @@ TEST(RunReportBrowser, ChromiumRendersTheVerdictAndTheFigures) {
   test::TempDir dir("run-report-browser");
   make_run_folder(dir.path());
   write_run_report(dir.path().string());
-  const fs::path profile = dir.path() / "chromium-profile";
+  test::TempDir profile("chromium-profile");
   const fs::path png = dir.path() / "screenshot.png";
   const auto shot = test::run_command(
       "HOME=" + test::quoted(dir.path()) + " timeout 120 /usr/bin/chromium --headless --no-sandbox "
       "--disable-gpu --disable-background-networking --disable-component-update --disable-sync "
-      "--disable-quic --no-first-run --user-data-dir=" + test::quoted(profile) +
+      "--disable-quic --no-first-run --user-data-dir=" + test::quoted(profile.path()) +
       " --screenshot=" + test::quoted(png) + " --window-size=1280,1600 " +
       test::quoted("file://" + (dir.path() / "report.html").string()));
   ASSERT_TRUE(fs::exists(png)) << shot.output;
@@ -188,7 +188,11 @@ TEST(RunReportBrowser, ChromiumRendersTheVerdictAndTheFigures) {
   EXPECT_GT(non_white, total / 50) << "the screenshot is (nearly) blank";
   EXPECT_GT(banner, 20000) << "no verdict banner in the first screen";
   EXPECT_GT(blue, 200) << "no figure drawn";
-  if (const char* keep = std::getenv("HELMCAL_KEEP_SCREENSHOT")) fs::copy_file(png, keep, fs::copy_options::overwrite_existing);
+  // For a person to look at: HELMCAL_KEEP_REPORT=<folder> keeps the rendered run folder.
+  if (const char* keep = std::getenv("HELMCAL_KEEP_REPORT")) {
+    fs::remove_all(fs::path(keep) / "chromium-profile");
+    fs::copy(dir.path(), keep, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  }
 }
 
 }  // namespace
