@@ -1,0 +1,280 @@
+// SerialLine backends over real pseudo-terminals and a loopback TCP socket.
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <pty.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "common/error.hpp"
+#include "hardware/hardware_error.hpp"
+#include "hardware/serial/line_assembler.hpp"
+#include "hardware/serial/line_checksum.hpp"
+#include "hardware/serial/serial_backends.hpp"
+#include "hardware/serial_line.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using helmcal::hardware::HardwareError;
+using helmcal::hardware::LineAssembler;
+using helmcal::hardware::SerialSettings;
+
+// A pseudo-terminal whose master end the test drives.
+struct Pty {
+  int master = -1;
+  int slave = -1;
+  std::string path;
+  Pty() {
+    char name[128] = {};
+    termios raw{};
+    ::cfmakeraw(&raw);
+    if (::openpty(&master, &slave, name, &raw, nullptr) != 0) throw std::runtime_error("openpty");
+    path = name;
+  }
+  ~Pty() {
+    close_master();
+    if (slave >= 0) ::close(slave);
+  }
+  void close_master() {
+    if (master >= 0) ::close(master);
+    master = -1;
+  }
+  void send(const std::string& s) const { ASSERT_EQ(::write(master, s.data(), s.size()), static_cast<ssize_t>(s.size())); }
+  std::string receive(std::chrono::milliseconds timeout) const {
+    std::string got;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+    while (std::chrono::steady_clock::now() < deadline) {
+      char b[64];
+      const ssize_t n = ::read(master, b, sizeof b);
+      if (n > 0) got.append(b, static_cast<std::size_t>(n));
+      else std::this_thread::sleep_for(2ms);
+      if (!got.empty() && got.back() == '\n') break;
+    }
+    return got;
+  }
+};
+
+std::vector<std::string> drain(LineAssembler& a) {
+  std::vector<std::string> out;
+  while (auto l = a.next_line()) out.push_back(*l);
+  return out;
+}
+
+TEST(LineAssembler, EveryTerminatorAndEverySplit) {
+  const std::string stream = "one\ntwo\r\nthree\rfour\r\n\r\nfive\n";
+  const std::vector<std::string> expected{"one", "two", "three", "four", "five"};
+  // Feed the stream split at every position, in two pieces: the lines must not depend on it.
+  for (std::size_t cut = 0; cut <= stream.size(); ++cut) {
+    LineAssembler a;
+    a.feed(std::string_view(stream).substr(0, cut));
+    a.feed(std::string_view(stream).substr(cut));
+    EXPECT_EQ(drain(a), expected) << "split at " << cut;
+  }
+  // And one byte at a time.
+  LineAssembler a;
+  for (const char c : stream) a.feed(std::string_view(&c, 1));
+  EXPECT_EQ(drain(a), expected);
+}
+
+TEST(LineAssembler, CrThenLfAcrossFeedsIsOneTerminator) {
+  LineAssembler a;
+  a.feed("abc\r");
+  EXPECT_EQ(a.next_line().value_or(""), "abc");  // a "\r" line is complete at once
+  a.feed("\ndef\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"def"}));
+}
+
+TEST(LineAssembler, OverlongNoiseIsCutIntoLines) {
+  LineAssembler a;
+  a.feed(std::string(LineAssembler::kMaxLineBytes + 10, 'x'));
+  const auto first = a.next_line();
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->size(), LineAssembler::kMaxLineBytes);
+}
+
+TEST(LineAssembler, DropCompleteLinesKeepsTheLineInProgress) {
+  LineAssembler a;
+  a.feed("old1\nold2\nnew");
+  a.drop_complete_lines();
+  a.feed("er\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"newer"}));
+}
+
+TEST(LineChecksum, RoundTripAndCorruption) {
+  const std::string line = helmcal::hardware::with_checksum("S,12,-34,567");
+  ASSERT_EQ(line.size(), std::string("S,12,-34,567").size() + 3);
+  EXPECT_EQ(helmcal::hardware::verify_checksum(line).value_or("?"), "S,12,-34,567");
+  std::string corrupted = line;
+  corrupted[3] = '3';
+  EXPECT_FALSE(helmcal::hardware::verify_checksum(corrupted).has_value());
+  EXPECT_FALSE(helmcal::hardware::verify_checksum("S,12,-34,567").has_value());
+  EXPECT_FALSE(helmcal::hardware::verify_checksum(line.substr(0, 6)).has_value());
+}
+
+TEST(SerialBackend, ChosenFromThePath) {
+  using helmcal::hardware::choose_backend;
+  Pty pty;
+  EXPECT_EQ(choose_backend({.path = pty.path}), "asio");
+  EXPECT_EQ(choose_backend({.path = "tcp://127.0.0.1:4001"}), "tcp");
+  // A symlink to a pseudo-terminal (the simulator's stable link) resolves to it.
+  const auto link = std::filesystem::temp_directory_path() / ("helmcal-test-link-" + std::to_string(::getpid()));
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(pty.path, link);
+  EXPECT_EQ(choose_backend({.path = link.string()}), "asio");
+  std::filesystem::remove(link);
+  // Real ports go to libserialport when the kernel lists them; an explicit backend wins.
+  if (std::filesystem::exists("/sys/class/tty/ttyS0/device")) EXPECT_EQ(choose_backend({.path = "/dev/ttyS0"}), "serialport");
+  EXPECT_EQ(choose_backend({.path = pty.path, .backend = "serialport"}), "serialport");
+  EXPECT_THROW(choose_backend({.path = pty.path, .backend = "usb"}), helmcal::InputError);
+  EXPECT_THROW(helmcal::hardware::make_serial_line({.path = "tcp://nohostport"}), helmcal::InputError);
+  EXPECT_THROW(helmcal::hardware::make_serial_line({.path = ""}), helmcal::InputError);
+}
+
+TEST(AsioSerialLine, ReadsLinesWrittenInPiecesWithEveryTerminator) {
+  Pty pty;
+  auto line = helmcal::hardware::make_serial_line({.path = pty.path});
+  line->open();
+  ASSERT_TRUE(line->is_open());
+  std::thread writer([&] {
+    pty.send("alp");
+    std::this_thread::sleep_for(20ms);
+    pty.send("ha\r");
+    std::this_thread::sleep_for(20ms);
+    pty.send("\nbeta\rgamma\n");
+  });
+  EXPECT_EQ(line->read_line(1000ms).value_or("<timeout>"), "alpha");
+  EXPECT_EQ(line->read_line(1000ms).value_or("<timeout>"), "beta");
+  EXPECT_EQ(line->read_line(1000ms).value_or("<timeout>"), "gamma");
+  writer.join();
+  line->write("ID?\n");
+  EXPECT_EQ(pty.receive(500ms), "ID?\n");
+}
+
+TEST(AsioSerialLine, TimesOutWithinBoundsAndDiscardsInput) {
+  Pty pty;
+  auto line = helmcal::hardware::make_serial_line({.path = pty.path, .baud = 9600});
+  line->open();
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_FALSE(line->read_line(50ms).has_value());
+  const auto waited = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(waited, 45ms);
+  EXPECT_LT(waited, 1000ms);  // bounded, not a hang (loose: shared machine)
+  pty.send("stale1\nstale2\nfre");
+  std::this_thread::sleep_for(30ms);
+  line->discard_input();
+  pty.send("sh\n");
+  EXPECT_EQ(line->read_line(500ms).value_or("<timeout>"), "fresh");
+}
+
+TEST(AsioSerialLine, ClosedPeerIsAHardwareErrorNotAHang) {
+  Pty pty;
+  auto line = helmcal::hardware::make_serial_line({.path = pty.path});
+  line->open();
+  ::close(pty.slave);
+  pty.slave = -1;
+  pty.close_master();  // the device is unplugged
+  EXPECT_THROW(
+      {
+        for (int i = 0; i < 20; ++i) line->read_line(50ms);
+      },
+      HardwareError);
+  EXPECT_FALSE(line->is_open());
+}
+
+TEST(AsioSerialLine, MissingDeviceNamesThePath) {
+  auto line = helmcal::hardware::make_serial_line({.path = "/dev/pts/does-not-exist", .backend = "asio"});
+  try {
+    line->open();
+    FAIL() << "opened a missing device";
+  } catch (const HardwareError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/pts/does-not-exist"), std::string::npos);
+  }
+}
+
+TEST(SerialportLine, CannotOpenAPseudoTerminalAndSaysSo) {
+  // The fact DESIGN.md records: libserialport 0.1.1 cannot open /dev/pts/N. If a newer version
+  // can, this test shows it and the auto choice may be revisited.
+  Pty pty;
+  auto line = helmcal::hardware::make_serial_line({.path = pty.path, .backend = "serialport"});
+  try {
+    line->open();
+    line->close();
+    GTEST_SKIP() << "this libserialport opens pseudo-terminals";
+  } catch (const HardwareError& e) {
+    EXPECT_NE(std::string(e.what()).find(pty.path), std::string::npos);
+  }
+}
+
+// A one-connection TCP server on loopback, standing in for ser2net.
+struct LoopbackServer {
+  int listen_fd = -1;
+  int port = 0;
+  int client = -1;
+  LoopbackServer() {
+    listen_fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    addr.sin_port = 0;
+    if (::bind(listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) throw std::runtime_error("bind");
+    ::listen(listen_fd, 1);
+    socklen_t len = sizeof addr;
+    ::getsockname(listen_fd, reinterpret_cast<sockaddr*>(&addr), &len);
+    port = ntohs(addr.sin_port);
+  }
+  ~LoopbackServer() {
+    if (client >= 0) ::close(client);
+    ::close(listen_fd);
+  }
+  void accept_one() { client = ::accept(listen_fd, nullptr, nullptr); }
+  void send(const std::string& s) const { ASSERT_EQ(::send(client, s.data(), s.size(), 0), static_cast<ssize_t>(s.size())); }
+};
+
+TEST(TcpSerialLine, ReadsSplitLinesAndWritesOverLoopback) {
+  LoopbackServer server;
+  auto line = helmcal::hardware::make_serial_line({.path = "tcp://127.0.0.1:" + std::to_string(server.port)});
+  std::thread acceptor([&] { server.accept_one(); });
+  line->open();
+  acceptor.join();
+  ASSERT_GE(server.client, 0);
+  server.send("R,1.0,");
+  std::thread later([&] {
+    std::this_thread::sleep_for(20ms);
+    server.send("2.0,3.0\r\nnext\r");
+  });
+  EXPECT_EQ(line->read_line(1000ms).value_or("<timeout>"), "R,1.0,2.0,3.0");
+  EXPECT_EQ(line->read_line(1000ms).value_or("<timeout>"), "next");
+  later.join();
+  EXPECT_FALSE(line->read_line(30ms).has_value());
+  line->write("Q\n");
+  char buffer[8] = {};
+  EXPECT_EQ(::recv(server.client, buffer, sizeof buffer, 0), 2);
+  EXPECT_EQ(std::string(buffer, 2), "Q\n");
+  // The server drops the connection: a clear error, not a hang.
+  ::close(server.client);
+  server.client = -1;
+  EXPECT_THROW(line->read_line(500ms), HardwareError);
+  EXPECT_FALSE(line->is_open());
+}
+
+TEST(TcpSerialLine, RefusedConnectionIsAHardwareError) {
+  int port = 0;
+  {
+    LoopbackServer gone;  // a port that was free a moment ago
+    port = gone.port;
+  }
+  auto line = helmcal::hardware::make_serial_line({.path = "tcp://127.0.0.1:" + std::to_string(port)});
+  EXPECT_THROW(line->open(), HardwareError);
+}
+
+}  // namespace
