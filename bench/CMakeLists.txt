@@ -4,5 +4,11 @@ foreach(src ${_benches})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_include_directories(${name} PRIVATE ${HELMCAL_INCLUDE_DIRS})
-  target_link_libraries(${name} PRIVATE helmcal_sequencer helmcal_sim benchmark::benchmark)
+  # The calibration core is pure maths: its bench links only that, so it builds (fast) even
+  # while the hardware and sequencer libraries are being changed.
+  if(name STREQUAL "calibration_bench")
+    target_link_libraries(${name} PRIVATE helmcal_calibration benchmark::benchmark)
+  else()
+    target_link_libraries(${name} PRIVATE helmcal_sequencer helmcal_sim benchmark::benchmark)
+  endif()
 endforeach()
