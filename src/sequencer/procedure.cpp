@@ -64,6 +64,7 @@ StepBody parse_sweep(YamlFields& f, const YAML::Node& where) {
     s.distribution = *v == "equal_area" ? PointDistribution::equal_area : PointDistribution::uniform_random;
   }
   if (auto v = f.integer("seed", 0)) s.seed = static_cast<std::uint64_t>(*v);
+  if (auto v = f.choice("order", {"nearest_neighbour", "index"})) s.nearest_neighbour_order = *v == "nearest_neighbour";
   // `flip` is optional and redundant with the orientation; when given it must agree, so a typo in
   // either cannot silently sweep the wrong currents.
   if (auto flips = f.text_list("flip")) {
@@ -149,7 +150,7 @@ Step parse_step(const std::string& file, const YAML::Node& item) {
     step.body = parse_prompt(f, where);
   } else if (kind == "sweep") {
     auto f = fields({"orientation", "flip", "points", "field_ut", "samples", "settle_s", "sample_timeout_s",
-                     "distribution", "seed"});
+                     "distribution", "seed", "order"});
     step.body = parse_sweep(f, where);
   } else if (kind == "self_test") {
     auto f = fields({"required"});

@@ -59,6 +59,7 @@ struct SweepStep {
   PointDistribution distribution = PointDistribution::equal_area;
   std::uint64_t seed = 1;             // for uniform_random
   Millis sample_timeout{2000};
+  bool nearest_neighbour_order = true;  // order: nearest_neighbour (default) or index
 };
 
 struct SelfTestStep {

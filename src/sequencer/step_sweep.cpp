@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
 #include "sequencer/engine.hpp"
+#include "sequencer/sweep_order.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
@@ -31,7 +32,13 @@ void Engine::step_sweep(int index, const SweepStep& s) {
              s.settle.count(), done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
 
   const double max_a = lab_.supply->limits().max_current_a;
-  for (long p = 0; p < s.points; ++p) {
+  std::vector<long> order;
+  if (s.nearest_neighbour_order) {
+    order = nearest_neighbour_order(directions);
+  } else {
+    for (long p = 0; p < s.points; ++p) order.push_back(p);
+  }
+  for (const long p : order) {
     if (done.count(p)) continue;
     safe_point("in sweep " + name + " before point " + std::to_string(p));
     const Vec3 target_sensor = s.field_ut * directions[static_cast<std::size_t>(p)];

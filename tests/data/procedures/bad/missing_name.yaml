@@ -1,0 +1,2 @@
+metadata: {satellite: skCUBE}
+steps: [check]

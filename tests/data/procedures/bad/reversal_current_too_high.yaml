@@ -1,0 +1,3 @@
+metadata: {name: bad}
+steps:
+  - earth_field: {current_a: 5}

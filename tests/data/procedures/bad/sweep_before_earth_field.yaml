@@ -1,0 +1,4 @@
+metadata: {name: bad}
+steps:
+  - sweep: {points: 20}
+  - earth_field
