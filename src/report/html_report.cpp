@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 #include "calibration/constants.hpp"
@@ -112,7 +113,7 @@ Verdict make_verdict(const RunView& v) {
   }
   if (v.earth_field && v.earth_field->contains("checks") && (*v.earth_field)["checks"].is_array()) {
     for (const auto& check : (*v.earth_field)["checks"]) {
-      if (check.value("passed", true)) continue;
+      if (!check.is_object() || check.value("passed", true)) continue;
       if (out.css == "ok") {
         out.css = "warn";
         out.title = "ACCEPTED fit, but a field check failed";
@@ -299,8 +300,10 @@ std::string metadata_html(const RunView& v) {
   h << "<table class=\"kv\"><tr><th>run folder</th><td>" << esc(v.run_dir) << "</td></tr>";
   if (v.run) {
     const json& r = *v.run;
-    for (const char* key : {"procedure", "config", "started", "ended", "outcome", "reason"}) {
-      if (r.contains(key)) h << "<tr><th>" << key << "</th><td>" << esc(text_of(r[key])) << "</td></tr>";
+    // procedure and config are {name, path, hash} objects in the sequencer's run.json.
+    for (const char* key : {"procedure", "config", "started", "ended", "outcome", "reason",
+                            "simulated", "resumed"}) {
+      if (r.contains(key)) h << "<tr><th>" << key << "</th><td>" << render_json(r[key]) << "</td></tr>";
     }
     for (const char* key : {"software_version", "version", "software"}) {
       if (r.contains(key)) h << "<tr><th>software</th><td>" << render_json(r[key]) << "</td></tr>";
@@ -364,7 +367,9 @@ RenderedReport render_report(const RunView& v) {
   h << "<h1>Magnetometer calibration" << (name.empty() ? "" : ": " + esc(name)) << "</h1>"
     << "<div class=\"sub\">" << esc(satellite.empty() ? "" : satellite + " · ")
     << esc(sensor.empty() ? "" : sensor + " · ") << esc(string_at(v.run, "started"))
-    << (v.run ? " · run " + esc(string_at(v.run, "outcome")) : "") << " · " << esc(v.run_dir) << "</div>\n";
+    << (v.run ? " · run " + esc(string_at(v.run, "outcome")) : "")
+    << (v.run && v.run->is_object() && v.run->value("simulated", false) ? " · <strong>SIMULATED LAB (dry run)</strong>" : "")
+    << " · " << esc(v.run_dir) << "</div>\n";
   h << verdict_html(v);
 
   if (v.calibration) {
@@ -414,13 +419,24 @@ RenderedReport render_report(const RunView& v) {
     h << "<p class=\"notes\">No calibration: no figures.</p>";
   }
 
-  if (v.earth_field) h << "<h2>Earth field and coil matrix</h2>" << earth_field_html(*v.earth_field);
-  if (v.combine) h << "<h2>Combining the orientations</h2>" << render_json(*v.combine);
-  if (v.self_test) h << "<h2>Sensor self-test</h2>" << render_json(*v.self_test);
-  h << "<h2>Run</h2>" << metadata_html(v);
-  if (!v.notes.empty()) {
+  // Files written by other parts may change shape: a section that cannot be read becomes a
+  // note, never a failed report.
+  std::vector<std::string> notes = v.notes;
+  auto section = [&](const char* title, const char* file, const std::function<std::string()>& body) {
+    try {
+      const std::string text = body();
+      h << "<h2>" << title << "</h2>" << text;
+    } catch (const nlohmann::json::exception& e) {
+      notes.push_back(std::string(file) + " has an unexpected shape (" + e.what() + ")");
+    }
+  };
+  if (v.earth_field) section("Earth field and coil matrix", "earth_field.json", [&] { return earth_field_html(*v.earth_field); });
+  if (v.combine) section("Combining the orientations", "combine.json", [&] { return render_json(*v.combine); });
+  if (v.self_test) section("Sensor self-test", "self_test.json", [&] { return render_json(*v.self_test); });
+  section("Run", "run.json", [&] { return metadata_html(v); });
+  if (!notes.empty()) {
     h << "<h2>Missing or unreadable</h2><ul class=\"notes\">";
-    for (const auto& n : v.notes) h << "<li>" << esc(n) << "</li>";
+    for (const auto& n : notes) h << "<li>" << esc(n) << "</li>";
     h << "</ul>";
   }
   h << "</body></html>\n";

@@ -15,11 +15,12 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kRunJson = R"({
-  "procedure": "procedures/paper.yaml", "config": "config/simulated.yaml",
+  "procedure": {"name": "skcube-fm", "path": "procedures/paper.yaml", "hash": "ab12"},
+  "config": {"path": "config/simulated.yaml", "hash": "cd34"}, "simulated": true,
   "metadata": {"name": "skcube-fm", "satellite": "skCUBE", "sensor": "HMC5883L", "operator": "T. K."},
   "instruments": {"supply": "simulated Modbus TCP 127.0.0.1", "sensor": "/dev/pts/7"},
   "started": "2026-12-12T15:00:00Z", "ended": "2026-12-12T15:20:00Z",
-  "outcome": "done", "reason": "", "software_version": "0.1.0"
+  "outcome": "done", "reason": "", "software": {"name": "helmcal", "version": "0.1.0"}
 })";
 
 const char* kEarthFieldJson = R"({
@@ -67,7 +68,7 @@ TEST(RunReport, WritesHtmlFiguresAndHeaderForACompleteRun) {
   EXPECT_LT(verdict, html.find("<h2>"));
   for (const char* text : {"skCUBE", "HMC5883L", "procedures/paper.yaml", "Table I", "O<sub>yx</sub>",
                            "peak-to-peak (µT)", "Coil matrix K, measured (µT/A)", "20.100",
-                           "71.9°", "<svg", "T. K."}) {
+                           "71.9°", "<svg", "T. K.", "SIMULATED LAB", "cd34"}) {
     EXPECT_NE(html.find(text), std::string::npos) << text;
   }
   // Self-contained: no scripts, nothing fetched from elsewhere.
@@ -108,6 +109,17 @@ TEST(RunReport, FailedPartialRunSaysWhatIsMissing) {
   EXPECT_NE(html.find("dataset.csv is missing"), std::string::npos);
   EXPECT_NE(html.find("earth_field.json is not valid JSON"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir.path() / "calibration.h"));
+}
+
+TEST(RunReport, UnexpectedShapesBecomeNotesNotFailures) {
+  test::TempDir dir("run-report-shapes");
+  test::write_text(dir.path() / "run.json", R"([1, 2, 3])");
+  test::write_text(dir.path() / "earth_field.json",
+                   R"({"checks": ["not an object"], "verification": [7]})");
+  write_run_report(dir.path().string());
+  const std::string html = test::read_text(dir.path() / "report.html");
+  EXPECT_NE(html.find("earth_field.json has an unexpected shape"), std::string::npos);
+  EXPECT_NE(html.find("NO CALIBRATION"), std::string::npos);
 }
 
 TEST(RunReport, CalibrateOutputFolderWithoutDatasetStillReports) {
