@@ -130,8 +130,9 @@ TEST(Engine, ThreeOrientationOffsetsKeepAThirdOfTheResidualJointFitRemovesIt) {
 
 TEST(Engine, AbortMidSweepLeavesCoilsAtZeroWithOutputsOff) {
   Bench b("abort");
-  const RunSummary s = b.run(false, [&](int, long point) {
-    if (point == 5) b.irq.request_abort();
+  int seen = 0;
+  const RunSummary s = b.run(false, [&](int, long) {
+    if (++seen == 6) b.irq.request_abort();
   });
   EXPECT_EQ(s.outcome, RunState::aborted);
   EXPECT_FALSE(b.world.outputs_on);
@@ -179,8 +180,9 @@ TEST(Engine, PauseThenAbortAnswerAborts) {
 TEST(Engine, ResumeCompletesEveryPointExactlyOnce) {
   Bench b("resume");
   // Abort in the middle of the second sweep.
-  const RunSummary first = b.run(false, [&](int step, long point) {
-    if (step == 6 && point == 7) b.irq.request_abort();
+  int seen_in_second_sweep = 0;
+  const RunSummary first = b.run(false, [&](int step, long) {
+    if (step == 6 && ++seen_in_second_sweep == 8) b.irq.request_abort();
   });
   ASSERT_EQ(first.outcome, RunState::aborted);
   // A crash between the CSV flush and the journal line leaves rows the journal never confirmed.
@@ -213,9 +215,7 @@ TEST(Engine, ResumeCompletesEveryPointExactlyOnce) {
 
 TEST(Engine, ResumeRefusesAChangedProcedureOrConfig) {
   Bench b("refuse");
-  b.run(false, [&](int, long point) {
-    if (point == 1) b.irq.request_abort();
-  });
+  b.run(false, [&](int, long) { b.irq.request_abort(); });
   Procedure changed = parse_procedure(std::string(kQuick) + "\n# edited\n", "engine-test.yaml");
   EXPECT_THROW(check_resumable(b.dir, changed, "lab: fake"), InputError);
   EXPECT_THROW(check_resumable(b.dir, b.procedure, "lab: other"), InputError);
