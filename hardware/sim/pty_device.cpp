@@ -237,6 +237,9 @@ void PtyDevice::stop() {
   d.tick_timer.cancel(ignored);
   d.retry_timer.cancel(ignored);
   d.close_pty();
+  // Let the cancelled handlers run out now, so a later start() does not find them queued.
+  d.io.restart();
+  d.io.poll();
 }
 
 bool PtyDevice::running() const {
