@@ -308,6 +308,7 @@ ModbusFaults SimulatedLab::modbus_faults() const {
   return impl_->current_modbus_faults;
 }
 void SimulatedLab::close_modbus_connections() { impl_->modbus->close_connections(); }
+ModbusServer::Stats SimulatedLab::modbus_stats() const { return impl_->modbus->stats(); }
 void SimulatedLab::set_sensor_faults(const SerialFaults& faults) { impl_->sensor->set_faults(faults); }
 void SimulatedLab::set_reference_faults(const SerialFaults& faults) { impl_->reference->set_faults(faults); }
 SerialFaults SimulatedLab::sensor_faults() const { return impl_->sensor->faults(); }

@@ -50,6 +50,7 @@ class SimulatedLab {
   void set_modbus_faults(const ModbusFaults& faults);
   ModbusFaults modbus_faults() const;
   void close_modbus_connections();
+  ModbusServer::Stats modbus_stats() const;  // requests, dropped, late, exceptions, connections
   void set_sensor_faults(const SerialFaults& faults);
   void set_reference_faults(const SerialFaults& faults);
   SerialFaults sensor_faults() const;

@@ -75,8 +75,14 @@ class CliBringup : public ::testing::Test {
     sim_pid = spawn({"simulate", "--write-config", (dir / "lab.yaml").string(), "--endpoints",
                      (dir / "endpoints.json").string()},
                     dir / "simulate.out");
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (!fs::exists(dir / "endpoints.json") && std::chrono::steady_clock::now() < deadline) {
+    // Both files: they are written one after the other. A generous bound, for a loaded machine.
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while (!(fs::exists(dir / "endpoints.json") && fs::exists(dir / "lab.yaml")) &&
+           std::chrono::steady_clock::now() < deadline) {
+      if (::waitpid(sim_pid, nullptr, WNOHANG) == sim_pid) {  // it died: SetUp reports its output
+        sim_pid = -1;
+        break;
+      }
       std::this_thread::sleep_for(20ms);
     }
   }
