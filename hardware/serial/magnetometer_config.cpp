@@ -190,6 +190,13 @@ ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string
   f.read("tag", c.tag, "a text (empty for none)");
   f.read("field_count", c.field_count, "a whole number (0 for any)");
   if (c.field_count < 0) f.fail("field_count", "must be 0 (any) or the exact number of fields");
+  for (const int index : c.fields) {
+    if (c.format == "fields" && c.field_count > 0 && index >= c.field_count) {
+      f.fail(f.has("fields") ? "fields" : "field_count",
+             "names field " + std::to_string(index) + " of lines with only " + std::to_string(c.field_count) +
+                 " fields (0-based): fix reference.fields or reference.field_count");
+    }
+  }
   f.read("regex", c.regex, "a regular expression");
   if (c.format == "regex") {
     if (c.regex.empty()) f.fail("regex", "is needed with format: regex (three capture groups)");

@@ -120,6 +120,7 @@ TEST(ReferenceConfig, BadValuesNameFileLineAndKey) {
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nformat: regex\nregex: '(a'").find("not a valid regular expression"),
             std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nfields: [1, 2]").find("reference.fields"), std::string::npos);
+  EXPECT_NE(bad("serial: /dev/ttyUSB1\nfields: [1, 2, 4]").find("reference.fields names field 4"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nquery_period_ms: 0").find("reference.query_period_ms"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nseperator: ';'").find("unknown key reference.seperator"), std::string::npos);
 }
