@@ -27,7 +27,7 @@ std::string text_of(const json& j) {
   if (j.is_string()) return j.get<std::string>();
   if (j.is_boolean()) return j.get<bool>() ? "yes" : "no";
   if (j.is_number_integer()) return std::to_string(j.get<long long>());
-  if (j.is_number()) return format_number(j.get<double>(), 6);
+  if (j.is_number()) return format_number(j.get<double>(), 5);
   if (j.is_null()) return "";
   return j.dump();
 }
@@ -295,6 +295,31 @@ std::string earth_field_html(const json& e) {
   return h.str();
 }
 
+// combine.json: one row per method with the figures that tell them apart, the rest as key/value.
+std::string combine_html(const json& c) {
+  if (!c.is_object() || !c.contains("methods") || !c["methods"].is_array()) return render_json(c);
+  std::ostringstream h;
+  h << "<table class=\"grid\"><caption>Methods compared (the dataset uses "
+    << esc(string_at(c, "used_for_dataset")) << ")</caption><tr><th>method</th><th>std after (µT)</th>"
+    << "<th>p-p after (µT)</th><th>residual field (µT)</th><th>orientations</th><th>samples</th></tr>";
+  for (const auto& m : c["methods"]) {
+    if (!m.is_object()) continue;
+    auto fixed = [&m](const char* key) {
+      return m.contains(key) && m[key].is_number() ? format_fixed(m[key].get<double>(), 3) : std::string();
+    };
+    h << "<tr><td>" << esc(string_at(m, "method")) << "</td><td>" << fixed("after_std_ut") << "</td><td>"
+      << fixed("after_pp_ut") << "</td><td>" << (m.contains("residual_field_ut") ? vector_text(m["residual_field_ut"], 3) : "")
+      << "</td><td>" << (m.contains("orientations") ? render_json(m["orientations"]) : "") << "</td><td>"
+      << esc(string_at(m, "samples")) << "</td></tr>";
+  }
+  h << "</table><table class=\"kv\">";
+  for (const auto& [k, v] : c.items()) {
+    if (k != "methods") h << "<tr><th>" << esc(k) << "</th><td>" << render_json(v) << "</td></tr>";
+  }
+  h << "</table>";
+  return h.str();
+}
+
 std::string metadata_html(const RunView& v) {
   std::ostringstream h;
   h << "<table class=\"kv\"><tr><th>run folder</th><td>" << esc(v.run_dir) << "</td></tr>";
@@ -346,6 +371,8 @@ caption{text-align:left;font-weight:bold;padding:2px 0 4px}
 .row{display:flex;flex-wrap:wrap;gap:8px;align-items:flex-start}
 figure{margin:6px 0 14px}
 figcaption{color:#444;font-size:13px;max-width:760px}
+.wide{overflow-x:auto;max-width:100%}
+.wide th{white-space:nowrap}
 .notes{background:#fffbe6;border:1px solid #e0c060;padding:6px 12px}
 )";
 
@@ -425,13 +452,14 @@ RenderedReport render_report(const RunView& v) {
   auto section = [&](const char* title, const char* file, const std::function<std::string()>& body) {
     try {
       const std::string text = body();
-      h << "<h2>" << title << "</h2>" << text;
+      // Wide tables (combine.json has many columns) scroll inside their box, not the page.
+      h << "<h2>" << title << "</h2><div class=\"wide\">" << text << "</div>";
     } catch (const nlohmann::json::exception& e) {
       notes.push_back(std::string(file) + " has an unexpected shape (" + e.what() + ")");
     }
   };
   if (v.earth_field) section("Earth field and coil matrix", "earth_field.json", [&] { return earth_field_html(*v.earth_field); });
-  if (v.combine) section("Combining the orientations", "combine.json", [&] { return render_json(*v.combine); });
+  if (v.combine) section("Combining the orientations", "combine.json", [&] { return combine_html(*v.combine); });
   if (v.self_test) section("Sensor self-test", "self_test.json", [&] { return render_json(*v.self_test); });
   section("Run", "run.json", [&] { return metadata_html(v); });
   if (!notes.empty()) {
