@@ -7,6 +7,7 @@
 #include <fstream>
 #include <mutex>
 
+#include <arpa/inet.h>
 #include <unistd.h>
 
 #include "common/error.hpp"
@@ -48,6 +49,13 @@ Settings parse_settings(const hardware::LabConfig& config) {
   cy::check_keys(node, {"bind", "modbus_port", "control_port", "world", "supply", "sensor", "reference", "faults"},
                  file, p);
   cy::read(node, "bind", s.bind, file, p);
+  {
+    in6_addr scratch{};
+    if (::inet_pton(AF_INET, s.bind.c_str(), &scratch) != 1 && ::inet_pton(AF_INET6, s.bind.c_str(), &scratch) != 1) {
+      throw yaml_error(file, node["bind"] ? node["bind"] : node,
+                       "simulation.bind (or --bind) must be an IP address such as 127.0.0.1 (got '" + s.bind + "')");
+    }
+  }
   cy::read(node, "modbus_port", s.modbus_port, file, p);
   cy::read(node, "control_port", s.control_port, file, p);
   for (const char* key : {"modbus_port", "control_port"}) {

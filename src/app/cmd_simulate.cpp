@@ -1,5 +1,7 @@
 // `helmcal simulate`: serve the simulated lab until SIGINT/SIGTERM, so that another process can
 // drive it exactly as a real lab (docs/simulation.md).
+#include <arpa/inet.h>
+
 #include <iostream>
 #include <optional>
 #include <string>
@@ -52,6 +54,11 @@ int run_simulate(const SimulateOptions& o) {
   if (!o.write_config_path.empty()) {
     std::cout << "  lab config written to " << o.write_config_path << " (use it as --config)\n";
   }
+  const std::string bind = config.simulation["bind"] ? config.simulation["bind"].as<std::string>() : "127.0.0.1";
+  if (bind != "127.0.0.1" && bind != "::1") {
+    std::cout << "  WARNING: listening on " << bind << ", not loopback only: anyone who reaches this machine can "
+              << "drive the simulated coils and the control\n";
+  }
   std::cout << "running; Ctrl-C or SIGTERM stops it" << std::endl;
 
   stop.wait(std::nullopt, false);
@@ -75,7 +82,15 @@ void add_simulate_command(CLI::App& app, Runner& runner) {
   cmd->add_option("--write-config", options->write_config_path,
                   "Write a lab config pointing at the running simulator to FILE, for another process's --config");
   cmd->add_option("--bind", options->bind,
-                  "Address to listen on (default 127.0.0.1, loopback only; 0.0.0.0 exposes the lab to the network)");
+                  "Address to listen on (default 127.0.0.1, loopback only; 0.0.0.0 exposes the lab to the network)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            in6_addr scratch{};
+            if (::inet_pton(AF_INET, text.c_str(), &scratch) == 1 || ::inet_pton(AF_INET6, text.c_str(), &scratch) == 1)
+              return {};
+            return "must be an IP address such as 127.0.0.1 (got '" + text + "')";
+          },
+          "IP"));
   cmd->add_option("--modbus-port", options->modbus_port, "TCP port of the Modbus supply (default: a free port)")
       ->check(CLI::Range(0, 65535));
   cmd->add_option("--control-port", options->control_port,
