@@ -1,0 +1,68 @@
+#pragma once
+// Runs procedures against the real simulated lab in this process: real drivers over loopback
+// Modbus TCP and pseudo-terminals (tests/integration/sim-fast.yaml: fast streams, same physics).
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <unistd.h>
+
+#include "hardware/lab.hpp"
+#include "hardware/lab_config.hpp"
+#include "hardware/sim/simulated_lab.hpp"
+#include "sequencer/engine.hpp"
+
+namespace helmcal::test {
+
+struct QuietOperator : sequencer::OperatorIo {
+  bool confirm(const std::string&) override { return true; }
+  bool ask_resume(const std::string&) override { return false; }
+  void tell(const std::string&) override {}
+};
+
+inline std::string fresh_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-it-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+class SimCampaign {
+ public:
+  SimCampaign()
+      : config_path_(std::string(HELMCAL_SOURCE_DIR) + "/tests/integration/sim-fast.yaml"),
+        config_(hardware::load_lab_config(config_path_)),
+        sim_(config_) {
+    sim_.start();
+  }
+  sim::SimulatedLab& sim() { return sim_; }
+  const hardware::LabConfig& config() const { return config_; }
+
+  sequencer::RunSummary run(const sequencer::Procedure& p, const std::string& dir, bool resume,
+                            sequencer::Interrupts& irq, std::function<void(int, long)> hook = {}) {
+    hardware::Lab lab = hardware::make_lab(sim_.lab_config());
+    sequencer::EngineLab el{lab.supply.get(), lab.sensor.get(), lab.reference.get(), lab.fixture.get(),
+                            config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
+    sequencer::EngineOptions o;
+    o.run_dir = dir;
+    o.resume = resume;
+    o.config_text = "sim-fast";
+    o.config_path = config_path_;
+    o.operator_io = &op_;
+    o.interrupts = &irq;
+    o.console_log = false;
+    o.after_point = std::move(hook);
+    sequencer::Engine engine(p, el, o);
+    sequencer::RunSummary s = engine.run();
+    lab.sensor->close();
+    if (lab.reference) lab.reference->close();
+    return s;
+  }
+
+ private:
+  std::string config_path_;
+  hardware::LabConfig config_;
+  sim::SimulatedLab sim_;
+  QuietOperator op_;
+};
+
+}  // namespace helmcal::test
