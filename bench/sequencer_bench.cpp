@@ -1,0 +1,61 @@
+// The sequencer's own cost per point: a sweep against the simulated lab (real Modbus TCP and
+// ptys) with zero settle and one sample per point at 500 Hz; per-point time minus the sampling
+// time is what the engine adds (Modbus round trips, ramp wait, CSV + journal fsync, parsing).
+// Run: build/bench/sequencer_bench --benchmark_min_time=1x   (see docs/procedures.md)
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+
+#include "hardware/lab.hpp"
+#include "hardware/sim/simulated_lab.hpp"
+#include "sequencer/engine.hpp"
+
+namespace {
+
+struct Quiet : helmcal::sequencer::OperatorIo {
+  bool confirm(const std::string&) override { return true; }
+  bool ask_resume(const std::string&) override { return false; }
+  void tell(const std::string&) override {}
+};
+
+void BM_SweepPoint(benchmark::State& state) {
+  using namespace helmcal;
+  const long points = state.range(0);
+  const std::string config_path = (std::filesystem::path(__FILE__).parent_path().parent_path() / "tests/integration/sim-fast.yaml").string();
+  const hardware::LabConfig config = hardware::load_lab_config(config_path);
+  sim::SimulatedLab lab(config);
+  lab.start();
+  const std::string text = "metadata: {name: bench}\nsteps:\n"
+                           "  - earth_field: {samples: 1, settle_s: 0, max_error_ut: 5}\n"
+                           "  - sweep: {points: " + std::to_string(points) + ", samples: 1, settle_s: 0}\n";
+  const sequencer::Procedure procedure = sequencer::parse_procedure(text, "bench.yaml");
+  Quiet op;
+  long measured = 0;
+  for (auto _ : state) {
+    const auto dir = std::filesystem::temp_directory_path() / "helmcal-bench-run";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    hardware::Lab hw = hardware::make_lab(lab.lab_config());
+    sequencer::Interrupts irq;
+    sequencer::EngineOptions o;
+    o.run_dir = dir.string();
+    o.operator_io = &op;
+    o.interrupts = &irq;
+    o.console_log = false;
+    sequencer::Engine engine(procedure, {hw.supply.get(), hw.sensor.get(), hw.reference.get(), hw.fixture.get(),
+                                         config.coils.matrix_ut_per_a, config.coils.earth_field_max_ut},
+                             o);
+    const auto summary = engine.run();
+    measured += summary.points_measured;
+    hw.sensor->close();
+    hw.reference->close();
+  }
+  state.counters["points"] = static_cast<double>(measured);
+  state.counters["sensor_rate_hz"] = 500;
+}
+BENCHMARK(BM_SweepPoint)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
