@@ -156,15 +156,16 @@ TEST(Engine, PauseTurnsOutputsOffAndResumesWithoutLosingAPoint) {
   Bench b("pause");
   bool outputs_during_pause = true;
   b.op.resume_answer = true;
-  const RunSummary s = b.run(false, [&](int, long point) {
-    if (point == 3 && b.op.pauses == 0) b.irq.request_pause();
-    if (point == 4) outputs_during_pause = false;
+  b.op.on_pause = [&] { outputs_during_pause = b.world.outputs_on || !b.world.current_a.isZero(); };
+  int seen = 0;
+  const RunSummary s = b.run(false, [&](int, long) {
+    if (++seen == 4) b.irq.request_pause();
   });
   ASSERT_EQ(s.outcome, RunState::done) << s.reason;
   EXPECT_EQ(b.op.pauses, 1);
   EXPECT_GE(b.supply.activations, 2);  // re-activated after the pause
   for (const auto& [o, pts] : b.points_on_disk()) EXPECT_EQ(pts.size(), 20u) << o;
-  (void)outputs_during_pause;
+  EXPECT_FALSE(outputs_during_pause) << "the coils must be at zero with outputs off while paused";
 }
 
 TEST(Engine, PauseThenAbortAnswerAborts) {

@@ -2,6 +2,7 @@
 // A tiny in-test lab: one world (E, K, fixture orientation) behind a fake supply, a fake
 // HMC5883L (Table I distortion, optional noise) and a fake reference with an offset. No threads,
 // no sleeps: the engine's logic is tested here, the real protocols in tests/integration.
+#include <functional>
 #include <random>
 #include <string>
 
@@ -130,8 +131,10 @@ class ScriptedOperator : public sequencer::OperatorIo {
   }
   bool ask_resume(const std::string&) override {
     ++pauses;
+    if (on_pause) on_pause();
     return resume_answer;
   }
+  std::function<void()> on_pause;
   void tell(const std::string& line) override { told.push_back(line); }
   bool confirm_answer = true;
   bool resume_answer = true;
