@@ -6,7 +6,7 @@
 #include "calibration/calibrate.hpp"
 #include "calibration/joint_fit.hpp"
 #include "common/error.hpp"
-#include "sequencer/calibration_output.hpp"
+#include "report/calibration_json.hpp"
 #include "sequencer/dataset_file.hpp"
 #include "sequencer/durable_file.hpp"
 #include "sequencer/engine.hpp"
@@ -170,7 +170,7 @@ void Engine::step_calibrate(int index, const CalibrateStep& s) {
     write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
   }
   const calibration::CalibrationReport rep = calibration::calibrate(to_samples(dataset_), to_options(s, field_ut));
-  write_calibration_output((fs::path(options_.run_dir) / "calibration.json").string(), rep);
+  report::write_calibration_json((fs::path(options_.run_dir) / "calibration.json").string(), rep);
   summary_.calibration = rep;
   log_->info("calibrate ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "
              "{:.3f} uT; verdict {}",
