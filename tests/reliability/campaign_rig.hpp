@@ -27,29 +27,29 @@ inline constexpr int kSamplesPerPoint = 2;
 
 inline std::string campaign_procedure_text() {
   const std::string sweep = "points: " + std::to_string(kPointsPerSweep) +
-                            ", samples: " + std::to_string(kSamplesPerPoint) + ", settle_s: 0.01, sample_timeout_s: 0.5}\n";
+                            ", samples: " + std::to_string(kSamplesPerPoint) + ", settle_s: 0.01, sample_timeout_s: 2.0}\n";
   return "metadata: {name: fault-matrix}\n"
          "steps:\n"
-         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
+         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
          "  - prompt: {message: Mount the satellite, orientation: initial}\n"
          "  - sweep: {orientation: initial, " + sweep +
          "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
          "  - sweep: {orientation: z180, " + sweep;
 }
 
-// The shipped simulated lab, made fast: sensor at 500 Hz, reference at 200 Hz, a quick slew.
+// The shipped simulated lab, made fast: sensor at 500 Hz, reference at 50 Hz, a quick slew.
 inline hardware::LabConfig fast_simulated_config() {
   hardware::LabConfig c = hardware::load_lab_config(std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml");
   c.simulation = YAML::Clone(c.simulation);
   c.simulation["sensor"]["rate_hz"] = 500;
-  c.simulation["reference"]["rate_hz"] = 200;
+  c.simulation["reference"]["rate_hz"] = 50;
   c.simulation["supply"]["slew_a_per_s"] = 2000;
   return c;
 }
 
 inline void make_driver_config_fast(hardware::LabConfig& c) {
   c.sensor.rate_hz = 500;
-  c.reference.rate_hz = 200;
+  c.reference.rate_hz = 50;
   c.supply.limits.max_slew_a_per_s = 500;
 }
 

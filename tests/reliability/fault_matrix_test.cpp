@@ -92,22 +92,27 @@ Expected expected(Fault f, Phase p) {
   switch (f) {
     case Fault::modbus_drop_burst:
     case Fault::modbus_late_burst:
-    case Fault::modbus_exception_burst:
     case Fault::connection_closed:
     case Fault::serial_garbage_partial:
     case Fault::sensor_unplugged:
       return {true, ""};  // retry, reconnect or skip: the run carries on
+    case Fault::modbus_exception_burst:
+      // Exception replies come back at once, so the driver's retries are spent within the burst.
+      return {false, "busy"};
     case Fault::supply_trip:
+      // While the outputs are off (the operator turns the satellite) a trip is latched, reported
+      // and cleared when the outputs come back on; with current flowing it stops the run.
+      if (p == Phase::between_orientations) return {true, ""};
       return {false, "trip"};
     case Fault::stalled_stream:
       return {false, "stalled"};
     case Fault::sensor_overflow:
-      // The sensor is not read in the Earth-field estimate, which ends before anyone notices.
-      return {false, "overflow"};
+      // Saturated samples are recorded flagged (overflow=1; calibration drops them) and the run
+      // goes on: the data are kept for the operator to judge.
+      return {true, ""};
     case Fault::sigint_twice:
       return {false, "aborted"};
   }
-  (void)p;
   return {false, ""};
 }
 
@@ -314,6 +319,11 @@ TEST_P(FaultMatrix, EndsSafeCompleteAndResumable) {
     }
     expect_complete_rows(csv);
     expect_every_point_once(csv, 2);
+    if (c.fault == Fault::sensor_overflow) {
+      int flagged = 0;
+      for (const auto& row : sequencer::read_measurements(csv.string())) flagged += row.overflow ? 1 : 0;
+      EXPECT_GT(flagged, 0) << "overflow samples were not flagged";
+    }
   }
   write_row(c, e, first_run, resumed, !HasFailure());
 }

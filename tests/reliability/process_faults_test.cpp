@@ -33,7 +33,7 @@ void write_fast_sim_config(const fs::path& path) {
   doc["supply"]["limits"]["max_slew_a_per_s"] = 500;
   doc["sensor"]["rate_hz"] = 500;
   doc["simulation"]["sensor"]["rate_hz"] = 500;
-  doc["simulation"]["reference"]["rate_hz"] = 200;
+  doc["simulation"]["reference"]["rate_hz"] = 50;
   doc["simulation"]["supply"]["slew_a_per_s"] = 2000;
   YAML::Emitter out;
   out << doc;
@@ -45,7 +45,7 @@ std::string procedure_text(int points) {
                             ", settle_s: 0.02, sample_timeout_s: 0.5}\n";
   return "metadata: {name: process-faults}\n"
          "steps:\n"
-         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
+         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
          "  - prompt: {message: Mount the satellite, orientation: initial}\n"
          "  - sweep: {orientation: initial, " + sweep +
          "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
@@ -125,7 +125,7 @@ class ProcessFaults : public ::testing::Test {
     ASSERT_NO_THROW(rows = sequencer::read_measurements((run_dir / "measurements.csv").string()));
     std::map<std::pair<std::string, long>, std::set<int>> seen;
     for (const auto& r : rows)
-      EXPECT_TRUE(seen[{r.orientation, r.point}].insert(r.sample).second) << r.orientation << " " << r.point;
+      EXPECT_TRUE((seen[{r.orientation, r.point}].insert(r.sample).second)) << r.orientation << " " << r.point;
     EXPECT_EQ(seen.size(), static_cast<std::size_t>(2 * kPoints));
     EXPECT_EQ(rows.size(), static_cast<std::size_t>(2 * kPoints * kSamplesPerPoint));
   }

@@ -85,6 +85,7 @@ sequencer::LabLimits limits_of(const hardware::LabConfig& c) {
 const std::string kOverLimit =
     "metadata: {name: over-limit}\n"
     "steps:\n"
+    "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
     "  - sweep: {orientation: initial, points: 4, field_ut: 150, samples: 1, settle_s: 0}\n";
 
 TEST(Security, ValidationRefusesAProcedureBeyondTheCurrentLimit) {
@@ -95,7 +96,8 @@ TEST(Security, ValidationRefusesAProcedureBeyondTheCurrentLimit) {
     FAIL() << "a 150 uT sweep passed the physics check with a 3 A limit";
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("over-limit.yaml:3:"), std::string::npos) << what;
+    EXPECT_NE(what.find("over-limit.yaml:4:"), std::string::npos) << what;
+    EXPECT_NE(what.find("3 A"), std::string::npos) << what;
   }
   // The shipped procedures all pass against the shipped simulated lab (so the check is not a
   // blanket refusal).
@@ -122,6 +124,8 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
   driven.supply.limits.max_current_a = limit_a;
   hardware::Lab drivers = hardware::make_lab(driven);
 
+  const sequencer::Procedure p = sequencer::parse_procedure(kOverLimit, "over-limit.yaml");  // no check_physics
+
   // Watch the simulated device itself: the largest setpoint it was ever given.
   std::atomic<bool> stop{false};
   std::atomic<double> max_seen_a{0.0};
@@ -133,7 +137,6 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
     }
   });
 
-  const sequencer::Procedure p = sequencer::parse_procedure(kOverLimit, "over-limit.yaml");  // no check_physics
   reliability::TempDir run_dir("bypass");
   QuietOperator op;
   sequencer::Interrupts irq;

@@ -1,4 +1,4 @@
-# Bad lab config (an output rate the chip does not have): helmcal must refuse it with exit 2 before touching hardware.
+# Bad lab config (an output rate beyond the chip and the simulator): helmcal must refuse it with exit 2 before touching hardware.
 name: simulated lab
 
 # Nominal coil constants, as a lab would know them from its coil data sheet. The simulated
@@ -25,7 +25,7 @@ supply:
 sensor:
   serial: {path: simulated}    # placeholder: the simulator's pseudo-terminal
   gain_lsb_per_gauss: 1090
-  rate_hz: 80
+  rate_hz: 5000
   averaging: 1
   open_timeout_ms: 1000
 
