@@ -80,6 +80,10 @@ class ProcessFaults : public ::testing::Test {
     control = std::make_unique<hardware::SimControlClient>(endpoints.at("control").get<std::string>());
   }
   void TearDown() override {
+    if (!row.empty()) {
+      std::filesystem::create_directories("fault_matrix");
+      std::ofstream("fault_matrix/" + row_file + ".md") << row << (HasFailure() ? "FAIL" : "pass") << " |\n";
+    }
     if (simulator) {
       simulator->signal(SIGINT);
       simulator->wait(10s);
@@ -137,9 +141,15 @@ class ProcessFaults : public ::testing::Test {
   std::unique_ptr<hardware::SimControlClient> control;
   hardware::SimSupplyState last_state;
   int runs = 0;
+  std::string row_file;  // this case's row of the fault-matrix table (scripts/fault-matrix.sh)
+  std::string row;
 };
 
 TEST_F(ProcessFaults, SigkillMidPointTheWatchdogTurnsTheOutputsOff) {
+  row_file = "sigkill__mid_point";
+  row = "| sigkill | mid-point (3rd point of the first sweep) | SIGKILL of the `helmcal run` process | "
+        "stopped; the device watchdog (300 ms) turns the outputs off | killed; watchdog bit set, outputs off | "
+        "`helmcal run --resume`, every point once | ";
   auto run = start_run({"--out", run_dir.string()});
   ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
   // Mid-sweep: the outputs are on and current flows; nothing of the run process survives this.
@@ -156,6 +166,10 @@ TEST_F(ProcessFaults, SigkillMidPointTheWatchdogTurnsTheOutputsOff) {
 }
 
 TEST_F(ProcessFaults, SigintMidSweepWithNoOperatorAbortsSafely) {
+  row_file = "sigint__mid_sweep";
+  row = "| sigint_once_no_operator | mid-sweep (3rd point) | SIGINT to `helmcal run`, stdin at end of file | "
+        "stopped safely (pause, no answer, abort) | aborted by the engine, outputs off | "
+        "`helmcal run --resume`, every point once | ";
   auto run = start_run({"--out", run_dir.string()});
   ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
   run->signal(SIGINT);  // pause at the next safe point; stdin is /dev/null: no one answers, abort
