@@ -70,7 +70,7 @@ const char* name(Fault f) {
 const char* description(Fault f) {
   switch (f) {
     case Fault::modbus_drop_burst: return "every Modbus reply dropped for 250 ms";
-    case Fault::modbus_late_burst: return "every Modbus reply 300 ms late for 300 ms";
+    case Fault::modbus_late_burst: return "every Modbus reply 700 ms late (timeout 500 ms) for 300 ms";
     case Fault::modbus_exception_burst: return "every Modbus reply an exception (6, busy) for 250 ms";
     case Fault::connection_closed: return "the Modbus connection closed by the device";
     case Fault::supply_trip: return "over-current trip of the supply (status bit 0)";
@@ -153,7 +153,7 @@ class Injector {
       case Fault::modbus_late_burst: {
         sim::ModbusFaults m;
         m.late_probability = 1.0;
-        m.late_ms = 300;
+        m.late_ms = 700;
         lab_.set_modbus_faults(m);
         clear_after(300ms, [this] { lab_.set_modbus_faults({}); });
         break;

@@ -31,6 +31,9 @@ void write_fast_sim_config(const fs::path& path) {
   doc["supply"]["watchdog"]["timeout_ms"] = kWatchdogMs;
   doc["supply"]["watchdog"]["ms_per_count"] = 1;
   doc["supply"]["limits"]["max_slew_a_per_s"] = 500;
+  doc["supply"]["link"]["response_timeout_ms"] = 500;
+  doc["sensor"]["open_timeout_ms"] = 3000;
+  doc["reference"]["open_timeout_ms"] = 3000;
   doc["sensor"]["rate_hz"] = 500;
   doc["simulation"]["sensor"]["rate_hz"] = 500;
   doc["simulation"]["reference"]["rate_hz"] = 50;
@@ -45,7 +48,8 @@ std::string procedure_text(int points) {
                             ", settle_s: 0.02, sample_timeout_s: 0.5}\n";
   return "metadata: {name: process-faults}\n"
          "steps:\n"
-         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0}\n"
+         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0,"
+         " on_check_failure: warn, matrix: configured}\n"
          "  - prompt: {message: Mount the satellite, orientation: initial}\n"
          "  - sweep: {orientation: initial, " + sweep +
          "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
