@@ -52,7 +52,8 @@ TEST_P(FuzzReplay, EverySavedInputIsHandled) {
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay,
                          ::testing::Values("bridge_line", "reference_line", "register_codec", "dataset_csv",
-                                           "procedure", "lab_config"));
+                                           "procedure", "lab_config"),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 TEST(FuzzReplay, EveryTargetIsReplayed) {
   // A new target file must be added to the list above, or its regressions would go unchecked.
