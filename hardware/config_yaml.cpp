@@ -41,7 +41,11 @@ void check_keys(const YAML::Node& node, std::initializer_list<std::string_view> 
                 const std::string& file, const std::string& section) {
   require_map(node, file, section);
   for (const auto& entry : node) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      throw yaml_error(file, entry.first, "keys must be plain names (in " +
+                                              (section.empty() ? std::string("the top level") : section) + ")");
+    }
+    const std::string key = entry.first.Scalar();
     bool known = false;
     for (auto a : allowed) known = known || key == a;
     if (!known) {

@@ -83,7 +83,14 @@ LabConfig load_lab_config(const std::string& path) {
                      ": not valid YAML: " + e.msg);
   }
   if (!root || root.IsNull()) throw InputError(path + ": the lab config is empty; see docs/lab-config.md");
-  return parse_lab_config(root, path);
+  try {
+    return parse_lab_config(root, path);
+  } catch (const YAML::Exception& e) {
+    // A backstop: every field reader reports its own location, but no yaml-cpp error may reach the
+    // operator as a job failure.
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": " + e.msg + "; see docs/lab-config.md");
+  }
 }
 
 }  // namespace helmcal::hardware

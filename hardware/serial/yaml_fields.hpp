@@ -23,7 +23,8 @@ class YamlFields {
   void allow_only(std::initializer_list<const char*> keys) const {
     if (!node_ || !node_.IsMap()) return;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) throw yaml_error(file_, kv.first, "keys of " + section_ + " must be plain names");
+      const std::string key = kv.first.Scalar();
       if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
         std::string list;
         for (const char* k : keys) list += std::string(list.empty() ? "" : ", ") + k;

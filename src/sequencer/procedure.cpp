@@ -232,7 +232,23 @@ std::string_view to_string(PointDistribution d) {
   return d == PointDistribution::equal_area ? "equal_area" : "uniform_random";
 }
 
+namespace {
+Procedure parse_procedure_fields(const std::string& text, const std::string& file);
+}
+
 Procedure parse_procedure(const std::string& text, const std::string& file) {
+  try {
+    return parse_procedure_fields(text, file);
+  } catch (const YAML::Exception& e) {
+    // A backstop: every field reader reports its own location, but no yaml-cpp error may reach the
+    // operator as a job failure.
+    throw InputError(file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": " + e.msg + "; see docs/procedures.md");
+  }
+}
+
+namespace {
+Procedure parse_procedure_fields(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -273,6 +289,7 @@ Procedure parse_procedure(const std::string& text, const std::string& file) {
   check_order(p, file, nodes);
   return p;
 }
+}  // namespace
 
 Procedure load_procedure(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
