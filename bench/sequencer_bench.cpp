@@ -32,6 +32,7 @@ void BM_SweepPoint(benchmark::State& state) {
   const sequencer::Procedure procedure = sequencer::parse_procedure(text, "bench.yaml");
   Quiet op;
   long measured = 0;
+  helmcal::sequencer::SweepTiming timing;
   for (auto _ : state) {
     const auto dir = std::filesystem::temp_directory_path() / "helmcal-bench-run";
     std::filesystem::remove_all(dir);
@@ -48,11 +49,20 @@ void BM_SweepPoint(benchmark::State& state) {
                              o);
     const auto summary = engine.run();
     measured += summary.points_measured;
+    timing += summary.sweep_timing;
     hw.sensor->close();
     hw.reference->close();
   }
   state.counters["points"] = static_cast<double>(measured);
   state.counters["sensor_rate_hz"] = 500;
+  // The sequencer's own wall time per point beyond ramp, settle and sampling (the goal: < 2 ms).
+  state.counters["sequencer_ms_per_point"] = timing.overhead_ms_per_point();
+  state.counters["disk_sync_ms_per_point"] = timing.storage_ms_per_point();
+  const auto per_point_ms = [&](auto d) {
+    return timing.points ? 1000.0 * std::chrono::duration<double>(d).count() / static_cast<double>(timing.points) : 0.0;
+  };
+  state.counters["ramp_ms_per_point"] = per_point_ms(timing.ramp);
+  state.counters["sampling_ms_per_point"] = per_point_ms(timing.sampling);
 }
 BENCHMARK(BM_SweepPoint)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(1);
 

@@ -53,6 +53,7 @@ void print_results(const sequencer::RunSummary& s) {
     std::printf("  verdict       %s\n", c.verdict.accepted ? "accepted" : "REJECTED");
     for (const auto& r : c.verdict.reasons) std::printf("                %s\n", r.c_str());
   }
+  if (s.sweep_timing.points > 0) std::printf("  sweeps        %s\n", s.sweep_timing.describe().c_str());
   std::printf("  results in    %s (report.html, calibration.json, measurements.csv)\n", s.run_dir.c_str());
 }
 

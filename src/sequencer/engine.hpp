@@ -27,6 +27,7 @@
 #include "sequencer/operator_io.hpp"
 #include "sequencer/procedure.hpp"
 #include "sequencer/progress.hpp"
+#include "sequencer/sweep_timing.hpp"
 #include "sequencer/run_state.hpp"
 
 namespace helmcal::sequencer {
@@ -62,6 +63,7 @@ struct RunSummary {
   std::optional<calibration::EarthFieldEstimate> earth_field;
   std::optional<calibration::CalibrationReport> calibration;
   std::optional<double> max_verification_error_ut;
+  SweepTiming sweep_timing;            // all sweeps of this invocation
 };
 
 // Refuses (InputError, exit 2) to resume run_dir when its journal's hashes differ from this
