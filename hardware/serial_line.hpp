@@ -32,7 +32,8 @@ class SerialLine {
   // One line without its terminator ("\n", "\r\n" or "\r"); nullopt when `timeout` passes first.
   virtual std::optional<std::string> read_line(std::chrono::milliseconds timeout) = 0;
   virtual void write(std::string_view data) = 0;
-  // Drops whatever has been received but not read.
+  // Drops whatever has been received but not read, including the rest of a line that was in
+  // progress: the next line read_line() returns was begun after this call.
   virtual void discard_input() = 0;
 };
 

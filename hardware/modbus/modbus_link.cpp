@@ -112,6 +112,7 @@ void ModbusLink::run(int unit, RegisterTable table, int address, const std::stri
   const int attempts = 1 + std::max(0, config_.retries);
   std::string last;
   int consecutive_timeouts = 0;
+  auto busy_backoff = config_.reconnect_backoff;
   for (int a = 0; a < attempts; ++a) {
     if (!connected_) {
       try {
@@ -150,8 +151,10 @@ void ModbusLink::run(int unit, RegisterTable table, int address, const std::stri
         modbus_flush(ctx_);
       }
     } else if (is_exception(err)) {
-      // Busy or failing device: give it a moment.
-      std::this_thread::sleep_for(config_.reconnect_backoff);
+      // Busy or failing device: give it a growing moment, so a burst of "busy" replies is ridden
+      // out within the retries instead of used up in a few milliseconds.
+      std::this_thread::sleep_for(busy_backoff);
+      busy_backoff = std::min(busy_backoff * 2, config_.reconnect_backoff_max);
     } else {
       close();
     }

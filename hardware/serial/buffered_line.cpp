@@ -33,8 +33,7 @@ void BufferedLine::discard_input() {
     if (n == 0) break;
     assembler_.feed(std::string_view(buffer.data(), n));
   }
-  // The line in progress is kept: it is the start of the next line, not stale data.
-  assembler_.drop_complete_lines();
+  assembler_.drop_received();
 }
 
 }  // namespace helmcal::hardware

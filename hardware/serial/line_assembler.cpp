@@ -12,10 +12,15 @@ void LineAssembler::feed(std::string_view bytes) {
       // A "\r" completes its line at once (a device that ends lines with "\r" alone must not
       // wait for the next line); the "\n" of a "\r\n" is swallowed when it arrives.
       skip_lf_ = (c == '\r');
+      if (skip_to_end_) {
+        skip_to_end_ = false;
+        continue;
+      }
       if (!partial_.empty()) lines_.push_back(std::move(partial_));
       partial_.clear();
       continue;
     }
+    if (skip_to_end_) continue;
     partial_.push_back(c);
     if (partial_.size() >= kMaxLineBytes) {
       lines_.push_back(std::move(partial_));
@@ -31,12 +36,17 @@ std::optional<std::string> LineAssembler::next_line() {
   return line;
 }
 
-void LineAssembler::drop_complete_lines() { lines_.clear(); }
+void LineAssembler::drop_received() {
+  lines_.clear();
+  skip_to_end_ = skip_to_end_ || !partial_.empty();
+  partial_.clear();
+}
 
 void LineAssembler::clear() {
   lines_.clear();
   partial_.clear();
   skip_lf_ = false;
+  skip_to_end_ = false;
 }
 
 }  // namespace helmcal::hardware

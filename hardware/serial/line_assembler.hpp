@@ -16,14 +16,18 @@ class LineAssembler {
 
   void feed(std::string_view bytes);
   std::optional<std::string> next_line();
-  // Drops the complete lines and keeps the line in progress (the newest bytes).
-  void drop_complete_lines();
+  // Drops everything received so far. A line in progress was started before this call, so the
+  // rest of it is skipped when it arrives: the first line returned afterwards began after the call.
+  // (A sample sent before a flush must never pass as a fresh one: after a field change it holds
+  // the old field.)
+  void drop_received();
   void clear();
 
  private:
   std::deque<std::string> lines_;
   std::string partial_;
   bool skip_lf_ = false;      // a "\r" ended the last line: a "\n" right after it belongs to it
+  bool skip_to_end_ = false;  // the line arriving now began before drop_received()
 };
 
 }  // namespace helmcal::hardware

@@ -76,6 +76,8 @@ TEST_F(LabFaults, UnplugRemovesTheDeviceAndReplugBringsItBack) {
   hardware::SimSerialFaults f;
   f.unplugged = true;
   control->set_serial_faults("sensor", f);
+  // The device thread removes its link on its own schedule: wait for it, boundedly.
+  for (int i = 0; i < 100 && std::filesystem::exists(path); ++i) std::this_thread::sleep_for(10ms);
   EXPECT_FALSE(std::filesystem::exists(path));
   f.unplugged = false;
   control->set_serial_faults("sensor", f);

@@ -102,12 +102,20 @@ TEST(LineAssembler, OverlongNoiseIsCutIntoLines) {
   EXPECT_EQ(first->size(), LineAssembler::kMaxLineBytes);
 }
 
-TEST(LineAssembler, DropCompleteLinesKeepsTheLineInProgress) {
+TEST(LineAssembler, DropReceivedAlsoSkipsTheRestOfTheLineInProgress) {
   LineAssembler a;
-  a.feed("old1\nold2\nnew");
-  a.drop_complete_lines();
-  a.feed("er\n");
-  EXPECT_EQ(drain(a), (std::vector<std::string>{"newer"}));
+  a.feed("old1\nold2\nsta");
+  a.drop_received();
+  a.feed("le\nfresh\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"fresh"}));
+}
+
+TEST(LineAssembler, DropReceivedAtALineBoundaryKeepsTheNextLine) {
+  LineAssembler a;
+  a.feed("old1\r\n");
+  a.drop_received();
+  a.feed("fresh\r\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"fresh"}));
 }
 
 TEST(LineChecksum, RoundTripAndCorruption) {
@@ -133,7 +141,9 @@ TEST(SerialBackend, ChosenFromThePath) {
   EXPECT_EQ(choose_backend({.path = link.string()}), "asio");
   std::filesystem::remove(link);
   // Real ports go to libserialport when the kernel lists them; an explicit backend wins.
-  if (std::filesystem::exists("/sys/class/tty/ttyS0/device")) EXPECT_EQ(choose_backend({.path = "/dev/ttyS0"}), "serialport");
+  if (std::filesystem::exists("/sys/class/tty/ttyS0/device")) {
+    EXPECT_EQ(choose_backend({.path = "/dev/ttyS0"}), "serialport");
+  }
   EXPECT_EQ(choose_backend({.path = pty.path, .backend = "serialport"}), "serialport");
   EXPECT_THROW(choose_backend({.path = pty.path, .backend = "usb"}), helmcal::InputError);
   EXPECT_THROW(helmcal::hardware::make_serial_line({.path = "tcp://nohostport"}), helmcal::InputError);
@@ -169,10 +179,10 @@ TEST(AsioSerialLine, TimesOutWithinBoundsAndDiscardsInput) {
   const auto waited = std::chrono::steady_clock::now() - t0;
   EXPECT_GE(waited, 45ms);
   EXPECT_LT(waited, 1000ms);  // bounded, not a hang (loose: shared machine)
-  pty.send("stale1\nstale2\nfre");
+  pty.send("stale1\nstale2\nsta");
   std::this_thread::sleep_for(30ms);
   line->discard_input();
-  pty.send("sh\n");
+  pty.send("le\nfresh\n");  // the rest of the line begun before the discard is stale too
   EXPECT_EQ(line->read_line(500ms).value_or("<timeout>"), "fresh");
 }
 
