@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the fault-matrix tests (test_reliability, FaultMatrix.* and ProcessFaults.*) in BUILD
 # (default build-rel), then writes the table of their results (fault, phase, outcome) between
-# the markers in docs/reliability.md. Each test case wrote its own row into
+# the markers in docs/reliability.md and README.md. Each test case wrote its own row into
 # BUILD/tests/fault_matrix/; a case that did not run leaves no row, so the table shows only what
 # was measured.
 set -euo pipefail
@@ -19,12 +19,13 @@ tail -3 "$BUILD/fault-matrix.log"
   cat "$BUILD"/tests/fault_matrix/*.md 2>/dev/null | sort
   echo "<!-- fault-matrix:end -->"
 } >"$BUILD/fault-matrix-table.md"
-python3 - "$BUILD/fault-matrix-table.md" docs/reliability.md <<'PY'
+python3 - "$BUILD/fault-matrix-table.md" docs/reliability.md README.md <<'PY'
 import re, sys
 table = open(sys.argv[1]).read().rstrip("\n")
-doc = open(sys.argv[2]).read()
-doc = re.sub(r"<!-- fault-matrix:begin.*?<!-- fault-matrix:end -->", lambda m: table, doc, flags=re.S)
-open(sys.argv[2], "w").write(doc)
+for path in sys.argv[2:]:
+    doc = open(path).read()
+    doc = re.sub(r"<!-- fault-matrix:begin.*?<!-- fault-matrix:end -->", lambda m: table, doc, flags=re.S)
+    open(path, "w").write(doc)
 PY
-echo "table: $BUILD/fault-matrix-table.md -> docs/reliability.md"
+echo "table: $BUILD/fault-matrix-table.md -> docs/reliability.md, README.md"
 exit "$status"
