@@ -7,6 +7,7 @@
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/line_checksum.hpp"
+#include "hardware/serial/reopen_line.hpp"
 #include "hardware/serial_line.hpp"
 
 namespace helmcal::hardware {
@@ -169,24 +170,10 @@ std::optional<MagSample> Hmc5883lBridge::parse_sample(const std::string& line, i
 }
 
 void Hmc5883lBridge::reopen_after_failure(const std::string& what) {
-  if (line_) line_->close();
-  std::string last = what;
-  for (int attempt = 1; attempt <= config_.reconnect_attempts; ++attempt) {
-    std::this_thread::sleep_for(config_.reconnect_delay * attempt);
-    try {
-      line_->open();
-      configure_device();
-      ++stats_.reconnects;
-      consecutive_bad_ = 0;
-      return;
-    } catch (const HardwareError& e) {
-      last = e.what();
-      line_->close();
-    }
-  }
-  throw HardwareError(describe() + ": the line failed and " + std::to_string(config_.reconnect_attempts) +
-                      " reopen attempts did not bring it back (" + last +
-                      "): check the USB cable and that the bridge is powered");
+  reopen_line(*line_, config_.reconnect_attempts, config_.reconnect_delay, [this] { configure_device(); }, describe(), what,
+              "check the USB cable and that the bridge is powered");
+  ++stats_.reconnects;
+  consecutive_bad_ = 0;
 }
 
 MagSample Hmc5883lBridge::read(std::chrono::milliseconds timeout) {
