@@ -75,6 +75,10 @@ class AsioSerialLine final : public BufferedLine {
     return r.bytes;
   }
 
+  void drop_os_input() override {
+    if (port_.is_open()) ::tcflush(port_.native_handle(), TCIFLUSH);
+  }
+
   std::size_t read_ready(char* buffer, std::size_t size) override {
     if (!port_.is_open()) throw HardwareError("serial " + settings_.path + ": read on a closed line");
     const std::size_t ready = std::min(size, asio_bytes_ready(port_.native_handle()));

@@ -26,6 +26,7 @@ std::optional<std::string> BufferedLine::read_line(std::chrono::milliseconds tim
 }
 
 void BufferedLine::discard_input() {
+  drop_os_input();
   std::array<char, 512> buffer{};
   // Bounded: a device that streams faster than we drain must not keep us here.
   for (int i = 0; i < 256; ++i) {

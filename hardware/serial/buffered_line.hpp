@@ -22,6 +22,10 @@ class BufferedLine : public SerialLine {
   virtual std::size_t read_some(char* buffer, std::size_t size, std::chrono::milliseconds timeout) = 0;
   // What has arrived already, without waiting. Throws as read_some.
   virtual std::size_t read_ready(char* buffer, std::size_t size) = 0;
+  // Drops what the operating system holds for this line but has not handed over yet (a tty keeps
+  // tens of kB in flip buffers that reach the reader only later: without this a sample from
+  // seconds ago can follow a flush). Default: nothing to drop beyond what read_ready drains.
+  virtual void drop_os_input() {}
 
   LineAssembler assembler_;
 };

@@ -76,6 +76,10 @@ class SerialportLine final : public BufferedLine {
     return static_cast<std::size_t>(r);
   }
 
+  void drop_os_input() override {
+    if (open_) sp_flush(port_, SP_BUF_INPUT);
+  }
+
   std::size_t read_ready(char* buffer, std::size_t size) override {
     if (!open_) throw HardwareError("serial " + settings_.path + ": read on a closed line");
     const sp_return r = sp_nonblocking_read(port_, buffer, size);

@@ -1,6 +1,7 @@
 // Whole campaigns against the simulated lab: the paper's physics, safety on abort, resume.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -51,6 +52,17 @@ steps:
 
 Vec3 vec(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
 
+// The fraction of the bias b that an offsets' error d = a - a_true holds (d projected on b), with
+// its 1-sigma from the offsets' per-axis sigmas (their correlation ignored).
+struct Fraction {
+  double value;
+  double sigma;
+};
+Fraction fraction_of(const Vec3& d, const Vec3& b, const Vec3& sigma) {
+  const double n2 = b.squaredNorm();
+  return {d.dot(b) / n2, std::sqrt((b.array().square() * sigma.array().square()).sum()) / n2};
+}
+
 TEST(Campaign, PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual) {
   SimCampaign lab;
   Interrupts irq;
@@ -61,7 +73,7 @@ TEST(Campaign, PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual) {
 
   // Earth field: E_hat = E + reference offset, within the paper's 0.1 uT.
   const Vec3 e_true = lab.sim().world().config().earth_field_ut;
-  const Vec3 offset(1.2, -0.9, 0.6);  // sim-fast.yaml simulation.reference.offset_ut
+  const Vec3 offset(2.4, -1.8, 1.2);  // sim-fast.yaml simulation.reference.offset_ut
   ASSERT_TRUE(s.earth_field);
   EXPECT_LT((s.earth_field->earth_field_ut - (e_true + offset)).cwiseAbs().maxCoeff(), 0.1)
       << s.earth_field->earth_field_ut.transpose();
@@ -100,16 +112,17 @@ TEST(Campaign, PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual) {
   const Vec3 sj = 4.0 * vec(m["joint_fit"]["offsets_sigma_ut"]);
   // Three orientations keep about a third of the residual: the bias is there, with its sign.
   EXPECT_TRUE(((a3 - (a_true_ut + bias3_ut)).cwiseAbs().array() < s3.array()).all()) << a3.transpose();
-  const double kept = (a3 - a_true_ut).dot(bias3_ut) / bias3_ut.squaredNorm();
-  EXPECT_GT(kept, 0.6) << "fraction of the expected e/3 bias found in the three-orientation offsets";
-  EXPECT_LT(kept, 1.4);
+  const Fraction kept3 = fraction_of(a3 - a_true_ut, bias3_ut, s3 / 4.0);
+  ASSERT_LT(4.0 * kept3.sigma, 0.5) << "the bias must be resolvable for this test to mean anything";
+  EXPECT_NEAR(kept3.value, 1.0, 4.0 * kept3.sigma) << "fraction of the expected e/3 bias in the three-orientation offsets";
   // Four orientations and the joint fit remove it.
   EXPECT_TRUE(((a4 - a_true_ut).cwiseAbs().array() < s4.array()).all()) << a4.transpose();
-  EXPECT_LT(std::abs((a4 - a_true_ut).dot(bias3_ut) / bias3_ut.squaredNorm()), 0.4);
+  const Fraction kept4 = fraction_of(a4 - a_true_ut, bias3_ut, s4 / 4.0);
+  EXPECT_NEAR(kept4.value, 0.0, 4.0 * kept4.sigma) << "fraction of the e/3 bias left by four orientations";
   EXPECT_TRUE(((aj - a_true_ut).cwiseAbs().array() < sj.array()).all()) << aj.transpose();
-  // The joint fit's offsets scatter more along the bias direction (A and e are correlated in
-  // it); a third of the way from removing the bias still fails.
-  EXPECT_LT(std::abs((aj - a_true_ut).dot(bias3_ut) / bias3_ut.squaredNorm()), 0.67);
+  const Fraction keptj = fraction_of(aj - a_true_ut, bias3_ut, sj / 4.0);
+  EXPECT_NEAR(keptj.value, 0.0, 4.0 * keptj.sigma) << "fraction of the e/3 bias left by the joint fit";
+  ASSERT_LT(4.0 * keptj.sigma, 0.75) << "the joint fit must tell a removed bias from a kept one";
   // Known: under CPU load the joint e comes out up to ~0.25 uT off on one axis (a systematic the
   // sampling right after the ramp seems to cause; see the report), hence the extra allowance.
   const Vec3 e_joint = vec(m["joint_fit"]["residual_field_ut"]);

@@ -72,7 +72,7 @@ simulation:
     seed: 1
     faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false, overflow: false}
   reference:
-    offset_ut: [1.2, -0.9, 0.6]   # the reference's own error: the residual the paper discusses
+    offset_ut: [2.4, -1.8, 1.2]   # the reference's own error: the residual the paper discusses (large, so its e/3 stands out)
     noise_ut: 0.01
     rate_hz: 500
     seed: 2
