@@ -75,8 +75,8 @@ class AsioSerialLine final : public BufferedLine {
     return r.bytes;
   }
 
-  void drop_os_input() override {
-    if (port_.is_open()) ::tcflush(port_.native_handle(), TCIFLUSH);
+  bool drop_os_input() override {
+    return port_.is_open() && ::tcflush(port_.native_handle(), TCIFLUSH) == 0;
   }
 
   std::size_t read_ready(char* buffer, std::size_t size) override {

@@ -26,7 +26,7 @@ std::optional<std::string> BufferedLine::read_line(std::chrono::milliseconds tim
 }
 
 void BufferedLine::discard_input() {
-  drop_os_input();
+  const bool maybe_cut = drop_os_input();
   std::array<char, 512> buffer{};
   // Bounded: a device that streams faster than we drain must not keep us here.
   for (int i = 0; i < 256; ++i) {
@@ -34,7 +34,7 @@ void BufferedLine::discard_input() {
     if (n == 0) break;
     assembler_.feed(std::string_view(buffer.data(), n));
   }
-  assembler_.drop_received();
+  assembler_.drop_received(maybe_cut);
 }
 
 }  // namespace helmcal::hardware

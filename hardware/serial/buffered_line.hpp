@@ -24,8 +24,9 @@ class BufferedLine : public SerialLine {
   virtual std::size_t read_ready(char* buffer, std::size_t size) = 0;
   // Drops what the operating system holds for this line but has not handed over yet (a tty keeps
   // tens of kB in flip buffers that reach the reader only later: without this a sample from
-  // seconds ago can follow a flush). Default: nothing to drop beyond what read_ready drains.
-  virtual void drop_os_input() {}
+  // seconds ago can follow a flush). Returns true when it may have cut a line in two, so the
+  // rest of the line arriving next must be skipped too. Default: nothing beyond read_ready.
+  virtual bool drop_os_input() { return false; }
 
   LineAssembler assembler_;
 };

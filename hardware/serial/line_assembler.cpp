@@ -36,9 +36,9 @@ std::optional<std::string> LineAssembler::next_line() {
   return line;
 }
 
-void LineAssembler::drop_received() {
+void LineAssembler::drop_received(bool stream_cut) {
   lines_.clear();
-  skip_to_end_ = skip_to_end_ || !partial_.empty();
+  skip_to_end_ = skip_to_end_ || stream_cut || !partial_.empty();
   partial_.clear();
 }
 

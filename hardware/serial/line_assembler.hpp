@@ -19,8 +19,9 @@ class LineAssembler {
   // Drops everything received so far. A line in progress was started before this call, so the
   // rest of it is skipped when it arrives: the first line returned afterwards began after the call.
   // (A sample sent before a flush must never pass as a fresh one: after a field change it holds
-  // the old field.)
-  void drop_received();
+  // the old field.) `stream_cut`: bytes were dropped before they reached us, so the next bytes may
+  // be the tail of a line whose head is gone; skip to the next terminator whatever is held now.
+  void drop_received(bool stream_cut = false);
   void clear();
 
  private:

@@ -76,8 +76,8 @@ class SerialportLine final : public BufferedLine {
     return static_cast<std::size_t>(r);
   }
 
-  void drop_os_input() override {
-    if (open_) sp_flush(port_, SP_BUF_INPUT);
+  bool drop_os_input() override {
+    return open_ && sp_flush(port_, SP_BUF_INPUT) == SP_OK;
   }
 
   std::size_t read_ready(char* buffer, std::size_t size) override {

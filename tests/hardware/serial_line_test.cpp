@@ -110,6 +110,14 @@ TEST(LineAssembler, DropReceivedAlsoSkipsTheRestOfTheLineInProgress) {
   EXPECT_EQ(drain(a), (std::vector<std::string>{"fresh"}));
 }
 
+TEST(LineAssembler, DropReceivedAfterACutStreamSkipsToTheNextTerminator) {
+  LineAssembler a;
+  a.feed("old1\n");
+  a.drop_received(/*stream_cut=*/true);  // the OS dropped bytes: what comes next may be a tail
+  a.feed("345 -2345 43000\nfresh\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"fresh"}));
+}
+
 TEST(LineAssembler, DropReceivedAtALineBoundaryKeepsTheNextLine) {
   LineAssembler a;
   a.feed("old1\r\n");
