@@ -2,7 +2,8 @@
 
 #include <cstdio>
 
-#include "sequencer/durable_file.hpp"
+#include "report/atomic_write.hpp"
+
 
 namespace helmcal::sequencer {
 
@@ -14,7 +15,7 @@ void write_dataset(const std::string& path, const std::vector<calibration::Combi
                   r.reading_ut(2), r.target_ut(0), r.target_ut(1), r.target_ut(2));
     text += buf;
   }
-  write_file_replacing(path, text);
+  report::write_file_atomically(path, text);
 }
 
 std::vector<calibration::Sample> to_samples(const std::vector<calibration::CombinedSample>& rows) {

@@ -53,19 +53,4 @@ void truncate_file(const std::string& path, std::uint64_t size) {
   if (::truncate(path.c_str(), static_cast<off_t>(size)) != 0) throw io_error(path, "truncate");
 }
 
-void write_file_replacing(const std::string& path, std::string_view content) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw io_error(tmp, "create");
-  try {
-    write_all(fd, content, tmp);
-    if (::fsync(fd) != 0) throw io_error(tmp, "sync");
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) throw io_error(path, "rename into place");
-}
-
 }  // namespace helmcal::sequencer

@@ -27,7 +27,5 @@ class DurableFile {
 
 // Cuts `path` to `size` bytes (resume drops rows the journal never confirmed).
 void truncate_file(const std::string& path, std::uint64_t size);
-// Writes a whole file via a temporary name and rename, so readers never see half of it.
-void write_file_replacing(const std::string& path, std::string_view content);
 
 }  // namespace helmcal::sequencer

@@ -8,6 +8,7 @@
 
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
+#include "report/atomic_write.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -198,7 +199,7 @@ void Engine::write_run_json(bool final_write) {
       {"simulated", lab_.fixture != nullptr},
       {"software", {{"name", "helmcal"}, {"version", helmcal::version()}}},
   };
-  write_file_replacing((fs::path(options_.run_dir) / "run.json").string(), run.dump(2) + "\n");
+  report::write_file_atomically((fs::path(options_.run_dir) / "run.json").string(), run.dump(2) + "\n");
 }
 
 RunSummary Engine::run() {

@@ -6,9 +6,9 @@
 #include "calibration/calibrate.hpp"
 #include "calibration/joint_fit.hpp"
 #include "common/error.hpp"
+#include "report/atomic_write.hpp"
 #include "report/calibration_json.hpp"
 #include "sequencer/dataset_file.hpp"
-#include "sequencer/durable_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 
@@ -149,7 +149,7 @@ void Engine::step_combine(int index, const CombineStep& s) {
       }
     }
   }
-  write_file_replacing((fs::path(options_.run_dir) / "combine.json").string(), out.dump(2) + "\n");
+  report::write_file_atomically((fs::path(options_.run_dir) / "combine.json").string(), out.dump(2) + "\n");
   write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
   log_->info("combine: {} samples in dataset.csv ({})", dataset_.size(), to_string(s.use));
 }

@@ -2,7 +2,7 @@
 #include <filesystem>
 
 #include "hardware/hardware_error.hpp"
-#include "sequencer/durable_file.hpp"
+#include "report/atomic_write.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
@@ -83,7 +83,7 @@ void Engine::step_self_test(const SelfTestStep& st) {
            {"detail", r.detail}};
   }
   out["time"] = iso_utc_now();
-  write_file_replacing((fs::path(options_.run_dir) / "self_test.json").string(), out.dump(2) + "\n");
+  report::write_file_atomically((fs::path(options_.run_dir) / "self_test.json").string(), out.dump(2) + "\n");
   const bool passed = out["passed"].get<bool>();
   log_->info("self test: {} ({})", passed ? "passed" : "FAILED", out["detail"].get<std::string>());
   if (!passed && st.required) {
