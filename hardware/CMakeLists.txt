@@ -6,7 +6,7 @@ file(GLOB _hw CONFIGURE_DEPENDS
 add_library(helmcal_hardware STATIC ${_hw})
 target_include_directories(helmcal_hardware PUBLIC ${HELMCAL_INCLUDE_DIRS})
 target_link_libraries(helmcal_hardware PUBLIC
-  Eigen3::Eigen Boost::headers spdlog::spdlog yaml-cpp Threads::Threads
+  helmcal_common Eigen3::Eigen Boost::headers spdlog::spdlog yaml-cpp Threads::Threads
   PkgConfig::MODBUS PkgConfig::SERIALPORT)
 
 # The simulated lab: the world model served over the real protocols.
