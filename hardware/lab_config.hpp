@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/lab_defaults.hpp"
 #include "hardware/modbus/supply_config.hpp"
 #include "hardware/serial/magnetometer_config.hpp"
 #include "hardware/units.hpp"
@@ -13,8 +14,8 @@
 namespace helmcal::hardware {
 
 struct CoilConfig {
-  Mat3 matrix_ut_per_a = Mat3::Identity() * 40.0;  // nominal K: field at the centre per ampere
-  double earth_field_max_ut = 65.0;                // largest ambient field the coils must cancel
+  Mat3 matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;  // nominal K: field at the centre per ampere
+  double earth_field_max_ut = kDefaultEarthFieldMaxUt;  // largest ambient field the coils must cancel
 };
 
 struct LabConfig {

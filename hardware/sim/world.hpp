@@ -6,6 +6,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "common/lab_defaults.hpp"
 #include "hardware/orientation.hpp"
 #include "hardware/units.hpp"
 
@@ -17,7 +18,7 @@ using hardware::Vec3;
 
 struct WorldConfig {
   // True coil matrix K (uT/A): diagonal = coil constants, off-diagonal = cross-coupling.
-  Mat3 coil_matrix_ut_per_a = Mat3::Identity() * 40.0;
+  Mat3 coil_matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;
   Vec3 earth_field_ut{20.0, 1.5, 43.5};        // ambient field in the coil frame
   double coil_time_constant_s = 0.005;         // L/R of the coils: current settles as 1 - e^(-t/tau)
   Orientation orientation = Orientation::initial;

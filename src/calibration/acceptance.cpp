@@ -81,4 +81,37 @@ Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double r
   return v;
 }
 
+RunVerdict judge_run(const std::optional<Verdict>& fit, const std::string& run_outcome,
+                     const std::string& run_reason, const std::vector<Check>& field_checks) {
+  RunVerdict out;
+  if (fit) {
+    out.level = fit->accepted ? RunVerdictLevel::accepted : RunVerdictLevel::rejected;
+    out.title = fit->accepted ? "ACCEPTED: calibration within bounds" : "REJECTED: do not fly these constants";
+    out.reasons = fit->reasons;
+  } else {
+    out.level = RunVerdictLevel::no_calibration;
+    out.title = "NO CALIBRATION in this folder";
+    out.reasons.push_back("calibration.json is missing or unreadable");
+  }
+  if (!run_outcome.empty() && run_outcome != "done") {
+    if (out.level == RunVerdictLevel::accepted) {
+      out.level = RunVerdictLevel::warning;
+      out.title = "ACCEPTED fit, but the run " + run_outcome;
+    } else if (out.level == RunVerdictLevel::no_calibration) {
+      out.level = RunVerdictLevel::rejected;
+      out.title = "RUN " + run_outcome + ": no calibration";
+    }
+    out.reasons.push_back("run " + run_outcome + (run_reason.empty() ? "" : ": " + run_reason));
+  }
+  for (const Check& check : field_checks) {
+    if (check.passed) continue;
+    if (out.level == RunVerdictLevel::accepted) {
+      out.level = RunVerdictLevel::warning;
+      out.title = "ACCEPTED fit, but a field check failed";
+    }
+    out.reasons.push_back("check " + check.name + " failed" + (check.detail.empty() ? "" : ": " + check.detail));
+  }
+  return out;
+}
+
 }  // namespace helmcal::calibration

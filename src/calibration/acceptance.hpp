@@ -17,8 +17,11 @@
 //                   scale constants have shrunk the data to a patch where |T| = 1 is trivially
 //                   met, or the data never covered the sphere.
 // Also rejected: non-finite constants or sigma, and a solver that did not converge.
+#include <optional>
+#include <string>
 #include <vector>
 
+#include "calibration/earth_field.hpp"
 #include "calibration/result.hpp"
 
 namespace helmcal::calibration {
@@ -38,5 +41,22 @@ double smallest_spread(const std::vector<Vec3>& points);
 
 Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double residual_to_floor,
               const AcceptanceBounds& bounds = {});
+
+// The verdict a run's report leads with: the fit's own verdict, qualified by how the run ended and
+// by the Earth-field checks. An accepted fit from a run that did not finish, or with a failed
+// check, is a warning, not an acceptance: the constants may be good, but someone must look first.
+// A run that failed before any calibration is a rejection, not merely "no calibration".
+enum class RunVerdictLevel { accepted, warning, rejected, no_calibration };
+
+struct RunVerdict {
+  RunVerdictLevel level = RunVerdictLevel::no_calibration;
+  std::string title;                 // the banner's one line
+  std::vector<std::string> reasons;  // the fit's reasons, then the run's, then the failed checks
+};
+
+// fit: the calibration's verdict, when there is one. run_outcome: how the run ended ("done",
+// "failed", "aborted", "running"; empty when unknown, e.g. the folder of `helmcal calibrate`).
+RunVerdict judge_run(const std::optional<Verdict>& fit, const std::string& run_outcome,
+                     const std::string& run_reason, const std::vector<Check>& field_checks);
 
 }  // namespace helmcal::calibration

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "calibration/constants.hpp"
+#include "common/lab_defaults.hpp"
 
 namespace helmcal::calibration {
 
@@ -36,7 +37,7 @@ EarthFieldEstimate estimate_earth_field(const std::array<ReversalReading, 3>& ax
 
 // Physical acceptance bounds of an estimate: a rejection names the bound and the value.
 struct EarthFieldBounds {
-  double earth_field_max_ut = 65.0;     // |E_hat| above this cannot be compensated by design
+  double earth_field_max_ut = kDefaultEarthFieldMaxUt;  // |E_hat| above this cannot be compensated by design
   double matrix_tolerance = 0.05;       // |K - K_cfg| / |K_cfg diagonal|, per element
   double max_cross_coupling = 0.10;     // |K_ij| / sqrt(K_ii K_jj) for i != j
 };

@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "common/version.hpp"
 #include "report/atomic_write.hpp"
+#include "runfolder/schema.hpp"
 
 namespace helmcal::report {
 
@@ -117,6 +118,7 @@ struct Reader {
 
 std::string calibration_json_text(const CalibrationReport& r) {
   json j;
+  j["schema_version"] = runfolder::kSchemaVersion;
   j["helmcal_version"] = helmcal::version();
   j["field_ut"] = num(r.field_ut);
   j["solver"] = {{"name", r.fit.solver},
@@ -173,6 +175,7 @@ CalibrationReport read_calibration_json(const std::string& path) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) +
                      "); use the calibration.json that helmcal calibrate wrote");
   }
+  runfolder::read_schema_version(j, path.c_str());
   const Reader rd{path};
   CalibrationReport r;
   r.field_ut = rd.number(j, "field_ut");

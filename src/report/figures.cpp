@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "calibration/paper.hpp"
 #include "report/svg_plot.hpp"
 
 namespace helmcal::report {
@@ -253,17 +254,18 @@ std::string figure_heading_error(const std::vector<PointError>& points) {
 std::string figure_heading_worst_case(const HeadingWorstCase& worst) {
   SvgPlot plot("fig-heading-worst", kWidthPx, kHeightPx,
                "Worst-case heading error: this run against the paper");
-  const double top = std::max({worst.raw_deg, worst.offsets_deg, worst.all_deg, kPaperHeadingRawDeg});
+  using namespace calibration::paper;
+  const double top = std::max({worst.raw_deg, worst.offsets_deg, worst.all_deg, kHeadingRawDeg});
   plot.set_axes({"correction applied", 0.0, 3.0}, {"worst-case |heading error| (deg)", 0.0, top * 1.15});
   plot.set_x_categories({{0.5, "raw"}, {1.5, "offsets only"}, {2.5, "all constants"}});
   const double run[3] = {worst.raw_deg, worst.offsets_deg, worst.all_deg};
-  const double paper[3] = {kPaperHeadingRawDeg, kPaperHeadingOffsetsDeg, kPaperHeadingAllDeg};
+  const double paper_deg[3] = {kHeadingRawDeg, kHeadingOffsetsOnlyDeg, kHeadingAllDeg};
   const std::string colours[3] = {kRawColour, kOffsetsColour, kCalibratedColour};
   for (int i = 0; i < 3; ++i) {
     plot.rect(i + 0.12, 0.0, i + 0.48, run[i], colours[i], 0.9);
     plot.label(i + 0.30, run[i] + top * 0.02, format_fixed(run[i], 1) + "°");
-    plot.rect(i + 0.52, 0.0, i + 0.88, paper[i], "#ffffff", 1.0, "#222");
-    plot.label(i + 0.70, paper[i] + top * 0.02, format_fixed(paper[i], 1) + "°");
+    plot.rect(i + 0.52, 0.0, i + 0.88, paper_deg[i], "#ffffff", 1.0, "#222");
+    plot.label(i + 0.70, paper_deg[i] + top * 0.02, format_fixed(paper_deg[i], 1) + "°");
   }
   plot.legend({{"this run (" + std::to_string(worst.points) + " points)", kCalibratedColour,
                 LegendEntry::Kind::Band},

@@ -35,11 +35,7 @@ std::string figure_residual_histogram(const std::vector<PointError>& points, dou
 std::string figure_heading_error(const std::vector<PointError>& points);
 
 // Worst-case heading error: raw / offsets only / all constants, this run against the paper's
-// 71.9, 6.0 and 2.9 deg.
+// (calibration/paper.hpp).
 std::string figure_heading_worst_case(const HeadingWorstCase& worst);
-
-inline constexpr double kPaperHeadingRawDeg = 71.9;
-inline constexpr double kPaperHeadingOffsetsDeg = 6.0;
-inline constexpr double kPaperHeadingAllDeg = 2.9;
 
 }  // namespace helmcal::report

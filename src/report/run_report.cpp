@@ -26,13 +26,9 @@ void write_run_report(const std::string& run_dir) {
   for (const auto& [name, svg] : rendered.figures) write_file_atomically(figures / name, svg);
   if (view.calibration) {
     CHeaderInfo info;
-    if (view.run && view.run->contains("metadata") && (*view.run)["metadata"].is_object()) {
-      const auto& m = (*view.run)["metadata"];
-      auto text = [&m](const char* key) {
-        return m.contains(key) && m[key].is_string() ? m[key].get<std::string>() : std::string();
-      };
-      info.satellite = text("satellite");
-      info.sensor = text("sensor");
+    if (view.run) {
+      info.satellite = view.run->metadata.satellite;
+      info.sensor = view.run->metadata.sensor;
     }
     info.source = (dir / "calibration.json").string();
     write_file_atomically(dir / "calibration.h",

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "calibration/preprocess.hpp"
 #include "common/error.hpp"
@@ -14,8 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A JSON file of the run folder, or nothing (with a note saying why) when missing or malformed.
-std::optional<nlohmann::json> load_json(const fs::path& file, bool expected,
-                                        std::vector<std::string>& notes) {
+std::optional<nlohmann::json> load_json(const fs::path& file, bool expected, std::vector<std::string>& notes) {
   if (!fs::exists(file)) {
     if (expected) notes.push_back(file.filename().string() + " is missing");
     return std::nullopt;
@@ -29,6 +29,22 @@ std::optional<nlohmann::json> load_json(const fs::path& file, bool expected,
   }
 }
 
+// One typed file of the run folder: a note when it is missing (and expected), not JSON, or not in
+// the shape (or schema_version) this helmcal writes.
+template <typename File>
+std::optional<File> load_file(const fs::path& dir, bool expected, std::vector<std::string>& notes) {
+  const std::optional<nlohmann::json> j = load_json(dir / File::kFileName, expected, notes);
+  if (!j) return std::nullopt;
+  try {
+    return j->template get<File>();
+  } catch (const nlohmann::json::exception& e) {
+    notes.push_back(std::string(File::kFileName) + " has an unexpected shape (" + e.what() + ")");
+  } catch (const InputError& e) {
+    notes.push_back(e.what());
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 RunView load_run_view(const std::string& run_dir) {
@@ -39,10 +55,10 @@ RunView load_run_view(const std::string& run_dir) {
   }
   RunView v;
   v.run_dir = run_dir;
-  v.run = load_json(dir / "run.json", true, v.notes);
-  v.earth_field = load_json(dir / "earth_field.json", true, v.notes);
-  v.combine = load_json(dir / "combine.json", false, v.notes);
-  v.self_test = load_json(dir / "self_test.json", false, v.notes);
+  v.run = load_file<runfolder::RunFile>(dir, true, v.notes);
+  v.earth_field = load_file<runfolder::EarthFieldFile>(dir, true, v.notes);
+  v.combine = load_file<runfolder::CombineFile>(dir, false, v.notes);
+  v.self_test = load_file<runfolder::SelfTestFile>(dir, false, v.notes);
 
   const fs::path calibration_file = dir / "calibration.json";
   if (fs::exists(calibration_file)) {

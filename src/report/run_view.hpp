@@ -1,26 +1,29 @@
 #pragma once
-// Everything the run report shows, gathered from a run folder. Every part is optional: a failed or
-// partial run, or `helmcal calibrate`'s output folder, has only some of the files, and the report
-// then says what is missing instead of failing.
-#include <nlohmann/json.hpp>
-
+// Everything the run report shows, gathered from a run folder through the run folder's typed
+// files (src/runfolder). Every part is optional: a failed or partial run, or `helmcal calibrate`'s
+// output folder, has only some of the files, and the report then says what is missing or
+// unreadable instead of failing. A file whose shape is not the one helmcal writes is a note, so a
+// renamed key shows in the report (and fails tests/runfolder), never drops a section silently.
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "calibration/result.hpp"
 #include "report/point_errors.hpp"
+#include "runfolder/combine_file.hpp"
+#include "runfolder/earth_field_file.hpp"
+#include "runfolder/run_file.hpp"
+#include "runfolder/self_test_file.hpp"
 
 namespace helmcal::report {
 
 struct RunView {
   std::string run_dir;
-  std::optional<nlohmann::json> run;          // run.json
-  std::optional<nlohmann::json> earth_field;  // earth_field.json
+  std::optional<runfolder::RunFile> run;
+  std::optional<runfolder::EarthFieldFile> earth_field;
   std::optional<calibration::CalibrationReport> calibration;  // calibration.json
-  std::optional<nlohmann::json> calibration_json;  // the same file, raw, for the extra keys
-  std::optional<nlohmann::json> combine;      // combine.json
-  std::optional<nlohmann::json> self_test;    // self_test.json
+  std::optional<runfolder::CombineFile> combine;
+  std::optional<runfolder::SelfTestFile> self_test;
   std::vector<PointError> points;             // from dataset.csv and the constants
   bool dataset_present = false;
   std::vector<std::string> notes;             // what is missing or unreadable, for the reader

@@ -9,6 +9,7 @@
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
 #include "report/atomic_write.hpp"
+#include "runfolder/run_file.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -140,14 +141,16 @@ void Engine::confirm(const std::string& instruction, std::optional<Orientation> 
 
 void Engine::open_instruments() {
   lab_.supply->configure();
-  instruments_.push_back({{"role", "supply"}, {"device", lab_.supply->describe()}});
+  instruments_.push_back({"supply", lab_.supply->describe(), std::nullopt});
   const std::string sensor_id = lab_.sensor->open();
-  instruments_.push_back({{"role", "sensor"}, {"device", lab_.sensor->describe()}, {"identification", sensor_id}});
+  instruments_.push_back({"sensor", lab_.sensor->describe(), sensor_id});
   if (lab_.reference) {
     const std::string ref_id = lab_.reference->open();
-    instruments_.push_back({{"role", "reference"}, {"device", lab_.reference->describe()}, {"identification", ref_id}});
+    instruments_.push_back({"reference", lab_.reference->describe(), ref_id});
   }
-  for (const auto& i : instruments_) log_->info("instrument {}: {}", i["role"].get<std::string>(), i.dump());
+  for (const auto& i : instruments_) {
+    log_->info("instrument {}: {}", i.role, i.device + (i.identification ? ", " + *i.identification : ""));
+  }
 }
 
 void Engine::restore_from_journal() {
@@ -182,24 +185,21 @@ void Engine::restore_from_journal() {
 }
 
 void Engine::write_run_json(bool final_write) {
-  json run = {
-      {"procedure", {{"name", procedure_.metadata.name}, {"path", procedure_.source_path}, {"hash", text_hash(procedure_.text)}}},
-      {"config", {{"path", options_.config_path}, {"hash", text_hash(options_.config_text)}}},
-      {"metadata",
-       {{"name", procedure_.metadata.name},
-        {"satellite", procedure_.metadata.satellite},
-        {"sensor", procedure_.metadata.sensor},
-        {"operator", procedure_.metadata.operator_name}}},
-      {"instruments", instruments_},
-      {"started", started_},
-      {"ended", final_write ? json(iso_utc_now()) : json(nullptr)},
-      {"outcome", final_write ? json(std::string(to_string(state_.state()))) : json("running")},
-      {"reason", state_.reason()},
-      {"resumed", options_.resume},
-      {"simulated", lab_.fixture != nullptr},
-      {"software", {{"name", "helmcal"}, {"version", helmcal::version()}}},
-  };
-  report::write_file_atomically((fs::path(options_.run_dir) / "run.json").string(), run.dump(2) + "\n");
+  runfolder::RunFile run;
+  run.procedure = {procedure_.metadata.name, procedure_.source_path, text_hash(procedure_.text)};
+  run.config = {options_.config_path, text_hash(options_.config_text)};
+  run.metadata = {procedure_.metadata.name, procedure_.metadata.satellite, procedure_.metadata.sensor,
+                  procedure_.metadata.operator_name};
+  run.instruments = instruments_;
+  run.started = started_;
+  if (final_write) run.ended = iso_utc_now();
+  run.outcome = final_write ? std::string(to_string(state_.state())) : "running";
+  run.reason = state_.reason();
+  run.resumed = options_.resume;
+  run.simulated = lab_.fixture != nullptr;
+  run.software.version = helmcal::version();
+  report::write_file_atomically((fs::path(options_.run_dir) / runfolder::RunFile::kFileName).string(),
+                                runfolder::file_text(run));
 }
 
 RunSummary Engine::run() {

@@ -18,9 +18,11 @@
 #include "calibration/combine.hpp"
 #include "calibration/earth_field.hpp"
 #include "calibration/result.hpp"
+#include "common/lab_defaults.hpp"
 #include "hardware/coil_supply.hpp"
 #include "hardware/fixture_control.hpp"
 #include "hardware/magnetometer.hpp"
+#include "runfolder/run_file.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/journal.hpp"
 #include "sequencer/measurements.hpp"
@@ -38,8 +40,8 @@ struct EngineLab {
   hardware::Magnetometer* sensor = nullptr;
   hardware::Magnetometer* reference = nullptr;    // needed by earth_field steps
   hardware::FixtureControl* fixture = nullptr;    // non-null: the simulated operator turns it
-  Mat3 configured_matrix_ut_per_a = Mat3::Identity() * 40.0;
-  double earth_field_max_ut = 65.0;
+  Mat3 configured_matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;
+  double earth_field_max_ut = kDefaultEarthFieldMaxUt;
 };
 
 struct EngineOptions {
@@ -125,7 +127,7 @@ class Engine {
   JournalSummary resumed_;              // empty unless resuming
   bool outputs_active_ = false;
   std::string started_;
-  nlohmann::json instruments_ = nlohmann::json::array();
+  std::vector<runfolder::Instrument> instruments_;
   RunSummary summary_;
 
   // What the steps produced, in memory (restored from disk on resume).

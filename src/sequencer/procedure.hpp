@@ -9,6 +9,7 @@
 #include <variant>
 #include <vector>
 
+#include "common/lab_defaults.hpp"
 #include "hardware/orientation.hpp"
 #include "hardware/units.hpp"
 
@@ -113,8 +114,8 @@ Procedure parse_procedure(const std::string& text, const std::string& source_pat
 
 // What the physics check needs to know of the lab.
 struct LabLimits {
-  Mat3 matrix_ut_per_a = Mat3::Identity() * 40.0;  // configured K
-  double earth_field_max_ut = 65.0;
+  Mat3 matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;  // configured K
+  double earth_field_max_ut = kDefaultEarthFieldMaxUt;
   double max_current_a = 0.0;
   std::string config_path;                          // for messages
 };

@@ -8,15 +8,13 @@
 #include "common/error.hpp"
 #include "report/atomic_write.hpp"
 #include "report/calibration_json.hpp"
+#include "runfolder/combine_file.hpp"
 #include "sequencer/dataset_file.hpp"
 #include "sequencer/engine.hpp"
-#include "sequencer/json_eigen.hpp"
 
 namespace helmcal::sequencer {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
-
 namespace {
 calibration::CalibrationOptions to_options(const std::optional<CalibrateStep>& c, double field_ut) {
   calibration::CalibrationOptions o;
@@ -70,30 +68,33 @@ void Engine::step_combine(int index, const CombineStep& s) {
     methods.push_back({CombineMethod::four_orientation_average, four});
   }
 
-  json out = {{"field_ut", field_ut}, {"used_for_dataset", to_string(s.use)}, {"methods", json::array()}};
+  runfolder::CombineFile out;
+  out.field_ut = field_ut;
+  out.used_for_dataset = to_string(s.use);
   std::map<CombineMethod, Vec3> offsets_ut;
   std::map<CombineMethod, Mat3> factors;
   for (const Method& m : methods) {
     const auto combined = calibration::average_orientations(m.sweeps);
-    json entry = {{"method", to_string(m.id)}, {"samples", combined.size()}};
-    json names = json::array();
-    for (const auto& sw : m.sweeps) names.push_back(sw.orientation);
-    entry["orientations"] = names;
-    entry["residual_factor"] = to_json_array(calibration::residual_factor(m.sweeps));
-    entry["points_left_out"] = calibration::points_missing_somewhere(m.sweeps);
+    runfolder::CombineMethodRecord entry;
+    entry.method = to_string(m.id);
+    entry.samples = static_cast<long>(combined.size());
+    entry.orientations.emplace();
+    for (const auto& sw : m.sweeps) entry.orientations->push_back(sw.orientation);
+    entry.residual_factor = calibration::residual_factor(m.sweeps);
+    entry.points_left_out = calibration::points_missing_somewhere(m.sweeps);
     factors[m.id] = calibration::residual_factor(m.sweeps);
     try {
       const calibration::CalibrationReport rep = calibration::calibrate(to_samples(combined), opts);
       offsets_ut[m.id] = rep.fit.constants.A * field_ut;
-      entry["offsets"] = to_json_array(rep.fit.constants.A);
-      entry["offsets_ut"] = to_json_array(offsets_ut[m.id]);
-      entry["offsets_sigma_ut"] = to_json_array(rep.fit.sigma.A * field_ut);
-      entry["after_std_ut"] = rep.after.std_ut;
-      entry["after_pp_ut"] = rep.after.pp_ut;
+      entry.offsets = rep.fit.constants.A;
+      entry.offsets_ut = offsets_ut[m.id];
+      entry.offsets_sigma_ut = rep.fit.sigma.A * field_ut;
+      entry.after_std_ut = rep.after.std_ut;
+      entry.after_pp_ut = rep.after.pp_ut;
     } catch (const std::exception& e) {
-      entry["error"] = e.what();
+      entry.error = e.what();
     }
-    out["methods"].push_back(entry);
+    out.methods.push_back(entry);
     if (m.id == s.use) {
       dataset_ = combined;
       have_dataset_ = true;
@@ -112,23 +113,25 @@ void Engine::step_combine(int index, const CombineStep& s) {
         for (const Vec3& r : p.readings_ut) samples.push_back({r, p.target_ut, sw.rotation, p.point});
       }
     }
-    json entry = {{"method", "joint_fit"}, {"samples", samples.size()}};
+    runfolder::CombineMethodRecord entry;
+    entry.method = "joint_fit";
+    entry.samples = static_cast<long>(samples.size());
     try {
       const calibration::JointFitResult jr = calibration::fit_joint(samples, opts);
-      entry["offsets"] = to_json_array(jr.fit.constants.A);
-      entry["offsets_ut"] = to_json_array(jr.fit.constants.A * field_ut);
-      entry["offsets_sigma_ut"] = to_json_array(jr.fit.sigma.A * field_ut);
-      entry["residual_field_ut"] = to_json_array(jr.residual_field_ut);
-      entry["residual_sigma_ut"] = to_json_array(jr.residual_sigma_ut);
-      entry["converged"] = jr.fit.converged;
+      entry.offsets = jr.fit.constants.A;
+      entry.offsets_ut = jr.fit.constants.A * field_ut;
+      entry.offsets_sigma_ut = jr.fit.sigma.A * field_ut;
+      entry.residual_field_ut = jr.residual_field_ut;
+      entry.residual_sigma_ut = jr.residual_sigma_ut;
+      entry.converged = jr.fit.converged;
       residual_ut = jr.residual_field_ut;
       residual_source = "joint_fit";
       log_->info("combine: joint fit residual field ({:.3f}, {:.3f}, {:.3f}) uT", jr.residual_field_ut(0),
                  jr.residual_field_ut(1), jr.residual_field_ut(2));
     } catch (const std::exception& e) {
-      entry["error"] = e.what();
+      entry.error = e.what();
     }
-    out["methods"].push_back(entry);
+    out.methods.push_back(entry);
   }
   if (!residual_ut && offsets_ut.count(CombineMethod::three_orientation_average) &&
       offsets_ut.count(CombineMethod::four_orientation_average)) {
@@ -137,19 +140,19 @@ void Engine::step_combine(int index, const CombineStep& s) {
     residual_source = "three_minus_four_orientation_offsets";
   }
   if (residual_ut) {
-    out["residual_field_ut"] = to_json_array(*residual_ut);
-    out["residual_field_source"] = residual_source;
-    for (auto& entry : out["methods"]) {
-      const std::string name = entry["method"];
+    out.residual_field_ut = *residual_ut;
+    out.residual_field_source = residual_source;
+    for (auto& entry : out.methods) {
       for (const auto& [id, f] : factors) {
-        if (name != to_string(id)) continue;
+        if (entry.method != to_string(id)) continue;
         // What this average leaves of e in its data, and the bias that puts in its offsets.
-        entry["residual_field_ut"] = to_json_array(f * *residual_ut);
-        entry["offset_bias_ut"] = to_json_array(-(f * *residual_ut));
+        entry.residual_field_ut = f * *residual_ut;
+        entry.offset_bias_ut = -(f * *residual_ut);
       }
     }
   }
-  report::write_file_atomically((fs::path(options_.run_dir) / "combine.json").string(), out.dump(2) + "\n");
+  report::write_file_atomically((fs::path(options_.run_dir) / runfolder::CombineFile::kFileName).string(),
+                                runfolder::file_text(out));
   write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
   log_->info("combine: {} samples in dataset.csv ({})", dataset_.size(), to_string(s.use));
 }

@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
 #include "report/atomic_write.hpp"
+#include "runfolder/earth_field_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
@@ -53,7 +54,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
   }
   ensure_active();
   std::array<calibration::ReversalReading, 3> axes;
-  json reversals = json::array();
+  runfolder::EarthFieldFile file;
   for (int j = 0; j < 3; ++j) {
     auto& r = axes[j];
     r.current_a = s.current_a;
@@ -65,9 +66,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
       const Averaged a = read_reference(s.samples, s.settle);
       (sign > 0 ? r.plus_ut : r.minus_ut) = a.mean_ut;
       (sign > 0 ? r.plus_sem_ut : r.minus_sem_ut) = a.sem_ut;
-      reversals.push_back({{"axis", hardware::kAxisNames[j]}, {"current_a", current(j)},
-                           {"reference_ut", to_json_array(a.mean_ut)}, {"sem_ut", to_json_array(a.sem_ut)},
-                           {"samples", a.used}});
+      file.reversals.push_back({hardware::kAxisNames[j], current(j), a.mean_ut, a.sem_ut, a.used});
       log_->info("earth_field: axis {} {:+.3f} A -> ({:.3f}, {:.3f}, {:.3f}) uT", hardware::kAxisNames[j], current(j),
                  a.mean_ut(0), a.mean_ut(1), a.mean_ut(2));
     }
@@ -87,7 +86,6 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
              est.earth_field_sigma_ut(2));
 
   // Verification: command test vectors with the compensation and read what the reference sees.
-  json verification = json::array();
   double max_error = 0.0;
   const bool matrix_usable = std::abs(matrix_used_ut_per_a_.determinant()) > 1e-9;
   if (matrix_usable) {
@@ -103,10 +101,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
       const Averaged a = read_reference(s.samples, s.settle);
       const Vec3 error = a.mean_ut - target;
       max_error = std::max(max_error, error.norm());
-      verification.push_back({{"target_ut", to_json_array(target)},
-                              {"measured_ut", to_json_array(a.mean_ut)},
-                              {"error_ut", to_json_array(error)},
-                              {"current_a", to_json_array(current)}});
+      file.verification.push_back({target, a.mean_ut, error, current});
       log_->info("earth_field: verify ({:.1f}, {:.1f}, {:.1f}) uT: error {:.3f} uT", target(0), target(1), target(2),
                  error.norm());
     }
@@ -119,24 +114,19 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
   summary_.earth_field = est;
   summary_.max_verification_error_ut = max_error;
 
-  json checks_json = json::array();
-  for (const auto& c : checks) checks_json.push_back({{"name", c.name}, {"passed", c.passed}, {"detail", c.detail}});
-  const json out = {
-      {"earth_field_ut", to_json_array(est.earth_field_ut)},
-      {"earth_field_sigma_ut", to_json_array(est.earth_field_sigma_ut)},
-      {"coil_matrix_ut_per_a", to_json_array(est.coil_matrix_ut_per_a)},
-      {"configured_matrix_ut_per_a", to_json_array(lab_.configured_matrix_ut_per_a)},
-      {"matrix_used", s.use_estimated_matrix ? "estimated" : "configured"},
-      {"reversal_current_a", s.current_a},
-      {"samples", s.samples},
-      {"settle_s", s.settle.count() / 1000.0},
-      {"reversals", reversals},
-      {"verification", verification},
-      {"max_verification_error_ut", max_error},
-      {"checks", checks_json},
-      {"time", iso_utc_now()},
-  };
-  report::write_file_atomically((fs::path(options_.run_dir) / "earth_field.json").string(), out.dump(2) + "\n");
+  file.earth_field_ut = est.earth_field_ut;
+  file.earth_field_sigma_ut = est.earth_field_sigma_ut;
+  file.coil_matrix_ut_per_a = est.coil_matrix_ut_per_a;
+  file.configured_matrix_ut_per_a = lab_.configured_matrix_ut_per_a;
+  file.matrix_used = s.use_estimated_matrix ? "estimated" : "configured";
+  file.reversal_current_a = s.current_a;
+  file.samples = s.samples;
+  file.settle_s = s.settle.count() / 1000.0;
+  file.max_verification_error_ut = max_error;
+  file.checks = checks;
+  file.time = iso_utc_now();
+  report::write_file_atomically((fs::path(options_.run_dir) / runfolder::EarthFieldFile::kFileName).string(),
+                                runfolder::file_text(file));
 
   for (const auto& c : checks) {
     if (c.passed) continue;

@@ -3,6 +3,7 @@
 
 #include "hardware/hardware_error.hpp"
 #include "report/atomic_write.hpp"
+#include "runfolder/self_test_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
@@ -69,26 +70,25 @@ void Engine::step_check() {
 void Engine::step_prompt(const PromptStep& s) { confirm(s.message, s.orientation); }
 
 void Engine::step_self_test(const SelfTestStep& st) {
-  json out;
+  runfolder::SelfTestFile out;
   if (!lab_.sensor->supports_self_test()) {
-    out = {{"supported", false}, {"passed", false}, {"detail", lab_.sensor->describe() + " has no self test"}};
+    out.detail = lab_.sensor->describe() + " has no self test";
   } else {
     // The bias field adds to whatever is applied: run it with the coils at zero.
     if (outputs_active_) lab_.supply->set_currents(Vec3::Zero());
     const hardware::SelfTestResult r = lab_.sensor->self_test();
-    out = {{"supported", true},
-           {"passed", r.passed},
-           {"positive_bias_counts", to_json_array(r.positive_bias_counts)},
-           {"negative_bias_counts", to_json_array(r.negative_bias_counts)},
-           {"detail", r.detail}};
+    out.supported = true;
+    out.passed = r.passed;
+    out.positive_bias_counts = r.positive_bias_counts;
+    out.negative_bias_counts = r.negative_bias_counts;
+    out.detail = r.detail;
   }
-  out["time"] = iso_utc_now();
-  report::write_file_atomically((fs::path(options_.run_dir) / "self_test.json").string(), out.dump(2) + "\n");
-  const bool passed = out["passed"].get<bool>();
-  log_->info("self test: {} ({})", passed ? "passed" : "FAILED", out["detail"].get<std::string>());
-  if (!passed && st.required) {
-    throw hardware::HardwareError("self test of " + lab_.sensor->describe() + " failed: " +
-                                  out["detail"].get<std::string>() +
+  out.time = iso_utc_now();
+  report::write_file_atomically((fs::path(options_.run_dir) / runfolder::SelfTestFile::kFileName).string(),
+                                runfolder::file_text(out));
+  log_->info("self test: {} ({})", out.passed ? "passed" : "FAILED", out.detail);
+  if (!out.passed && st.required) {
+    throw hardware::HardwareError("self test of " + lab_.sensor->describe() + " failed: " + out.detail +
                                   ": check the sensor's supply and wiring (or set required: false)");
   }
 }

@@ -7,6 +7,8 @@
 
 #include "report/calibration_json.hpp"
 #include "report/dataset_csv.hpp"
+#include "runfolder/earth_field_file.hpp"
+#include "runfolder/run_file.hpp"
 #include "report_test_support.hpp"
 
 namespace helmcal::report {
@@ -14,23 +16,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kRunJson = R"({
-  "procedure": {"name": "skcube-fm", "path": "procedures/paper.yaml", "hash": "ab12"},
-  "config": {"path": "config/simulated.yaml", "hash": "cd34"}, "simulated": true,
-  "metadata": {"name": "skcube-fm", "satellite": "skCUBE", "sensor": "HMC5883L", "operator": "T. K."},
-  "instruments": {"supply": "simulated Modbus TCP 127.0.0.1", "sensor": "/dev/pts/7"},
-  "started": "2026-12-12T15:00:00Z", "ended": "2026-12-12T15:20:00Z",
-  "outcome": "done", "reason": "", "software": {"name": "helmcal", "version": "0.1.0"}
-})";
+// run.json and earth_field.json as the sequencer writes them: through their run-folder types.
+runfolder::RunFile run_file(const std::string& outcome = "done", const std::string& reason = "") {
+  runfolder::RunFile r;
+  r.procedure = {"skcube-fm", "procedures/paper.yaml", "ab12"};
+  r.config = {"config/simulated.yaml", "cd34"};
+  r.simulated = true;
+  r.metadata = {"skcube-fm", "skCUBE", "HMC5883L", "T. K."};
+  r.instruments = {{"supply", "simulated Modbus TCP 127.0.0.1", std::nullopt}, {"sensor", "/dev/pts/7", "HMC5883L"}};
+  r.started = "2026-12-12T15:00:00Z";
+  r.ended = "2026-12-12T15:20:00Z";
+  r.outcome = outcome;
+  r.reason = reason;
+  r.software.version = "0.1.0";
+  return r;
+}
 
-const char* kEarthFieldJson = R"({
-  "earth_field_ut": [20.1, -1.2, -43.9], "earth_field_sigma_ut": [0.05, 0.05, 0.05],
-  "coil_matrix_ut_per_a": [[101.2, 0.3, -0.1], [0.2, 99.8, 0.4], [-0.3, 0.1, 100.5]],
-  "configured_matrix_ut_per_a": [[100, 0, 0], [0, 100, 0], [0, 0, 100]],
-  "verification": [{"target_ut": [60, 0, 0], "measured_ut": [60.05, 0.02, -0.01], "error_ut": 0.055}],
-  "max_verification_error_ut": 0.055,
-  "checks": [{"name": "coil matrix within 5 % of configured", "passed": true, "detail": "1.2 %"}]
-})";
+runfolder::EarthFieldFile earth_field_file() {
+  runfolder::EarthFieldFile e;
+  e.earth_field_ut = {20.1, -1.2, -43.9};
+  e.earth_field_sigma_ut = {0.05, 0.05, 0.05};
+  e.coil_matrix_ut_per_a << 101.2, 0.3, -0.1, 0.2, 99.8, 0.4, -0.3, 0.1, 100.5;
+  e.configured_matrix_ut_per_a = calibration::Mat3::Identity() * 100.0;
+  e.matrix_used = "estimated";
+  e.verification.push_back({{60, 0, 0}, {60.05, 0.02, -0.01}, {0.05, 0.02, -0.01}, {0.6, 0.01, 0.44}});
+  e.max_verification_error_ut = 0.055;
+  e.checks.push_back({"coil matrix within 5 % of configured", true, "1.2 %"});
+  e.time = "2026-12-12T15:02:00Z";
+  return e;
+}
 
 // A whole run folder as the sequencer leaves it, from the simulated paper sensor.
 void make_run_folder(const fs::path& dir, bool accepted = true) {
@@ -42,8 +56,8 @@ void make_run_folder(const fs::path& dir, bool accepted = true) {
   }
   write_calibration_json((dir / "calibration.json").string(), result);
   write_dataset_csv((dir / "dataset.csv").string(), samples);
-  test::write_text(dir / "run.json", kRunJson);
-  test::write_text(dir / "earth_field.json", kEarthFieldJson);
+  test::write_text(dir / "run.json", runfolder::file_text(run_file()));
+  test::write_text(dir / "earth_field.json", runfolder::file_text(earth_field_file()));
 }
 
 const std::vector<std::string> kFigures = {"learning.svg",          "learning_std.svg",
@@ -99,7 +113,7 @@ TEST(RunReport, RejectedCalibrationShowsTheReason) {
 TEST(RunReport, FailedPartialRunSaysWhatIsMissing) {
   test::TempDir dir("run-report-partial");
   test::write_text(dir.path() / "run.json",
-                   R"({"outcome": "failed", "reason": "coil supply: no answer on 127.0.0.1:1502"})");
+                   runfolder::file_text(run_file("failed", "coil supply: no answer on 127.0.0.1:1502")));
   test::write_text(dir.path() / "earth_field.json", "{ not json");
   write_run_report(dir.path().string());
   const std::string html = test::read_text(dir.path() / "report.html");
@@ -120,6 +134,38 @@ TEST(RunReport, UnexpectedShapesBecomeNotesNotFailures) {
   const std::string html = test::read_text(dir.path() / "report.html");
   EXPECT_NE(html.find("earth_field.json has an unexpected shape"), std::string::npos);
   EXPECT_NE(html.find("NO CALIBRATION"), std::string::npos);
+}
+
+// A key renamed on the writing side must not drop the section silently: the file is a note that
+// names the key, and the sections of the other files are still there.
+TEST(RunReport, ARenamedKeyIsANoteNamingItNotAMissingSection) {
+  test::TempDir dir("run-report-renamed");
+  make_run_folder(dir.path());
+  nlohmann::json e = earth_field_file();
+  e["earth_field_estimate_ut"] = e["earth_field_ut"];
+  e.erase("earth_field_ut");
+  test::write_text(dir.path() / "earth_field.json", e.dump(2));
+  write_run_report(dir.path().string());
+  const std::string html = test::read_text(dir.path() / "report.html");
+  EXPECT_NE(html.find("earth_field.json has an unexpected shape"), std::string::npos);
+  EXPECT_NE(html.find("earth_field_ut"), std::string::npos);
+  EXPECT_EQ(html.find("Coil matrix K, measured"), std::string::npos);
+  EXPECT_NE(html.find("ACCEPTED"), std::string::npos);
+  EXPECT_NE(html.find("T. K."), std::string::npos);
+}
+
+// The banner follows calibration::judge_run: an accepted fit with a failed field check warns.
+TEST(RunReport, AFailedFieldCheckTurnsAnAcceptedFitIntoAWarning) {
+  test::TempDir dir("run-report-check");
+  make_run_folder(dir.path());
+  runfolder::EarthFieldFile e = earth_field_file();
+  e.checks.push_back({"verification", false, "largest field error 0.5 uT"});
+  test::write_text(dir.path() / "earth_field.json", runfolder::file_text(e));
+  write_run_report(dir.path().string());
+  const std::string html = test::read_text(dir.path() / "report.html");
+  EXPECT_NE(html.find("verdict warn"), std::string::npos);
+  EXPECT_NE(html.find("ACCEPTED fit, but a field check failed"), std::string::npos);
+  EXPECT_NE(html.find("check verification failed: largest field error 0.5 uT"), std::string::npos);
 }
 
 TEST(RunReport, CalibrateOutputFolderWithoutDatasetStillReports) {

@@ -1,0 +1,29 @@
+#pragma once
+// The sections of report.html, one concept per file (section_*.cpp), each from the typed run
+// folder. html_report.cpp puts them in order with the figures.
+#include <string>
+
+#include "calibration/result.hpp"
+#include "report/run_view.hpp"
+#include "runfolder/combine_file.hpp"
+#include "runfolder/earth_field_file.hpp"
+#include "runfolder/self_test_file.hpp"
+
+namespace helmcal::report::html {
+
+// The banner first on the page: calibration::judge_run's verdict and the key figures.
+std::string verdict_section(const RunView& view);
+
+// The fit: errors before and after against the paper's, the constants against Table I, the
+// solver and data, the heading errors, and the correlation of the constants.
+std::string metrics_table(const calibration::CalibrationReport& c);
+std::string constants_table(const calibration::CalibrationReport& c);
+std::string correlation_table(const calibration::CalibrationReport& c);
+
+std::string earth_field_section(const runfolder::EarthFieldFile& e);
+std::string combine_section(const runfolder::CombineFile& c);
+std::string self_test_section(const runfolder::SelfTestFile& s);
+// run.json, and which helmcal wrote the report.
+std::string run_section(const RunView& view);
+
+}  // namespace helmcal::report::html

@@ -1,0 +1,73 @@
+#include "runfolder/earth_field_file.hpp"
+
+namespace helmcal::runfolder {
+
+using nlohmann::json;
+
+void to_json(json& j, const EarthFieldFile& f) {
+  json reversals = json::array();
+  for (const ReversalRecord& r : f.reversals) {
+    reversals.push_back({{"axis", r.axis},
+                         {"current_a", number_json(r.current_a)},
+                         {"reference_ut", vec3_json(r.reference_ut)},
+                         {"sem_ut", vec3_json(r.sem_ut)},
+                         {"samples", r.samples}});
+  }
+  json verification = json::array();
+  for (const VerificationRecord& v : f.verification) {
+    verification.push_back({{"target_ut", vec3_json(v.target_ut)},
+                            {"measured_ut", vec3_json(v.measured_ut)},
+                            {"error_ut", vec3_json(v.error_ut)},
+                            {"current_a", vec3_json(v.current_a)}});
+  }
+  json checks = json::array();
+  for (const calibration::Check& c : f.checks) {
+    checks.push_back({{"name", c.name}, {"passed", c.passed}, {"detail", c.detail}});
+  }
+  j = {
+      {"schema_version", f.schema_version},
+      {"earth_field_ut", vec3_json(f.earth_field_ut)},
+      {"earth_field_sigma_ut", vec3_json(f.earth_field_sigma_ut)},
+      {"coil_matrix_ut_per_a", mat3_json(f.coil_matrix_ut_per_a)},
+      {"configured_matrix_ut_per_a", mat3_json(f.configured_matrix_ut_per_a)},
+      {"matrix_used", f.matrix_used},
+      {"reversal_current_a", number_json(f.reversal_current_a)},
+      {"samples", f.samples},
+      {"settle_s", number_json(f.settle_s)},
+      {"reversals", reversals},
+      {"verification", verification},
+      {"max_verification_error_ut", number_json(f.max_verification_error_ut)},
+      {"checks", checks},
+      {"time", f.time},
+  };
+}
+
+void from_json(const json& j, EarthFieldFile& f) {
+  f.schema_version = read_schema_version(j, EarthFieldFile::kFileName);
+  f.earth_field_ut = vec3_from(j.at("earth_field_ut"));
+  f.earth_field_sigma_ut = vec3_from(j.at("earth_field_sigma_ut"));
+  f.coil_matrix_ut_per_a = mat3_from(j.at("coil_matrix_ut_per_a"));
+  f.configured_matrix_ut_per_a = mat3_from(j.at("configured_matrix_ut_per_a"));
+  f.matrix_used = j.at("matrix_used").get<std::string>();
+  f.reversal_current_a = number_from(j.at("reversal_current_a"));
+  f.samples = j.at("samples").get<int>();
+  f.settle_s = number_from(j.at("settle_s"));
+  f.reversals.clear();
+  for (const json& r : array_at(j, "reversals")) {
+    f.reversals.push_back({r.at("axis").get<std::string>(), number_from(r.at("current_a")),
+                           vec3_from(r.at("reference_ut")), vec3_from(r.at("sem_ut")), r.at("samples").get<int>()});
+  }
+  f.verification.clear();
+  for (const json& v : array_at(j, "verification")) {
+    f.verification.push_back({vec3_from(v.at("target_ut")), vec3_from(v.at("measured_ut")),
+                              vec3_from(v.at("error_ut")), vec3_from(v.at("current_a"))});
+  }
+  f.max_verification_error_ut = number_from(j.at("max_verification_error_ut"));
+  f.checks.clear();
+  for (const json& c : array_at(j, "checks")) {
+    f.checks.push_back({c.at("name").get<std::string>(), c.at("passed").get<bool>(), c.at("detail").get<std::string>()});
+  }
+  f.time = j.at("time").get<std::string>();
+}
+
+}  // namespace helmcal::runfolder

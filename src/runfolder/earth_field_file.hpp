@@ -1,0 +1,56 @@
+#pragma once
+// earth_field.json: the reversed-current estimate of the Earth field E and the coil matrix K, the
+// readings it came from, the verification of the compensation and the checks (step earth_field).
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "calibration/earth_field.hpp"
+#include "runfolder/json_values.hpp"
+#include "runfolder/schema.hpp"
+
+namespace helmcal::runfolder {
+
+// One reversal: the mean reference reading with +I or -I on one axis.
+struct ReversalRecord {
+  std::string axis;                  // "x", "y", "z"
+  double current_a = 0.0;            // signed
+  Vec3 reference_ut = Vec3::Zero();  // mean, coil frame
+  Vec3 sem_ut = Vec3::Zero();        // standard error of that mean
+  int samples = 0;
+};
+
+// One test vector commanded with the compensation, and what the reference saw.
+struct VerificationRecord {
+  Vec3 target_ut = Vec3::Zero();
+  Vec3 measured_ut = Vec3::Zero();
+  Vec3 error_ut = Vec3::Zero();      // measured - target
+  Vec3 current_a = Vec3::Zero();
+};
+
+struct EarthFieldFile {
+  static constexpr const char* kFileName = "earth_field.json";
+
+  int schema_version = kSchemaVersion;
+  Vec3 earth_field_ut = Vec3::Zero();
+  Vec3 earth_field_sigma_ut = Vec3::Zero();
+  Mat3 coil_matrix_ut_per_a = Mat3::Identity();        // measured
+  Mat3 configured_matrix_ut_per_a = Mat3::Identity();  // from the lab config
+  std::string matrix_used;                             // "estimated" or "configured"
+  double reversal_current_a = 0.0;
+  int samples = 0;                                     // per reading
+  double settle_s = 0.0;
+  std::vector<ReversalRecord> reversals;
+  std::vector<VerificationRecord> verification;
+  double max_verification_error_ut = 0.0;
+  std::vector<calibration::Check> checks;
+  std::string time;                                    // ISO 8601 UTC, when written
+};
+
+void to_json(nlohmann::json& j, const EarthFieldFile& f);
+// Throws nlohmann::json::exception for a missing key or a wrong type, InputError for a
+// schema_version this helmcal does not read.
+void from_json(const nlohmann::json& j, EarthFieldFile& f);
+
+}  // namespace helmcal::runfolder

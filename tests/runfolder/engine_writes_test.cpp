@@ -1,0 +1,130 @@
+// The files the engine really writes (a whole campaign against the in-test fake lab) have exactly
+// the golden keys and read back through their types; the report reads the folder without a note.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "golden_keys.hpp"
+#include "key_paths.hpp"
+#include "report/run_view.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/fake_lab.hpp"
+
+namespace helmcal::runfolder {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const char* kCampaign = R"(
+metadata: {name: runfolder-test, satellite: skCUBE, sensor: HMC5883L, operator: T. K.}
+steps:
+  - check
+  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0], [30, 0, 0]], max_error_ut: 0.01}
+  - prompt: {message: mount, orientation: initial}
+  - self_test
+  - sweep: {orientation: initial, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn z, orientation: z180}
+  - sweep: {orientation: z180, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn y, orientation: y180}
+  - sweep: {orientation: y180, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn x, orientation: x180}
+  - sweep: {orientation: x180, points: 20, samples: 2, settle_s: 0}
+  - combine: {use: four_orientation_average}
+  - calibrate
+)";
+
+class EngineWrites : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = (fs::temp_directory_path() / ("helmcal-runfolder-" + std::to_string(::getpid()))).string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    namespace fake = helmcal::test;
+    fake::FakeWorld world;
+    fake::FakeSupply supply{world};
+    fake::FakeMagnetometer sensor{world, true};
+    fake::FakeMagnetometer reference{world, false, Vec3(0.2, -0.15, 0.1)};
+    fake::FakeFixture fixture{world};
+    fake::ScriptedOperator op;
+    sequencer::Interrupts irq;
+    const sequencer::Procedure procedure = sequencer::parse_procedure(kCampaign, "runfolder-test.yaml");
+    sequencer::EngineLab lab{&supply, &sensor, &reference, &fixture};
+    sequencer::EngineOptions o;
+    o.run_dir = dir_;
+    o.config_text = "lab: fake";
+    o.config_path = "fake.yaml";
+    o.operator_io = &op;
+    o.interrupts = &irq;
+    o.console_log = false;
+    sequencer::Engine engine(procedure, lab, o);
+    outcome_ = engine.run().outcome;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static json file(const char* name) {
+    std::ifstream in(fs::path(dir_) / name);
+    return json::parse(in);
+  }
+
+  static std::string dir_;
+  static sequencer::RunState outcome_;
+};
+
+std::string EngineWrites::dir_;
+sequencer::RunState EngineWrites::outcome_ = sequencer::RunState::idle;
+
+TEST_F(EngineWrites, EarthFieldJsonHasTheGoldenKeysAndReadsBack) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  const json j = file(EarthFieldFile::kFileName);
+  EXPECT_EQ(test::key_paths(j), test::kEarthFieldKeys);
+  const EarthFieldFile f = j.get<EarthFieldFile>();
+  EXPECT_EQ(f.reversals.size(), 6u);
+  EXPECT_EQ(f.verification.size(), 2u);
+}
+
+TEST_F(EngineWrites, CombineJsonHasTheGoldenKeysAndReadsBack) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  const json j = file(CombineFile::kFileName);
+  // Every fit succeeded, so no method has an "error".
+  test::Keys expected = test::kCombineKeys;
+  std::erase(expected, "methods[].error");
+  EXPECT_EQ(test::key_paths(j), expected);
+  const CombineFile f = j.get<CombineFile>();
+  EXPECT_EQ(f.used_for_dataset, "four_orientation_average");
+  EXPECT_EQ(f.methods.size(), 3u);
+}
+
+TEST_F(EngineWrites, RunJsonHasTheGoldenKeysAndReadsBack) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  const json j = file(RunFile::kFileName);
+  EXPECT_EQ(test::key_paths(j), test::kRunKeys);
+  const RunFile f = j.get<RunFile>();
+  EXPECT_EQ(f.outcome, "done");
+  EXPECT_EQ(f.metadata.operator_name, "T. K.");
+  EXPECT_EQ(f.instruments.size(), 3u);
+  EXPECT_TRUE(f.simulated);
+}
+
+TEST_F(EngineWrites, SelfTestJsonHasTheGoldenKeysAndReadsBack) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  const json j = file(SelfTestFile::kFileName);
+  EXPECT_EQ(test::key_paths(j), test::kSelfTestKeys);
+  EXPECT_TRUE(j.get<SelfTestFile>().passed);
+}
+
+TEST_F(EngineWrites, TheReportReadsEveryFileWithoutANote) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  const report::RunView v = report::load_run_view(dir_);
+  EXPECT_TRUE(v.notes.empty()) << v.notes.front();
+  EXPECT_TRUE(v.run);
+  EXPECT_TRUE(v.earth_field);
+  EXPECT_TRUE(v.combine);
+  EXPECT_TRUE(v.self_test);
+  EXPECT_TRUE(v.calibration);
+}
+
+}  // namespace
+}  // namespace helmcal::runfolder

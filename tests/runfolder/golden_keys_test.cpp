@@ -1,0 +1,60 @@
+// The keys of each run-folder file, as users, scripts and the report read them. A key renamed or
+// dropped in a writer fails here; a key added must be added to its list (and to docs/report.md).
+#include <gtest/gtest.h>
+
+#include "golden_keys.hpp"
+#include "key_paths.hpp"
+#include "report/calibration_json.hpp"
+#include "sample_files.hpp"
+
+namespace helmcal::runfolder {
+namespace {
+
+using nlohmann::json;
+using test::Keys;
+
+TEST(GoldenKeys, EarthFieldJson) {
+  EXPECT_EQ(test::key_paths(json(test::sample_earth_field())), test::kEarthFieldKeys);
+}
+
+TEST(GoldenKeys, CombineJson) {
+  EXPECT_EQ(test::key_paths(json(test::sample_combine())), test::kCombineKeys);
+}
+
+TEST(GoldenKeys, RunJson) {
+  EXPECT_EQ(test::key_paths(json(test::sample_run())), test::kRunKeys);
+}
+
+TEST(GoldenKeys, SelfTestJson) {
+  EXPECT_EQ(test::key_paths(json(test::sample_self_test())), test::kSelfTestKeys);
+}
+
+TEST(GoldenKeys, CalibrationJson) {
+  calibration::CalibrationReport r;
+  r.fit.history.push_back({0, -0.47, 0.43, 0.25, 1.0});
+  r.heading_before = calibration::HeadingStats{56.2, 20.1};
+  r.heading_offsets_only = calibration::HeadingStats{5.1, 2.0};
+  r.heading_after = calibration::HeadingStats{0.3, 0.08};
+  Keys expected = {"accepted", "constants", "correlation", "covariance", "field_ut", "heading", "heading.after",
+                   "heading.after.max_deg", "heading.after.rms_deg", "heading.before", "heading.before.max_deg",
+                   "heading.before.rms_deg", "heading.offsets_only", "heading.offsets_only.max_deg",
+                   "heading.offsets_only.rms_deg", "helmcal_version", "history", "history[].delta_max",
+                   "history[].delta_min", "history[].delta_std", "history[].iteration", "history[].loss", "metrics",
+                   "metrics.after", "metrics.before", "noise_floor_ut", "noise_sigma_ut", "noise_source",
+                   "parameter_order", "points", "reasons", "rejected", "rejected.non_finite", "rejected.overflow",
+                   "residual_sigma", "residual_to_floor", "samples_used", "schema_version", "sigma", "solver",
+                   "solver.converged", "solver.iterations", "solver.name", "solver.stop_reason"};
+  for (const char* set : {"constants", "sigma"}) {
+    for (const char* k : {"A", "B", "C", "O", "O.yx", "O.zx", "O.zy"}) expected.push_back(std::string(set) + "." + k);
+  }
+  for (const char* when : {"after", "before"}) {
+    for (const char* k : {"delta_max", "delta_min", "mean_ut", "pp_ut", "std_ut"}) {
+      expected.push_back(std::string("metrics.") + when + "." + k);
+    }
+  }
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(test::key_paths(json::parse(report::calibration_json_text(r))), expected);
+}
+
+}  // namespace
+}  // namespace helmcal::runfolder
