@@ -31,25 +31,27 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 
-# Include roots: "calibration/...", "sequencer/...", "report/...", "common/..." from src,
-# and "hardware/..." from the project root.
-set(HELMCAL_INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(HelmcalModules)
+include(GNUInstallDirs)
 
-# Source folders are listed by glob so that a new file in a module needs no edit here.
-function(helmcal_module name dir)
-  file(GLOB _sources CONFIGURE_DEPENDS ${dir}/*.cpp)
-  add_library(${name} STATIC ${_sources})
-  target_include_directories(${name} PUBLIC ${HELMCAL_INCLUDE_DIRS})
-  target_link_libraries(${name} PUBLIC helmcal_common)
-endfunction()
+# The test and fuzz helpers, as "tests/..." and "fuzz/..." (the fuzz targets are compiled into
+# the reliability tests too).
+add_library(helmcal_tests_root INTERFACE)
+helmcal_expose(helmcal_tests_root tests ${PROJECT_SOURCE_DIR}/tests)
+add_library(helmcal_fuzz_root INTERFACE)
+helmcal_expose(helmcal_fuzz_root fuzz ${PROJECT_SOURCE_DIR}/fuzz)
 
+# The modules, each after those it uses (docs/architecture.md draws the graph).
 add_subdirectory(src/common)
 add_subdirectory(src/calibration)
 add_subdirectory(src/runfolder)
 add_subdirectory(hardware)
-add_subdirectory(src/sequencer)
 add_subdirectory(src/report)
+add_subdirectory(src/sequencer)
 add_subdirectory(src/app)
+
+include(HelmcalInstall)
 
 enable_testing()
 add_subdirectory(tests)

@@ -3,7 +3,6 @@ file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(src ${_benches})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${HELMCAL_INCLUDE_DIRS})
   # The calibration core is pure maths: its bench links only that, so it builds (fast) even
   # while the hardware and sequencer libraries are being changed.
   if(name STREQUAL "calibration_bench")

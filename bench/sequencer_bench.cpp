@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
 
@@ -37,7 +38,7 @@ void BM_SweepPoint(benchmark::State& state) {
     const auto dir = std::filesystem::temp_directory_path() / "helmcal-bench-run";
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    hardware::Lab hw = hardware::make_lab(lab.lab_config());
+    hardware::Lab hw = sim::make_lab_with_operator(lab.lab_config());
     sequencer::Interrupts irq;
     sequencer::EngineOptions o;
     o.run_dir = dir.string();

@@ -13,9 +13,10 @@ struct Lab {
   std::unique_ptr<CoilSupply> supply;
   std::unique_ptr<Magnetometer> sensor;
   std::unique_ptr<Magnetometer> reference;
-  std::unique_ptr<FixtureControl> fixture;  // null unless the lab is simulated
+  std::unique_ptr<FixtureControl> fixture;  // null unless the simulator supplies its operator
 };
 
+// The drivers only; lab.fixture is null (see sim::make_lab_with_operator for a simulated lab).
 Lab make_lab(const LabConfig& config);
 
 }  // namespace helmcal::hardware

@@ -5,7 +5,7 @@
 
 #include "common/yaml_error.hpp"
 #include "hardware/config_yaml.hpp"
-#include "hardware/sim_control_client.hpp"
+#include "hardware/tcp_endpoint.hpp"
 
 namespace helmcal::hardware {
 

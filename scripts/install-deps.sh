@@ -20,6 +20,8 @@ packages=(
   libpng-dev zlib1g-dev      # the report test decodes the browser screenshot
   libxml2-utils   # xmllint: the tests check that every SVG figure is well-formed XML
   clang libclang-rt-14-dev   # fuzzers and sanitizer builds
+  help2man        # the man page, made from `helmcal --help` at build time
+  dpkg-dev        # dpkg-shlibdeps: the Debian package's dependencies (cpack -G DEB)
 )
 
 missing=()

@@ -1,20 +1,28 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test executable per folder, so a module's tests build alone: test_calibration, ...
+# One test executable per folder, so a module's tests build alone: test_calibration, ... A test
+# executable sees the headers of the libraries it links (cmake/HelmcalModules.cmake), its own
+# folder's helpers as "tests/<folder>/...", and the test data through HELMCAL_SOURCE_DIR.
 function(helmcal_tests name dir)
   file(GLOB _tests CONFIGURE_DEPENDS ${dir}/*.cpp)
   if(NOT _tests)
     return()
   endif()
   add_executable(${name} ${_tests})
-  target_include_directories(${name} PRIVATE ${HELMCAL_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    HELMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    HELMCAL_BINARY="$<TARGET_FILE:helmcal>")
-  add_dependencies(${name} helmcal)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} helmcal_tests_root GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE HELMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Only the tests that run the helmcal executable need it built: they get its path as
+# HELMCAL_BINARY. The other folders build and run without the app.
+function(helmcal_tests_run_the_app name)
+  if(TARGET ${name})
+    target_compile_definitions(${name} PRIVATE HELMCAL_BINARY="$<TARGET_FILE:helmcal>")
+    add_dependencies(${name} helmcal)
+  endif()
 endfunction()
 
 helmcal_tests(test_calibration ${CMAKE_CURRENT_SOURCE_DIR}/calibration helmcal_calibration)
@@ -22,10 +30,17 @@ helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_sim)
 helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
 helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
 helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_sim)
-helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim)
+helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim
+  helmcal_fuzz_root)
+helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_sim helmcal_report)
+helmcal_tests_run_the_app(test_reliability)
+helmcal_tests_run_the_app(test_cli)
 
 # The report test decodes the browser's screenshot of report.html (libpng, from install-deps).
 find_package(PNG REQUIRED)
 if(TARGET test_report)
   target_link_libraries(test_report PRIVATE PNG::PNG)
 endif()
+
+add_subdirectory(layering)
+add_subdirectory(package)

@@ -10,7 +10,6 @@ namespace helmcal::sim {
 
 namespace {
 
-using hardware::SimModbusFaults;
 
 const char* kHelp =
     "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | field? | faults? "

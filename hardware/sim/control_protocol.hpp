@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "hardware/orientation.hpp"
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
 #include "hardware/units.hpp"
 
 namespace helmcal::sim {
@@ -27,11 +27,11 @@ class ControlTarget {
   virtual ~ControlTarget() = default;
   virtual void set_orientation(hardware::Orientation o) = 0;
   virtual hardware::Orientation orientation() const = 0;
-  virtual hardware::SimSupplyState supply_state() const = 0;
+  virtual sim::SimSupplyState supply_state() const = 0;
   virtual hardware::Vec3 field_at_centre_ut() const = 0;
   virtual hardware::Vec3 field_in_sensor_frame_ut() const = 0;
-  virtual void set_modbus_faults(const hardware::SimModbusFaults& faults) = 0;
-  virtual hardware::SimModbusFaults modbus_faults() const = 0;
+  virtual void set_modbus_faults(const sim::SimModbusFaults& faults) = 0;
+  virtual sim::SimModbusFaults modbus_faults() const = 0;
   virtual void close_modbus_connections() = 0;
   virtual void trip_supply(int fault_bit) = 0;
   virtual void set_serial_faults(SerialDevice device, const SerialFaultState& faults) = 0;
@@ -42,7 +42,7 @@ class ControlTarget {
 std::string handle_control_line(ControlTarget& target, std::string_view line);
 
 // The reply fragments, shared with tests: "drop=0.1 late=0 late_ms=0 exception=0".
-std::string describe(const hardware::SimModbusFaults& f);
+std::string describe(const sim::SimModbusFaults& f);
 std::string describe(const SerialFaultState& f);
 
 }  // namespace helmcal::sim

@@ -139,12 +139,12 @@ struct SimulatedLab::Impl : ControlTarget {
   // --- ControlTarget: what the simulation control may do ---
   void set_orientation(hardware::Orientation o) override { world->set_orientation(o); }
   hardware::Orientation orientation() const override { return world->orientation(); }
-  hardware::SimSupplyState supply_state() const override {
+  sim::SimSupplyState supply_state() const override {
     return {supply->outputs_on(), supply->setpoint_a(), supply->output_a(), supply->status_bits()};
   }
   Vec3 field_at_centre_ut() const override { return world->field_at_centre_ut(); }
   Vec3 field_in_sensor_frame_ut() const override { return world->field_in_sensor_frame_ut(); }
-  void set_modbus_faults(const hardware::SimModbusFaults& f) override {
+  void set_modbus_faults(const sim::SimModbusFaults& f) override {
     std::lock_guard lock(faults_mutex);
     current_modbus_faults.drop_probability = f.drop_probability;
     current_modbus_faults.late_probability = f.late_probability;
@@ -152,12 +152,12 @@ struct SimulatedLab::Impl : ControlTarget {
     current_modbus_faults.exception_probability = f.exception_probability;
     modbus->set_faults(current_modbus_faults);
   }
-  hardware::SimModbusFaults modbus_faults_view() const {
+  sim::SimModbusFaults modbus_faults_view() const {
     std::lock_guard lock(faults_mutex);
     return {current_modbus_faults.drop_probability, current_modbus_faults.late_probability,
             current_modbus_faults.late_ms, current_modbus_faults.exception_probability};
   }
-  hardware::SimModbusFaults modbus_faults() const override { return modbus_faults_view(); }
+  sim::SimModbusFaults modbus_faults() const override { return modbus_faults_view(); }
   void close_modbus_connections() override { modbus->close_connections(); }
   void trip_supply(int bit) override { supply->trip(bit); }
   void set_serial_faults(SerialDevice d, const SerialFaultState& f) override {

@@ -18,6 +18,7 @@
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/serial/port_list.hpp"
 
 namespace helmcal::app {
@@ -110,7 +111,7 @@ std::string stream_detail(hardware::Magnetometer& m, int n, std::chrono::millise
 int run_check(const CheckOptions& o) {
   LabSession session(optional_path(o.config));
   std::cout << "checking " << session.config().name << " from " << session.describe() << "\n";
-  auto lab = hardware::make_lab(session.config());
+  auto lab = sim::make_lab_with_operator(session.config());
   const std::chrono::milliseconds timeout(o.timeout_ms);
   std::vector<std::vector<std::string>> rows{{"INSTRUMENT", "RESULT", "DETAIL"}};
   bool all_ok = true;

@@ -15,6 +15,7 @@
 #include "app/run_inputs.hpp"
 #include "common/error.hpp"
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "report/run_report.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
@@ -71,7 +72,7 @@ int run_campaign(const RunArgs& a) {
 
   // 2. The lab (started here when simulated), its instruments, and the engine.
   LabSession session(in.config_path);
-  hardware::Lab lab = hardware::make_lab(session.config());
+  hardware::Lab lab = sim::make_lab_with_operator(session.config());
   sequencer::EngineLab engine_lab;
   engine_lab.supply = lab.supply.get();
   engine_lab.sensor = lab.sensor.get();

@@ -12,10 +12,10 @@ namespace helmcal::app {
 namespace fs = std::filesystem;
 
 std::string default_lab_config_path() {
+  // Relative to the executable only, never to the source tree: an installed helmcal
+  // (<prefix>/bin/helmcal) finds <prefix>/share/helmcal, and the build tree stages its share
+  // folder at the same place relative to build/src/app/helmcal (src/app/CMakeLists.txt).
   std::vector<fs::path> candidates;
-#ifdef HELMCAL_SOURCE_DIR
-  candidates.emplace_back(fs::path(HELMCAL_SOURCE_DIR) / "config" / "simulated.yaml");
-#endif
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {

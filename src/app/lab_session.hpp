@@ -15,8 +15,8 @@ class SimulatedLab;
 
 namespace helmcal::app {
 
-// config/simulated.yaml: from the source tree (HELMCAL_SOURCE_DIR), else next to the executable
-// (config/ or ../share/helmcal/config/). Throws InputError if none is found.
+// config/simulated.yaml, found relative to the executable: config/ next to it, else
+// ../share/helmcal/config/ (installed, or staged in the build tree). Throws InputError if none is found.
 std::string default_lab_config_path();
 
 class LabSession {

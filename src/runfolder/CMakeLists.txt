@@ -1,9 +1,3 @@
 # The run folder's files as typed structs: the sequencer writes them, the report reads them.
-file(GLOB _runfolder CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(_runfolder)
-  add_library(helmcal_runfolder STATIC ${_runfolder})
-else()
-  add_library(helmcal_runfolder INTERFACE)
-endif()
-target_include_directories(helmcal_runfolder INTERFACE ${HELMCAL_INCLUDE_DIRS})
-target_link_libraries(helmcal_runfolder INTERFACE helmcal_common helmcal_calibration nlohmann_json::nlohmann_json)
+helmcal_module(helmcal_runfolder ${CMAKE_CURRENT_SOURCE_DIR})
+helmcal_link(helmcal_runfolder helmcal_common helmcal_calibration nlohmann_json::nlohmann_json)

@@ -6,8 +6,9 @@
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
 
 namespace {
 
@@ -26,12 +27,12 @@ class LabFaults : public ::testing::Test {
     config.supply.link.reconnect_backoff = 10ms;
     lab = std::make_unique<sim::SimulatedLab>(config);
     lab->start();
-    drivers = hardware::make_lab(lab->lab_config());
-    control = std::make_unique<hardware::SimControlClient>(lab->endpoints().control);
+    drivers = sim::make_lab_with_operator(lab->lab_config());
+    control = std::make_unique<sim::SimControlClient>(lab->endpoints().control);
   }
   std::unique_ptr<sim::SimulatedLab> lab;
   hardware::Lab drivers;
-  std::unique_ptr<hardware::SimControlClient> control;
+  std::unique_ptr<sim::SimControlClient> control;
 };
 
 TEST_F(LabFaults, DroppedRepliesFailTheDriverClearlyAndClearingRecovers) {
@@ -73,7 +74,7 @@ TEST_F(LabFaults, SupplyTripIsReportedByTheDriver) {
 TEST_F(LabFaults, UnplugRemovesTheDeviceAndReplugBringsItBack) {
   const std::string path = lab->endpoints().sensor;
   ASSERT_TRUE(std::filesystem::exists(path));
-  hardware::SimSerialFaults f;
+  sim::SimSerialFaults f;
   f.unplugged = true;
   control->set_serial_faults("sensor", f);
   // The device thread removes its link on its own schedule: wait for it, boundedly.
@@ -88,7 +89,7 @@ TEST_F(LabFaults, UnplugRemovesTheDeviceAndReplugBringsItBack) {
 
 TEST_F(LabFaults, StalledReferenceTimesOutWithAHardwareError) {
   drivers.reference->open();
-  hardware::SimSerialFaults f;
+  sim::SimSerialFaults f;
   f.stalled = true;
   control->set_serial_faults("reference", f);
   drivers.reference->flush();

@@ -13,7 +13,8 @@
 #include "hardware/hardware_error.hpp"
 #include "hardware/sim/control_protocol.hpp"
 #include "hardware/sim/control_server.hpp"
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
+#include "hardware/tcp_endpoint.hpp"
 
 namespace {
 
@@ -27,11 +28,11 @@ class FakeTarget : public sim::ControlTarget {
  public:
   void set_orientation(Orientation o) override { orientation_ = o; }
   Orientation orientation() const override { return orientation_; }
-  hardware::SimSupplyState supply_state() const override { return supply; }
+  sim::SimSupplyState supply_state() const override { return supply; }
   Vec3 field_at_centre_ut() const override { return Vec3(1.5, -2.25, 3); }
   Vec3 field_in_sensor_frame_ut() const override { return hardware::rotation(orientation_) * Vec3(1.5, -2.25, 3); }
-  void set_modbus_faults(const hardware::SimModbusFaults& f) override { modbus = f; }
-  hardware::SimModbusFaults modbus_faults() const override { return modbus; }
+  void set_modbus_faults(const sim::SimModbusFaults& f) override { modbus = f; }
+  sim::SimModbusFaults modbus_faults() const override { return modbus; }
   void close_modbus_connections() override { ++closes; }
   void trip_supply(int bit) override { supply.status_bits |= static_cast<std::uint16_t>(1u << bit); }
   void set_serial_faults(SerialDevice d, const SerialFaultState& f) override {
@@ -40,8 +41,8 @@ class FakeTarget : public sim::ControlTarget {
   SerialFaultState serial_faults(SerialDevice d) const override { return d == SerialDevice::sensor ? sensor : reference; }
 
   Orientation orientation_ = Orientation::initial;
-  hardware::SimSupplyState supply;
-  hardware::SimModbusFaults modbus;
+  sim::SimSupplyState supply;
+  sim::SimModbusFaults modbus;
   SerialFaultState sensor, reference;
   int closes = 0;
 };
@@ -117,7 +118,7 @@ TEST_F(ControlOverTcp, ListensOnLoopbackWithAnEphemeralPort) {
 }
 
 TEST_F(ControlOverTcp, ClientTurnsTheFixtureAndReadsState) {
-  hardware::SimControlClient client(server->endpoint());
+  sim::SimControlClient client(server->endpoint());
   client.set_orientation(Orientation::y180);
   EXPECT_EQ(target.orientation_, Orientation::y180);
   EXPECT_EQ(client.orientation(), Orientation::y180);
@@ -138,7 +139,7 @@ TEST_F(ControlOverTcp, ClientTurnsTheFixtureAndReadsState) {
 }
 
 TEST_F(ControlOverTcp, ClientInjectsFaults) {
-  hardware::SimControlClient client(server->endpoint());
+  sim::SimControlClient client(server->endpoint());
   client.set_modbus_faults({0.125, 0.5, 30, 0.0625});
   EXPECT_DOUBLE_EQ(target.modbus.drop_probability, 0.125);
   EXPECT_DOUBLE_EQ(target.modbus.late_probability, 0.5);
@@ -148,7 +149,7 @@ TEST_F(ControlOverTcp, ClientInjectsFaults) {
   EXPECT_EQ(target.closes, 1);
   client.trip_supply(0);
   EXPECT_EQ(target.supply.status_bits, 1);
-  hardware::SimSerialFaults f;
+  sim::SimSerialFaults f;
   f.partial_probability = 0.75;
   f.unplugged = true;
   client.set_serial_faults("sensor", f);
@@ -160,7 +161,7 @@ TEST_F(ControlOverTcp, ClientInjectsFaults) {
 }
 
 TEST_F(ControlOverTcp, RefusalBecomesAHardwareErrorWithTheReason) {
-  hardware::SimControlClient client(server->endpoint());
+  sim::SimControlClient client(server->endpoint());
   try {
     client.command("orient sideways");
     FAIL() << "no error";
@@ -172,8 +173,8 @@ TEST_F(ControlOverTcp, RefusalBecomesAHardwareErrorWithTheReason) {
 }
 
 TEST_F(ControlOverTcp, TwoClientsAtOnce) {
-  hardware::SimControlClient a(server->endpoint());
-  hardware::SimControlClient b(server->endpoint());
+  sim::SimControlClient a(server->endpoint());
+  sim::SimControlClient b(server->endpoint());
   a.set_orientation(Orientation::z180);
   EXPECT_EQ(b.orientation(), Orientation::z180);
   b.set_orientation(Orientation::x180);
@@ -195,13 +196,13 @@ TEST_F(ControlOverTcp, OverlongLineDropsTheConnectionButNotTheServer) {
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   EXPECT_LE(::recv(fd, buf, sizeof buf, 0), 0);  // closed (0) or reset (-1), never a reply
   ::close(fd);
-  hardware::SimControlClient client(server->endpoint());
+  sim::SimControlClient client(server->endpoint());
   EXPECT_NO_THROW(client.command("ping"));
 }
 
 TEST_F(ControlOverTcp, ClientFailsClearlyWhenTheSimulatorIsGone) {
   const std::string endpoint = server->endpoint();
-  hardware::SimControlClient client(endpoint, std::chrono::milliseconds(500));
+  sim::SimControlClient client(endpoint, std::chrono::milliseconds(500));
   EXPECT_NO_THROW(client.command("ping"));
   server->stop();
   try {

@@ -8,8 +8,9 @@
 
 #include "common/error.hpp"
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
 
 namespace {
 
@@ -52,7 +53,7 @@ TEST_F(SimulatedLabTest, EndpointsAreLoopbackAndFilledIntoTheConfig) {
 }
 
 TEST_F(SimulatedLabTest, DriversReadWhatTheWorldHolds) {
-  auto drivers = hardware::make_lab(lab->lab_config());
+  auto drivers = sim::make_lab_with_operator(lab->lab_config());
   ASSERT_TRUE(drivers.fixture);
   drivers.supply->configure();
   EXPECT_FALSE(drivers.supply->status().outputs_on);
@@ -85,7 +86,7 @@ TEST_F(SimulatedLabTest, DriversReadWhatTheWorldHolds) {
 }
 
 TEST_F(SimulatedLabTest, TurningTheFixtureChangesTheSensorReadingAsRPredicts) {
-  auto drivers = hardware::make_lab(lab->lab_config());
+  auto drivers = sim::make_lab_with_operator(lab->lab_config());
   drivers.sensor->open();
   // Put a strong coil field on z so the turn makes a large, unambiguous change.
   lab->supply().set_outputs(true);
@@ -114,7 +115,7 @@ TEST_F(SimulatedLabTest, TurningTheFixtureChangesTheSensorReadingAsRPredicts) {
 }
 
 TEST_F(SimulatedLabTest, ControlReadsTheSupplyAndInjectsFaults) {
-  hardware::SimControlClient control(lab->endpoints().control);
+  sim::SimControlClient control(lab->endpoints().control);
   lab->supply().set_outputs(true);
   lab->supply().set_setpoint_a(Vec3(0.25, -0.5, 0.0));
   const auto s = control.supply_state();
@@ -130,7 +131,7 @@ TEST_F(SimulatedLabTest, ControlReadsTheSupplyAndInjectsFaults) {
   EXPECT_DOUBLE_EQ(lab->modbus_faults().drop_probability, 0.5);
   EXPECT_EQ(lab->modbus_faults().late_ms, 20);
 
-  hardware::SimSerialFaults f;
+  sim::SimSerialFaults f;
   f.garbage_probability = 0.2;
   f.overflow = true;
   control.set_serial_faults("sensor", f);
@@ -148,10 +149,10 @@ TEST_F(SimulatedLabTest, ControlReadsTheSupplyAndInjectsFaults) {
 }
 
 TEST_F(SimulatedLabTest, OverflowFaultReachesTheDriver) {
-  auto drivers = hardware::make_lab(lab->lab_config());
+  auto drivers = sim::make_lab_with_operator(lab->lab_config());
   drivers.sensor->open();
-  hardware::SimControlClient control(lab->endpoints().control);
-  hardware::SimSerialFaults f;
+  sim::SimControlClient control(lab->endpoints().control);
+  sim::SimSerialFaults f;
   f.overflow = true;
   control.set_serial_faults("sensor", f);
   drivers.sensor->flush();
@@ -181,7 +182,7 @@ TEST_F(SimulatedLabTest, WrittenConfigAndEndpointsServeASecondClient) {
   EXPECT_EQ(j.at("reference").get<std::string>(), lab->endpoints().reference);
   EXPECT_EQ(j.at("control").get<std::string>(), lab->endpoints().control);
 
-  auto drivers = hardware::make_lab(written);
+  auto drivers = sim::make_lab_with_operator(written);
   drivers.supply->configure();
   EXPECT_FALSE(drivers.reference->open().empty());
   std::filesystem::remove_all(dir);

@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "calibration/constants.hpp"
-#include "integration/sim_campaign.hpp"
+#include "tests/integration/sim_campaign.hpp"
 #include "sequencer/measurements.hpp"
 
 namespace helmcal::sequencer {

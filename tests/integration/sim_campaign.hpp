@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/lab_config.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
@@ -39,7 +40,7 @@ class SimCampaign {
 
   sequencer::RunSummary run(const sequencer::Procedure& p, const std::string& dir, bool resume,
                             sequencer::Interrupts& irq, std::function<void(int, long)> hook = {}) {
-    hardware::Lab lab = hardware::make_lab(sim_.lab_config());
+    hardware::Lab lab = sim::make_lab_with_operator(sim_.lab_config());
     sequencer::EngineLab el{lab.supply.get(), lab.sensor.get(), lab.reference.get(), lab.fixture.get(),
                             config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
     sequencer::EngineOptions o;

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <mutex>
 
+#include "hardware/sim/lab_with_operator.hpp"
 #include "sequencer/interrupts.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/probes.hpp"
@@ -255,7 +256,7 @@ TEST_P(FaultMatrix, EndsSafeCompleteAndResumable) {
 
   std::string first_run;
   {
-    hardware::Lab drivers = hardware::make_lab(driven);
+    hardware::Lab drivers = sim::make_lab_with_operator(driven);
     Injector injector(lab, c.fault, c.phase);
     std::mutex m;
     int sensor_reads = 0;
@@ -306,7 +307,7 @@ TEST_P(FaultMatrix, EndsSafeCompleteAndResumable) {
     const fs::path csv = run_dir.path() / "measurements.csv";
     if (read_text(run_dir.path() / "run.json").find("\"done\"") == std::string::npos) {
       resumed = true;
-      hardware::Lab drivers = hardware::make_lab(driven);
+      hardware::Lab drivers = sim::make_lab_with_operator(driven);
       sequencer::Interrupts irq;
       SilentOperator op;
       const RunOutcome r = run_campaign(procedure, driven, run_dir.path().string(), true,

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 
 namespace {
@@ -81,7 +81,7 @@ class ProcessFaults : public ::testing::Test {
     ASSERT_TRUE(fs::exists(dir.path() / "endpoints.json")) << simulator->output();
     std::this_thread::sleep_for(50ms);  // the file is written whole; give the writer its close
     const auto endpoints = nlohmann::json::parse(read_text(dir.path() / "endpoints.json"));
-    control = std::make_unique<hardware::SimControlClient>(endpoints.at("control").get<std::string>());
+    control = std::make_unique<sim::SimControlClient>(endpoints.at("control").get<std::string>());
   }
   void TearDown() override {
     if (!row.empty()) {
@@ -113,7 +113,7 @@ class ProcessFaults : public ::testing::Test {
 
   void expect_supply_safe(std::chrono::milliseconds within) {
     const auto deadline = std::chrono::steady_clock::now() + within;
-    hardware::SimSupplyState s = control->supply_state();
+    sim::SimSupplyState s = control->supply_state();
     while ((s.outputs_on || s.output_a.cwiseAbs().maxCoeff() > 1e-3) && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(10ms);
       s = control->supply_state();
@@ -142,8 +142,8 @@ class ProcessFaults : public ::testing::Test {
   TempDir dir{"process"};
   fs::path run_dir = dir.path() / "run";
   std::unique_ptr<Child> simulator;
-  std::unique_ptr<hardware::SimControlClient> control;
-  hardware::SimSupplyState last_state;
+  std::unique_ptr<sim::SimControlClient> control;
+  sim::SimSupplyState last_state;
   int runs = 0;
   std::string row_file;  // this case's row of the fault-matrix table (scripts/fault-matrix.sh)
   std::string row;
@@ -157,7 +157,7 @@ TEST_F(ProcessFaults, SigkillMidPointTheWatchdogTurnsTheOutputsOff) {
   auto run = start_run({"--out", run_dir.string()});
   ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
   // Mid-sweep: the outputs are on and current flows; nothing of the run process survives this.
-  const hardware::SimSupplyState before = control->supply_state();
+  const sim::SimSupplyState before = control->supply_state();
   run->signal(SIGKILL);
   const ExitStatus st = run->wait(5s);
   EXPECT_EQ(st.signal, SIGKILL);
@@ -194,7 +194,7 @@ TEST_F(ProcessFaults, AnExistingRunFolderIsNeverClobbered) {
   EXPECT_EQ(st.code, 2) << run->output();
   EXPECT_EQ(read_text(run_dir / "measurements.csv"), "precious\n");
   EXPECT_EQ(std::distance(fs::directory_iterator(run_dir), fs::directory_iterator()), 1);
-  const hardware::SimSupplyState s = control->supply_state();
+  const sim::SimSupplyState s = control->supply_state();
   EXPECT_FALSE(s.outputs_on) << "the refused run touched the supply";
 }
 

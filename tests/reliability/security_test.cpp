@@ -15,6 +15,7 @@
 
 #include "common/error.hpp"
 #include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/procedure.hpp"
@@ -122,7 +123,7 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
   hardware::LabConfig driven = lab.lab_config();
   const double limit_a = 1.0;  // below what the sweep asks (150 uT / 40 uT/A = 3.75 A)
   driven.supply.limits.max_current_a = limit_a;
-  hardware::Lab drivers = hardware::make_lab(driven);
+  hardware::Lab drivers = sim::make_lab_with_operator(driven);
 
   const sequencer::Procedure p = sequencer::parse_procedure(kOverLimit, "over-limit.yaml");  // no check_physics
 

@@ -91,6 +91,22 @@ inline std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
+// The rows of a CSV text, "#" comment lines and blank lines left out, split at commas.
+inline std::vector<std::vector<std::string>> data_rows(const std::string& csv) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream s(line);
+    std::string f;
+    while (std::getline(s, f, ',')) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr together

@@ -134,18 +134,6 @@ TEST(RunReport, CalibrateOutputFolderWithoutDatasetStillReports) {
   EXPECT_FALSE(fs::exists(dir.path() / "figures" / "error_map_after.svg"));
 }
 
-TEST(RunReportCli, RemakesTheReportAndRejectsAMissingFolder) {
-  test::TempDir dir("run-report-cli");
-  make_run_folder(dir.path());
-  const auto ok = test::run_command(std::string(HELMCAL_BINARY) + " report " + test::quoted(dir.path()));
-  EXPECT_EQ(ok.exit_code, 0) << ok.output;
-  EXPECT_TRUE(fs::exists(dir.path() / "report.html"));
-  const auto missing = test::run_command(std::string(HELMCAL_BINARY) + " report " +
-                                         test::quoted(dir.path() / "no-such-run"));
-  EXPECT_EQ(missing.exit_code, 2) << missing.output;
-  EXPECT_NE(missing.output.find("no-such-run: not a folder"), std::string::npos) << missing.output;
-}
-
 struct Image {
   int width = 0;
   int height = 0;

@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "hardware/lab_config.hpp"
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
 
 namespace {
 
@@ -133,8 +133,8 @@ TEST_F(CliBringup, CheckFromAnotherProcessPasses) {
 }
 
 TEST_F(CliBringup, CheckFailsWhenAnInstrumentIsStalled) {
-  helmcal::hardware::SimControlClient control_client(control());
-  helmcal::hardware::SimSerialFaults stall;
+  helmcal::sim::SimControlClient control_client(control());
+  helmcal::sim::SimSerialFaults stall;
   stall.stalled = true;
   control_client.set_serial_faults("reference", stall);
   const auto r = run({"check", "--config", lab(), "--samples", "3", "--timeout-ms", "300"});
@@ -166,7 +166,7 @@ TEST_F(CliBringup, FieldHoldsThenLeavesTheCoilsOff) {
   const auto r = run({"field", "--config", lab(), "0", "0", "-20", "--hold-s", "0.2"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("-0.5000 A"), std::string::npos) << r.output;  // -20 uT / 40 uT/A on z
-  const auto s = helmcal::hardware::SimControlClient(control()).supply_state();
+  const auto s = helmcal::sim::SimControlClient(control()).supply_state();
   EXPECT_FALSE(s.outputs_on);
   EXPECT_LT(s.setpoint_a.norm(), 1e-3);
 }

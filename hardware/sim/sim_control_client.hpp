@@ -2,8 +2,8 @@
 // A client of the simulated lab's control channel (docs/simulation.md): the simulated operator
 // that turns the fixture, and the hand that injects faults and reads the simulated supply's
 // true state. Works from any process that knows the endpoint ("tcp://127.0.0.1:PORT"), so the
-// fault tests can drive a `helmcal simulate` running elsewhere. Lives in helmcal_hardware (not
-// sim) because a second process links only the drivers.
+// fault tests can drive a `helmcal simulate` running elsewhere. Lives with the simulator
+// (helmcal_sim): the drivers carry no fault-injection API.
 #include <chrono>
 #include <cstdint>
 #include <mutex>
@@ -11,9 +11,12 @@
 #include <string>
 
 #include "hardware/fixture_control.hpp"
+#include "hardware/orientation.hpp"
 #include "hardware/units.hpp"
 
-namespace helmcal::hardware {
+namespace helmcal::sim {
+
+using hardware::Vec3;
 
 // The simulated supply as the simulator knows it (not as the Modbus driver reads it).
 struct SimSupplyState {
@@ -40,7 +43,7 @@ struct SimSerialFaults {
   std::optional<bool> overflow;
 };
 
-class SimControlClient final : public FixtureControl {
+class SimControlClient final : public hardware::FixtureControl {
  public:
   explicit SimControlClient(std::string endpoint,
                             std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
@@ -51,8 +54,8 @@ class SimControlClient final : public FixtureControl {
   const std::string& endpoint() const { return endpoint_; }
 
   // FixtureControl
-  void set_orientation(Orientation o) override;
-  Orientation orientation() override;
+  void set_orientation(hardware::Orientation o) override;
+  hardware::Orientation orientation() override;
 
   SimSupplyState supply_state();
   // The true field at the coil centre (coil frame) and in the sensor frame, uT.
@@ -82,7 +85,4 @@ class SimControlClient final : public FixtureControl {
   std::string pending_;  // bytes received after the last reply line
 };
 
-// "tcp://HOST:PORT" -> {HOST, PORT}; throws InputError for anything else.
-std::pair<std::string, int> parse_tcp_endpoint(const std::string& endpoint);
-
-}  // namespace helmcal::hardware
+}  // namespace helmcal::sim

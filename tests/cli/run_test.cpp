@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "integration/sim_campaign.hpp"
+#include "tests/integration/sim_campaign.hpp"
 
 namespace {
 

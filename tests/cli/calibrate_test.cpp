@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "simulated_data.hpp"
+#include "tests/calibration/simulated_data.hpp"
 
 namespace helmcal::calibration {
 namespace {

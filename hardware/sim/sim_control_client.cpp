@@ -1,4 +1,4 @@
-#include "hardware/sim_control_client.hpp"
+#include "hardware/sim/sim_control_client.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -15,8 +15,15 @@
 
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
+#include "hardware/tcp_endpoint.hpp"
 
-namespace helmcal::hardware {
+namespace helmcal::sim {
+
+using hardware::HardwareError;
+using hardware::Orientation;
+using hardware::parse_orientation;
+using hardware::Vec3;
+using hardware::parse_tcp_endpoint;
 
 namespace {
 
@@ -55,27 +62,6 @@ std::string number(double v) {
 }
 
 }  // namespace
-
-std::pair<std::string, int> parse_tcp_endpoint(const std::string& endpoint) {
-  const std::string prefix = "tcp://";
-  const auto colon = endpoint.rfind(':');
-  if (endpoint.rfind(prefix, 0) != 0 || colon == std::string::npos || colon <= prefix.size()) {
-    throw InputError("simulation control endpoint '" + endpoint + "' must look like tcp://127.0.0.1:PORT");
-  }
-  const std::string host = endpoint.substr(prefix.size(), colon - prefix.size());
-  int port = 0;
-  try {
-    std::size_t used = 0;
-    port = std::stoi(endpoint.substr(colon + 1), &used);
-    if (used != endpoint.size() - colon - 1) port = -1;
-  } catch (const std::exception&) {
-    port = -1;
-  }
-  if (port <= 0 || port > 65535) {
-    throw InputError("simulation control endpoint '" + endpoint + "' has no valid port (1..65535)");
-  }
-  return {host, port};
-}
 
 SimControlClient::SimControlClient(std::string endpoint, std::chrono::milliseconds timeout)
     : endpoint_(std::move(endpoint)), timeout_(timeout) {
@@ -246,4 +232,4 @@ void SimControlClient::set_serial_faults(const std::string& device, const SimSer
 
 void SimControlClient::clear_faults() { command("fault clear"); }
 
-}  // namespace helmcal::hardware
+}  // namespace helmcal::sim
