@@ -14,10 +14,10 @@ set(CPACK_PACKAGE_NAME helmcal)
 set(CPACK_PACKAGE_VENDOR "helmcal")
 set(CPACK_PACKAGE_CONTACT "helmcal maintainers <helmcal@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Calibrates a satellite magnetometer in a Helmholtz coil system")
-set(CPACK_PACKAGE_DESCRIPTION
-  "helmcal drives a Modbus coil supply, an HMC5883L bridge and a reference magnetometer through a\n"
-  "calibration campaign, fits the paper's inverse model and writes a run folder with its report.\n"
-  "It includes a simulated lab: helmcal run /usr/share/helmcal/procedures/quick-check.yaml --yes")
+set(CPACK_PACKAGE_DESCRIPTION "helmcal drives a Modbus coil supply, an HMC5883L bridge and a \
+reference magnetometer through a calibration campaign, fits the paper's inverse model and writes \
+a run folder with its report. It includes a simulated lab: \
+helmcal run /usr/share/helmcal/procedures/quick-check.yaml --yes")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)

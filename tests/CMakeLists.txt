@@ -2,8 +2,9 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per folder, so a module's tests build alone: test_calibration, ... A test
-# executable sees the headers of the libraries it links (cmake/HelmcalModules.cmake), its own
-# folder's helpers as "tests/<folder>/...", and the test data through HELMCAL_SOURCE_DIR.
+# executable sees the headers of the libraries it links (cmake/HelmcalModules.cmake), the test
+# helpers as "tests/<folder>/..." (or, older style, "<folder>/..." from tests/), and the test data
+# through HELMCAL_SOURCE_DIR.
 function(helmcal_tests name dir)
   file(GLOB _tests CONFIGURE_DEPENDS ${dir}/*.cpp)
   if(NOT _tests)
