@@ -1,6 +1,6 @@
 # Files people and flight software read: JSON, CSV, C header, SVG, HTML.
 helmcal_module(helmcal_report ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(helmcal_report PUBLIC helmcal_calibration helmcal_runfolder nlohmann_json::nlohmann_json)
+helmcal_link(helmcal_report helmcal_common helmcal_calibration helmcal_runfolder nlohmann_json::nlohmann_json)
 
 # report.html's style sheet is report.css, compiled in as a raw string so the page stays one
 # self-contained file. Editing report.css re-runs this step at the next build.
