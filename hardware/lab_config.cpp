@@ -2,37 +2,32 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <fmt/format.h>
 
-#include "common/yaml_error.hpp"
-#include "hardware/config_yaml.hpp"
+#include "common/yaml_reader.hpp"
 #include "hardware/sim_control_client.hpp"
 
 namespace helmcal::hardware {
-
-namespace cy = config_yaml;
 
 namespace {
 
 CoilConfig parse_coils(const YAML::Node& node, const std::string& file) {
   CoilConfig coils;
-  cy::check_keys(node, {"matrix_ut_per_a", "earth_field_max_ut"}, file, "coils");
-  cy::read(node, "matrix_ut_per_a", coils.matrix_ut_per_a, file, "coils");
-  cy::read(node, "earth_field_max_ut", coils.earth_field_max_ut, file, "coils");
+  const yaml::Section f(file, node, "coils", {"matrix_ut_per_a", "earth_field_max_ut"});
+  f.read_mat3("matrix_ut_per_a", coils.matrix_ut_per_a);
+  if (auto v = f.positive("earth_field_max_ut")) coils.earth_field_max_ut = *v;
   // Every field command goes through K^-1: a singular or tiny K would ask for absurd currents.
   const double det = coils.matrix_ut_per_a.determinant();
   if (!(std::abs(det) > 1e-6)) {
-    throw yaml_error(file, node["matrix_ut_per_a"] ? node["matrix_ut_per_a"] : node,
-                     "coils.matrix_ut_per_a is singular (determinant " + std::to_string(det) +
-                         "): give the coil constants in uT/A, e.g. [40, 40, 40]");
-  }
-  if (coils.earth_field_max_ut <= 0.0) {
-    throw yaml_error(file, node["earth_field_max_ut"], "coils.earth_field_max_ut must be positive (uT)");
+    f.fail("matrix_ut_per_a", fmt::format("is singular (determinant {}): give the coil constants in uT/A, e.g. "
+                                          "[40, 40, 40]",
+                                          det));
   }
   return coils;
 }
 
-YAML::Node required(const YAML::Node& root, const char* key, const std::string& file, const char* what) {
-  const YAML::Node n = root[key];
+YAML::Node required(const yaml::Section& root, const char* key, const std::string& file, const char* what) {
+  const YAML::Node n = root.get(key);
   if (!n || n.IsNull()) {
     throw InputError(file + ": missing section '" + key + ":' (" + what + "); see docs/lab-config.md");
   }
@@ -43,45 +38,38 @@ YAML::Node required(const YAML::Node& root, const char* key, const std::string& 
 
 LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path) {
   const std::string& file = source_path;
-  cy::check_keys(root,
-                 {"name", "description", "coils", "supply", "sensor", "reference", "simulation_control", "simulation"},
-                 file, "");
+  const yaml::Section top(file, root, "",
+                          {"name", "description", "coils", "supply", "sensor", "reference", "simulation_control",
+                           "simulation"});
   LabConfig config;
   config.source_path = source_path;
   config.document = root;
-  cy::read(root, "name", config.name, file, "");
+  top.read("name", config.name);
   if (config.name.empty()) config.name = source_path;
-  if (const auto n = root["coils"]) config.coils = parse_coils(n, file);
-  config.supply = parse_supply_config(required(root, "supply", file, "the Modbus coil supply, docs/modbus.md"), file);
-  config.sensor = parse_sensor_config(required(root, "sensor", file, "the HMC5883L bridge, docs/serial.md"), file);
+  if (top.has("coils")) config.coils = parse_coils(top.get("coils"), file);
+  config.supply = parse_supply_config(required(top, "supply", file, "the Modbus coil supply, docs/modbus.md"), file);
+  config.sensor = parse_sensor_config(required(top, "sensor", file, "the HMC5883L bridge, docs/serial.md"), file);
   config.reference =
-      parse_reference_config(required(root, "reference", file, "the reference magnetometer, docs/serial.md"), file);
-  if (const auto n = root["simulation_control"]; n && !n.IsNull()) {
-    const std::string endpoint = cy::as_string(n, file, "simulation_control");
+      parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
+  if (const auto n = top.get("simulation_control"); n && !n.IsNull()) {
+    const std::string endpoint = yaml::as_text(file, n, "simulation_control");
     try {
       parse_tcp_endpoint(endpoint);
     } catch (const InputError& e) {
-      throw yaml_error(file, n, e.what());
+      throw yaml::error(file, n, e.what());
     }
     config.simulation_control = endpoint;
   }
-  if (const auto n = root["simulation"]; n && !n.IsNull()) {
-    cy::require_map(n, file, "simulation");
+  if (const auto n = top.get("simulation"); n && !n.IsNull()) {
+    (void)yaml::Section(file, n, "simulation");  // a map; its keys are read when the lab starts
     config.simulation = n;
   }
   return config;
 }
 
 LabConfig load_lab_config(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot read the lab config; check the path (examples are in config/)");
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root =
+      yaml::parse_file(path, "the lab config", "check the path (examples are in config/)");
   if (!root || root.IsNull()) throw InputError(path + ": the lab config is empty; see docs/lab-config.md");
   try {
     return parse_lab_config(root, path);

@@ -1,218 +1,192 @@
 #include "hardware/modbus/supply_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
 
-#include "common/yaml_error.hpp"
-#include "hardware/config_yaml.hpp"
+#include <fmt/format.h>
+
+#include "common/yaml_reader.hpp"
 #include "hardware/modbus/register_codec.hpp"
 
 namespace helmcal::hardware {
-
-namespace cy = config_yaml;
 
 namespace {
 
 // Every layer (a preset, then the inline section) is parsed into the same struct, so a key given
 // later overrides the earlier one at any depth and a key not given keeps what was there.
 
-void read_ms(const YAML::Node& parent, const char* key, std::chrono::milliseconds& out, const std::string& file,
-             const std::string& prefix) {
-  int ms = static_cast<int>(out.count());
-  cy::read(parent, key, ms, file, prefix);
-  if (ms < 0) throw yaml_error(file, parent[key], prefix + "." + key + " must not be negative");
-  out = std::chrono::milliseconds(ms);
+void read_ms(const yaml::Section& f, const char* key, std::chrono::milliseconds& out) {
+  if (auto ms = f.integer(key, 0)) out = std::chrono::milliseconds(*ms);
 }
 
-void read_u16(const YAML::Node& parent, const char* key, std::uint16_t& out, const std::string& file,
-              const std::string& prefix) {
-  int v = out;
-  cy::read(parent, key, v, file, prefix);
-  if (v < 0 || v > 0xFFFF) throw yaml_error(file, parent[key], prefix + "." + key + " must be 0..65535");
-  out = static_cast<std::uint16_t>(v);
+void read_u16(const yaml::Section& f, const char* key, std::uint16_t& out) {
+  if (auto v = f.integer(key, 0, 0xFFFF)) out = static_cast<std::uint16_t>(*v);
 }
 
-RegisterTable read_table(const YAML::Node& parent, RegisterTable current, const std::string& file,
-                         const std::string& prefix) {
-  const auto node = parent["table"];
-  if (!node) return current;
-  const auto t = parse_register_table(cy::as_string(node, file, prefix + ".table"));
-  if (!t) throw yaml_error(file, node, prefix + ".table must be holding, input, coil or discrete_input");
-  return *t;
+void parse_ref(const yaml::Section& f, RegisterRef& ref) {
+  f.read("unit_id", ref.unit_id);
+  if (auto t = f.choice("table", {"holding", "input", "coil", "discrete_input"})) ref.table = *parse_register_table(*t);
+  f.read("address", ref.address);
 }
 
-void parse_ref(const YAML::Node& node, RegisterRef& ref, const std::string& file, const std::string& prefix) {
-  cy::read(node, "unit_id", ref.unit_id, file, prefix);
-  ref.table = read_table(node, ref.table, file, prefix);
-  cy::read(node, "address", ref.address, file, prefix);
+void parse_scaled(const yaml::Section& f, ScaledRegister& reg) {
+  f.allow_only({"unit_id", "table", "address", "type", "word_order", "scale_a_per_count", "write_multiple"});
+  parse_ref(f, reg.ref);
+  if (auto t = f.choice("type", {"int16", "uint16", "int32", "uint32", "float32"})) reg.type = *parse_value_type(*t);
+  // high_first is ABCD (the Modbus convention), low_first CDAB.
+  if (auto o = f.choice("word_order", {"high_first", "low_first"})) reg.word_order = *parse_word_order(*o);
+  f.read("scale_a_per_count", reg.scale_a_per_count);
+  f.read("write_multiple", reg.write_multiple);
 }
 
-void parse_scaled(const YAML::Node& node, ScaledRegister& reg, const std::string& file, const std::string& prefix) {
-  cy::check_keys(node, {"unit_id", "table", "address", "type", "word_order", "scale_a_per_count", "write_multiple"},
-                 file, prefix);
-  parse_ref(node, reg.ref, file, prefix);
-  if (const auto n = node["type"]) {
-    const auto t = parse_value_type(cy::as_string(n, file, prefix + ".type"));
-    if (!t) throw yaml_error(file, n, prefix + ".type must be int16, uint16, int32, uint32 or float32");
-    reg.type = *t;
-  }
-  if (const auto n = node["word_order"]) {
-    const auto o = parse_word_order(cy::as_string(n, file, prefix + ".word_order"));
-    if (!o) throw yaml_error(file, n, prefix + ".word_order must be high_first (ABCD) or low_first (CDAB)");
-    reg.word_order = *o;
-  }
-  cy::read(node, "scale_a_per_count", reg.scale_a_per_count, file, prefix);
-  cy::read(node, "write_multiple", reg.write_multiple, file, prefix);
+void parse_switch(const yaml::Section& f, SwitchRegister& reg, const char* on_key, const char* off_key) {
+  f.allow_only({"unit_id", "table", "address", on_key, off_key});
+  parse_ref(f, reg.ref);
+  read_u16(f, on_key, reg.on_value);
+  read_u16(f, off_key, reg.off_value);
 }
 
-void parse_switch(const YAML::Node& node, SwitchRegister& reg, const char* on_key, const char* off_key,
-                  const std::string& file, const std::string& prefix) {
-  cy::check_keys(node, {"unit_id", "table", "address", on_key, off_key}, file, prefix);
-  parse_ref(node, reg.ref, file, prefix);
-  read_u16(node, on_key, reg.on_value, file, prefix);
-  read_u16(node, off_key, reg.off_value, file, prefix);
-}
-
-void parse_status(const YAML::Node& node, StatusRegister& reg, const std::string& file, const std::string& prefix) {
-  cy::check_keys(node, {"unit_id", "table", "address", "faults"}, file, prefix);
-  parse_ref(node, reg.ref, file, prefix);
-  if (const auto faults = node["faults"]) {
-    cy::require_map(faults, file, prefix + ".faults");
+void parse_status(const yaml::Section& f, StatusRegister& reg) {
+  f.allow_only({"unit_id", "table", "address", "faults"});
+  parse_ref(f, reg.ref);
+  if (f.has("faults")) {
+    const yaml::Section faults = f.child("faults");
     reg.faults.clear();
-    for (const auto& entry : faults) {
-      const int bit = cy::as_int(entry.first, file, prefix + ".faults key");
-      if (bit < 0 || bit > 15) throw yaml_error(file, entry.first, prefix + ".faults: bit numbers are 0..15");
-      reg.faults.push_back({bit, cy::as_string(entry.second, file, prefix + ".faults." + std::to_string(bit))});
+    for (const auto& entry : faults.node()) {
+      const long long bit = yaml::as_integer(f.file(), entry.first, faults.path() + " key");
+      if (bit < 0 || bit > 15) throw faults.error_at(entry.first, faults.path() + ": bit numbers are 0..15");
+      reg.faults.push_back({static_cast<int>(bit), yaml::as_text(f.file(), entry.second, faults.name(std::to_string(bit)))});
     }
   }
 }
 
 // `polarity: null` (or `status: null`) removes what a preset defined.
 template <typename T, typename Parse>
-void parse_optional(const YAML::Node& parent, const char* key, std::optional<T>& out, Parse parse) {
-  const auto node = parent[key];
-  if (!node) return;
+void parse_optional(const yaml::Section& parent, const char* key, std::optional<T>& out, Parse parse) {
+  if (!parent.has(key)) return;
+  const YAML::Node node = parent.get(key);
   if (node.IsNull()) {
     out.reset();
     return;
   }
   if (!out) out.emplace();
-  parse(node, *out);
+  parse(yaml::Section(parent.file(), node, parent.name(key)), *out);
 }
 
-void parse_channel(const YAML::Node& node, ChannelMap& ch, const std::string& file, const std::string& prefix) {
-  cy::check_keys(node, {"unit_id", "setpoint", "readback", "output_enable", "polarity", "status"}, file, prefix);
-  cy::read(node, "unit_id", ch.unit_id, file, prefix);
-  if (const auto n = node["setpoint"]) parse_scaled(n, ch.setpoint, file, prefix + ".setpoint");
-  if (const auto n = node["readback"]) parse_scaled(n, ch.readback, file, prefix + ".readback");
-  if (const auto n = node["output_enable"]) parse_switch(n, ch.output_enable, "on", "off", file, prefix + ".output_enable");
-  parse_optional(node, "polarity", ch.polarity, [&](const YAML::Node& n, SwitchRegister& r) {
-    parse_switch(n, r, "reversed", "normal", file, prefix + ".polarity");
-  });
-  parse_optional(node, "status", ch.status,
-                 [&](const YAML::Node& n, StatusRegister& r) { parse_status(n, r, file, prefix + ".status"); });
-}
-
-void parse_link(const YAML::Node& node, ModbusLinkConfig& link, const std::string& file) {
-  const std::string p = "supply.link";
-  cy::check_keys(node,
-                 {"type", "host", "port", "device", "baud", "parity", "data_bits", "stop_bits", "response_timeout_ms",
-                  "retries", "reconnect_attempts", "reconnect_backoff_ms", "reconnect_backoff_max_ms"},
-                 file, p);
-  if (const auto n = node["type"]) {
-    const std::string t = cy::as_string(n, file, p + ".type");
-    if (t == "tcp") link.kind = ModbusLinkConfig::Kind::tcp;
-    else if (t == "rtu") link.kind = ModbusLinkConfig::Kind::rtu;
-    else throw yaml_error(file, n, p + ".type must be tcp or rtu (got '" + t + "')");
+void parse_channel(const yaml::Section& f, ChannelMap& ch) {
+  f.allow_only({"unit_id", "setpoint", "readback", "output_enable", "polarity", "status"});
+  f.read("unit_id", ch.unit_id);
+  if (f.has("setpoint")) parse_scaled(f.child("setpoint"), ch.setpoint);
+  if (f.has("readback")) parse_scaled(f.child("readback"), ch.readback);
+  if (f.has("output_enable")) {
+    parse_switch(f.child("output_enable"), ch.output_enable, "on", "off");
   }
-  cy::read(node, "host", link.tcp.host, file, p);
-  cy::read(node, "port", link.tcp.port, file, p);
-  cy::read(node, "device", link.rtu.device, file, p);
-  cy::read(node, "baud", link.rtu.baud, file, p);
-  if (const auto n = node["parity"]) {
-    const std::string v = cy::as_string(n, file, p + ".parity");
-    if (v != "N" && v != "E" && v != "O") throw yaml_error(file, n, p + ".parity must be N, E or O");
-    link.rtu.parity = v[0];
+  parse_optional(f, "polarity", ch.polarity,
+                 [](const yaml::Section& s, SwitchRegister& r) { parse_switch(s, r, "reversed", "normal"); });
+  parse_optional(f, "status", ch.status, [](const yaml::Section& s, StatusRegister& r) { parse_status(s, r); });
+}
+
+void parse_link(const yaml::Section& f, ModbusLinkConfig& link) {
+  f.allow_only({"type", "host", "port", "device", "baud", "parity", "data_bits", "stop_bits", "response_timeout_ms",
+                "retries", "reconnect_attempts", "reconnect_backoff_ms", "reconnect_backoff_max_ms"});
+  if (auto t = f.choice("type", {"tcp", "rtu"})) {
+    link.kind = *t == "tcp" ? ModbusLinkConfig::Kind::tcp : ModbusLinkConfig::Kind::rtu;
   }
-  cy::read(node, "data_bits", link.rtu.data_bits, file, p);
-  cy::read(node, "stop_bits", link.rtu.stop_bits, file, p);
-  read_ms(node, "response_timeout_ms", link.response_timeout, file, p);
-  cy::read(node, "retries", link.retries, file, p);
-  cy::read(node, "reconnect_attempts", link.reconnect_attempts, file, p);
-  read_ms(node, "reconnect_backoff_ms", link.reconnect_backoff, file, p);
-  read_ms(node, "reconnect_backoff_max_ms", link.reconnect_backoff_max, file, p);
+  f.read("host", link.tcp.host);
+  f.read("port", link.tcp.port);
+  f.read("device", link.rtu.device);
+  f.read("baud", link.rtu.baud);
+  if (auto v = f.choice("parity", {"N", "E", "O"})) link.rtu.parity = (*v)[0];
+  f.read("data_bits", link.rtu.data_bits);
+  f.read("stop_bits", link.rtu.stop_bits);
+  read_ms(f, "response_timeout_ms", link.response_timeout);
+  f.read("retries", link.retries);
+  f.read("reconnect_attempts", link.reconnect_attempts);
+  read_ms(f, "reconnect_backoff_ms", link.reconnect_backoff);
+  read_ms(f, "reconnect_backoff_max_ms", link.reconnect_backoff_max);
 }
 
-void parse_watchdog(const YAML::Node& node, SupplyWatchdog& wd, const std::string& file) {
-  const std::string p = "supply.watchdog";
-  cy::check_keys(node, {"unit_id", "table", "address", "timeout_ms", "ms_per_count"}, file, p);
-  parse_ref(node, wd.ref, file, p);
-  read_ms(node, "timeout_ms", wd.timeout, file, p);
-  cy::read(node, "ms_per_count", wd.ms_per_count, file, p);
+void parse_watchdog(const yaml::Section& f, SupplyWatchdog& wd) {
+  f.allow_only({"unit_id", "table", "address", "timeout_ms", "ms_per_count"});
+  parse_ref(f, wd.ref);
+  read_ms(f, "timeout_ms", wd.timeout);
+  f.read("ms_per_count", wd.ms_per_count);
 }
 
-// One layer: a preset file or the inline section. `allow_register_map` only for the inline one.
+// One layer: a preset file or the inline section (only the inline one may name a preset).
 void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& file, bool inline_section) {
-  if (inline_section) {
-    cy::check_keys(node,
-                   {"name", "link", "limits", "ramp_step_ms", "settle_timeout_ms", "poll_interval_ms", "register_map",
-                    "channel_defaults", "channels", "watchdog"},
-                   file, "supply");
-  } else {
-    cy::check_keys(node,
-                   {"description", "name", "link", "limits", "ramp_step_ms", "settle_timeout_ms", "poll_interval_ms",
-                    "channel_defaults", "channels", "watchdog"},
-                   file, "the register map preset");
+  const yaml::Section f = inline_section
+                              ? yaml::Section(file, node, "supply",
+                                              {"name", "link", "limits", "ramp_step_ms", "settle_timeout_ms",
+                                               "poll_interval_ms", "register_map", "channel_defaults", "channels",
+                                               "watchdog"})
+                              : yaml::Section(file, node, "supply",
+                                              {"description", "name", "link", "limits", "ramp_step_ms",
+                                               "settle_timeout_ms", "poll_interval_ms", "channel_defaults",
+                                               "channels", "watchdog"});
+  f.read("name", c.name);
+  if (f.has("link")) parse_link(f.child("link"), c.link);
+  if (f.has("limits")) {
+    const yaml::Section limits = f.child("limits", {"max_current_a", "max_slew_a_per_s", "readback_tolerance_a"});
+    limits.read("max_current_a", c.limits.max_current_a);
+    limits.read("max_slew_a_per_s", c.limits.max_slew_a_per_s);
+    limits.read("readback_tolerance_a", c.limits.readback_tolerance_a);
   }
-  cy::read(node, "name", c.name, file, "supply");
-  if (const auto n = node["link"]) parse_link(n, c.link, file);
-  if (const auto n = node["limits"]) {
-    cy::check_keys(n, {"max_current_a", "max_slew_a_per_s", "readback_tolerance_a"}, file, "supply.limits");
-    cy::read(n, "max_current_a", c.limits.max_current_a, file, "supply.limits");
-    cy::read(n, "max_slew_a_per_s", c.limits.max_slew_a_per_s, file, "supply.limits");
-    cy::read(n, "readback_tolerance_a", c.limits.readback_tolerance_a, file, "supply.limits");
+  read_ms(f, "ramp_step_ms", c.ramp_step);
+  read_ms(f, "settle_timeout_ms", c.settle_timeout);
+  read_ms(f, "poll_interval_ms", c.poll_interval);
+  if (f.has("channel_defaults")) {
+    for (auto& ch : c.channels) parse_channel(f.child("channel_defaults"), ch);
   }
-  read_ms(node, "ramp_step_ms", c.ramp_step, file, "supply");
-  read_ms(node, "settle_timeout_ms", c.settle_timeout, file, "supply");
-  read_ms(node, "poll_interval_ms", c.poll_interval, file, "supply");
-  if (const auto n = node["channel_defaults"]) {
-    for (auto& ch : c.channels) parse_channel(n, ch, file, "supply.channel_defaults");
-  }
-  if (const auto n = node["channels"]) {
-    cy::check_keys(n, {"x", "y", "z"}, file, "supply.channels");
+  if (f.has("channels")) {
+    const yaml::Section channels = f.child("channels", {"x", "y", "z"});
     for (int i = 0; i < 3; ++i) {
-      if (const auto cn = n[kAxisNames[i]]) {
-        parse_channel(cn, c.channels[i], file, std::string("supply.channels.") + kAxisNames[i]);
-      }
+      if (channels.has(kAxisNames[i])) parse_channel(channels.child(kAxisNames[i]), c.channels[i]);
     }
   }
-  if (const auto n = node["watchdog"]) {
+  if (f.has("watchdog")) {
+    const YAML::Node n = f.get("watchdog");
     if (n.IsNull() || (n.IsScalar() && (n.Scalar() == "off" || n.Scalar() == "false"))) {
       c.watchdog.reset();
     } else {
       if (!c.watchdog) c.watchdog.emplace();
-      parse_watchdog(n, *c.watchdog, file);
+      parse_watchdog(f.child("watchdog"), *c.watchdog);
     }
   }
 }
 
 YAML::Node load_preset(const YAML::Node& ref_node, const std::string& file, std::string& preset_path) {
-  const std::string rel = cy::as_string(ref_node, file, "supply.register_map");
+  const std::string rel = yaml::as_text(file, ref_node, "supply.register_map");
   std::filesystem::path p(rel);
   if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
   preset_path = p.lexically_normal().string();
   if (!std::filesystem::is_regular_file(p)) {
-    throw yaml_error(file, ref_node,
+    throw yaml::error(file, ref_node,
                      "register map preset '" + rel + "' not found (looked for " + preset_path +
                          "); paths are relative to this file's folder; presets ship in config/presets/");
   }
-  try {
-    return YAML::LoadFile(preset_path);
-  } catch (const YAML::Exception& e) {
-    throw InputError(preset_path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": not valid YAML: " + e.msg);
+  return yaml::parse_file(preset_path, "the register map preset", "check that it is readable");
+}
+
+// A problem found in the whole config names its key first ("supply.limits.max_current_a must be
+// > 0"): point at that key when the inline section gives it, else at the section.
+YAML::Node node_of_problem(const YAML::Node& supply, const std::string& problem) {
+  std::string dotted = problem.substr(0, problem.find_first_of(" :"));
+  if (dotted.rfind("supply.", 0) != 0) return supply;
+  dotted.erase(0, 7);
+  YAML::Node at;
+  at.reset(supply);
+  for (std::size_t start = 0; start <= dotted.size();) {
+    const std::size_t dot = std::min(dotted.find('.', start), dotted.size());
+    if (!at.IsMap()) return supply;
+    const yaml::Section here("", at, "");
+    if (!here.has(dotted.substr(start, dot - start))) return supply;
+    at.reset(here.get(dotted.substr(start, dot - start)));
+    start = dot + 1;
   }
+  return at;
 }
 
 int unit_of(const RegisterRef& r, const ChannelMap& ch) { return r.unit_id >= 0 ? r.unit_id : ch.unit_id; }
@@ -300,18 +274,19 @@ std::optional<std::string> find_problem(const SupplyConfig& c) {
 }  // namespace
 
 SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file) {
-  cy::require_map(node, file, "supply");
+  const yaml::Section supply(file, node, "supply");
   SupplyConfig config;
   config.source = file;
-  if (const auto ref = node["register_map"]) {
+  if (supply.has("register_map")) {
+    const YAML::Node ref = supply.get("register_map");
     std::string preset_path;
     const YAML::Node preset = load_preset(ref, file, preset_path);
-    cy::require_map(preset, preset_path, "the register map preset");
+    (void)yaml::Section(preset_path, preset, "the register map preset");
     parse_layer(preset, config, preset_path, false);
     config.source = file + " with " + preset_path;
   }
   parse_layer(node, config, file, true);
-  if (auto problem = find_problem(config)) throw yaml_error(file, node, *problem);
+  if (auto problem = find_problem(config)) throw yaml::error(file, node_of_problem(node, *problem), *problem);
   return config;
 }
 

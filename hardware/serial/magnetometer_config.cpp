@@ -1,10 +1,11 @@
 #include "hardware/serial/magnetometer_config.hpp"
 
 #include <cmath>
+#include <limits>
 #include <regex>
 
 #include "hardware/serial/hmc5883l_bridge.hpp"
-#include "hardware/serial/yaml_fields.hpp"
+#include "common/yaml_reader.hpp"
 
 namespace helmcal::hardware {
 namespace {
@@ -16,21 +17,17 @@ int axis_index(const std::string& name) {
   return -1;
 }
 
-void read_ms(const YamlFields& f, const char* key, std::chrono::milliseconds& out, long long min_ms) {
-  long long ms = out.count();
-  f.read(key, ms, "a whole number of milliseconds");
-  if (ms < min_ms) f.fail(key, "must be at least " + std::to_string(min_ms) + " ms");
-  out = std::chrono::milliseconds(ms);
+void read_ms(const yaml::Section& f, const char* key, std::chrono::milliseconds& out, long long min_ms) {
+  if (auto ms = f.integer(key, min_ms)) out = std::chrono::milliseconds(*ms);
 }
 
-void read_positive_int(const YamlFields& f, const char* key, int& out, int min) {
-  f.read(key, out, "a whole number");
-  if (out < min) f.fail(key, "must be at least " + std::to_string(min));
+void read_positive_int(const yaml::Section& f, const char* key, int& out, int min) {
+  if (auto v = f.integer(key, min, std::numeric_limits<int>::max())) out = static_cast<int>(*v);
 }
 
-YamlFields section_fields(const YAML::Node& node, const std::string& file, const std::string& section) {
+yaml::Section section_fields(const YAML::Node& node, const std::string& file, const std::string& section) {
   if (!node || node.IsNull()) throw InputError(file + ": missing section '" + section + "' (see docs/serial.md)");
-  return YamlFields(node, file, section);
+  return yaml::Section(file, node, section);
 }
 
 }  // namespace
@@ -60,29 +57,20 @@ SerialSettings parse_serial_settings(const YAML::Node& node, const std::string& 
   if (node.IsScalar()) {
     SerialSettings s;
     s.path = node.Scalar();
-    if (s.path.empty()) throw yaml_error(file, node, name + " must not be empty");
+    if (s.path.empty()) throw yaml::error(file, node, name + " must not be empty");
     return s;
   }
-  const YamlFields f(node, file, name);
-  f.allow_only({"path", "baud", "parity", "data_bits", "stop_bits", "backend"});
+  const yaml::Section f(file, node, name, {"path", "baud", "parity", "data_bits", "stop_bits", "backend"});
   SerialSettings s;
   if (!f.has("path")) f.fail("path", "is missing: the port (/dev/ttyUSB0), pseudo-terminal or tcp://host:port");
-  f.read("path", s.path, "a device path or tcp://host:port");
+  f.read("path", s.path);
   if (s.path.empty()) f.fail("path", "must not be empty");
-  f.read("baud", s.baud, "a baud rate such as 115200");
+  f.read("baud", s.baud);
   if (s.baud <= 0) f.fail("baud", "must be positive, e.g. 115200");
-  std::string parity(1, s.parity);
-  f.read("parity", parity, "N, E or O");
-  if (parity != "N" && parity != "E" && parity != "O") f.fail("parity", "must be N, E or O");
-  s.parity = parity[0];
-  f.read("data_bits", s.data_bits, "5, 6, 7 or 8");
-  if (s.data_bits < 5 || s.data_bits > 8) f.fail("data_bits", "must be 5, 6, 7 or 8");
-  f.read("stop_bits", s.stop_bits, "1 or 2");
-  if (s.stop_bits != 1 && s.stop_bits != 2) f.fail("stop_bits", "must be 1 or 2");
-  f.read("backend", s.backend, "auto, serialport, asio or tcp");
-  if (s.backend != "auto" && s.backend != "serialport" && s.backend != "asio" && s.backend != "tcp") {
-    f.fail("backend", "must be auto, serialport, asio or tcp");
-  }
+  if (auto v = f.choice("parity", {"N", "E", "O"})) s.parity = (*v)[0];
+  if (auto v = f.integer("data_bits", 5, 8)) s.data_bits = static_cast<int>(*v);
+  if (auto v = f.integer("stop_bits", 1, 2)) s.stop_bits = static_cast<int>(*v);
+  if (auto v = f.choice("backend", {"auto", "serialport", "asio", "tcp"})) s.backend = *v;
   if (s.backend == "tcp" && s.path.rfind("tcp://", 0) != 0) f.fail("path", "must be tcp://host:port for backend tcp");
   return s;
 }
@@ -108,7 +96,7 @@ AxisMap parse_axis_map(const YAML::Node& section, const std::string& file) {
       }
     }
     if (!ok) {
-      throw yaml_error(file, order, "axis_order must name x, y and z once each in line order, e.g. [x, z, y] or xzy");
+      throw yaml::error(file, order, "axis_order must name x, y and z once each in line order, e.g. [x, z, y] or xzy");
     }
   }
   if (const YAML::Node signs = section["axis_signs"]) {
@@ -123,27 +111,27 @@ AxisMap parse_axis_map(const YAML::Node& section, const std::string& file) {
       ok = ok && (s == 1 || s == -1);
       if (ok) map.sign[k] = s;
     }
-    if (!ok) throw yaml_error(file, signs, "axis_signs must be three of 1 or -1, in line order, e.g. [1, -1, 1]");
+    if (!ok) throw yaml::error(file, signs, "axis_signs must be three of 1 or -1, in line order, e.g. [1, -1, 1]");
   }
   return map;
 }
 
 SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file) {
-  const YamlFields f = section_fields(node, file, "sensor");
+  const yaml::Section f = section_fields(node, file, "sensor");
   f.allow_only({"serial", "gain_lsb_per_gauss", "rate_hz", "averaging", "axis_order", "axis_signs", "checksum",
                 "open_timeout_ms", "command_timeout_ms", "max_consecutive_bad_lines", "reconnect_attempts",
                 "reconnect_delay_ms", "self_test_samples"});
   SensorConfig c;
   c.serial = parse_serial_settings(f.get("serial"), file, "sensor");
-  f.read("gain_lsb_per_gauss", c.gain_lsb_per_gauss, "a gain in LSB/gauss");
+  f.read("gain_lsb_per_gauss", c.gain_lsb_per_gauss);
   if (hmc_gain_index(c.gain_lsb_per_gauss) < 0) {
     f.fail("gain_lsb_per_gauss", "must be one of the chip's gains: 1370 1090 820 660 440 390 330 230");
   }
-  f.read("rate_hz", c.rate_hz, "a rate in Hz");
+  f.read("rate_hz", c.rate_hz);
   if (!(c.rate_hz > 0.0 && c.rate_hz <= 1000.0)) {
     f.fail("rate_hz", "must be one of 0.75 1.5 3 7.5 15 30 75 (the simulator also takes up to 1000)");
   }
-  f.read("averaging", c.averaging, "1, 2, 4 or 8");
+  f.read("averaging", c.averaging);
   if (c.averaging != 1 && c.averaging != 2 && c.averaging != 4 && c.averaging != 8) {
     f.fail("averaging", "must be 1, 2, 4 or 8 (on-chip samples averaged)");
   }
@@ -152,7 +140,7 @@ SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file
     if (f.has("axis_order")) c.axes.order = parsed.order;
     if (f.has("axis_signs")) c.axes.sign = parsed.sign;
   }
-  f.read("checksum", c.checksum, "true or false");
+  f.read("checksum", c.checksum);
   read_ms(f, "open_timeout_ms", c.open_timeout, 10);
   read_ms(f, "command_timeout_ms", c.command_timeout, 10);
   read_positive_int(f, "max_consecutive_bad_lines", c.max_consecutive_bad_lines, 1);
@@ -163,16 +151,15 @@ SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file
 }
 
 ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string& file) {
-  const YamlFields f = section_fields(node, file, "reference");
+  const yaml::Section f = section_fields(node, file, "reference");
   f.allow_only({"serial", "format", "separator", "fields", "tag", "field_count", "regex", "checksum", "unit",
                 "axis_order", "axis_signs", "reply_prefix", "init_commands", "identify_command", "identify_reply",
                 "query", "query_period_ms", "rate_hz", "max_field_ut", "open_timeout_ms",
                 "max_consecutive_bad_lines", "reconnect_attempts", "reconnect_delay_ms"});
   ReferenceConfig c;
   c.serial = parse_serial_settings(f.get("serial"), file, "reference");
-  f.read("format", c.format, "fields or regex");
-  if (c.format != "fields" && c.format != "regex") f.fail("format", "must be fields or regex");
-  f.read("separator", c.separator, "a separator string such as \",\" or \" \"");
+  if (auto v = f.choice("format", {"fields", "regex"})) c.format = *v;
+  f.read("separator", c.separator);
   if (c.separator.empty()) f.fail("separator", "must not be empty (\" \" means any run of spaces or tabs)");
   if (f.has("fields")) {
     const YAML::Node list = f.get("fields");
@@ -187,8 +174,8 @@ ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string
     }
     if (!ok) f.fail("fields", "must be three 0-based field numbers, the values in line order, e.g. [1, 2, 3]");
   }
-  f.read("tag", c.tag, "a text (empty for none)");
-  f.read("field_count", c.field_count, "a whole number (0 for any)");
+  f.read("tag", c.tag);
+  f.read("field_count", c.field_count);
   if (c.field_count < 0) f.fail("field_count", "must be 0 (any) or the exact number of fields");
   for (const int index : c.fields) {
     if (c.format == "fields" && c.field_count > 0 && index >= c.field_count) {
@@ -197,7 +184,7 @@ ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string
                  " fields (0-based): fix reference.fields or reference.field_count");
     }
   }
-  f.read("regex", c.regex, "a regular expression");
+  f.read("regex", c.regex);
   if (c.format == "regex") {
     if (c.regex.empty()) f.fail("regex", "is needed with format: regex (three capture groups)");
     try {
@@ -207,30 +194,20 @@ ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string
       f.fail("regex", std::string("is not a valid regular expression (") + e.what() + ")");
     }
   }
-  f.read("checksum", c.checksum, "true or false");
-  std::string unit = to_string(c.unit);
-  f.read("unit", unit, "nT, uT or mG");
-  if (unit == "nT") c.unit = FieldUnit::nT;
-  else if (unit == "uT") c.unit = FieldUnit::uT;
-  else if (unit == "mG") c.unit = FieldUnit::mG;
-  else f.fail("unit", "must be nT, uT or mG");
-  c.axes = parse_axis_map(node, file);
-  f.read("reply_prefix", c.reply_prefix, "a text");
-  if (f.has("init_commands")) {
-    const YAML::Node list = f.get("init_commands");
-    if (!list.IsSequence()) f.fail("init_commands", "must be a list of command lines");
-    for (const auto& item : list) {
-      if (!item.IsScalar()) throw yaml_error(file, item, "reference.init_commands entries must be text");
-      c.init_commands.push_back(item.Scalar());
-    }
+  f.read("checksum", c.checksum);
+  if (auto unit = f.choice("unit", {"nT", "uT", "mG"})) {
+    c.unit = *unit == "nT" ? FieldUnit::nT : *unit == "uT" ? FieldUnit::uT : FieldUnit::mG;
   }
-  f.read("identify_command", c.identify_command, "a command line (empty for none)");
-  f.read("identify_reply", c.identify_reply, "the start of the identification reply");
-  f.read("query", c.query, "a command line (empty: the device streams)");
+  c.axes = parse_axis_map(node, file);
+  f.read("reply_prefix", c.reply_prefix);
+  if (auto commands = f.text_list("init_commands")) c.init_commands = *commands;
+  f.read("identify_command", c.identify_command);
+  f.read("identify_reply", c.identify_reply);
+  f.read("query", c.query);
   read_ms(f, "query_period_ms", c.query_period, 1);
-  f.read("rate_hz", c.rate_hz, "a rate in Hz");
+  f.read("rate_hz", c.rate_hz);
   if (!(c.rate_hz > 0.0)) f.fail("rate_hz", "must be positive");
-  f.read("max_field_ut", c.max_field_ut, "a field in uT");
+  f.read("max_field_ut", c.max_field_ut);
   if (!(c.max_field_ut > 0.0)) f.fail("max_field_ut", "must be positive");
   read_ms(f, "open_timeout_ms", c.open_timeout, 10);
   read_positive_int(f, "max_consecutive_bad_lines", c.max_consecutive_bad_lines, 1);

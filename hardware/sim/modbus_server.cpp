@@ -12,44 +12,32 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <limits>
 #include <random>
 #include <thread>
 #include <vector>
 
-#include "common/yaml_error.hpp"
-#include "hardware/config_yaml.hpp"
+#include "common/yaml_reader.hpp"
 #include "hardware/hardware_error.hpp"
 
 namespace helmcal::sim {
 
-namespace cy = hardware::config_yaml;
-
 ModbusFaults parse_modbus_faults(const YAML::Node& node, const std::string& file) {
   ModbusFaults f;
   if (!node || node.IsNull()) return f;
-  const std::string p = "simulation.faults.modbus";
-  cy::check_keys(node,
-                 {"drop_probability", "late_probability", "late_ms", "exception_probability", "exception_code",
-                  "close_after_requests", "seed"},
-                 file, p);
-  cy::read(node, "drop_probability", f.drop_probability, file, p);
-  cy::read(node, "late_probability", f.late_probability, file, p);
-  cy::read(node, "late_ms", f.late_ms, file, p);
-  cy::read(node, "exception_probability", f.exception_probability, file, p);
-  cy::read(node, "exception_code", f.exception_code, file, p);
-  cy::read(node, "close_after_requests", f.close_after_requests, file, p);
-  int seed = static_cast<int>(f.seed);
-  cy::read(node, "seed", seed, file, p);
-  f.seed = static_cast<std::uint64_t>(seed);
-  for (const char* key : {"drop_probability", "late_probability", "exception_probability"}) {
-    const double v = key[0] == 'd' ? f.drop_probability : key[0] == 'l' ? f.late_probability : f.exception_probability;
-    if (v < 0 || v > 1) throw yaml_error(file, node[key], p + "." + key + " must be 0..1");
+  const yaml::Section s(file, node, "simulation.faults.modbus",
+                        {"drop_probability", "late_probability", "late_ms", "exception_probability",
+                         "exception_code", "close_after_requests", "seed"});
+  if (auto v = s.number_in("drop_probability", 0.0, 1.0)) f.drop_probability = *v;
+  if (auto v = s.number_in("late_probability", 0.0, 1.0)) f.late_probability = *v;
+  if (auto v = s.integer("late_ms", 0, 60000)) f.late_ms = static_cast<int>(*v);
+  if (auto v = s.number_in("exception_probability", 0.0, 1.0)) f.exception_probability = *v;
+  // A Modbus exception code: 4 server device failure, 6 server busy, ...
+  if (auto v = s.integer("exception_code", 1, 11)) f.exception_code = static_cast<int>(*v);
+  if (auto v = s.integer("close_after_requests", 0, std::numeric_limits<int>::max())) {
+    f.close_after_requests = static_cast<int>(*v);
   }
-  if (f.late_ms < 0 || f.late_ms > 60000) throw yaml_error(file, node["late_ms"], p + ".late_ms must be 0..60000");
-  if (f.exception_code < 1 || f.exception_code > 11)
-    throw yaml_error(file, node["exception_code"], p + ".exception_code must be a Modbus exception code 1..11");
-  if (f.close_after_requests < 0)
-    throw yaml_error(file, node["close_after_requests"], p + ".close_after_requests must be >= 0");
+  s.read("seed", f.seed);
   return f;
 }
 

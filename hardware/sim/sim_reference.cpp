@@ -21,16 +21,16 @@ nanoseconds period_of(double rate_hz) { return duration_cast<nanoseconds>(durati
 SimReferenceConfig parse_sim_reference_config(const YAML::Node& node, const std::string& file) {
   SimReferenceConfig c;
   if (!node || node.IsNull()) return c;
-  const hardware::YamlFields f(node, file, "simulation.reference");
+  const yaml::Section f(file, node, "simulation.reference");
   f.allow_only({"offset_ut", "noise_ut", "rate_hz", "seed", "streaming", "link_path", "faults"});
-  c.offset_ut = read_vec3(f, "offset_ut", c.offset_ut);
-  f.read("noise_ut", c.noise_ut, "a noise in uT");
+  f.read_vec3("offset_ut", c.offset_ut);
+  f.read("noise_ut", c.noise_ut);
   if (!(c.noise_ut >= 0)) f.fail("noise_ut", "must not be negative");
-  f.read("rate_hz", c.rate_hz, "a rate in Hz");
+  f.read("rate_hz", c.rate_hz);
   if (!(c.rate_hz > 0 && c.rate_hz <= 1000)) f.fail("rate_hz", "must be in 0..1000 Hz");
-  f.read("seed", c.seed, "a whole number");
-  f.read("streaming", c.streaming, "true or false");
-  f.read("link_path", c.link_path, "a file path");
+  f.read("seed", c.seed);
+  f.read("streaming", c.streaming);
+  f.read("link_path", c.link_path);
   c.faults = parse_serial_faults(f.get("faults"), file, "simulation.reference.faults");
   return c;
 }

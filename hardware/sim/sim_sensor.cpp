@@ -39,7 +39,7 @@ std::vector<std::string> tokens(const std::string& line) {
 SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file) {
   SimSensorConfig c;
   if (!node || node.IsNull()) return c;
-  const hardware::YamlFields f(node, file, "simulation.sensor");
+  const yaml::Section f(file, node, "simulation.sensor");
   f.allow_only({"truth", "truth_field_ut", "noise_ut", "rate_hz", "gain_lsb_per_gauss", "seed", "axis_order",
                 "axis_signs", "self_test_bias_gauss", "checksum", "link_path", "faults"});
   if (f.has("truth")) {
@@ -49,38 +49,38 @@ SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::strin
     } else if (t.IsScalar() && t.Scalar() == "identity") {
       c.truth = calibration::Constants::identity();
     } else {
-      const hardware::YamlFields tf(t, file, "simulation.sensor.truth");
+      const yaml::Section tf(file, t, "simulation.sensor.truth");
       tf.allow_only({"C", "B", "A", "O_yx", "O_zy", "O_zx"});
-      c.truth.C = read_vec3(tf, "C", c.truth.C);
-      c.truth.B = read_vec3(tf, "B", c.truth.B);
-      c.truth.A = read_vec3(tf, "A", c.truth.A);
-      tf.read("O_yx", c.truth.O_yx, "a number");
-      tf.read("O_zy", c.truth.O_zy, "a number");
-      tf.read("O_zx", c.truth.O_zx, "a number");
+      tf.read_vec3("C", c.truth.C);
+      tf.read_vec3("B", c.truth.B);
+      tf.read_vec3("A", c.truth.A);
+      tf.read("O_yx", c.truth.O_yx);
+      tf.read("O_zy", c.truth.O_zy);
+      tf.read("O_zx", c.truth.O_zx);
       if ((c.truth.B.array() <= 0.0).any() || (c.truth.C.array() < 0.0).any()) {
         f.fail("truth", "must have B > 0 and C >= 0 on every axis (a monotonic sensor)");
       }
     }
   }
-  f.read("truth_field_ut", c.truth_field_ut, "a field in uT");
+  f.read("truth_field_ut", c.truth_field_ut);
   if (!(c.truth_field_ut > 0)) f.fail("truth_field_ut", "must be positive (the paper's 60 uT)");
-  f.read("noise_ut", c.noise_ut, "a noise in uT");
+  f.read("noise_ut", c.noise_ut);
   if (!(c.noise_ut >= 0)) f.fail("noise_ut", "must not be negative");
-  f.read("rate_hz", c.rate_hz, "a rate in Hz");
+  f.read("rate_hz", c.rate_hz);
   if (!(c.rate_hz > 0 && c.rate_hz <= kMaxSimRateHz)) f.fail("rate_hz", "must be in 0..1000 Hz");
-  f.read("gain_lsb_per_gauss", c.gain_lsb_per_gauss, "a gain in LSB/gauss");
+  f.read("gain_lsb_per_gauss", c.gain_lsb_per_gauss);
   if (hardware::hmc_gain_index(c.gain_lsb_per_gauss) < 0) {
     f.fail("gain_lsb_per_gauss", "must be one of 1370 1090 820 660 440 390 330 230");
   }
-  f.read("seed", c.seed, "a whole number");
+  f.read("seed", c.seed);
   if (f.has("axis_order") || f.has("axis_signs")) {
     const hardware::AxisMap m = hardware::parse_axis_map(node, file);
     if (f.has("axis_order")) c.emit_order = m.order;
     if (f.has("axis_signs")) c.emit_sign = m.sign;
   }
-  c.self_test_bias_gauss = read_vec3(f, "self_test_bias_gauss", c.self_test_bias_gauss);
-  f.read("checksum", c.checksum, "true or false");
-  f.read("link_path", c.link_path, "a file path");
+  f.read_vec3("self_test_bias_gauss", c.self_test_bias_gauss);
+  f.read("checksum", c.checksum);
+  f.read("link_path", c.link_path);
   c.faults = parse_serial_faults(f.get("faults"), file, "simulation.sensor.faults");
   return c;
 }

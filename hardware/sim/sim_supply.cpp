@@ -6,45 +6,32 @@
 #include <random>
 #include <thread>
 
-#include "common/yaml_error.hpp"
-#include "hardware/config_yaml.hpp"
+#include <fmt/format.h>
+
+#include "common/yaml_reader.hpp"
 
 namespace helmcal::sim {
 
-namespace cy = hardware::config_yaml;
 using Clock = std::chrono::steady_clock;
 
 SimSupplyConfig parse_sim_supply_config(const YAML::Node& node, const std::string& file) {
   SimSupplyConfig c;
   if (!node || node.IsNull()) return c;
-  const std::string p = "simulation.supply";
-  cy::check_keys(node,
-                 {"max_current_a", "slew_a_per_s", "readback_noise_a", "trip_current_a", "coil_resistance_ohm", "seed",
-                  "unit_id", "tick_ms"},
-                 file, p);
-  cy::read(node, "max_current_a", c.max_current_a, file, p);
-  cy::read(node, "slew_a_per_s", c.slew_a_per_s, file, p);
-  cy::read(node, "readback_noise_a", c.readback_noise_a, file, p);
-  cy::read(node, "trip_current_a", c.trip_current_a, file, p);
-  cy::read(node, "coil_resistance_ohm", c.coil_resistance_ohm, file, p);
-  int seed = static_cast<int>(c.seed);
-  cy::read(node, "seed", seed, file, p);
-  c.seed = static_cast<std::uint64_t>(seed);
-  cy::read(node, "unit_id", c.unit_id, file, p);
-  int tick_ms = static_cast<int>(c.tick.count());
-  cy::read(node, "tick_ms", tick_ms, file, p);
-  c.tick = std::chrono::milliseconds(tick_ms);
-
-  auto bad = [&](const char* key, const std::string& why) { return yaml_error(file, node[key] ? node[key] : node, p + "." + key + " " + why); };
+  const yaml::Section f(file, node, "simulation.supply",
+                        {"max_current_a", "slew_a_per_s", "readback_noise_a", "trip_current_a", "coil_resistance_ohm",
+                         "seed", "unit_id", "tick_ms"});
   const double register_max_a = 32767 * SimSupply::kAmpsPerCount;
-  if (!(c.max_current_a > 0) || c.max_current_a > register_max_a)
-    throw bad("max_current_a", "must be > 0 and at most " + std::to_string(register_max_a) + " A (int16 at 0.1 mA)");
-  if (c.slew_a_per_s < 0) throw bad("slew_a_per_s", "must be >= 0 (0 = instant)");
-  if (c.readback_noise_a < 0) throw bad("readback_noise_a", "must be >= 0");
-  if (c.trip_current_a < 0) throw bad("trip_current_a", "must be >= 0 (0 = never trips)");
-  if (c.coil_resistance_ohm < 0) throw bad("coil_resistance_ohm", "must be >= 0");
-  if (c.unit_id < 1 || c.unit_id > 247) throw bad("unit_id", "must be 1..247");
-  if (tick_ms < 1 || tick_ms > 100) throw bad("tick_ms", "must be 1..100");
+  if (auto v = f.positive("max_current_a")) c.max_current_a = *v;
+  if (c.max_current_a > register_max_a) {
+    f.fail("max_current_a", fmt::format("must be at most {} A (int16 at 0.1 mA)", register_max_a));
+  }
+  if (auto v = f.non_negative("slew_a_per_s")) c.slew_a_per_s = *v;  // 0 = instant
+  if (auto v = f.non_negative("readback_noise_a")) c.readback_noise_a = *v;
+  if (auto v = f.non_negative("trip_current_a")) c.trip_current_a = *v;  // 0 = never trips
+  if (auto v = f.non_negative("coil_resistance_ohm")) c.coil_resistance_ohm = *v;
+  f.read("seed", c.seed);
+  if (auto v = f.integer("unit_id", 1, 247)) c.unit_id = static_cast<int>(*v);
+  if (auto v = f.integer("tick_ms", 1, 100)) c.tick = std::chrono::milliseconds(*v);
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "hardware/sim/simulated_lab.hpp"
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
@@ -11,8 +12,7 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
-#include "common/yaml_error.hpp"
-#include "hardware/config_yaml.hpp"
+#include "common/yaml_reader.hpp"
 #include "hardware/sim/control_protocol.hpp"
 #include "hardware/sim/control_server.hpp"
 #include "hardware/sim/sim_reference.hpp"
@@ -21,7 +21,6 @@
 
 namespace helmcal::sim {
 
-namespace cy = hardware::config_yaml;
 namespace fs = std::filesystem;
 
 namespace {
@@ -45,30 +44,34 @@ Settings parse_settings(const hardware::LabConfig& config) {
     throw InputError(file + ": no 'simulation:' section, so there is no simulated lab to start; "
                             "use config/simulated.yaml or add the section (docs/simulation.md)");
   }
-  const std::string p = "simulation";
-  cy::check_keys(node, {"bind", "modbus_port", "control_port", "world", "supply", "sensor", "reference", "faults"},
-                 file, p);
-  cy::read(node, "bind", s.bind, file, p);
+  const yaml::Section f(file, node, "simulation",
+                        {"bind", "modbus_port", "control_port", "world", "supply", "sensor", "reference", "faults"});
+  f.read("bind", s.bind);
   {
     in6_addr scratch{};
     if (::inet_pton(AF_INET, s.bind.c_str(), &scratch) != 1 && ::inet_pton(AF_INET6, s.bind.c_str(), &scratch) != 1) {
-      throw yaml_error(file, node["bind"] ? node["bind"] : node,
+      throw f.error_at(f.has("bind") ? f.get("bind") : node,
                        "simulation.bind (or --bind) must be an IP address such as 127.0.0.1 (got '" + s.bind + "')");
     }
   }
-  cy::read(node, "modbus_port", s.modbus_port, file, p);
-  cy::read(node, "control_port", s.control_port, file, p);
-  for (const char* key : {"modbus_port", "control_port"}) {
-    const int port = std::string(key) == "modbus_port" ? s.modbus_port : s.control_port;
-    if (port < 0 || port > 65535) throw yaml_error(file, node[key], p + "." + key + " must be 0 (a free port) to 65535");
-  }
-  s.world = parse_world_config(node["world"], file);
-  s.supply = parse_sim_supply_config(node["supply"], file);
-  s.sensor = parse_sim_sensor_config(node["sensor"], file);
-  s.reference = parse_sim_reference_config(node["reference"], file);
-  if (const auto faults = node["faults"]; faults && !faults.IsNull()) {
-    cy::check_keys(faults, {"modbus"}, file, "simulation.faults");
-    s.modbus_faults = parse_modbus_faults(faults["modbus"], file);
+  // 0: a free port.
+  if (auto v = f.integer("modbus_port", 0, 65535)) s.modbus_port = static_cast<int>(*v);
+  if (auto v = f.integer("control_port", 0, 65535)) s.control_port = static_cast<int>(*v);
+  s.world = parse_world_config(f.get("world"), file);
+  s.supply = parse_sim_supply_config(f.get("supply"), file);
+  s.sensor = parse_sim_sensor_config(f.get("sensor"), file);
+  s.reference = parse_sim_reference_config(f.get("reference"), file);
+  const yaml::Section faults = f.child("faults", {"modbus"});
+  s.modbus_faults = parse_modbus_faults(faults.get("modbus"), file);
+  // The drivers trust supply.limits.max_current_a; a simulated device that allows less would
+  // refuse a setpoint in the middle of a run, which is the config's mistake, not the lab's.
+  const double configured_a = config.supply.limits.max_current_a;
+  if (configured_a > s.supply.max_current_a) {
+    const yaml::Section supply = f.child("supply");
+    throw supply.error_at(supply.has("max_current_a") ? supply.get("max_current_a") : node,
+                          fmt::format("supply.limits.max_current_a is {} A but the simulated supply allows only {} A "
+                                      "(simulation.supply.max_current_a): lower the first or raise the second",
+                                      configured_a, s.supply.max_current_a));
   }
   return s;
 }
@@ -168,6 +171,8 @@ struct SimulatedLab::Impl : ControlTarget {
     return to_state(d == SerialDevice::sensor ? sensor->faults() : reference->faults());
   }
 };
+
+void check_simulated_lab(const hardware::LabConfig& config) { (void)parse_settings(config); }
 
 SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_unique<Impl>()) {
   auto& m = *impl_;

@@ -20,6 +20,11 @@ struct Endpoints {
   std::string control;    // "tcp://127.0.0.1:PORT"
 };
 
+// Every check SimulatedLab's constructor makes on config.simulation (keys, types, the simulated
+// supply's limit against supply.limits), starting nothing: for `helmcal validate` and `run`.
+// Throws InputError naming file:line:col.
+void check_simulated_lab(const hardware::LabConfig& config);
+
 class SimulatedLab {
  public:
   // Reads config.simulation (keys in docs/simulation.md); throws InputError naming file:line:col.

@@ -1,6 +1,7 @@
 #include "app/run_inputs.hpp"
 
 #include "app/lab_session.hpp"
+#include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/run_folder.hpp"
 
 namespace helmcal::app {
@@ -20,6 +21,11 @@ RunInputs load_and_validate(const std::string& procedure_path, const std::option
   in.config_path = config_path ? *config_path : default_lab_config_path();
   in.config_text = sequencer::read_text_file(in.config_path, "lab config");
   in.config = hardware::load_lab_config(in.config_path);
+  // The simulated lab this process would start (LabSession) is input too, checked before the
+  // run folder exists.
+  if (in.config.simulation && in.config.simulation.IsMap() && !in.config.simulation_control) {
+    sim::check_simulated_lab(in.config);
+  }
   sequencer::check_physics(in.procedure, lab_limits(in.config));
   return in;
 }

@@ -24,13 +24,14 @@ bool skipped_when_done(const Step& s) {
   return !std::holds_alternative<CombineStep>(s.body) && !std::holds_alternative<CalibrateStep>(s.body);
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console, bool tty) {
+std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console) {
   std::vector<spdlog::sink_ptr> sinks;
   sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / "campaign.log").string()));
   if (console) {
     auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-    // With the live bar on a terminal, per-point chatter would tear it: info and up only.
-    err->set_level(tty ? spdlog::level::info : spdlog::level::info);
+    // Info and up on the console, terminal or not: per-point chatter (debug) would tear the live
+    // bar on a terminal and bury the step messages in a pipe; campaign.log keeps all of it.
+    err->set_level(spdlog::level::info);
     sinks.push_back(err);
   }
   auto log = std::make_shared<spdlog::logger>("campaign", sinks.begin(), sinks.end());
@@ -75,7 +76,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
       }) {
   if (!lab_.supply || !lab_.sensor) throw std::invalid_argument("Engine needs a supply and a sensor");
   if (!options_.operator_io || !options_.interrupts) throw std::invalid_argument("Engine needs operator io and interrupts");
-  log_ = make_logger(options_.run_dir, options_.console_log, options_.tty_progress);
+  log_ = make_logger(options_.run_dir, options_.console_log);
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
 }
 
@@ -249,8 +250,8 @@ RunSummary Engine::run() {
                 fixture);
       }
       first_to_run = false;
-      safe_point("before step " + std::to_string(index + 1) + " (" + step.kind + ", " + step.location + ")");
-      log_->info("step {}/{}: {} ({})", index + 1, procedure_.steps.size(), step.kind, step.location);
+      safe_point("before step " + std::to_string(index + 1) + " (" + step.kind() + ", " + step.location + ")");
+      log_->info("step {}/{}: {} ({})", index + 1, procedure_.steps.size(), step.kind(), step.location);
       run_step(index, step);
     }
     make_safe("campaign complete");

@@ -95,8 +95,18 @@ class Engine {
   void restore_from_journal();
   void write_run_json(bool final_write);
 
-  // Steps (step_*.cpp).
+  // Steps: run_step visits the step's type; one run_body per type (steps.cpp), which may call
+  // a step_* of its own file. `done` is the step's journal record, for what it produced.
   void run_step(int index, const Step& step);
+  void run_body(int index, const CheckStep& s, nlohmann::json& done);
+  void run_body(int index, const EarthFieldStep& s, nlohmann::json& done);
+  void run_body(int index, const PromptStep& s, nlohmann::json& done);
+  void run_body(int index, const SweepStep& s, nlohmann::json& done);
+  void run_body(int index, const SelfTestStep& s, nlohmann::json& done);
+  void run_body(int index, const CombineStep& s, nlohmann::json& done);
+  void run_body(int index, const CalibrateStep& s, nlohmann::json& done);
+  void run_body(int index, const ZeroStep& s, nlohmann::json& done);
+  void run_body(int index, const WaitStep& s, nlohmann::json& done);
   void step_check();
   void step_earth_field(int index, const EarthFieldStep& s);
   void step_prompt(const PromptStep& s);

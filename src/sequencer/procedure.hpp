@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -13,6 +14,9 @@
 #include "hardware/units.hpp"
 
 namespace helmcal::sequencer {
+
+// What a step's parser reads (step_parsers.cpp): its keys, where it is, for messages.
+struct StepInput;
 
 using hardware::Mat3;
 using hardware::Orientation;
@@ -26,11 +30,22 @@ struct Metadata {
   std::string operator_name;
 };
 
+// Each step is a struct with its name in procedures (kName) and its parser (step_parsers.cpp);
+// StepBody lists them, step_registry.hpp makes the name table from that list, and the engine
+// has one runner per struct (Engine::run_body, steps.cpp). Adding a step: its struct here, its
+// parser, its runner, its section in docs/procedures.md; a missing parser or runner does not
+// compile.
+
 // Every instrument answers (configure + identification + one sample each).
-struct CheckStep {};
+struct CheckStep {
+  static constexpr std::string_view kName = "check";
+  static CheckStep parse(const StepInput& in);
+};
 
 // Reversed-current estimate of E and K, then a verification of the compensation.
 struct EarthFieldStep {
+  static constexpr std::string_view kName = "earth_field";
+  static EarthFieldStep parse(const StepInput& in);
   double current_a = 0.5;             // |I| of each reversal
   int samples = 8;                    // reference samples per state
   Millis settle{200};
@@ -44,6 +59,8 @@ struct EarthFieldStep {
 
 // Asks the operator for something; names the orientation when the fixture has to turn.
 struct PromptStep {
+  static constexpr std::string_view kName = "prompt";
+  static PromptStep parse(const StepInput& in);
   std::string message;
   std::optional<Orientation> orientation;
 };
@@ -51,6 +68,8 @@ struct PromptStep {
 enum class PointDistribution { equal_area, uniform_random };
 
 struct SweepStep {
+  static constexpr std::string_view kName = "sweep";
+  static SweepStep parse(const StepInput& in);
   Orientation orientation = Orientation::initial;
   int points = 200;
   double field_ut = 60.0;
@@ -63,17 +82,23 @@ struct SweepStep {
 };
 
 struct SelfTestStep {
+  static constexpr std::string_view kName = "self_test";
+  static SelfTestStep parse(const StepInput& in);
   bool required = true;               // a failed self test fails the run
 };
 
 enum class CombineMethod { three_orientation_average, four_orientation_average };
 
 struct CombineStep {
+  static constexpr std::string_view kName = "combine";
+  static CombineStep parse(const StepInput& in);
   CombineMethod use = CombineMethod::three_orientation_average;  // which becomes dataset.csv
   bool joint_fit = true;
 };
 
 struct CalibrateStep {
+  static constexpr std::string_view kName = "calibrate";
+  static CalibrateStep parse(const StepInput& in);
   std::string solver = "lm";
   double learning_rate = 0.01;
   int max_epochs = 5000;
@@ -84,9 +109,14 @@ struct CalibrateStep {
   std::optional<double> noise_ut;
 };
 
-struct ZeroStep {};
+struct ZeroStep {
+  static constexpr std::string_view kName = "zero";
+  static ZeroStep parse(const StepInput& in);
+};
 
 struct WaitStep {
+  static constexpr std::string_view kName = "wait";
+  static WaitStep parse(const StepInput& in);
   Millis duration{0};
   std::string reason;
 };
@@ -95,9 +125,9 @@ using StepBody = std::variant<CheckStep, EarthFieldStep, PromptStep, SweepStep, 
                               CalibrateStep, ZeroStep, WaitStep>;
 
 struct Step {
-  std::string kind;      // "sweep", ...
   std::string location;  // "procedures/x.yaml:12:5", for messages
   StepBody body;
+  std::string kind() const;  // its name in procedures: "sweep", ...
 };
 
 struct Procedure {

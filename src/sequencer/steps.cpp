@@ -1,4 +1,5 @@
-// The small steps and the dispatch; earth_field, sweep, combine and calibrate have files of their own.
+// The dispatch, one runner per step type, and the small steps; earth_field, sweep, combine and
+// calibrate have files of their own.
 #include <filesystem>
 
 #include "hardware/hardware_error.hpp"
@@ -13,38 +14,40 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void Engine::run_step(int index, const Step& step) {
-  json done = {{"event", "step_done"}, {"step", index}, {"kind", step.kind}};
-  std::visit(
-      [&](const auto& body) {
-        using T = std::decay_t<decltype(body)>;
-        if constexpr (std::is_same_v<T, CheckStep>) {
-          step_check();
-        } else if constexpr (std::is_same_v<T, EarthFieldStep>) {
-          step_earth_field(index, body);
-          done["earth_field_ut"] = to_json_array(earth_field_ut_);
-          done["matrix_used_ut_per_a"] = to_json_array(matrix_used_ut_per_a_);
-        } else if constexpr (std::is_same_v<T, PromptStep>) {
-          step_prompt(body);
-        } else if constexpr (std::is_same_v<T, SweepStep>) {
-          step_sweep(index, body);
-        } else if constexpr (std::is_same_v<T, SelfTestStep>) {
-          step_self_test(body);
-        } else if constexpr (std::is_same_v<T, CombineStep>) {
-          step_combine(index, body);
-        } else if constexpr (std::is_same_v<T, CalibrateStep>) {
-          step_calibrate(index, body);
-        } else if constexpr (std::is_same_v<T, ZeroStep>) {
-          ensure_active();
-          lab_.supply->set_currents(Vec3::Zero());
-          log_->info("coils at zero (outputs on)");
-        } else if constexpr (std::is_same_v<T, WaitStep>) {
-          log_->info("waiting {} ms{}{}", body.duration.count(), body.reason.empty() ? "" : ": ", body.reason);
-          sleep_interruptible(body.duration);
-        }
-      },
-      step.body);
+  json done = {{"event", "step_done"}, {"step", index}, {"kind", step.kind()}};
+  // One run_body per step type: a step without one does not compile.
+  std::visit([&](const auto& body) { run_body(index, body, done); }, step.body);
   done["time"] = iso_utc_now();
   journal_->append(done);
+}
+
+void Engine::run_body(int, const CheckStep&, json&) { step_check(); }
+
+void Engine::run_body(int index, const EarthFieldStep& s, json& done) {
+  step_earth_field(index, s);
+  done["earth_field_ut"] = to_json_array(earth_field_ut_);
+  done["matrix_used_ut_per_a"] = to_json_array(matrix_used_ut_per_a_);
+}
+
+void Engine::run_body(int, const PromptStep& s, json&) { step_prompt(s); }
+
+void Engine::run_body(int index, const SweepStep& s, json&) { step_sweep(index, s); }
+
+void Engine::run_body(int, const SelfTestStep& s, json&) { step_self_test(s); }
+
+void Engine::run_body(int index, const CombineStep& s, json&) { step_combine(index, s); }
+
+void Engine::run_body(int index, const CalibrateStep& s, json&) { step_calibrate(index, s); }
+
+void Engine::run_body(int, const ZeroStep&, json&) {
+  ensure_active();
+  lab_.supply->set_currents(Vec3::Zero());
+  log_->info("coils at zero (outputs on)");
+}
+
+void Engine::run_body(int, const WaitStep& s, json&) {
+  log_->info("waiting {} ms{}{}", s.duration.count(), s.reason.empty() ? "" : ": ", s.reason);
+  sleep_interruptible(s.duration);
 }
 
 void Engine::step_check() {

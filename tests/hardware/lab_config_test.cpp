@@ -90,7 +90,7 @@ TEST(LabConfig, UnknownTopLevelKeyListsTheAllowedOnes) {
 
 TEST(LabConfig, ErrorsInsideSectionsAreLocated) {
   EXPECT_EQ(error_of(minimal_lab("coils:\n  matrix_ut_per_a: [40, 40, forty]\n")),
-            "test.yaml:10:29: coils.matrix_ut_per_a[2] must be a finite number (got 'forty')");
+            "test.yaml:10:29: coils.matrix_ut_per_a[2] must be a finite number in uT/A (got 'forty')");
   EXPECT_EQ(error_of(minimal_lab("coils:\n  earth_field: 50\n")).rfind("test.yaml:10:3: unknown key 'earth_field' in coils", 0),
             0u);
   EXPECT_NE(error_of(minimal_lab("coils:\n  matrix_ut_per_a: [40, 0, 40]\n")).find("test.yaml:10:20: coils.matrix_ut_per_a is singular"),

@@ -96,7 +96,7 @@ TEST(ModbusConfig, WrongTypeNamesTheKey) {
   EXPECT_NE(e.find("supply.limits.max_current_a"), std::string::npos) << e;
   EXPECT_NE(error_of("channels: {x: {setpoint: {type: int64}}}").find("int16, uint16"), std::string::npos);
   EXPECT_NE(error_of("channels: {x: {setpoint: {word_order: middle}}}").find("high_first"), std::string::npos);
-  EXPECT_NE(error_of("link: {type: udp}").find("tcp or rtu"), std::string::npos);
+  EXPECT_NE(error_of("link: {type: udp}").find("must be one of tcp, rtu (got 'udp')"), std::string::npos);
 }
 
 TEST(ModbusConfig, MissingRegisterIsRefused) {

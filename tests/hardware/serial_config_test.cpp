@@ -70,7 +70,7 @@ TEST(SensorConfig, BadValuesNameFileLineAndKey) {
   };
   EXPECT_NE(bad("serial: /dev/ttyUSB0\ngain_lsb_per_gauss: 1000").find("lab.yaml:2:21: sensor.gain_lsb_per_gauss"),
             std::string::npos);
-  EXPECT_NE(bad("serial: /dev/ttyUSB0\ngian: 1090").find("lab.yaml:2:1: unknown key sensor.gian"), std::string::npos);
+  EXPECT_NE(bad("serial: /dev/ttyUSB0\ngian: 1090").find("lab.yaml:2:1: unknown key 'gian' in sensor; allowed: serial,"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB0\naveraging: 3").find("sensor.averaging"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB0\nrate_hz: fast").find("got 'fast'"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB0\naxis_order: [x, x, y]").find("axis_order"), std::string::npos);
@@ -122,7 +122,7 @@ TEST(ReferenceConfig, BadValuesNameFileLineAndKey) {
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nfields: [1, 2]").find("reference.fields"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nfields: [1, 2, 4]").find("reference.fields names field 4"), std::string::npos);
   EXPECT_NE(bad("serial: /dev/ttyUSB1\nquery_period_ms: 0").find("reference.query_period_ms"), std::string::npos);
-  EXPECT_NE(bad("serial: /dev/ttyUSB1\nseperator: ';'").find("unknown key reference.seperator"), std::string::npos);
+  EXPECT_NE(bad("serial: /dev/ttyUSB1\nseperator: ';'").find("unknown key 'seperator' in reference; allowed:"), std::string::npos);
 }
 
 }  // namespace

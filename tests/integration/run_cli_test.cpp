@@ -55,6 +55,43 @@ TEST(RunCli, BrokenProceduresExitTwoWithTheirMessageAndTouchNoHardware) {
   fs::remove_all(out);
 }
 
+// The shipped simulated lab with `from` replaced by `to` in its text, written to `path`; the
+// preset path made absolute so the copy resolves it from any folder.
+void write_changed_lab(const fs::path& path, const std::string& from, const std::string& to) {
+  const fs::path config = fs::path(HELMCAL_SOURCE_DIR) / "config";
+  std::ifstream in(config / "simulated.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = text.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    text.replace(at, a.size(), b);
+  };
+  replace("register_map: presets/", "register_map: " + (config / "presets").string() + "/");
+  replace(from, to);
+  std::ofstream(path) << text;
+}
+
+TEST(RunCli, ASupplyLimitOverTheSimulatedDevicesIsBadInputBeforeAnythingMoves) {
+  // supply.limits.max_current_a (3 A) above what the simulated supply accepts: the drivers would
+  // command currents the device refuses mid-run. That is the config's mistake: exit 2, no run folder.
+  const std::string out = helmcal::test::fresh_dir("cli-limit");
+  const fs::path lab = fs::path(out) / "lab.yaml";
+  write_changed_lab(lab, "    max_current_a: 3.2", "    max_current_a: 0.3");
+  const std::string procedure = std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml";
+  const std::string expected = "supply.limits.max_current_a is 3 A but the simulated supply allows only 0.3 A";
+  const Result v = sh(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + lab.string());
+  EXPECT_EQ(v.code, 2) << v.output;
+  EXPECT_NE(v.output.find(lab.string() + ":"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find(expected), std::string::npos) << v.output;
+  const std::string run_dir = out + "/run";
+  const Result r =
+      sh(std::string(HELMCAL_BINARY) + " run " + procedure + " --config " + lab.string() + " --yes --out " + run_dir);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(run_dir)) << "a refused run created " << run_dir;
+  fs::remove_all(out);
+}
+
 TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
   const std::string out = helmcal::test::fresh_dir("cli-run") + "/run";
   const std::string cmd = std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +

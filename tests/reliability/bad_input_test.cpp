@@ -1,6 +1,6 @@
 // The bad-input corpus (tests/data/bad) through the real executable: every broken lab config and
 // data file is refused with exit code 2 and a message naming the file (and line) and the problem
-// (its sidecar *.expect lists fragments that must all appear), and nothing is written.
+// (its sidecar *.expected lists fragments that must all appear), and nothing is written.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -37,9 +37,9 @@ TEST(BadInput, CorpusIsComplete) {
   // Every bad file has its expected message, so none is checked for "some error" only.
   for (const char* sub : {"configs", "data"}) {
     for (const auto& e : fs::directory_iterator(kBad / sub)) {
-      if (e.path().extension() == ".expect") continue;
+      if (e.path().extension() == ".expected") continue;
       fs::path expect = e.path();
-      expect.replace_extension(".expect");
+      expect.replace_extension(".expected");
       EXPECT_TRUE(fs::exists(expect)) << e.path() << " has no " << expect.filename();
     }
   }
@@ -54,7 +54,7 @@ TEST(BadInput, ValidateRefusesEveryBrokenLabConfig) {
     TempDir cwd("validate");
     const auto r = run_helmcal({"validate", procedure.string(), "--config", config.string()}, cwd.path());
     fs::path expect = config;
-    expect_refused(r, expect.replace_extension(".expect"));
+    expect_refused(r, expect.replace_extension(".expected"));
     EXPECT_TRUE(cwd.entries().empty()) << "validate wrote into its working folder";
   }
 }
@@ -65,7 +65,7 @@ TEST(BadInput, CalibrateRefusesEveryBrokenDataFile) {
     TempDir cwd("calibrate");
     const auto r = run_helmcal({"calibrate", data.string(), "--out", (cwd.path() / "out").string()}, cwd.path());
     fs::path expect = data;
-    expect_refused(r, expect.replace_extension(".expect"));
+    expect_refused(r, expect.replace_extension(".expected"));
     EXPECT_TRUE(cwd.entries().empty()) << "calibrate created its output folder for bad input";
   }
 }
@@ -98,7 +98,7 @@ TEST(BadInput, ApplyRefusesEveryBrokenDataFile) {
   int cases = 0;
   for (const fs::path& data : files_in(kBad / "data", ".csv")) {
     fs::path expect = data;
-    expect.replace_extension(".apply.expect");  // apply reads only x,y,z: not every file is bad for it
+    expect.replace_extension(".apply.expected");  // apply reads only x,y,z: not every file is bad for it
     if (!fs::exists(expect)) continue;
     ++cases;
     SCOPED_TRACE(data.filename().string());

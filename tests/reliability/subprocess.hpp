@@ -158,7 +158,7 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// The non-empty lines of a sidecar *.expect file: message fragments that must all appear.
+// The non-empty lines of a sidecar *.expected file: message fragments that must all appear.
 inline std::vector<std::string> expected_fragments(const std::filesystem::path& expect_file) {
   std::vector<std::string> lines;
   std::istringstream in(read_text(expect_file));
