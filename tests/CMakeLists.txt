@@ -26,6 +26,8 @@ function(helmcal_tests_run_the_app name)
   endif()
 endfunction()
 
+
+helmcal_tests(test_common ${CMAKE_CURRENT_SOURCE_DIR}/common helmcal_common)
 helmcal_tests(test_calibration ${CMAKE_CURRENT_SOURCE_DIR}/calibration helmcal_calibration)
 helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_sim)
 helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
