@@ -17,10 +17,12 @@ function(helmcal_tests name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+helmcal_tests(test_common ${CMAKE_CURRENT_SOURCE_DIR}/common helmcal_common)
 helmcal_tests(test_calibration ${CMAKE_CURRENT_SOURCE_DIR}/calibration helmcal_calibration)
 helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_sim)
 helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
 helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
+helmcal_tests(test_runfolder ${CMAKE_CURRENT_SOURCE_DIR}/runfolder helmcal_runfolder)
 helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_sim)
 helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim)
 

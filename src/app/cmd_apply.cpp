@@ -7,7 +7,7 @@
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "report/apply_csv.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "report/calibration_json.hpp"
 
 namespace helmcal::app {
@@ -35,7 +35,7 @@ int run_apply(const ApplyArgs& args) {
     std::cout.flush();
     if (!std::cout) throw JobError("cannot write the corrected CSV to stdout");
   } else {
-    report::write_file_atomically(args.out_path, corrected);
+    write_file_atomically(args.out_path, corrected);
   }
   if (!calibration.verdict.accepted) {
     std::cerr << "helmcal: warning: " << args.calibration_path

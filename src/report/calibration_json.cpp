@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 #include "common/version.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 
 namespace helmcal::report {
 

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "common/error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "report/c_header.hpp"
 #include "report/html_report.hpp"
 #include "report/run_view.hpp"

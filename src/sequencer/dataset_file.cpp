@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 
 
 namespace helmcal::sequencer {
@@ -15,7 +15,7 @@ void write_dataset(const std::string& path, const std::vector<calibration::Combi
                   r.reading_ut(2), r.target_ut(0), r.target_ut(1), r.target_ut(2));
     text += buf;
   }
-  report::write_file_atomically(path, text);
+  write_file_atomically(path, text);
 }
 
 std::vector<calibration::Sample> to_samples(const std::vector<calibration::CombinedSample>& rows) {

@@ -8,8 +8,9 @@
 
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "sequencer/json_eigen.hpp"
+#include "sequencer/measurements_repair.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
@@ -66,8 +67,8 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
         if (log_) log_->info("state {} -> {}{}{}", to_string(from), to_string(to), reason.empty() ? "" : ": ", reason);
         if (journal_) {
           try {
-            journal_->append({{"event", "state"}, {"from", to_string(from)}, {"to", to_string(to)}, {"reason", reason},
-                              {"time", iso_utc_now()}});
+            journal_->append(runfolder::StateRecord{std::string(to_string(from)), std::string(to_string(to)), reason,
+                                                    iso_utc_now()});
           } catch (const std::exception& e) {
             if (log_) log_->error("journal: {}", e.what());
           }
@@ -154,11 +155,9 @@ void Engine::restore_from_journal() {
   const fs::path dir(options_.run_dir);
   resumed_ = read_journal((dir / "journal.jsonl").string());
   const std::string csv = (dir / "measurements.csv").string();
-  // Rows written after the last journaled point belong to a point the journal never confirmed:
-  // drop them, so that point is measured again exactly once.
-  if (fs::exists(csv) && fs::file_size(csv) > resumed_.csv_bytes && resumed_.csv_bytes > 0) {
-    truncate_file(csv, resumed_.csv_bytes);
-  }
+  // Rows of a point the journal never confirmed go, so that point is measured again exactly
+  // once; confirmed rows the csv lost come back from the journal.
+  repair_measurements(csv, resumed_);
   if (fs::exists(csv) && resumed_.csv_bytes > 0) {
     for (const MeasurementRow& row : read_measurements(csv)) {
       const auto o = hardware::parse_orientation(row.orientation);
@@ -173,9 +172,9 @@ void Engine::restore_from_journal() {
     }
   }
   for (const auto& [index, rec] : resumed_.step_results) {
-    if (rec.contains("earth_field_ut")) {
-      earth_field_ut_ = vec3_from_json(rec["earth_field_ut"]);
-      matrix_used_ut_per_a_ = mat3_from_json(rec["matrix_used_ut_per_a"]);
+    if (rec.earth_field_ut && rec.matrix_used_ut_per_a) {
+      earth_field_ut_ = *rec.earth_field_ut;
+      matrix_used_ut_per_a_ = *rec.matrix_used_ut_per_a;
       have_earth_field_ = true;
     }
   }
@@ -199,7 +198,7 @@ void Engine::write_run_json(bool final_write) {
       {"simulated", lab_.fixture != nullptr},
       {"software", {{"name", "helmcal"}, {"version", helmcal::version()}}},
   };
-  report::write_file_atomically((fs::path(options_.run_dir) / "run.json").string(), run.dump(2) + "\n");
+  write_file_atomically((fs::path(options_.run_dir) / "run.json").string(), run.dump(2) + "\n");
 }
 
 RunSummary Engine::run() {
@@ -214,12 +213,8 @@ RunSummary Engine::run() {
         {"sensor", procedure_.metadata.sensor},  {"operator", procedure_.metadata.operator_name},
         {"software", std::string("helmcal ") + helmcal::version()}, {"started", started_}};
     measurements_ = std::make_unique<MeasurementsFile>((dir / "measurements.csv").string(), measurements_header(meta));
-    journal_->append({{"event", "start"},
-                      {"procedure_hash", text_hash(procedure_.text)},
-                      {"config_hash", text_hash(options_.config_text)},
-                      {"resume", options_.resume},
-                      {"time", started_},
-                      {"csv_bytes", measurements_->size()}});
+    journal_->append(runfolder::StartRecord{text_hash(procedure_.text), text_hash(options_.config_text),
+                                            options_.resume, started_, measurements_->size()});
     state_.to(RunState::running, options_.resume ? "resuming" : "");
     write_run_json(false);
     open_instruments();
@@ -268,8 +263,9 @@ RunSummary Engine::run() {
   summary_.reason = state_.reason();
   try {
     write_run_json(true);
-    if (journal_) journal_->append({{"event", "end"}, {"outcome", to_string(state_.state())}, {"reason", state_.reason()},
-                                    {"time", iso_utc_now()}});
+    if (journal_) {
+      journal_->append(runfolder::EndRecord{std::string(to_string(state_.state())), state_.reason(), iso_utc_now()});
+    }
   } catch (const std::exception& e) {
     if (log_) log_->error("could not record the end of the run: {}", e.what());
   }

@@ -1,5 +1,7 @@
 #include "sequencer/journal.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <fstream>
 
@@ -7,7 +9,34 @@
 
 namespace helmcal::sequencer {
 
-void Journal::append(nlohmann::json record) { file_.append(record.dump() + "\n"); }
+void Journal::append(const runfolder::JournalRecord& record) {
+  file_.append_synced(runfolder::to_json(record).dump() + "\n");
+}
+
+namespace {
+
+// Folds one record into the summary; a later start record does not override the first hashes.
+struct Summarise {
+  JournalSummary& out;
+  void operator()(const runfolder::StartRecord& r) const {
+    if (!out.procedure_hash) out.procedure_hash = r.procedure_hash;
+    if (!out.config_hash) out.config_hash = r.config_hash;
+    out.csv_bytes = r.csv_bytes;
+  }
+  void operator()(const runfolder::StateRecord&) const {}
+  void operator()(const runfolder::PointRecord& r) const {
+    out.points_done[r.step].insert(r.point);
+    out.csv_bytes = r.csv_bytes;
+    out.points.push_back(r);
+  }
+  void operator()(const runfolder::StepDoneRecord& r) const {
+    out.steps_done.insert(r.step);
+    out.step_results[r.step] = r;
+  }
+  void operator()(const runfolder::EndRecord& r) const { out.outcome = r.outcome; }
+};
+
+}  // namespace
 
 JournalSummary read_journal(const std::string& path) {
   std::ifstream in(path);
@@ -18,27 +47,14 @@ JournalSummary read_journal(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    nlohmann::json rec;
+    runfolder::JournalRecord record;
     try {
-      rec = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::exception&) {
+      record = runfolder::journal_record_from_json(nlohmann::json::parse(line));
+    } catch (const std::exception& e) {
       if (in.peek() == EOF) break;  // the torn tail of a crash: the step it described is redone
-      throw InputError(path + ":" + std::to_string(line_no) + ": not a JSON record: the journal is damaged");
+      throw InputError(fmt::format("{}:{}: not a journal record ({}): the journal is damaged", path, line_no, e.what()));
     }
-    const std::string event = rec.value("event", "");
-    if (rec.contains("csv_bytes")) out.csv_bytes = rec["csv_bytes"].get<std::uint64_t>();
-    if (event == "start") {
-      if (!out.procedure_hash) out.procedure_hash = rec.value("procedure_hash", "");
-      if (!out.config_hash) out.config_hash = rec.value("config_hash", "");
-    } else if (event == "point") {
-      out.points_done[rec.at("step").get<int>()].insert(rec.at("point").get<long>());
-    } else if (event == "step_done") {
-      const int step = rec.at("step").get<int>();
-      out.steps_done.insert(step);
-      out.step_results[step] = rec;
-    } else if (event == "end") {
-      out.outcome = rec.value("outcome", "");
-    }
+    std::visit(Summarise{out}, record);
   }
   return out;
 }

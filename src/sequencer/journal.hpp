@@ -1,30 +1,28 @@
 #pragma once
 // journal.jsonl: the run's state journal, one JSON object a line, each fsync'd before the engine
-// moves on. Resume reads it to know which steps and points are complete. Records:
-//   {"event":"start", "procedure_hash":..., "config_hash":..., "time":...}
-//   {"event":"state", "from":..., "to":..., "reason":...}
-//   {"event":"point", "step":i, "orientation":..., "point":n, "csv_bytes":N}   after the rows are on disk
-//   {"event":"step_done", "step":i, "kind":..., ...step results needed on resume}
-//   {"event":"end", "outcome":..., "reason":...}
-#include <nlohmann/json.hpp>
-
+// moves on. Resume reads it to know which steps and points are complete. The records are typed
+// in runfolder/journal_records.hpp. A point is durable with one sync: its record carries its
+// measurements.csv rows (appended to the csv without a sync of its own), so resume can restore
+// the csv from the journal (measurements_repair.hpp).
 #include <map>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
-#include "sequencer/durable_file.hpp"
+#include "common/durable_file.hpp"
+#include "runfolder/journal_records.hpp"
 
 namespace helmcal::sequencer {
 
 class Journal {
  public:
   explicit Journal(const std::string& path) : file_(path) {}
-  void append(nlohmann::json record);
+  // One line, on disk when it returns.
+  void append(const runfolder::JournalRecord& record);
 
  private:
-  DurableFile file_;
+  AppendFile file_;
 };
 
 // What a journal says about a run, for --resume.
@@ -32,14 +30,15 @@ struct JournalSummary {
   std::optional<std::string> procedure_hash;
   std::optional<std::string> config_hash;
   std::set<int> steps_done;
-  std::map<int, nlohmann::json> step_results;       // step index -> its step_done record
-  std::map<int, std::set<long>> points_done;        // sweep step index -> points on disk
-  std::uint64_t csv_bytes = 0;                      // measurements.csv size at the last confirmed point
-  std::optional<std::string> outcome;               // of the last end record
+  std::map<int, runfolder::StepDoneRecord> step_results;  // step index -> its step_done record
+  std::map<int, std::set<long>> points_done;              // sweep step index -> points on disk
+  std::vector<runfolder::PointRecord> points;             // every point record, in journal order
+  std::uint64_t csv_bytes = 0;                            // measurements.csv size at the last confirmed point
+  std::optional<std::string> outcome;                     // of the last end record
 };
 
 // Reads the journal; a torn last line (a crash mid-write) is ignored. Throws InputError when the
-// file is missing or a complete line is not JSON.
+// file is missing or a complete line is not a journal record.
 JournalSummary read_journal(const std::string& path);
 
 // FNV-1a 64-bit of a text as 16 hex digits: detects an edited procedure or config on resume

@@ -1,9 +1,8 @@
 #include "sequencer/measurements.hpp"
 
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
+#include "common/csv_reader.hpp"
 #include "common/error.hpp"
 
 namespace helmcal::sequencer {
@@ -13,7 +12,6 @@ constexpr const char* kColumns =
     "orientation,point,sample,target_coil_x_ut,target_coil_y_ut,target_coil_z_ut,"
     "target_sensor_x_ut,target_sensor_y_ut,target_sensor_z_ut,set_x_a,set_y_a,set_z_a,"
     "readback_x_a,readback_y_a,readback_z_a,raw_0,raw_1,raw_2,x_ut,y_ut,z_ut,overflow,invalid,time";
-constexpr int kColumnCount = 24;
 
 void put(std::string& out, const Vec3& v) {
   char buf[96];
@@ -50,58 +48,53 @@ std::string to_csv(const MeasurementRow& r) {
   return out;
 }
 
-MeasurementsFile::MeasurementsFile(const std::string& path, const std::string& header) : file_(path) {
-  if (file_.size() == 0) file_.append(header);
-}
-
-std::uint64_t MeasurementsFile::append_point(const std::vector<MeasurementRow>& rows) {
+std::string to_csv(const std::vector<MeasurementRow>& rows) {
   std::string text;
   for (const auto& r : rows) text += to_csv(r);
-  return file_.append(text);
+  return text;
+}
+
+MeasurementsFile::MeasurementsFile(const std::string& path, const std::string& header) : file_(path) {
+  // Synced: the journal's rows can restore lost rows, not a lost header.
+  if (file_.size() == 0) file_.append_synced(header);
 }
 
 std::vector<MeasurementRow> read_measurements(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot read the measurements");
+  CsvReader csv = CsvReader::open(path);
+  csv.read_header("(a helmcal measurements.csv): the file is damaged");
+  constexpr const char* kDamaged = "this is not a helmcal measurements.csv, or it is damaged";
+  auto col = [&](const char* name) { return csv.column(name, kDamaged); };
+  auto cols3 = [&](const std::string& prefix, const std::string& suffix, const char* axes) {
+    std::array<std::size_t, 3> c{};
+    for (int k = 0; k < 3; ++k) c[k] = col((prefix + axes[k] + suffix).c_str());
+    return c;
+  };
+  const std::size_t orientation = col("orientation"), point = col("point"), sample = col("sample");
+  const auto target_coil = cols3("target_coil_", "_ut", "xyz");
+  const auto target_sensor = cols3("target_sensor_", "_ut", "xyz");
+  const auto set = cols3("set_", "_a", "xyz");
+  const auto readback = cols3("readback_", "_a", "xyz");
+  const auto raw = cols3("raw_", "", "012");
+  const auto field = cols3("", "_ut", "xyz");
+  const std::size_t overflow = col("overflow"), invalid = col("invalid"), time = col("time");
+
   std::vector<MeasurementRow> rows;
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line[0] == '#' || line.rfind("orientation,", 0) == 0) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(cell);
-    if (static_cast<int>(f.size()) != kColumnCount) {
-      throw InputError(path + ":" + std::to_string(line_no) + ": expected " + std::to_string(kColumnCount) +
-                       " columns, got " + std::to_string(f.size()) + ": the file is damaged");
-    }
-    try {
-      MeasurementRow r;
-      std::size_t i = 0;
-      auto d = [&] { return std::stod(f[i++]); };
-      auto v = [&] {
-        Vec3 out;
-        for (int k = 0; k < 3; ++k) out(k) = d();
-        return out;
-      };
-      r.orientation = f[i++];
-      r.point = std::stol(f[i++]);
-      r.sample = std::stoi(f[i++]);
-      r.target_coil_ut = v();
-      r.target_sensor_ut = v();
-      r.set_a = v();
-      r.readback_a = v();
-      for (int k = 0; k < 3; ++k) r.raw[k] = std::stoi(f[i++]);
-      r.field_ut = v();
-      r.overflow = f[i++] == "1";
-      r.invalid = f[i++] == "1";
-      r.time = f[i++];
-      rows.push_back(r);
-    } catch (const std::exception&) {
-      throw InputError(path + ":" + std::to_string(line_no) + ": a value is not a number: the file is damaged");
-    }
+  while (csv.next_row()) {
+    auto vec = [&](const std::array<std::size_t, 3>& c) { return Vec3(csv.number(c[0]), csv.number(c[1]), csv.number(c[2])); };
+    MeasurementRow r;
+    r.orientation = std::string(csv.field(orientation));
+    r.point = csv.integer(point);
+    r.sample = static_cast<int>(csv.integer(sample));
+    r.target_coil_ut = vec(target_coil);
+    r.target_sensor_ut = vec(target_sensor);
+    r.set_a = vec(set);
+    r.readback_a = vec(readback);
+    for (int k = 0; k < 3; ++k) r.raw[k] = static_cast<std::int32_t>(csv.integer(raw[k]));
+    r.field_ut = vec(field);
+    r.overflow = csv.field(overflow) == "1";
+    r.invalid = csv.field(invalid) == "1";
+    r.time = std::string(csv.field(time));
+    rows.push_back(r);
   }
   return rows;
 }

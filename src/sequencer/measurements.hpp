@@ -1,14 +1,15 @@
 #pragma once
 // measurements.csv: every sample of every sweep, one row each, with a '#' header carrying the
-// metadata and units (as PyMeasure's results files). A point's rows are written and fsync'd
-// together before the next point starts; resume reads them back.
+// metadata and units (as PyMeasure's results files). A point's rows are appended together, without
+// a sync: the point's journal record carries them and is the point's one sync (journal.hpp);
+// resume reads them back.
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "hardware/units.hpp"
-#include "sequencer/durable_file.hpp"
+#include "common/durable_file.hpp"
 
 namespace helmcal::sequencer {
 
@@ -32,17 +33,21 @@ struct MeasurementRow {
 // The CSV header (the '#' lines and the column names) for a new file.
 std::string measurements_header(const std::vector<std::pair<std::string, std::string>>& metadata);
 std::string to_csv(const MeasurementRow& row);
+std::string to_csv(const std::vector<MeasurementRow>& rows);
 
 class MeasurementsFile {
  public:
   // Creates the file with `header` if it does not exist or is empty; otherwise appends.
   MeasurementsFile(const std::string& path, const std::string& header);
-  // Writes one point's rows and syncs. Returns the file size after, for the journal.
-  std::uint64_t append_point(const std::vector<MeasurementRow>& rows);
+  // Appends one point's rows (to_csv(rows)) without a sync. Returns the file size after, for
+  // the journal.
+  std::uint64_t append_point(std::string_view rows_csv) { return file_.append_unsynced(rows_csv); }
+  // Puts every appended row on disk (after a sweep, so the file is whole without a resume).
+  void sync() { file_.sync(); }
   std::uint64_t size() const { return file_.size(); }
 
  private:
-  DurableFile file_;
+  AppendFile file_;
 };
 
 // Reads every row back. Throws InputError naming file:line for a malformed row.

@@ -6,7 +6,7 @@
 #include "calibration/calibrate.hpp"
 #include "calibration/joint_fit.hpp"
 #include "common/error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "report/calibration_json.hpp"
 #include "sequencer/dataset_file.hpp"
 #include "sequencer/engine.hpp"
@@ -149,7 +149,7 @@ void Engine::step_combine(int index, const CombineStep& s) {
       }
     }
   }
-  report::write_file_atomically((fs::path(options_.run_dir) / "combine.json").string(), out.dump(2) + "\n");
+  write_file_atomically((fs::path(options_.run_dir) / "combine.json").string(), out.dump(2) + "\n");
   write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
   log_->info("combine: {} samples in dataset.csv ({})", dataset_.size(), to_string(s.use));
 }

@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
@@ -136,7 +136,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
       {"checks", checks_json},
       {"time", iso_utc_now()},
   };
-  report::write_file_atomically((fs::path(options_.run_dir) / "earth_field.json").string(), out.dump(2) + "\n");
+  write_file_atomically((fs::path(options_.run_dir) / "earth_field.json").string(), out.dump(2) + "\n");
 
   for (const auto& c : checks) {
     if (c.passed) continue;

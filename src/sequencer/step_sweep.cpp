@@ -1,6 +1,6 @@
 // sweep: n field vectors over the sphere in one fixture orientation. For target b (sensor frame)
 // the coils command R b, so the currents are I = K^-1 (R b - E_hat): the orientation's flips.
-// Each point's samples are on disk (fsync) and journaled before the next point starts.
+// Each point's samples are on disk (in its journal record, fsync'd) before the next point starts.
 #include <algorithm>
 #include <set>
 
@@ -89,8 +89,11 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     for (auto& row : rows) row.readback_a = readback;
 
     const auto storage_start = Clock::now();
-    const std::uint64_t bytes = measurements_->append_point(rows);
-    journal_->append({{"event", "point"}, {"step", index}, {"orientation", name}, {"point", p}, {"csv_bytes", bytes}});
+    // One sync per point: the journal record carries the rows, so an unsynced csv append is
+    // enough (resume restores the csv from the journal).
+    const std::string rows_csv = to_csv(rows);
+    const std::uint64_t bytes = measurements_->append_point(rows_csv);
+    journal_->append(runfolder::PointRecord{index, name, p, bytes, rows_csv});
     timing.storage += Clock::now() - storage_start;
     sweep.points.push_back(std::move(point));
     ++summary_.points_measured;
@@ -101,6 +104,7 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     timing.total += Clock::now() - point_start;
     ++timing.points;
   }
+  measurements_->sync();
   progress_->end_sweep();
   if (timing.points > 0) log_->info("sweep {}: {}", name, timing.describe());
   summary_.sweep_timing += timing;

@@ -2,7 +2,7 @@
 #include <filesystem>
 
 #include "hardware/hardware_error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
@@ -13,7 +13,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void Engine::run_step(int index, const Step& step) {
-  json done = {{"event", "step_done"}, {"step", index}, {"kind", step.kind}};
+  runfolder::StepDoneRecord done{index, step.kind, "", {}, {}};
   std::visit(
       [&](const auto& body) {
         using T = std::decay_t<decltype(body)>;
@@ -21,8 +21,8 @@ void Engine::run_step(int index, const Step& step) {
           step_check();
         } else if constexpr (std::is_same_v<T, EarthFieldStep>) {
           step_earth_field(index, body);
-          done["earth_field_ut"] = to_json_array(earth_field_ut_);
-          done["matrix_used_ut_per_a"] = to_json_array(matrix_used_ut_per_a_);
+          done.earth_field_ut = earth_field_ut_;
+          done.matrix_used_ut_per_a = matrix_used_ut_per_a_;
         } else if constexpr (std::is_same_v<T, PromptStep>) {
           step_prompt(body);
         } else if constexpr (std::is_same_v<T, SweepStep>) {
@@ -43,7 +43,7 @@ void Engine::run_step(int index, const Step& step) {
         }
       },
       step.body);
-  done["time"] = iso_utc_now();
+  done.time = iso_utc_now();
   journal_->append(done);
 }
 
@@ -83,7 +83,7 @@ void Engine::step_self_test(const SelfTestStep& st) {
            {"detail", r.detail}};
   }
   out["time"] = iso_utc_now();
-  report::write_file_atomically((fs::path(options_.run_dir) / "self_test.json").string(), out.dump(2) + "\n");
+  write_file_atomically((fs::path(options_.run_dir) / "self_test.json").string(), out.dump(2) + "\n");
   const bool passed = out["passed"].get<bool>();
   log_->info("self test: {} ({})", passed ? "passed" : "FAILED", out["detail"].get<std::string>());
   if (!passed && st.required) {

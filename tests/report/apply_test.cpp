@@ -60,10 +60,10 @@ void expect_input_error(const std::string& csv, const std::string& fragment) {
 }
 
 TEST(ApplyCsv, BadInputNamesFileLineAndWhatToDo) {
-  expect_input_error("x,z\n1,2\n", "d.csv:1: no column 'y'");
-  expect_input_error("# c\nx,y,z\n1,2,3\n1,2,abc\n", "d.csv:4: 'abc' in column z is not a number");
-  expect_input_error("x,y,z\n1,2,3\n1,2\n", "d.csv:3: 2 fields where the header has 3");
-  expect_input_error("", "d.csv: empty file");
+  expect_input_error("x,z\n1,2\n", "d.csv:1: missing column 'y'");
+  expect_input_error("# c\nx,y,z\n1,2,3\n1,2,abc\n", "d.csv:4: column 'z': 'abc' is not a number");
+  expect_input_error("x,y,z\n1,2,3\n1,2\n", "d.csv:3: expected 3 fields as in the header, found 2");
+  expect_input_error("", "d.csv: the file is empty");
   expect_input_error("x,y,z\n", "d.csv: no data rows");
   expect_input_error("x,y,z,x_corrected\n1,2,3,4\n", "looks corrected already");
 }
@@ -112,7 +112,7 @@ TEST_F(ApplyCli, BadInputExitsTwoAndWritesNothing) {
   const auto bad = apply(test::quoted(dir_.path() / "bad.csv") + " --out " +
                          test::quoted(dir_.path() / "out.csv"));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("bad.csv:3: 'five' in column y is not a number"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("bad.csv:3: column 'y': 'five' is not a number"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir_.path() / "out.csv"));
   const auto missing = apply(test::quoted(dir_.path() / "nope.csv"));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;

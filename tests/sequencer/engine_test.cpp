@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 
@@ -212,6 +213,49 @@ TEST(Engine, ResumeCompletesEveryPointExactlyOnce) {
     EXPECT_EQ(std::set<long>(pts.begin(), pts.end()).size(), 20u) << o << ": a point repeated";
   }
   EXPECT_TRUE(fs::exists(b.dir + "/calibration.json"));
+}
+
+// A power cut after points were confirmed: the csv (appended without a sync) lost its last
+// rows, the journal (synced) has them. Resume restores them and measures nothing twice.
+TEST(Engine, ResumeRestoresConfirmedRowsTheCsvLost) {
+  Bench b("lost-rows");
+  int seen = 0;
+  const RunSummary first = b.run(false, [&](int step, long) {
+    if (step == 6 && ++seen == 5) b.irq.request_abort();
+  });
+  ASSERT_EQ(first.outcome, RunState::aborted);
+  const std::string csv = b.dir + "/measurements.csv";
+  std::string before;
+  {
+    std::ifstream in(csv, std::ios::binary);
+    before.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  fs::resize_file(csv, before.size() - 300);  // several rows, the last one cut in the middle
+  Interrupts fresh;
+  const RunSummary second = [&] {
+    EngineLab lab{&b.supply, &b.sensor, &b.reference, &b.fixture, Mat3::Identity() * 40.0, 65.0};
+    EngineOptions o;
+    o.run_dir = b.dir;
+    o.resume = true;
+    o.config_text = "lab: fake";
+    o.operator_io = &b.op;
+    o.interrupts = &fresh;
+    o.console_log = false;
+    check_resumable(b.dir, b.procedure, o.config_text);
+    return Engine(b.procedure, lab, o).run();
+  }();
+  ASSERT_EQ(second.outcome, RunState::done) << second.reason;
+  EXPECT_EQ(first.points_measured + second.points_measured, 80);
+  std::string after;
+  {
+    std::ifstream in(csv, std::ios::binary);
+    after.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_EQ(after.substr(0, before.size()), before) << "the restored rows differ from those first written";
+  for (const auto& [o, pts] : b.points_on_disk()) {
+    EXPECT_EQ(pts.size(), 20u) << o;
+    EXPECT_EQ(std::set<long>(pts.begin(), pts.end()).size(), 20u) << o << ": a point repeated";
+  }
 }
 
 TEST(Engine, ResumeRefusesAChangedProcedureOrConfig) {
