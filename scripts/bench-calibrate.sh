@@ -29,9 +29,15 @@ awk 'BEGIN {
 times=()
 for ((i = 0; i < RUNS; ++i)); do
   start=$(date +%s%N)
-  "$BUILD/src/app/helmcal" calibrate "$work/data.csv" --field-ut 60 --out "$work" >/dev/null || true
+  rc=0
+  "$BUILD/src/app/helmcal" calibrate "$work/data.csv" --field-ut 60 --out "$work" >/dev/null || rc=$?
   end=$(date +%s%N)
+  # 0 accepted, 1 rejected: both did the whole job; anything else is not a figure.
+  if ((rc > 1)); then echo "helmcal calibrate failed (exit $rc)" >&2; exit 1; fi
   times+=("$(( (end - start) / 1000000 ))")
 done
+# CPU time of one more run: under a loaded machine the wall time is mostly waiting for a core.
+/usr/bin/time -f "one more run: %e s wall, %U s user, %S s sys" \
+  "$BUILD/src/app/helmcal" calibrate "$work/data.csv" --field-ut 60 --out "$work" >/dev/null || true
 echo "helmcal calibrate, 1e5 samples, ${RUNS} runs, wall ms: ${times[*]}"
 printf '%s\n' "${times[@]}" | sort -n | awk '{ t[NR] = $1 } END { printf "median %d ms\n", t[int((NR + 1) / 2)] }'
