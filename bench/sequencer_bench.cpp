@@ -1,6 +1,7 @@
 // The sequencer's own cost per point: a sweep against the simulated lab (real Modbus TCP and
 // ptys) with zero settle and one sample per point at 500 Hz; per-point time minus the sampling
-// time is what the engine adds (Modbus round trips, ramp wait, CSV + journal fsync, parsing).
+// time is what the engine adds (Modbus round trips, ramp wait, the CSV append and the journal
+// append with its one fsync, parsing).
 // Run: build/bench/sequencer_bench --benchmark_min_time=1x   (see docs/procedures.md)
 #include <benchmark/benchmark.h>
 
@@ -58,6 +59,8 @@ void BM_SweepPoint(benchmark::State& state) {
   // The sequencer's own wall time per point beyond ramp, settle and sampling (the issue's goal: < 2 ms).
   state.counters["sequencer_ms_per_point"] = timing.overhead_ms_per_point();
   state.counters["disk_sync_ms_per_point"] = timing.storage_ms_per_point();
+  // The issue 9 goal: under 0.5 ms per point beyond the one disk sync.
+  state.counters["beyond_sync_ms_per_point"] = timing.overhead_ms_per_point() - timing.storage_ms_per_point();
   const auto per_point_ms = [&](auto d) {
     return timing.points ? 1000.0 * std::chrono::duration<double>(d).count() / static_cast<double>(timing.points) : 0.0;
   };

@@ -24,7 +24,8 @@ struct Group {
   Vec3 sum = Vec3::Zero();
   Vec3 applied_sum = Vec3::Zero();
   int applied_count = 0;
-  std::vector<Vec3> members;  // kept for the within-point scatter
+  int count = 0;
+  std::size_t first_member = 0;  // into the members of all groups, laid out group by group
 };
 
 bool finite(const Vec3& v) { return v.allFinite(); }
@@ -35,7 +36,16 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
   PreparedData out;
   std::vector<Group> groups;
   std::unordered_map<long, std::size_t> index_of_point;
-  for (const Sample& s : samples) {
+  // The used readings and their group, for the within-point scatter: one array for all groups
+  // rather than a vector per point (1e5 small allocations cost more than the fit, profiled).
+  struct Used {
+    std::size_t sample;
+    std::size_t group;
+  };
+  std::vector<Used> used;
+  used.reserve(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
     if (s.overflow) {
       ++out.rejected_overflow;
       continue;
@@ -56,11 +66,23 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
     }
     Group& group = groups[g];
     group.sum += s.reading_ut;
-    group.members.push_back(s.reading_ut);
+    ++group.count;
+    used.push_back({i, g});
     if (s.applied_ut) {
       group.applied_sum += *s.applied_ut;
       ++group.applied_count;
     }
+  }
+
+  std::size_t next_member = 0;
+  for (Group& g : groups) {
+    g.first_member = next_member;
+    next_member += static_cast<std::size_t>(g.count);
+  }
+  std::vector<Vec3> members(next_member);
+  {
+    std::vector<std::size_t> filled(groups.size(), 0);
+    for (const Used& u : used) members[groups[u.group].first_member + filled[u.group]++] = samples[u.sample].reading_ut;
   }
 
   double scatter_sum = 0.0;
@@ -71,7 +93,7 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
   out.samples_per_point.reserve(groups.size());
   for (std::size_t idx : order) {
     const Group& g = groups[idx];
-    const int k = static_cast<int>(g.members.size());
+    const int k = g.count;
     const Vec3 mean = g.sum / k;
     out.raw.push_back(mean / field_ut);
     out.samples_per_point.push_back(k);
@@ -82,7 +104,7 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
       out.applied.emplace_back(std::nullopt);
     }
     if (k > 1) {
-      for (const Vec3& m : g.members) scatter_sum += (m - mean).squaredNorm();
+      for (int m = 0; m < k; ++m) scatter_sum += (members[g.first_member + static_cast<std::size_t>(m)] - mean).squaredNorm();
       scatter_dof += 3 * (k - 1);
     }
   }

@@ -1,12 +1,15 @@
 #include "common/csv_reader.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <cstdio>
 #include <cstring>
-#include <memory>
 
 #include "common/error.hpp"
 
@@ -57,27 +60,72 @@ std::optional<T> parse_all(std::string_view text) {
 std::optional<double> parse_double(std::string_view text) { return parse_all<double>(text); }
 std::optional<long> parse_long(std::string_view text) { return parse_all<long>(text); }
 
-CsvReader::CsvReader(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {
-  if (text_.rfind("\xEF\xBB\xBF", 0) == 0) pos_ = 3;  // a UTF-8 byte-order mark, as Excel writes
+CsvReader::CsvReader(std::string text, std::string source)
+    : owned_(std::move(text)), text_(owned_), source_(std::move(source)) {
+  skip_byte_order_mark();
+}
+
+CsvReader::CsvReader(MappedFile mapped, std::string source)
+    : mapped_(mapped), text_(static_cast<const char*>(mapped.data), mapped.size_bytes), source_(std::move(source)) {
+  skip_byte_order_mark();
+}
+
+CsvReader::~CsvReader() {
+  if (mapped_.data != nullptr) ::munmap(mapped_.data, mapped_.size_bytes);
+}
+
+void CsvReader::skip_byte_order_mark() {
+  if (text_.substr(0, 3) == "\xEF\xBB\xBF") pos_ = 3;  // as Excel writes
 }
 
 CsvReader CsvReader::open(const std::string& path) {
-  // One read of the whole file: a line-by-line stream costs more than the parsing itself.
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(fmt::format("{}: cannot open the file ({}); check the path", path, std::strerror(errno)));
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, n);
-  if (std::ferror(f.get())) throw InputError(fmt::format("{}: read error; check the file", path));
-  return CsvReader(std::move(text), path);
+  // Mapped, not read: a copy of a file of megabytes costs more in fresh pages than the parsing
+  // itself (profiled on `helmcal calibrate` with 1e5 rows). The files read here are not
+  // written while they are read (a file cut meanwhile would stop the process with SIGBUS).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(fmt::format("{}: cannot open the file ({}); check the path", path, std::strerror(errno)));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    throw InputError(fmt::format("{}: cannot read the file ({}); check it", path, std::strerror(saved)));
+  }
+  if (!S_ISREG(st.st_mode)) {  // a pipe (/dev/stdin) cannot be mapped: read it
+    std::string text;
+    char buf[1 << 16];
+    for (;;) {
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int saved = errno;
+        ::close(fd);
+        throw InputError(fmt::format("{}: cannot read the file ({}); check it", path, std::strerror(saved)));
+      }
+      if (n == 0) break;
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+    ::close(fd);
+    return CsvReader(std::move(text), path);
+  }
+  MappedFile mapped;
+  if (st.st_size > 0) {
+    void* data = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    if (data == MAP_FAILED) {
+      const int saved = errno;
+      ::close(fd);
+      throw InputError(fmt::format("{}: cannot read the file ({}); check it", path, std::strerror(saved)));
+    }
+    mapped = {data, static_cast<std::size_t>(st.st_size)};
+  }
+  ::close(fd);  // the mapping stays valid
+  return CsvReader(mapped, path);
 }
 
 bool CsvReader::next_content_line(std::string_view& line) {
   while (pos_ < text_.size()) {
     const std::size_t nl = text_.find('\n', pos_);
     const std::size_t end = nl == std::string::npos ? text_.size() : nl;
-    const std::string_view raw(text_.data() + pos_, end - pos_);
+    const std::string_view raw = text_.substr(pos_, end - pos_);
     pos_ = nl == std::string::npos ? text_.size() : nl + 1;
     ++line_no_;
     const std::string_view t = trim(raw);
@@ -122,6 +170,10 @@ bool CsvReader::next_row() {
                                  header_.size(), fields_.size()));
   }
   return true;
+}
+
+std::size_t CsvReader::line_count_bound() const {
+  return static_cast<std::size_t>(std::count(text_.begin() + static_cast<std::ptrdiff_t>(pos_), text_.end(), '\n')) + 1;
 }
 
 std::string CsvReader::where() const { return fmt::format("{}:{}: ", source_, line_no_); }

@@ -21,7 +21,8 @@ class CsvReader {
  public:
   // `text` is the whole file; `source` names it in messages.
   CsvReader(std::string text, std::string source);
-  // Reads the whole file. Throws InputError "PATH: cannot open ..." when it cannot be read.
+  ~CsvReader();
+  // Maps the whole file. Throws InputError "PATH: cannot open ..." when it cannot be read.
   static CsvReader open(const std::string& path);
   // The fields are views into the text held here: not copied, not moved.
   CsvReader(const CsvReader&) = delete;
@@ -48,6 +49,8 @@ class CsvReader {
   int line_number() const { return line_no_; }
   std::string_view row_text() const { return row_text_; }
   std::string_view field(std::size_t column) const { return fields_[column]; }
+  // At least the number of rows left: for reserving the caller's vector.
+  std::size_t line_count_bound() const;
   // "SOURCE:LINE: " of the current row, for the caller's own messages.
   std::string where() const;
 
@@ -61,7 +64,16 @@ class CsvReader {
   // The next line that is neither blank nor a comment, trimmed; false at the end.
   bool next_content_line(std::string_view& line);
 
-  std::string text_;
+  struct MappedFile {
+    void* data = nullptr;
+    std::size_t size_bytes = 0;
+  };
+  CsvReader(MappedFile mapped, std::string source);
+  void skip_byte_order_mark();
+
+  std::string owned_;     // the text given to the constructor, or empty
+  MappedFile mapped_;     // the file open() mapped, or none
+  std::string_view text_;  // either of them
   std::string source_;
   std::size_t pos_ = 0;
   int line_no_ = 0;

@@ -28,6 +28,7 @@ std::vector<calibration::Sample> read_dataset_csv(const std::string& path) {
   const auto overflow_col = csv.find_column("overflow");
 
   std::vector<calibration::Sample> samples;
+  samples.reserve(csv.line_count_bound());
   while (csv.next_row()) {
     calibration::Sample s;
     s.reading_ut = calibration::Vec3(csv.number(xyz[0]), csv.number(xyz[1]), csv.number(xyz[2]));

@@ -88,10 +88,10 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     const Vec3 readback = lab_.supply->read_currents();
     for (auto& row : rows) row.readback_a = readback;
 
-    const auto storage_start = Clock::now();
     // One sync per point: the journal record carries the rows, so an unsynced csv append is
     // enough (resume restores the csv from the journal).
     const std::string rows_csv = to_csv(rows);
+    const auto storage_start = Clock::now();
     const std::uint64_t bytes = measurements_->append_point(rows_csv);
     journal_->append(runfolder::PointRecord{index, name, p, bytes, rows_csv});
     timing.storage += Clock::now() - storage_start;

@@ -13,7 +13,7 @@ struct SweepTiming {
   Duration ramp{};      // CoilSupply::set_currents: ramp at the slew limit + readback settle
   Duration settle{};    // the procedure's settle_s
   Duration sampling{};  // waiting for and reading the sensor's samples
-  Duration storage{};   // appending the point to measurements.csv and the journal, each fdatasync'd
+  Duration storage{};   // appending the point to measurements.csv (no sync) and its journal record (one fdatasync)
   Duration total{};     // the whole point loop, from one point's start to the next
   long points = 0;
 
