@@ -100,15 +100,15 @@ class Engine {
   // Steps: run_step visits the step's type; one run_body per type (steps.cpp), which may call
   // a step_* of its own file. `done` is the step's journal record, for what it produced.
   void run_step(int index, const Step& step);
-  void run_body(int index, const CheckStep& s, nlohmann::json& done);
-  void run_body(int index, const EarthFieldStep& s, nlohmann::json& done);
-  void run_body(int index, const PromptStep& s, nlohmann::json& done);
-  void run_body(int index, const SweepStep& s, nlohmann::json& done);
-  void run_body(int index, const SelfTestStep& s, nlohmann::json& done);
-  void run_body(int index, const CombineStep& s, nlohmann::json& done);
-  void run_body(int index, const CalibrateStep& s, nlohmann::json& done);
-  void run_body(int index, const ZeroStep& s, nlohmann::json& done);
-  void run_body(int index, const WaitStep& s, nlohmann::json& done);
+  void run_body(int index, const CheckStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const EarthFieldStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const PromptStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const SweepStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const SelfTestStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const CombineStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const ZeroStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const WaitStep& s, runfolder::StepDoneRecord& done);
   void step_check();
   void step_earth_field(int index, const EarthFieldStep& s);
   void step_prompt(const PromptStep& s);

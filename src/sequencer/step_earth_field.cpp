@@ -7,7 +7,7 @@
 
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "runfolder/earth_field_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
@@ -125,7 +125,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
   file.max_verification_error_ut = max_error;
   file.checks = checks;
   file.time = iso_utc_now();
-  report::write_file_atomically((fs::path(options_.run_dir) / runfolder::EarthFieldFile::kFileName).string(),
+  write_file_atomically((fs::path(options_.run_dir) / runfolder::EarthFieldFile::kFileName).string(),
                                 runfolder::file_text(file));
 
   for (const auto& c : checks) {

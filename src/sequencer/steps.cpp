@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "hardware/hardware_error.hpp"
-#include "report/atomic_write.hpp"
+#include "common/durable_file.hpp"
 #include "runfolder/self_test_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
@@ -15,38 +15,38 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 void Engine::run_step(int index, const Step& step) {
-  json done = {{"event", "step_done"}, {"step", index}, {"kind", step.kind()}};
+  runfolder::StepDoneRecord done{index, std::string(step.kind()), "", {}, {}};
   // One run_body per step type: a step without one does not compile.
   std::visit([&](const auto& body) { run_body(index, body, done); }, step.body);
-  done["time"] = iso_utc_now();
+  done.time = iso_utc_now();
   journal_->append(done);
 }
 
-void Engine::run_body(int, const CheckStep&, json&) { step_check(); }
+void Engine::run_body(int, const CheckStep&, runfolder::StepDoneRecord&) { step_check(); }
 
-void Engine::run_body(int index, const EarthFieldStep& s, json& done) {
+void Engine::run_body(int index, const EarthFieldStep& s, runfolder::StepDoneRecord& done) {
   step_earth_field(index, s);
-  done["earth_field_ut"] = to_json_array(earth_field_ut_);
-  done["matrix_used_ut_per_a"] = to_json_array(matrix_used_ut_per_a_);
+  done.earth_field_ut = earth_field_ut_;
+  done.matrix_used_ut_per_a = matrix_used_ut_per_a_;
 }
 
-void Engine::run_body(int, const PromptStep& s, json&) { step_prompt(s); }
+void Engine::run_body(int, const PromptStep& s, runfolder::StepDoneRecord&) { step_prompt(s); }
 
-void Engine::run_body(int index, const SweepStep& s, json&) { step_sweep(index, s); }
+void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&) { step_sweep(index, s); }
 
-void Engine::run_body(int, const SelfTestStep& s, json&) { step_self_test(s); }
+void Engine::run_body(int, const SelfTestStep& s, runfolder::StepDoneRecord&) { step_self_test(s); }
 
-void Engine::run_body(int index, const CombineStep& s, json&) { step_combine(index, s); }
+void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord&) { step_combine(index, s); }
 
-void Engine::run_body(int index, const CalibrateStep& s, json&) { step_calibrate(index, s); }
+void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord&) { step_calibrate(index, s); }
 
-void Engine::run_body(int, const ZeroStep&, json&) {
+void Engine::run_body(int, const ZeroStep&, runfolder::StepDoneRecord&) {
   ensure_active();
   lab_.supply->set_currents(Vec3::Zero());
   log_->info("coils at zero (outputs on)");
 }
 
-void Engine::run_body(int, const WaitStep& s, json&) {
+void Engine::run_body(int, const WaitStep& s, runfolder::StepDoneRecord&) {
   log_->info("waiting {} ms{}{}", s.duration.count(), s.reason.empty() ? "" : ": ", s.reason);
   sleep_interruptible(s.duration);
 }
@@ -87,7 +87,7 @@ void Engine::step_self_test(const SelfTestStep& st) {
     out.detail = r.detail;
   }
   out.time = iso_utc_now();
-  report::write_file_atomically((fs::path(options_.run_dir) / runfolder::SelfTestFile::kFileName).string(),
+  write_file_atomically((fs::path(options_.run_dir) / runfolder::SelfTestFile::kFileName).string(),
                                 runfolder::file_text(out));
   log_->info("self test: {} ({})", out.passed ? "passed" : "FAILED", out.detail);
   if (!out.passed && st.required) {

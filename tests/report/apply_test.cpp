@@ -42,10 +42,10 @@ void expect_input_error(const std::string& csv, const std::string& fragment) {
 }
 
 TEST(ApplyCsv, BadInputNamesFileLineAndWhatToDo) {
-  expect_input_error("x,z\n1,2\n", "d.csv:1: no column 'y'");
-  expect_input_error("# c\nx,y,z\n1,2,3\n1,2,abc\n", "d.csv:4: 'abc' in column z is not a number");
-  expect_input_error("x,y,z\n1,2,3\n1,2\n", "d.csv:3: 2 fields where the header has 3");
-  expect_input_error("", "d.csv: empty file");
+  expect_input_error("x,z\n1,2\n", "d.csv:1: missing column 'y'");
+  expect_input_error("# c\nx,y,z\n1,2,3\n1,2,abc\n", "d.csv:4: column 'z': 'abc' is not a number");
+  expect_input_error("x,y,z\n1,2,3\n1,2\n", "d.csv:3: expected 3 fields as in the header, found 2");
+  expect_input_error("", "d.csv: the file is empty");
   expect_input_error("x,y,z\n", "d.csv: no data rows");
   expect_input_error("x,y,z,x_corrected\n1,2,3,4\n", "looks corrected already");
 }
