@@ -3,41 +3,23 @@
 #include <poll.h>
 #include <unistd.h>
 
-#include <csignal>
+#include <algorithm>
 
 namespace helmcal::app {
 
-namespace {
-volatile std::sig_atomic_t g_stop = 0;
-struct sigaction g_old_int {};
-struct sigaction g_old_term {};
-void on_signal(int) { g_stop = 1; }
-}  // namespace
+static_assert(std::atomic<bool>::is_always_lock_free, "set in a signal handler");
 
-StopSignal::StopSignal() {
-  g_stop = 0;
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;  // no SA_RESTART: poll() returns EINTR at once
-  sigaction(SIGINT, &sa, &g_old_int);
-  sigaction(SIGTERM, &sa, &g_old_term);
-}
+StopSignal::StopSignal() : scope_(on_signal, this) {}
 
-StopSignal::~StopSignal() {
-  sigaction(SIGINT, &g_old_int, nullptr);
-  sigaction(SIGTERM, &g_old_term, nullptr);
-}
+void StopSignal::on_signal(OperatorSignal, void* context) { static_cast<StopSignal*>(context)->stopped_.store(true); }
 
-bool StopSignal::requested() const { return g_stop != 0; }
-
-const char* StopSignal::wait(std::optional<std::chrono::milliseconds> limit, bool watch_stdin) const {
+StopReason StopSignal::wait(std::optional<std::chrono::milliseconds> limit, bool watch_stdin) const {
   using Clock = std::chrono::steady_clock;
   const auto deadline = limit ? Clock::now() + *limit : Clock::time_point::max();
   bool stdin_open = watch_stdin;
   while (!requested()) {
     const auto now = Clock::now();
-    if (now >= deadline) return "time";
+    if (now >= deadline) return StopReason::time;
     // Short slices: a signal that lands between the check and poll() is seen within 100 ms.
     int slice_ms = 100;
     if (limit) {
@@ -55,10 +37,10 @@ const char* StopSignal::wait(std::optional<std::chrono::milliseconds> limit, boo
         stdin_open = false;
         continue;
       }
-      if (c == '\n') return "enter";
+      if (c == '\n') return StopReason::enter;
     }
   }
-  return "signal";
+  return StopReason::signal;
 }
 
 }  // namespace helmcal::app

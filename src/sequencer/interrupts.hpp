@@ -3,6 +3,8 @@
 // asks for an abort. The signal handler only bumps atomics; the engine polls at safe points.
 #include <atomic>
 
+#include "common/signals.hpp"
+
 namespace helmcal::sequencer {
 
 class Interrupts {
@@ -22,13 +24,14 @@ class Interrupts {
   std::atomic<bool> abort_{false};
 };
 
-// Routes SIGINT and SIGTERM to `target` while alive; restores the previous handlers after.
+// Routes SIGINT and SIGTERM to `target` while alive (through helmcal::SignalScope, which owns
+// the handlers); restores the previous handlers after.
 class SignalScope {
  public:
   explicit SignalScope(Interrupts& target);
-  ~SignalScope();
-  SignalScope(const SignalScope&) = delete;
-  SignalScope& operator=(const SignalScope&) = delete;
+
+ private:
+  helmcal::SignalScope scope_;
 };
 
 }  // namespace helmcal::sequencer
