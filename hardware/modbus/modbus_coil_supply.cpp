@@ -20,7 +20,6 @@ namespace helmcal::hardware {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using Key = std::tuple<int, RegisterTable, int>;  // unit, table, address: one physical register
 
 std::string amps(double a) {
@@ -35,7 +34,7 @@ std::string channel_name(int i) { return kAxisNames[static_cast<std::size_t>(i)]
 }  // namespace
 
 struct ModbusCoilSupply::Impl {
-  explicit Impl(SupplyConfig c) : config(resolve(std::move(c))), link(config.link, config.name) {}
+  Impl(SupplyConfig c, Clock& clk) : config(resolve(std::move(c))), clock(clk), link(config.link, config.name) {}
 
   // Every register gets its explicit unit id, so nothing below has to remember the default.
   static SupplyConfig resolve(SupplyConfig c) {
@@ -52,6 +51,7 @@ struct ModbusCoilSupply::Impl {
   }
 
   const SupplyConfig config;
+  Clock& clock;  // ramp pacing and the readback settle wait
   mutable std::mutex mutex;  // one request at a time on the link, from any thread
   ModbusLink link;
   bool configured = false;
@@ -165,13 +165,13 @@ struct ModbusCoilSupply::Impl {
           setpoint_a(i) = s(i);
         }
       }
-      if (k < steps) std::this_thread::sleep_for(config.ramp_step);
+      if (k < steps) clock.sleep_for(config.ramp_step);
     }
   }
 
   // Polls the readback until every channel in `channels` is within tolerance of its setpoint.
   void settle(const std::set<int>& channels, const std::string& when) {
-    const auto deadline = Clock::now() + config.settle_timeout;
+    const auto deadline = clock.now() + config.settle_timeout;
     Vec3 rb = Vec3::Zero();
     while (true) {
       bool ok = true;
@@ -180,8 +180,8 @@ struct ModbusCoilSupply::Impl {
         ok = ok && std::abs(rb(i) - setpoint_a(i)) <= config.limits.readback_tolerance_a;
       }
       if (ok) return;
-      if (Clock::now() >= deadline) break;
-      std::this_thread::sleep_for(config.poll_interval);
+      if (clock.now() >= deadline) break;
+      clock.sleep_for(config.poll_interval);
     }
     throw_if_faulted(when);
     std::string detail;
@@ -343,7 +343,8 @@ struct ModbusCoilSupply::Impl {
       while (!keepalive_cv.wait_for(lk, interval, [this] { return keepalive_stop; })) {
         std::unique_lock link_lock(mutex, std::try_to_lock);
         if (!link_lock.owns_lock()) continue;  // a request is in progress: that feeds it too
-        if (!active || Clock::now() - link.last_success() < interval) continue;
+        // Real time, not `clock`: the device's watchdog counts real time, and so does the link.
+        if (!active || std::chrono::steady_clock::now() - link.last_success() < interval) continue;
         try {
           const auto& w = config.watchdog->ref;
           (void)link.read_registers(w.unit_id, w.table, w.address, 1, "watchdog keep-alive");
@@ -364,7 +365,8 @@ struct ModbusCoilSupply::Impl {
   }
 };
 
-ModbusCoilSupply::ModbusCoilSupply(SupplyConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
+ModbusCoilSupply::ModbusCoilSupply(SupplyConfig config, Clock& clock)
+    : impl_(std::make_unique<Impl>(std::move(config), clock)) {}
 
 ModbusCoilSupply::~ModbusCoilSupply() {
   if (impl_->active) deactivate();

@@ -6,6 +6,7 @@
 // on, so if this process dies the device turns its outputs off by itself.
 #include <memory>
 
+#include "common/clock.hpp"
 #include "hardware/coil_supply.hpp"
 #include "hardware/modbus/supply_config.hpp"
 
@@ -14,7 +15,9 @@ namespace helmcal::hardware {
 class ModbusCoilSupply final : public CoilSupply {
  public:
   // Throws InputError if the config fails validate_supply_config (e.g. a register missing).
-  explicit ModbusCoilSupply(SupplyConfig config);
+  // `clock` paces the ramp and the readback settle wait. The link's timeouts and retries, and the
+  // watchdog keep-alive, stay in real time: they are about the socket and the device's own timer.
+  explicit ModbusCoilSupply(SupplyConfig config, Clock& clock = real_clock());
   ~ModbusCoilSupply() override;  // deactivates if active
 
   std::string describe() const override;

@@ -12,7 +12,6 @@
 namespace helmcal::sim {
 
 namespace cy = hardware::config_yaml;
-using Clock = std::chrono::steady_clock;
 
 SimSupplyConfig parse_sim_supply_config(const YAML::Node& node, const std::string& file) {
   SimSupplyConfig c;
@@ -55,8 +54,8 @@ struct SimSupply::State {
   Vec3 output_a = Vec3::Zero();
   std::uint16_t status = 0;
   std::uint16_t watchdog_ms = 0;
-  Clock::time_point last_request = Clock::now();
-  Clock::time_point last_tick = Clock::now();
+  Clock::SteadyTime last_request;
+  Clock::SteadyTime last_tick;  // the time of the last tick run; the next is due one tick later
   std::mt19937_64 rng;
   std::normal_distribution<double> noise{0.0, 1.0};
 
@@ -81,6 +80,7 @@ std::int16_t to_counts(double value, double per_count) {
 SimSupply::SimSupply(World& world, SimSupplyConfig config)
     : world_(world), config_(std::move(config)), state_(std::make_unique<State>()) {
   state_->rng.seed(config_.seed);
+  state_->last_request = state_->last_tick = world_.clock().now();
   world_.set_drive_current(Vec3::Zero());
   state_->thread = std::thread([this] { tick_loop(); });
 }
@@ -94,45 +94,68 @@ SimSupply::~SimSupply() {
   state_->thread.join();
 }
 
-// Advances the device-side slew, the over-current protection and the watchdog.
+// Keeps the ticks going when nobody calls in: the watchdog must expire on a silent link.
 void SimSupply::tick_loop() {
+  Clock& clock = world_.clock();
   std::unique_lock lock(state_->mutex);
-  while (!state_->cv.wait_for(lock, config_.tick, [this] { return state_->stop; })) {
-    auto& s = *state_;
-    const auto now = Clock::now();
-    const double dt = std::chrono::duration<double>(now - s.last_tick).count();
-    s.last_tick = now;
-    if (s.watchdog_ms > 0 && s.outputs_on && now - s.last_request > std::chrono::milliseconds(s.watchdog_ms)) {
-      lock.unlock();
-      trip(kWatchdogExpired);
-      lock.lock();
-      continue;
-    }
+  while (!state_->stop) {
+    catch_up_locked();
+    clock.wait_until(state_->cv, lock, state_->last_tick + config_.tick, [this] { return state_->stop; });
+  }
+}
+
+std::unique_lock<std::mutex> SimSupply::lock_caught_up() const {
+  std::unique_lock lock(state_->mutex);
+  catch_up_locked();
+  return lock;
+}
+
+void SimSupply::catch_up_locked() const {
+  auto& s = *state_;
+  const auto now = world_.clock().now();
+  while (s.last_tick + config_.tick <= now) {
     const Vec3 target = s.outputs_on ? s.setpoint_a() : Vec3::Zero();
-    Vec3 next = target;
-    if (config_.slew_a_per_s > 0) {
-      const double max_step = config_.slew_a_per_s * dt;
-      next = s.output_a + (target - s.output_a).cwiseMax(-max_step).cwiseMin(max_step);
+    const bool watchdog_armed = s.watchdog_ms > 0 && s.outputs_on;
+    if (s.output_a == target && !watchdog_armed) {
+      // Nothing moves until the next write: skip the idle ticks at once (a ManualClock may have
+      // jumped an hour).
+      s.last_tick += (now - s.last_tick) / config_.tick * config_.tick;
+      return;
     }
-    if (next != s.output_a) {
-      s.output_a = next;
-      world_.set_drive_current(next);
-    }
-    if (config_.trip_current_a > 0 && s.output_a.cwiseAbs().maxCoeff() > config_.trip_current_a) {
-      lock.unlock();
-      trip(kOverCurrent);
-      lock.lock();
-    }
+    s.last_tick += config_.tick;
+    tick_locked(s.last_tick);
+  }
+}
+
+// One tick of the device: the watchdog, the slew toward the setpoint, the over-current trip.
+void SimSupply::tick_locked(Clock::SteadyTime at) const {
+  auto& s = *state_;
+  if (s.watchdog_ms > 0 && s.outputs_on && at - s.last_request > std::chrono::milliseconds(s.watchdog_ms)) {
+    trip_locked(kWatchdogExpired, at);
+    return;
+  }
+  const Vec3 target = s.outputs_on ? s.setpoint_a() : Vec3::Zero();
+  Vec3 next = target;
+  if (config_.slew_a_per_s > 0) {
+    const double max_step = config_.slew_a_per_s * std::chrono::duration<double>(config_.tick).count();
+    next = s.output_a + (target - s.output_a).cwiseMax(-max_step).cwiseMin(max_step);
+  }
+  if (next != s.output_a) {
+    s.output_a = next;
+    world_.set_drive_current_at(next, at);
+  }
+  if (config_.trip_current_a > 0 && s.output_a.cwiseAbs().maxCoeff() > config_.trip_current_a) {
+    trip_locked(kOverCurrent, at);
   }
 }
 
 void SimSupply::touch() {
-  std::lock_guard lock(state_->mutex);
-  state_->last_request = Clock::now();
+  const auto lock = lock_caught_up();
+  state_->last_request = world_.clock().now();
 }
 
 std::array<std::uint16_t, SimSupply::kHoldingCount> SimSupply::holding_registers() const {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   const auto& s = *state_;
   return {static_cast<std::uint16_t>(s.setpoint_counts[0]), static_cast<std::uint16_t>(s.setpoint_counts[1]),
           static_cast<std::uint16_t>(s.setpoint_counts[2]), static_cast<std::uint16_t>(s.outputs_on ? 1 : 0),
@@ -140,8 +163,8 @@ std::array<std::uint16_t, SimSupply::kHoldingCount> SimSupply::holding_registers
 }
 
 std::array<std::uint16_t, SimSupply::kInputCount> SimSupply::input_registers() {
+  const auto lock = lock_caught_up();
   const Vec3 coil_a = world_.coil_current_a();
-  std::lock_guard lock(state_->mutex);
   auto& s = *state_;
   std::array<std::uint16_t, kInputCount> r{};
   for (int i = 0; i < 3; ++i) {
@@ -170,34 +193,34 @@ std::optional<std::string> SimSupply::check_write(int address, std::uint16_t val
 }
 
 void SimSupply::write_holding(int address, std::uint16_t value) {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   auto& s = *state_;
   if (address >= 0 && address <= 2) {
     s.setpoint_counts[static_cast<std::size_t>(address)] = static_cast<std::int16_t>(value);
   } else if (address == 3) {
     if (value == 1 && !s.outputs_on) {
       s.status = 0;  // re-enabling acknowledges latched trips, as on a real supply's front panel
-      s.last_request = Clock::now();
+      s.last_request = world_.clock().now();
     }
     s.outputs_on = value == 1;
   } else if (address == 4) {
     s.watchdog_ms = value;
-    s.last_request = Clock::now();
+    s.last_request = world_.clock().now();
   }
 }
 
 bool SimSupply::outputs_on() const {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   return state_->outputs_on;
 }
 
 Vec3 SimSupply::setpoint_a() const {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   return state_->setpoint_a();
 }
 
 Vec3 SimSupply::output_a() const {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   return state_->output_a;
 }
 
@@ -208,19 +231,19 @@ Vec3 SimSupply::measured_a() {
 }
 
 std::uint16_t SimSupply::status_bits() const {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   return state_->status;
 }
 
 std::chrono::milliseconds SimSupply::watchdog_timeout() const {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   return std::chrono::milliseconds(state_->watchdog_ms);
 }
 
 void SimSupply::set_outputs(bool on) { write_holding(3, on ? 1 : 0); }
 
 void SimSupply::set_setpoint_a(const Vec3& current_a) {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   for (int i = 0; i < 3; ++i) {
     const double a = std::clamp(current_a(i), -config_.max_current_a, config_.max_current_a);
     state_->setpoint_counts[static_cast<std::size_t>(i)] = to_counts(a, kAmpsPerCount);
@@ -228,19 +251,21 @@ void SimSupply::set_setpoint_a(const Vec3& current_a) {
 }
 
 void SimSupply::trip(int fault_bit) {
-  {
-    std::lock_guard lock(state_->mutex);
-    auto& s = *state_;
-    s.status = static_cast<std::uint16_t>(s.status | (1u << (fault_bit & 15)));
-    s.outputs_on = false;
-    s.setpoint_counts = {0, 0, 0};
-    s.output_a = Vec3::Zero();
-  }
-  world_.set_drive_current(Vec3::Zero());
+  const auto lock = lock_caught_up();
+  trip_locked(fault_bit, world_.clock().now());
+}
+
+void SimSupply::trip_locked(int fault_bit, Clock::SteadyTime at) const {
+  auto& s = *state_;
+  s.status = static_cast<std::uint16_t>(s.status | (1u << (fault_bit & 15)));
+  s.outputs_on = false;
+  s.setpoint_counts = {0, 0, 0};
+  s.output_a = Vec3::Zero();
+  world_.set_drive_current_at(Vec3::Zero(), at);
 }
 
 void SimSupply::clear_faults() {
-  std::lock_guard lock(state_->mutex);
+  const auto lock = lock_caught_up();
   state_->status = 0;
 }
 

@@ -9,12 +9,15 @@
 //   input   3..5  coil voltage x, y, z  int16, mV
 //   input   6     status bits: 0 over-current trip, 1 over-temperature, 2 interlock open,
 //                 3 watchdog expired
-// Thread-safe: the Modbus server, the simulation control and tests call it from their threads; a
-// tick thread of its own advances the slew and the watchdog.
+// Thread-safe: the Modbus server, the simulation control and tests call it from their threads.
+// Slew, over-current protection and watchdog advance in steps of `tick` of the world's clock: a
+// tick thread of its own keeps them going, and every call first catches up to the clock's now, so
+// after a ManualClock advance a test reads the state that much time leads to, without a race.
 #include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -83,6 +86,12 @@ class SimSupply {
  private:
   struct State;
   void tick_loop();
+  // The state lock, with the ticks due by the clock's now run. Const: catching up on elapsed time
+  // shows the state the device is in now; it is no change a caller makes.
+  std::unique_lock<std::mutex> lock_caught_up() const;
+  void catch_up_locked() const;
+  void tick_locked(Clock::SteadyTime at) const;
+  void trip_locked(int fault_bit, Clock::SteadyTime at) const;
 
   World& world_;
   const SimSupplyConfig config_;

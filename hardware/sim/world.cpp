@@ -1,12 +1,14 @@
 #include "hardware/sim/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace helmcal::sim {
 
-World::World(WorldConfig config) : config_(std::move(config)), orientation_(config_.orientation) {}
+World::World(WorldConfig config, Clock& clock)
+    : config_(std::move(config)), clock_(clock), changed_at_(clock.now()), orientation_(config_.orientation) {}
 
-Vec3 World::coil_current_locked(Clock::time_point now) const {
+Vec3 World::coil_current_locked(Clock::SteadyTime now) const {
   const double tau = config_.coil_time_constant_s;
   if (tau <= 0.0) return drive_a_;
   const double t = std::chrono::duration<double>(now - changed_at_).count();
@@ -14,12 +16,14 @@ Vec3 World::coil_current_locked(Clock::time_point now) const {
   return drive_a_ + (current_at_change_a_ - drive_a_) * remaining;
 }
 
-void World::set_drive_current(const Vec3& current_a) {
+void World::set_drive_current(const Vec3& current_a) { set_drive_current_at(current_a, clock_.now()); }
+
+void World::set_drive_current_at(const Vec3& current_a, Clock::SteadyTime at) {
   std::lock_guard lock(mutex_);
-  const auto now = Clock::now();
-  current_at_change_a_ = coil_current_locked(now);
+  at = std::max(at, changed_at_);
+  current_at_change_a_ = coil_current_locked(at);
   drive_a_ = current_a;
-  changed_at_ = now;
+  changed_at_ = at;
 }
 
 Vec3 World::drive_current_a() const {
@@ -29,7 +33,7 @@ Vec3 World::drive_current_a() const {
 
 Vec3 World::coil_current_a() const {
   std::lock_guard lock(mutex_);
-  return coil_current_locked(Clock::now());
+  return coil_current_locked(clock_.now());
 }
 
 Vec3 World::field_at_centre_ut() const {

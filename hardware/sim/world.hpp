@@ -2,10 +2,12 @@
 // The one physical world of the simulated lab: coils, ambient field, fixture and time.
 // Everything the simulated instruments serve is derived from here, so the supply, the sensor and
 // the reference always agree. Thread-safe: the Modbus server and the serial devices run on
-// different threads.
+// different threads. Its time is the injected Clock's: with a ManualClock, a test advances the
+// coils' L/R settling instead of sleeping through it.
 #include <chrono>
 #include <mutex>
 
+#include "common/clock.hpp"
 #include "hardware/orientation.hpp"
 #include "hardware/units.hpp"
 
@@ -25,15 +27,18 @@ struct WorldConfig {
 
 class World {
  public:
-  using Clock = std::chrono::steady_clock;
-
-  explicit World(WorldConfig config);
+  explicit World(WorldConfig config, Clock& clock = real_clock());
 
   const WorldConfig& config() const { return config_; }
+  // The world's time; the simulated instruments on this world keep theirs by it too.
+  Clock& clock() const { return clock_; }
 
   // The current the supply drives now (A, signed, coil frame). The coil current follows it with
   // the L/R time constant.
   void set_drive_current(const Vec3& current_a);
+  // The same, for a change that happened at `at` (the supply's slew, catching up on elapsed
+  // ticks). A time before the last change counts as that change's time.
+  void set_drive_current_at(const Vec3& current_a, Clock::SteadyTime at);
   Vec3 drive_current_a() const;
   // The coil current at this moment.
   Vec3 coil_current_a() const;
@@ -46,13 +51,14 @@ class World {
   Orientation orientation() const;
 
  private:
-  Vec3 coil_current_locked(Clock::time_point now) const;
+  Vec3 coil_current_locked(Clock::SteadyTime now) const;
 
   const WorldConfig config_;
+  Clock& clock_;
   mutable std::mutex mutex_;
   Vec3 drive_a_ = Vec3::Zero();
   Vec3 current_at_change_a_ = Vec3::Zero();  // coil current when the drive last changed
-  Clock::time_point changed_at_ = Clock::now();
+  Clock::SteadyTime changed_at_;
   Orientation orientation_;
 };
 

@@ -4,7 +4,6 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <filesystem>
-#include <thread>
 
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
@@ -67,7 +66,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
         if (journal_) {
           try {
             journal_->append({{"event", "state"}, {"from", to_string(from)}, {"to", to_string(to)}, {"reason", reason},
-                              {"time", iso_utc_now()}});
+                              {"time", iso_utc_now(*options_.clock)}});
           } catch (const std::exception& e) {
             if (log_) log_->error("journal: {}", e.what());
           }
@@ -75,6 +74,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
       }) {
   if (!lab_.supply || !lab_.sensor) throw std::invalid_argument("Engine needs a supply and a sensor");
   if (!options_.operator_io || !options_.interrupts) throw std::invalid_argument("Engine needs operator io and interrupts");
+  if (!options_.clock) throw std::invalid_argument("Engine needs a clock");
   log_ = make_logger(options_.run_dir, options_.console_log, options_.tty_progress);
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
 }
@@ -114,12 +114,14 @@ void Engine::safe_point(const std::string& where) {
 }
 
 void Engine::sleep_interruptible(Millis duration) {
-  const auto end = std::chrono::steady_clock::now() + duration;
+  Clock& clock = *options_.clock;
+  const auto end = clock.now() + duration;
   for (;;) {
     if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
-    const auto now = std::chrono::steady_clock::now();
+    const auto now = clock.now();
     if (now >= end) return;
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(end - now, Millis(20)));
+    // In slices, so that an abort is seen within 20 ms.
+    clock.sleep_for(std::min<Clock::Duration>(end - now, Millis(20)));
   }
 }
 
@@ -192,7 +194,7 @@ void Engine::write_run_json(bool final_write) {
         {"operator", procedure_.metadata.operator_name}}},
       {"instruments", instruments_},
       {"started", started_},
-      {"ended", final_write ? json(iso_utc_now()) : json(nullptr)},
+      {"ended", final_write ? json(iso_utc_now(*options_.clock)) : json(nullptr)},
       {"outcome", final_write ? json(std::string(to_string(state_.state()))) : json("running")},
       {"reason", state_.reason()},
       {"resumed", options_.resume},
@@ -204,7 +206,7 @@ void Engine::write_run_json(bool final_write) {
 
 RunSummary Engine::run() {
   summary_.run_dir = options_.run_dir;
-  started_ = iso_utc_now();
+  started_ = iso_utc_now(*options_.clock);
   const fs::path dir(options_.run_dir);
   try {
     if (options_.resume) restore_from_journal();
@@ -269,7 +271,7 @@ RunSummary Engine::run() {
   try {
     write_run_json(true);
     if (journal_) journal_->append({{"event", "end"}, {"outcome", to_string(state_.state())}, {"reason", state_.reason()},
-                                    {"time", iso_utc_now()}});
+                                    {"time", iso_utc_now(*options_.clock)}});
   } catch (const std::exception& e) {
     if (log_) log_->error("could not record the end of the run: {}", e.what());
   }

@@ -18,6 +18,7 @@
 #include "calibration/combine.hpp"
 #include "calibration/earth_field.hpp"
 #include "calibration/result.hpp"
+#include "common/clock.hpp"
 #include "hardware/coil_supply.hpp"
 #include "hardware/fixture_control.hpp"
 #include "hardware/magnetometer.hpp"
@@ -49,6 +50,8 @@ struct EngineOptions {
   std::string config_path;
   OperatorIo* operator_io = nullptr;
   Interrupts* interrupts = nullptr;
+  // Settle waits, sweep timing and the time stamps in the run folder (tests pass a ManualClock).
+  Clock* clock = &real_clock();
   bool tty_progress = false;
   bool console_log = true;       // also log to stderr (tests turn it off)
   // Called after each point is on disk and journaled (tests use it to interrupt mid-sweep).

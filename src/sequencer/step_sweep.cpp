@@ -38,11 +38,11 @@ void Engine::step_sweep(int index, const SweepStep& s) {
   } else {
     for (long p = 0; p < s.points; ++p) order.push_back(p);
   }
-  using Clock = std::chrono::steady_clock;
+  Clock& clock = *options_.clock;
   SweepTiming timing;
   for (const long p : order) {
     if (done.count(p)) continue;
-    const auto point_start = Clock::now();
+    const auto point_start = clock.now();
     safe_point("in sweep " + name + " before point " + std::to_string(p));
     const Vec3 target_sensor = s.field_ut * directions[static_cast<std::size_t>(p)];
     const Vec3 target_coil = r * target_sensor;
@@ -53,11 +53,11 @@ void Engine::step_sweep(int index, const SweepStep& s) {
                      "coils.earth_field_max_ut allows; lower field_ut or check the estimate");
     }
     ensure_active();
-    const auto ramp_start = Clock::now();
+    const auto ramp_start = clock.now();
     lab_.supply->set_currents(current);
-    const auto settle_start = Clock::now();
+    const auto settle_start = clock.now();
     sleep_interruptible(s.settle);
-    const auto sampling_start = Clock::now();
+    const auto sampling_start = clock.now();
     lab_.sensor->flush();
 
     std::vector<MeasurementRow> rows;
@@ -81,24 +81,24 @@ void Engine::step_sweep(int index, const SweepStep& s) {
       last = m.field_ut;
       rows.push_back(row);
     }
-    const auto sampling_end = Clock::now();
+    const auto sampling_end = clock.now();
     timing.ramp += settle_start - ramp_start;
     timing.settle += sampling_start - settle_start;
     timing.sampling += sampling_end - sampling_start;
     const Vec3 readback = lab_.supply->read_currents();
     for (auto& row : rows) row.readback_a = readback;
 
-    const auto storage_start = Clock::now();
+    const auto storage_start = clock.now();
     const std::uint64_t bytes = measurements_->append_point(rows);
     journal_->append({{"event", "point"}, {"step", index}, {"orientation", name}, {"point", p}, {"csv_bytes", bytes}});
-    timing.storage += Clock::now() - storage_start;
+    timing.storage += clock.now() - storage_start;
     sweep.points.push_back(std::move(point));
     ++summary_.points_measured;
     progress_->point_done(p, target_sensor, last);
     log_->debug("point {} {}: target ({:.2f}, {:.2f}, {:.2f}) uT, I ({:.4f}, {:.4f}, {:.4f}) A", name, p,
                 target_sensor(0), target_sensor(1), target_sensor(2), current(0), current(1), current(2));
     if (options_.after_point) options_.after_point(index, p);
-    timing.total += Clock::now() - point_start;
+    timing.total += clock.now() - point_start;
     ++timing.points;
   }
   progress_->end_sweep();

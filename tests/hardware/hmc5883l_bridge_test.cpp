@@ -69,7 +69,7 @@ TEST_F(BridgeTest, BeyondRangeIsFlaggedOverflow) {
   Hmc5883lBridge bridge(c);
   bridge.open();
   world.set_drive_current(Vec3(2.5, 0, 0));  // x: 20 + 100 uT
-  std::this_thread::sleep_for(50ms);
+  clock.advance(50ms);                       // ten L/R time constants
   bridge.flush();
   bridge.read(500ms);
   const MagSample s = bridge.read(500ms);

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/clock.hpp"
 #include "hardware/modbus/supply_config.hpp"
 #include "hardware/sim/modbus_server.hpp"
 #include "hardware/sim/sim_supply.hpp"
@@ -19,9 +20,9 @@ inline std::string preset_path(const std::string& name) {
   return std::string(HELMCAL_SOURCE_DIR) + "/config/presets/" + name;
 }
 
-// A `supply:` section for the simulated supply on `port`; `extra` is YAML merged on top (keys of
-// the supply section, e.g. "limits: {...}"), each replacing the key of the same name).
-inline hardware::SupplyConfig sim_supply_config(int port, const std::string& extra = "") {
+// A `supply:` section for the simulated supply on `port`, as YAML; `extra` is YAML merged on top
+// (keys of the supply section, e.g. "limits: {...}"), each replacing the key of the same name).
+inline std::string sim_supply_yaml(int port, const std::string& extra = "") {
   const std::string text = "register_map: " + preset_path("simulated-supply.yaml") +
                            "\nname: test supply\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(port) +
                            ", response_timeout_ms: 100, retries: 2, reconnect_attempts: 3, reconnect_backoff_ms: 10, "
@@ -32,12 +33,19 @@ inline hardware::SupplyConfig sim_supply_config(int port, const std::string& ext
   if (!extra.empty()) {
     for (const auto& entry : YAML::Load(extra)) node[entry.first.as<std::string>()] = entry.second;
   }
-  return hardware::parse_supply_config(node, "test-lab.yaml");
+  return YAML::Dump(node);
 }
 
+// The same, parsed.
+inline hardware::SupplyConfig sim_supply_config(int port, const std::string& extra = "") {
+  return hardware::parse_supply_config(YAML::Load(sim_supply_yaml(port, extra)), "test-lab.yaml");
+}
+
+// The world runs on `clock`: pass a ManualClock, and the same one to the driver, and the driver's
+// ramp pacing and settle polling move the simulated coils' time instead of sleeping.
 struct SimSupplyRig {
-  explicit SimSupplyRig(sim::SimSupplyConfig supply_config = quiet(), double tau_s = 0.001)
-      : world(world_config(tau_s)), supply(world, supply_config), server(supply) {
+  explicit SimSupplyRig(sim::SimSupplyConfig supply_config = quiet(), double tau_s = 0.001, Clock& clock = real_clock())
+      : world(world_config(tau_s), clock), supply(world, supply_config), server(supply) {
     server.start();
   }
 

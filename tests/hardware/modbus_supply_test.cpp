@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "common/clock.hpp"
 #include "hardware/hardware_error.hpp"
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "modbus_sim_fixture.hpp"
@@ -74,14 +75,15 @@ TEST(ModbusSupply, RampsAtTheSlewLimit) {
     for (int i = 0; i < 3; ++i) m.tab_input_registers[i] = m.tab_registers[3] ? m.tab_registers[i] : 0;
   });
   const double slew = 20.0;  // A/s, at 10 ms steps: 0.2 A per step
+  ManualClock clock;
   ModbusCoilSupply supply(sim_supply_config(
       server.port(), "limits: {max_current_a: 2.0, max_slew_a_per_s: 20.0, readback_tolerance_a: 0.001}\n"
-                     "ramp_step_ms: 10\nwatchdog: null"));
+                     "ramp_step_ms: 10\nwatchdog: null"), clock);
   supply.activate();
   server.clear_requests();
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = clock.now();
   supply.set_currents({1.0, -0.5, 0.0});
-  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto elapsed = clock.now() - t0;
   std::vector<double> x;
   for (const auto& r : server.requests()) {
     if (r.function == MODBUS_FC_WRITE_SINGLE_REGISTER && r.address == 0) x.push_back(static_cast<std::int16_t>(r.values[0]) * 1e-4);
@@ -94,15 +96,23 @@ TEST(ModbusSupply, RampsAtTheSlewLimit) {
     prev = v;
   }
   EXPECT_DOUBLE_EQ(x.back(), 1.0);
-  EXPECT_GE(elapsed_s, 4 * 0.010) << "four waits between five steps";
+  // The recording server's readback follows at once, so the settle wait adds no time.
+  EXPECT_EQ(elapsed, 40ms) << "four waits of ramp_step between five steps";
 }
 
 TEST(ModbusSupply, WaitsForTheCoilToSettle) {
   // L/R = 30 ms: the readback trails the setpoint, and the driver polls until it is in tolerance.
-  SimSupplyRig rig(SimSupplyRig::quiet(), 0.030);
-  ModbusCoilSupply supply(sim_supply_config(rig.server.port()));
+  ManualClock clock;
+  SimSupplyRig rig(SimSupplyRig::quiet(), 0.030, clock);
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port()), clock);
   supply.activate();
+  const auto t0 = clock.now();
   supply.set_currents({1.5, 0.0, -1.5});
+  // The ramp (100 A/s in 5 ms steps of 0.5 A) takes 10 ms; the coil then trails by about 1.3 A,
+  // which takes 30 ms * ln(1.3 / 0.005) = 167 ms to come within the 5 mA tolerance. The driver
+  // waited that long, polling, and not much longer.
+  EXPECT_GE(clock.now() - t0, 150ms);
+  EXPECT_LT(clock.now() - t0, 300ms);
   const Vec3 rb = supply.read_currents();
   EXPECT_NEAR(rb(0), 1.5, 0.006);
   EXPECT_NEAR(rb(2), -1.5, 0.006);
@@ -110,8 +120,9 @@ TEST(ModbusSupply, WaitsForTheCoilToSettle) {
 
 TEST(ModbusSupply, ReadbackOutOfToleranceIsAClearError) {
   // A coil that takes seconds to settle (or an open circuit) against a 100 ms settle timeout.
-  SimSupplyRig rig(SimSupplyRig::quiet(), 5.0);
-  ModbusCoilSupply supply(sim_supply_config(rig.server.port(), "settle_timeout_ms: 100"));
+  ManualClock clock;
+  SimSupplyRig rig(SimSupplyRig::quiet(), 5.0, clock);
+  ModbusCoilSupply supply(sim_supply_config(rig.server.port(), "settle_timeout_ms: 100"), clock);
   supply.activate();
   try {
     supply.set_currents({1.0, 0.0, 0.0});

@@ -13,6 +13,7 @@ using namespace std::chrono_literals;
 using namespace helmcal::hardware;
 using helmcal::sim::SimReferenceConfig;
 using helmcal::sim::SimReferenceDevice;
+using helmcal::ManualClock;
 using helmcal::sim::World;
 using helmcal::sim::WorldConfig;
 
@@ -68,7 +69,8 @@ TEST(FieldUnits, ConvertToMicrotesla) {
 }
 
 struct SimReference : ::testing::Test {
-  World world{WorldConfig{}};
+  ManualClock clock;  // the world's time: advance() settles the coils without a sleep
+  World world{WorldConfig{}, clock};
   std::unique_ptr<SimReferenceDevice> device;
   void start(SimReferenceConfig c) {
     device = std::make_unique<SimReferenceDevice>(world, c);
@@ -100,7 +102,7 @@ TEST_F(SimReference, StreamsTheCentreFieldPlusItsOffsetInNanotesla) {
   EXPECT_EQ(ref.stats().garbage_lines, 0u);
   // The coils move the field: the reference follows.
   world.set_drive_current(Vec3(0.5, 0, 0));
-  std::this_thread::sleep_for(60ms);  // tau 5 ms: settled
+  clock.advance(60ms);  // tau 5 ms: settled
   ref.flush();
   ref.read(500ms);  // may have been measured before the flush took effect
   const MagSample moved = ref.read(500ms);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "calibration/inverse_model.hpp"
+#include "common/clock.hpp"
 #include "hardware/serial/hmc5883l_bridge.hpp"
 #include "hardware/sim/sim_sensor.hpp"
 
@@ -16,7 +17,9 @@ namespace helmcal::test {
 using namespace std::chrono_literals;
 
 struct SimSensorFixture : ::testing::Test {
-  sim::World world{sim::WorldConfig{}};
+  // The world's time is the test's: clock.advance() settles the coils (L/R) without a sleep.
+  ManualClock clock;
+  sim::World world{sim::WorldConfig{}, clock};
   std::unique_ptr<sim::SimSensorDevice> device;
 
   // Fast and noiseless unless a test says otherwise, so expected counts are exact.

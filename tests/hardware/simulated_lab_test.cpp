@@ -10,6 +10,7 @@
 #include "hardware/lab.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "hardware/sim_control_client.hpp"
+#include "support/eventually.hpp"
 
 namespace {
 
@@ -75,7 +76,10 @@ TEST_F(SimulatedLabTest, DriversReadWhatTheWorldHolds) {
   EXPECT_LT((readback - Vec3(0.5, 0.0, -0.25)).norm(), 0.01);
   EXPECT_TRUE(lab->supply().outputs_on());
   EXPECT_LT((lab->supply().setpoint_a() - Vec3(0.5, 0.0, -0.25)).norm(), 1e-3);
-  std::this_thread::sleep_for(50ms);  // several L/R time constants
+  const Vec3 coils_a(0.5, 0.0, -0.25);
+  // The lab runs on real time (its serial devices stream over real pseudo-terminals): wait for
+  // the coils to settle (L/R) rather than for a fixed time.
+  ASSERT_TRUE(helmcal::testing::eventually([&] { return (lab->world().coil_current_a() - coils_a).norm() < 1e-4; }));
   const Vec3 expected = lab->world().config().earth_field_ut +
                         lab->world().config().coil_matrix_ut_per_a * Vec3(0.5, 0.0, -0.25);
   drivers.reference->flush();
@@ -90,7 +94,8 @@ TEST_F(SimulatedLabTest, TurningTheFixtureChangesTheSensorReadingAsRPredicts) {
   // Put a strong coil field on z so the turn makes a large, unambiguous change.
   lab->supply().set_outputs(true);
   lab->supply().set_setpoint_a(Vec3(0.0, 0.0, -1.0));  // Bz = 43.5 - 40.8 = 2.7 uT; Bx = 20.2
-  std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(helmcal::testing::eventually(
+      [&] { return (lab->world().coil_current_a() - Vec3(0.0, 0.0, -1.0)).norm() < 1e-4; }));  // slew, then L/R
   drivers.sensor->flush();
   const Vec3 before = mean_field(*drivers.sensor, 8);
   const Vec3 truth_before = lab->world().field_in_sensor_frame_ut();

@@ -48,6 +48,7 @@ struct Bench {
   Interrupts irq;
   Procedure procedure = parse_procedure(kQuick, "engine-test.yaml");
   std::string dir;
+  Clock* clock = &real_clock();
 
   explicit Bench(const std::string& name) {
     dir = (fs::temp_directory_path() / ("helmcal-engine-" + name + "-" + std::to_string(::getpid()))).string();
@@ -67,6 +68,7 @@ struct Bench {
     o.interrupts = &irq;
     o.console_log = false;
     o.after_point = std::move(hook);
+    o.clock = clock;
     Engine engine(procedure, lab, o);
     return engine.run();
   }
@@ -231,6 +233,32 @@ TEST(Engine, WithoutAFixtureTheOperatorConfirmsAndDecliningAborts) {
   ASSERT_EQ(b.op.prompts.size(), 1u);
   EXPECT_NE(b.op.prompts[0].find("initial position"), std::string::npos) << b.op.prompts[0];
   EXPECT_FALSE(b.world.outputs_on);
+}
+
+// The settle waits and every time the engine records run on the injected clock: with a
+// ManualClock, a campaign with 4 minutes of settling runs at once and its stamps are the clock's.
+TEST(Engine, SettlingAndTimeStampsRunOnTheInjectedClock) {
+  Bench b("clock");
+  b.procedure = parse_procedure(R"(
+metadata: {name: engine-clock}
+steps:
+  - check
+  - earth_field: {current_a: 0.5, samples: 2, settle_s: 5, verify_ut: [[0, 0, 0]], max_error_ut: 0.01}
+  - prompt: {message: mount, orientation: initial}
+  - sweep: {orientation: initial, points: 20, samples: 2, settle_s: 10}
+)", "engine-clock.yaml");
+  ManualClock clock;
+  b.clock = &clock;
+  const RunSummary s = b.run();
+  ASSERT_EQ(s.outcome, RunState::done) << s.reason;
+  EXPECT_EQ(s.sweep_timing.points, 20);
+  EXPECT_EQ(s.sweep_timing.settle, std::chrono::seconds(200)) << "20 points of 10 s, on the clock, exactly";
+  EXPECT_GE(clock.elapsed(), std::chrono::seconds(200) + std::chrono::seconds(5)) << "and the earth_field settles";
+  std::ifstream run(b.dir + "/run.json");
+  const auto j = nlohmann::json::parse(run);
+  EXPECT_EQ(j["started"], "2026-01-01T00:00:00.000Z") << "the ManualClock's wall time";
+  EXPECT_EQ(j["ended"].get<std::string>().substr(0, 15), "2026-01-01T00:0") << j["ended"];
+  EXPECT_NE(j["ended"], j["started"]);
 }
 
 }  // namespace
