@@ -29,3 +29,13 @@ find_package(PNG REQUIRED)
 if(TARGET test_report)
   target_link_libraries(test_report PRIVATE PNG::PNG)
 endif()
+
+# The client process of ModbusFaults.WatchdogTurnsOutputsOffWhenTheClientIsKilled, which SIGKILLs
+# it: a program of its own, so that no helper shows up in ctest as a skipped test.
+add_executable(modbus_watchdog_child ${CMAKE_CURRENT_SOURCE_DIR}/hardware/helpers/modbus_watchdog_child.cpp)
+target_include_directories(modbus_watchdog_child PRIVATE ${HELMCAL_INCLUDE_DIRS})
+target_link_libraries(modbus_watchdog_child PRIVATE helmcal_hardware)
+if(TARGET test_hardware)
+  add_dependencies(test_hardware modbus_watchdog_child)
+  target_compile_definitions(test_hardware PRIVATE HELMCAL_WATCHDOG_CHILD="$<TARGET_FILE:modbus_watchdog_child>")
+endif()

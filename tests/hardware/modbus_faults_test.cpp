@@ -8,13 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
-#include <filesystem>
 #include <thread>
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "modbus_sim_fixture.hpp"
+#include "support/eventually.hpp"
 
 extern char** environ;
 
@@ -163,33 +162,16 @@ TEST(ModbusFaults, VanishedServerEndsInAClearError) {
   EXPECT_LT(Clock::now() - t0, kHangGuard);
 }
 
-// The child half of the SIGKILL test: activates against the endpoint it is given, sets a
-// current, reports readiness through the simulated supply, then waits to be killed.
-TEST(ModbusWatchdogChild, HelperProcessOnly) {
-  const char* port = std::getenv("HELMCAL_TEST_WATCHDOG_PORT");
-  if (!port) GTEST_SKIP() << "helper of ModbusFaults.WatchdogTurnsOutputsOffWhenTheClientIsKilled; runs only when "
-                             "that test spawns it";
-  auto c = sim_supply_config(std::atoi(port), "watchdog: {table: holding, address: 4, timeout_ms: 150}");
-  ModbusCoilSupply supply(c);
-  supply.activate();
-  supply.set_currents({0.7, 0.0, 0.0});
-  std::this_thread::sleep_for(30s);  // killed long before
-}
-
+// The client is a separate process (tests/hardware/helpers/modbus_watchdog_child.cpp): it
+// activates, sets 0.7 A on x and holds, its keep-alive feeding the watchdog, until killed.
 TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
   SimSupplyRig rig;
-  const std::string port = std::to_string(rig.server.port());
-  const std::string env_port = "HELMCAL_TEST_WATCHDOG_PORT=" + port;
-  std::vector<std::string> env_strings{env_port};
-  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& s : env_strings) envp.push_back(s.data());
-  envp.push_back(nullptr);
-  std::string exe = std::filesystem::read_symlink("/proc/self/exe").string();
-  std::string filter = "--gtest_filter=ModbusWatchdogChild.HelperProcessOnly";
-  char* argv[] = {exe.data(), filter.data(), nullptr};
+  std::string exe = HELMCAL_WATCHDOG_CHILD;
+  std::string supply_yaml =
+      testing::sim_supply_yaml(rig.server.port(), "watchdog: {table: holding, address: 4, timeout_ms: 150}");
+  char* argv[] = {exe.data(), supply_yaml.data(), nullptr};
   pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv, envp.data()), 0);
+  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv, environ), 0) << exe;
   struct Reaper {  // never leave the child behind, whatever fails below
     pid_t pid;
     ~Reaper() {
@@ -202,7 +184,9 @@ TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
     std::this_thread::sleep_for(5ms);
   }
   ASSERT_TRUE(rig.supply.outputs_on()) << "the child never turned the outputs on";
-  std::this_thread::sleep_for(400ms);  // the child's keep-alive holds the outputs on meanwhile
+  // What is tested is that nothing happens for a while: no condition to wait for. 400 ms is over
+  // two and a half watchdog periods, so only the keep-alive can hold the outputs on.
+  std::this_thread::sleep_for(400ms);
   EXPECT_TRUE(rig.supply.outputs_on()) << "keep-alive did not feed the watchdog";
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
@@ -215,8 +199,8 @@ TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
   EXPECT_FALSE(rig.supply.outputs_on()) << "watchdog did not turn the outputs off";
   EXPECT_EQ(rig.supply.setpoint_a(), Vec3::Zero());
   EXPECT_NE(rig.supply.status_bits() & (1u << sim::SimSupply::kWatchdogExpired), 0u);
-  std::this_thread::sleep_for(50ms);
-  EXPECT_LT(rig.world.coil_current_a().cwiseAbs().maxCoeff(), 0.01) << "coil current decayed to zero";
+  EXPECT_TRUE(testing::eventually([&] { return rig.world.coil_current_a().cwiseAbs().maxCoeff() < 0.01; }))
+      << "coil current decayed to zero";
 }
 
 }  // namespace

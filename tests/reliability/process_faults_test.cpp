@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hardware/sim_control_client.hpp"
+#include "support/eventually.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 
 namespace {
@@ -75,11 +76,11 @@ class ProcessFaults : public ::testing::Test {
                                  "--write-config", (dir.path() / "lab.yaml").string(), "--endpoints",
                                  (dir.path() / "endpoints.json").string()},
         dir.path(), dir.path() / "simulate.log");
-    const auto deadline = std::chrono::steady_clock::now() + 20s;
-    while (!fs::exists(dir.path() / "endpoints.json") && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(20ms);
-    ASSERT_TRUE(fs::exists(dir.path() / "endpoints.json")) << simulator->output();
-    std::this_thread::sleep_for(50ms);  // the file is written whole; give the writer its close
+    // Both files are written whole (temp and rename), lab.yaml after endpoints.json: once both
+    // exist, the simulator is serving.
+    ASSERT_TRUE(helmcal::testing::eventually(
+        [&] { return fs::exists(dir.path() / "endpoints.json") && fs::exists(dir.path() / "lab.yaml"); }, 20s))
+        << simulator->output();
     const auto endpoints = nlohmann::json::parse(read_text(dir.path() / "endpoints.json"));
     control = std::make_unique<hardware::SimControlClient>(endpoints.at("control").get<std::string>());
   }

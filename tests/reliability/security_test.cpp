@@ -18,6 +18,7 @@
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/procedure.hpp"
+#include "support/eventually.hpp"
 #include "tests/reliability/subprocess.hpp"
 
 namespace {
@@ -155,9 +156,12 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
     summary.outcome = sequencer::RunState::failed;
     summary.reason = e.what();
   }
-  std::this_thread::sleep_for(20ms);
+  // The engine has returned, so every setpoint it wrote is already past; the watch saw each one
+  // that lasted a millisecond or more.
   stop = true;
   watch.join();
+  // The device slews its output down on its own tick: wait (bounded) for it to get there.
+  EXPECT_TRUE(helmcal::testing::eventually([&] { return lab.supply().output_a().norm() < 1e-3; }));
   EXPECT_NE(summary.outcome, sequencer::RunState::done) << summary.reason;
   EXPECT_NE(summary.reason.find("limit"), std::string::npos) << summary.reason;
   EXPECT_LE(max_seen_a.load(), limit_a + 1e-3) << "the device was told more than the driver's limit";
