@@ -60,6 +60,11 @@ inline void make_driver_config_fast(hardware::LabConfig& c) {
   c.supply.link.response_timeout = std::chrono::milliseconds(500);
   c.sensor.open_timeout = std::chrono::milliseconds(3000);
   c.reference.open_timeout = std::chrono::milliseconds(3000);
+  // Opening the sensor asks for its identification after a flush, and the flush's skip of a line
+  // it may have cut costs the first reply: the driver asks again after command_timeout. 200 ms
+  // instead of 500 ms saves 0.3 s per open (two per case) and is still far above the simulated
+  // bridge's reply time; no case tests this timeout.
+  c.sensor.command_timeout = std::chrono::milliseconds(200);
 }
 
 class SilentOperator : public sequencer::OperatorIo {
