@@ -41,19 +41,21 @@ inline std::string campaign_procedure_text() {
          "  - sweep: {orientation: z180, " + sweep;
 }
 
-// The shipped simulated lab, made fast: sensor at 500 Hz, reference at 50 Hz, a quick slew.
+// The shipped simulated lab, made fast: sensor at 500 Hz, reference at 200 Hz (the Earth-field
+// step reads it 8 times, and each flushed read waits for the samples after a skipped one), a
+// quick slew.
 inline hardware::LabConfig fast_simulated_config() {
   hardware::LabConfig c = hardware::load_lab_config(std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml");
   c.simulation = YAML::Clone(c.simulation);
   c.simulation["sensor"]["rate_hz"] = 500;
-  c.simulation["reference"]["rate_hz"] = 50;
+  c.simulation["reference"]["rate_hz"] = 200;
   c.simulation["supply"]["slew_a_per_s"] = 2000;
   return c;
 }
 
 inline void make_driver_config_fast(hardware::LabConfig& c) {
   c.sensor.rate_hz = 500;
-  c.reference.rate_hz = 50;
+  c.reference.rate_hz = 200;
   c.supply.limits.max_slew_a_per_s = 500;
   // Above what a loaded 2-core machine can starve the simulator's Modbus thread for; the late
   // burst (700 ms) still exceeds it.
