@@ -38,7 +38,8 @@ TEST(ModbusMbpoll, ReadsInputRegistersAndWritesAHoldingRegister) {
   SimSupplyConfig c;
   c.slew_a_per_s = 0;
   c.readback_noise_a = 0;
-  testing::SimSupplyRig rig(c);
+  ManualClock clock;  // the simulated coils' time: advanced below instead of slept
+  testing::SimSupplyRig rig(c, 0.001, clock);
 
   // Write holding 0 (x setpoint) = 4000 counts = 0.4 A, and holding 3 = 1 (outputs on).
   int status = 0;
@@ -48,7 +49,7 @@ TEST(ModbusMbpoll, ReadsInputRegistersAndWritesAHoldingRegister) {
   ASSERT_EQ(status, 0) << out;
   EXPECT_NEAR(rig.supply.setpoint_a()(0), 0.4, 1e-9);
   EXPECT_TRUE(rig.supply.outputs_on());
-  std::this_thread::sleep_for(30ms);  // the coil settles (L/R = 1 ms)
+  clock.advance(30ms);  // the coil settles (L/R = 1 ms)
 
   // Read input 0..6: measured currents, voltages, status.
   out = run(mbpoll(rig.server.port(), "-t 3 -r 0 -c 7"), status);

@@ -58,6 +58,8 @@ TEST_F(SerialFaultsTest, AStallIsATimeoutErrorAndTheStreamResumes) {
   Hmc5883lBridge bridge(driver_config());
   bridge.open();
   device->set_faults({.stalled = true});
+  // A line the device wrote just before the stall may still be on its way through the kernel's
+  // pty buffers, where no condition shows it: give it time to land, so the flush drops it.
   std::this_thread::sleep_for(20ms);
   bridge.flush();
   const auto t0 = std::chrono::steady_clock::now();
