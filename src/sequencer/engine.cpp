@@ -4,7 +4,6 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <filesystem>
-#include <thread>
 
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
@@ -70,7 +69,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
         if (journal_) {
           try {
             journal_->append(runfolder::StateRecord{std::string(to_string(from)), std::string(to_string(to)), reason,
-                                                    iso_utc_now()});
+                                                    iso_utc_now(*options_.clock)});
           } catch (const std::exception& e) {
             if (log_) log_->error("journal: {}", e.what());
           }
@@ -78,6 +77,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
       }) {
   if (!lab_.supply || !lab_.sensor) throw std::invalid_argument("Engine needs a supply and a sensor");
   if (!options_.operator_io || !options_.interrupts) throw std::invalid_argument("Engine needs operator io and interrupts");
+  if (!options_.clock) throw std::invalid_argument("Engine needs a clock");
   log_ = make_logger(options_.run_dir, options_.console_log);
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
 }
@@ -117,12 +117,14 @@ void Engine::safe_point(const std::string& where) {
 }
 
 void Engine::sleep_interruptible(Millis duration) {
-  const auto end = std::chrono::steady_clock::now() + duration;
+  Clock& clock = *options_.clock;
+  const auto end = clock.now() + duration;
   for (;;) {
     if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
-    const auto now = std::chrono::steady_clock::now();
+    const auto now = clock.now();
     if (now >= end) return;
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(end - now, Millis(20)));
+    // In slices, so that an abort is seen within 20 ms.
+    clock.sleep_for(std::min<Clock::Duration>(end - now, Millis(20)));
   }
 }
 
@@ -192,7 +194,7 @@ void Engine::write_run_json(bool final_write) {
                   procedure_.metadata.operator_name};
   run.instruments = instruments_;
   run.started = started_;
-  if (final_write) run.ended = iso_utc_now();
+  if (final_write) run.ended = iso_utc_now(*options_.clock);
   run.outcome = final_write ? std::string(to_string(state_.state())) : "running";
   run.reason = state_.reason();
   run.resumed = options_.resume;
@@ -204,7 +206,7 @@ void Engine::write_run_json(bool final_write) {
 
 RunSummary Engine::run() {
   summary_.run_dir = options_.run_dir;
-  started_ = iso_utc_now();
+  started_ = iso_utc_now(*options_.clock);
   const fs::path dir(options_.run_dir);
   try {
     if (options_.resume) restore_from_journal();
@@ -265,7 +267,7 @@ RunSummary Engine::run() {
   try {
     write_run_json(true);
     if (journal_) {
-      journal_->append(runfolder::EndRecord{std::string(to_string(state_.state())), state_.reason(), iso_utc_now()});
+      journal_->append(runfolder::EndRecord{std::string(to_string(state_.state())), state_.reason(), iso_utc_now(*options_.clock)});
     }
   } catch (const std::exception& e) {
     if (log_) log_->error("could not record the end of the run: {}", e.what());

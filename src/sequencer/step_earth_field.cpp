@@ -124,7 +124,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
   file.settle_s = s.settle.count() / 1000.0;
   file.max_verification_error_ut = max_error;
   file.checks = checks;
-  file.time = iso_utc_now();
+  file.time = iso_utc_now(*options_.clock);
   write_file_atomically((fs::path(options_.run_dir) / runfolder::EarthFieldFile::kFileName).string(),
                                 runfolder::file_text(file));
 

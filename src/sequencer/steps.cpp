@@ -18,7 +18,7 @@ void Engine::run_step(int index, const Step& step) {
   runfolder::StepDoneRecord done{index, std::string(step.kind()), "", {}, {}};
   // One run_body per step type: a step without one does not compile.
   std::visit([&](const auto& body) { run_body(index, body, done); }, step.body);
-  done.time = iso_utc_now();
+  done.time = iso_utc_now(*options_.clock);
   journal_->append(done);
 }
 
@@ -86,7 +86,7 @@ void Engine::step_self_test(const SelfTestStep& st) {
     out.negative_bias_counts = r.negative_bias_counts;
     out.detail = r.detail;
   }
-  out.time = iso_utc_now();
+  out.time = iso_utc_now(*options_.clock);
   write_file_atomically((fs::path(options_.run_dir) / runfolder::SelfTestFile::kFileName).string(),
                                 runfolder::file_text(out));
   log_->info("self test: {} ({})", out.passed ? "passed" : "FAILED", out.detail);
