@@ -4,6 +4,11 @@ namespace helmcal::hardware {
 
 void LineAssembler::feed(std::string_view bytes) {
   for (const char c : bytes) {
+    if (maybe_tail_) {
+      maybe_tail_ = false;
+      // A terminator or a reply marker first: the line boundary is here, nothing was cut.
+      skip_to_end_ = !(c == '\n' || c == '\r' || c == kReplyMarker);
+    }
     if (skip_lf_) {
       skip_lf_ = false;
       if (c == '\n') continue;
@@ -38,7 +43,8 @@ std::optional<std::string> LineAssembler::next_line() {
 
 void LineAssembler::drop_received(bool stream_cut) {
   lines_.clear();
-  skip_to_end_ = skip_to_end_ || stream_cut || !partial_.empty();
+  skip_to_end_ = skip_to_end_ || !partial_.empty();
+  maybe_tail_ = stream_cut && !skip_to_end_;
   partial_.clear();
 }
 
@@ -47,6 +53,7 @@ void LineAssembler::clear() {
   partial_.clear();
   skip_lf_ = false;
   skip_to_end_ = false;
+  maybe_tail_ = false;
 }
 
 }  // namespace helmcal::hardware

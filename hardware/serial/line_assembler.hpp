@@ -20,8 +20,13 @@ class LineAssembler {
   // rest of it is skipped when it arrives: the first line returned afterwards began after the call.
   // (A sample sent before a flush must never pass as a fresh one: after a field change it holds
   // the old field.) `stream_cut`: bytes were dropped before they reached us, so the next bytes may
-  // be the tail of a line whose head is gone; skip to the next terminator whatever is held now.
+  // be the tail of a line whose head is gone; skip to the next terminator whatever is held now,
+  // unless the first byte after the cut is '#' (kReplyMarker) or a terminator: by the protocols
+  // (docs/protocols.md) every line that is not a sample starts with '#' and no line holds '#'
+  // elsewhere, so such a line began after the cut. Without this, a device that was idle when the
+  // host flushed would lose its reply to the next command (0.3-0.5 s of retry on every open).
   void drop_received(bool stream_cut = false);
+  static constexpr char kReplyMarker = '#';
   void clear();
 
  private:
@@ -29,6 +34,7 @@ class LineAssembler {
   std::string partial_;
   bool skip_lf_ = false;      // a "\r" ended the last line: a "\n" right after it belongs to it
   bool skip_to_end_ = false;  // the line arriving now began before drop_received()
+  bool maybe_tail_ = false;   // bytes were cut and nothing is held: the next byte decides
 };
 
 }  // namespace helmcal::hardware

@@ -48,7 +48,7 @@ TEST_F(ApplyCli, BadInputExitsTwoAndWritesNothing) {
   const auto bad = apply(test::quoted(dir_.path() / "bad.csv") + " --out " +
                          test::quoted(dir_.path() / "out.csv"));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("bad.csv:3: 'five' in column y is not a number"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("bad.csv:3: column 'y': 'five' is not a number"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(dir_.path() / "out.csv"));
   const auto missing = apply(test::quoted(dir_.path() / "nope.csv"));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;

@@ -118,6 +118,27 @@ TEST(LineAssembler, DropReceivedAfterACutStreamSkipsToTheNextTerminator) {
   EXPECT_EQ(drain(a), (std::vector<std::string>{"fresh"}));
 }
 
+TEST(LineAssembler, AfterACutAReplyOrATerminatorFirstIsALineBoundary) {
+  // A device idle when the host flushed: its reply to the next command starts with '#' and must
+  // not be taken for the tail of a cut sample (the driver would wait and ask again).
+  LineAssembler a;
+  a.drop_received(/*stream_cut=*/true);
+  a.feed("#ID HMC5883L-BRIDGE 1.0\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"#ID HMC5883L-BRIDGE 1.0"}));
+  a.drop_received(/*stream_cut=*/true);
+  a.feed("\n12 34 56\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"12 34 56"}));
+}
+
+TEST(LineAssembler, AfterACutAReplyStillEndsAHeldLineInProgress) {
+  // A line was in progress before the drop: whatever comes next is its tail, '#' or not.
+  LineAssembler a;
+  a.feed("12 3");
+  a.drop_received(/*stream_cut=*/true);
+  a.feed("4 56 #x\nfresh\n");
+  EXPECT_EQ(drain(a), (std::vector<std::string>{"fresh"}));
+}
+
 TEST(LineAssembler, DropReceivedAtALineBoundaryKeepsTheNextLine) {
   LineAssembler a;
   a.feed("old1\r\n");
