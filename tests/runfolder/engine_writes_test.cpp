@@ -5,12 +5,13 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 
 #include "golden_keys.hpp"
 #include "key_paths.hpp"
 #include "report/run_view.hpp"
 #include "sequencer/engine.hpp"
-#include "sequencer/fake_lab.hpp"
+#include "sequencer/fake_campaign.hpp"
 
 namespace helmcal::runfolder {
 namespace {
@@ -18,61 +19,27 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const char* kCampaign = R"(
-metadata: {name: runfolder-test, satellite: skCUBE, sensor: HMC5883L, operator: T. K.}
-steps:
-  - check
-  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0], [30, 0, 0]], max_error_ut: 0.01}
-  - prompt: {message: mount, orientation: initial}
-  - self_test
-  - sweep: {orientation: initial, points: 20, samples: 2, settle_s: 0}
-  - prompt: {message: turn z, orientation: z180}
-  - sweep: {orientation: z180, points: 20, samples: 2, settle_s: 0}
-  - prompt: {message: turn y, orientation: y180}
-  - sweep: {orientation: y180, points: 20, samples: 2, settle_s: 0}
-  - prompt: {message: turn x, orientation: x180}
-  - sweep: {orientation: x180, points: 20, samples: 2, settle_s: 0}
-  - combine: {use: four_orientation_average}
-  - calibrate
-)";
-
 class EngineWrites : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = (fs::temp_directory_path() / ("helmcal-runfolder-" + std::to_string(::getpid()))).string();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    namespace fake = helmcal::test;
-    fake::FakeWorld world;
-    fake::FakeSupply supply{world};
-    fake::FakeMagnetometer sensor{world, true};
-    fake::FakeMagnetometer reference{world, false, Vec3(0.2, -0.15, 0.1)};
-    fake::FakeFixture fixture{world};
-    fake::ScriptedOperator op;
-    sequencer::Interrupts irq;
-    const sequencer::Procedure procedure = sequencer::parse_procedure(kCampaign, "runfolder-test.yaml");
-    sequencer::EngineLab lab{&supply, &sensor, &reference, &fixture};
-    sequencer::EngineOptions o;
-    o.run_dir = dir_;
-    o.config_text = "lab: fake";
-    o.config_path = "fake.yaml";
-    o.operator_io = &op;
-    o.interrupts = &irq;
-    o.console_log = false;
-    sequencer::Engine engine(procedure, lab, o);
-    outcome_ = engine.run().outcome;
+    campaign_ = std::make_unique<helmcal::test::FakeCampaign>(
+        "runfolder", "metadata: {name: runfolder-test, satellite: skCUBE, sensor: HMC5883L, operator: T. K.}");
+    dir_ = campaign_->dir;
+    outcome_ = campaign_->run().outcome;
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void TearDownTestSuite() { campaign_.reset(); }
 
   static json file(const char* name) {
     std::ifstream in(fs::path(dir_) / name);
     return json::parse(in);
   }
 
+  static std::unique_ptr<helmcal::test::FakeCampaign> campaign_;
   static std::string dir_;
   static sequencer::RunState outcome_;
 };
 
+std::unique_ptr<helmcal::test::FakeCampaign> EngineWrites::campaign_;
 std::string EngineWrites::dir_;
 sequencer::RunState EngineWrites::outcome_ = sequencer::RunState::idle;
 

@@ -9,7 +9,7 @@
 
 #include "sequencer/engine.hpp"
 #include "sequencer/measurements.hpp"
-#include "sequencer/fake_lab.hpp"
+#include "sequencer/fake_campaign.hpp"
 
 namespace helmcal::sequencer {
 namespace {
@@ -21,66 +21,7 @@ using test::FakeSupply;
 using test::FakeWorld;
 using test::ScriptedOperator;
 
-const char* kQuick = R"(
-metadata: {name: engine-test}
-steps:
-  - check
-  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0], [30, 0, 0]], max_error_ut: 0.01}
-  - prompt: {message: mount, orientation: initial}
-  - self_test
-  - sweep: {orientation: initial, points: 20, samples: 2, settle_s: 0}
-  - prompt: {message: turn z, orientation: z180}
-  - sweep: {orientation: z180, points: 20, samples: 2, settle_s: 0}
-  - prompt: {message: turn y, orientation: y180}
-  - sweep: {orientation: y180, points: 20, samples: 2, settle_s: 0}
-  - prompt: {message: turn x, orientation: x180}
-  - sweep: {orientation: x180, points: 20, samples: 2, settle_s: 0}
-  - combine: {use: four_orientation_average}
-  - calibrate
-)";
-
-struct Bench {
-  FakeWorld world;
-  FakeSupply supply{world};
-  FakeMagnetometer sensor{world, true};
-  FakeMagnetometer reference{world, false, Vec3(0.2, -0.15, 0.1)};
-  FakeFixture fixture{world};
-  ScriptedOperator op;
-  Interrupts irq;
-  Procedure procedure = parse_procedure(kQuick, "engine-test.yaml");
-  std::string dir;
-  Clock* clock = &real_clock();
-
-  explicit Bench(const std::string& name) {
-    dir = (fs::temp_directory_path() / ("helmcal-engine-" + name + "-" + std::to_string(::getpid()))).string();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Bench() { fs::remove_all(dir); }
-
-  RunSummary run(bool resume = false, std::function<void(int, long)> hook = {}, bool with_fixture = true) {
-    EngineLab lab{&supply, &sensor, &reference, with_fixture ? &fixture : nullptr, Mat3::Identity() * 40.0, 65.0};
-    EngineOptions o;
-    o.run_dir = dir;
-    o.resume = resume;
-    o.config_text = "lab: fake";
-    o.config_path = "fake.yaml";
-    o.operator_io = &op;
-    o.interrupts = &irq;
-    o.console_log = false;
-    o.after_point = std::move(hook);
-    o.clock = clock;
-    Engine engine(procedure, lab, o);
-    return engine.run();
-  }
-  std::map<std::string, std::multiset<long>> points_on_disk() const {
-    std::map<std::string, std::multiset<long>> out;
-    for (const auto& r : read_measurements(dir + "/measurements.csv")) {
-      if (r.sample == 0) out[r.orientation].insert(r.point);
-    }
-    return out;
-  }
-};
+using Bench = test::FakeCampaign;
 
 TEST(Engine, CompleteCampaignEndsDoneSafeAndWritesTheRunFolder) {
   Bench b("done");
@@ -194,20 +135,8 @@ TEST(Engine, ResumeCompletesEveryPointExactlyOnce) {
     std::ofstream tail(b.dir + "/measurements.csv", std::ios::app);
     tail << "z180,8,0,1,2,3,1,2,3,0,0,0,0,0,0,1,2,3,1,2,3,0,0,2026-01-01T00:00:00.000Z\n";
   }
-  Interrupts fresh;
   b.world.orientation = hardware::Orientation::initial;  // someone moved it meanwhile
-  const RunSummary second = [&] {
-    EngineLab lab{&b.supply, &b.sensor, &b.reference, &b.fixture, Mat3::Identity() * 40.0, 65.0};
-    EngineOptions o;
-    o.run_dir = b.dir;
-    o.resume = true;
-    o.config_text = "lab: fake";
-    o.operator_io = &b.op;
-    o.interrupts = &fresh;
-    o.console_log = false;
-    check_resumable(b.dir, b.procedure, o.config_text);
-    return Engine(b.procedure, lab, o).run();
-  }();
+  const RunSummary second = b.resume();
   ASSERT_EQ(second.outcome, RunState::done) << second.reason;
   EXPECT_EQ(first.points_measured + second.points_measured, 80);
   for (const auto& [o, pts] : b.points_on_disk()) {
@@ -233,19 +162,7 @@ TEST(Engine, ResumeRestoresConfirmedRowsTheCsvLost) {
     before.assign(std::istreambuf_iterator<char>(in), {});
   }
   fs::resize_file(csv, before.size() - 300);  // several rows, the last one cut in the middle
-  Interrupts fresh;
-  const RunSummary second = [&] {
-    EngineLab lab{&b.supply, &b.sensor, &b.reference, &b.fixture, Mat3::Identity() * 40.0, 65.0};
-    EngineOptions o;
-    o.run_dir = b.dir;
-    o.resume = true;
-    o.config_text = "lab: fake";
-    o.operator_io = &b.op;
-    o.interrupts = &fresh;
-    o.console_log = false;
-    check_resumable(b.dir, b.procedure, o.config_text);
-    return Engine(b.procedure, lab, o).run();
-  }();
+  const RunSummary second = b.resume();
   ASSERT_EQ(second.outcome, RunState::done) << second.reason;
   EXPECT_EQ(first.points_measured + second.points_measured, 80);
   std::string after;
@@ -263,7 +180,7 @@ TEST(Engine, ResumeRestoresConfirmedRowsTheCsvLost) {
 TEST(Engine, ResumeRefusesAChangedProcedureOrConfig) {
   Bench b("refuse");
   b.run(false, [&](int, long) { b.irq.request_abort(); });
-  Procedure changed = parse_procedure(std::string(kQuick) + "\n# edited\n", "engine-test.yaml");
+  Procedure changed = parse_procedure(test::fake_campaign_text("metadata: {name: engine-test}") + "\n# edited\n", "engine-test.yaml");
   EXPECT_THROW(check_resumable(b.dir, changed, "lab: fake"), InputError);
   EXPECT_THROW(check_resumable(b.dir, b.procedure, "lab: other"), InputError);
   EXPECT_NO_THROW(check_resumable(b.dir, b.procedure, "lab: fake"));

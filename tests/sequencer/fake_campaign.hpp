@@ -1,0 +1,95 @@
+#pragma once
+// A whole four-orientation campaign against the in-test fake lab, in a scratch run folder: the
+// engine tests and the run-folder tests drive the same one.
+#include <unistd.h>
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+
+#include "common/clock.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/fake_lab.hpp"
+#include "sequencer/measurements.hpp"
+
+namespace helmcal::test {
+
+inline const char* kFakeCampaignSteps = R"(
+steps:
+  - check
+  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0], [30, 0, 0]], max_error_ut: 0.01}
+  - prompt: {message: mount, orientation: initial}
+  - self_test
+  - sweep: {orientation: initial, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn z, orientation: z180}
+  - sweep: {orientation: z180, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn y, orientation: y180}
+  - sweep: {orientation: y180, points: 20, samples: 2, settle_s: 0}
+  - prompt: {message: turn x, orientation: x180}
+  - sweep: {orientation: x180, points: 20, samples: 2, settle_s: 0}
+  - combine: {use: four_orientation_average}
+  - calibrate
+)";
+
+// `metadata` is the procedure's metadata line, e.g. "metadata: {name: engine-test}".
+inline std::string fake_campaign_text(const std::string& metadata) { return metadata + kFakeCampaignSteps; }
+
+struct FakeCampaign {
+  FakeWorld world;
+  FakeSupply supply{world};
+  FakeMagnetometer sensor{world, true};
+  FakeMagnetometer reference{world, false, sequencer::Vec3(0.2, -0.15, 0.1)};
+  FakeFixture fixture{world};
+  ScriptedOperator op;
+  sequencer::Interrupts irq;
+  sequencer::Procedure procedure;
+  std::string dir;
+  Clock* clock = &real_clock();
+
+  FakeCampaign(const std::string& name, const std::string& metadata = "metadata: {name: engine-test}")
+      : procedure(sequencer::parse_procedure(fake_campaign_text(metadata), "engine-test.yaml")) {
+    namespace fs = std::filesystem;
+    dir = (fs::temp_directory_path() / ("helmcal-engine-" + name + "-" + std::to_string(::getpid()))).string();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~FakeCampaign() { std::filesystem::remove_all(dir); }
+
+  // `interrupts`: another operator's Ctrl-C state than `irq` (a resumed run starts with none).
+  sequencer::RunSummary run(bool resume = false, std::function<void(int, long)> hook = {}, bool with_fixture = true,
+                            sequencer::Interrupts* interrupts = nullptr) {
+    sequencer::EngineLab lab{&supply, &sensor, &reference, with_fixture ? &fixture : nullptr,
+                             sequencer::Mat3::Identity() * 40.0, 65.0};
+    sequencer::EngineOptions o;
+    o.run_dir = dir;
+    o.resume = resume;
+    o.config_text = "lab: fake";
+    o.config_path = "fake.yaml";
+    o.operator_io = &op;
+    o.interrupts = interrupts ? interrupts : &irq;
+    o.console_log = false;
+    o.after_point = std::move(hook);
+    o.clock = clock;
+    sequencer::Engine engine(procedure, lab, o);
+    return engine.run();
+  }
+
+  // --resume as the CLI does it: refused unless resumable, then run with fresh interrupts.
+  sequencer::RunSummary resume() {
+    sequencer::Interrupts fresh;
+    sequencer::check_resumable(dir, procedure, "lab: fake");
+    return run(true, {}, true, &fresh);
+  }
+
+  std::map<std::string, std::multiset<long>> points_on_disk() const {
+    std::map<std::string, std::multiset<long>> out;
+    for (const auto& r : sequencer::read_measurements(dir + "/measurements.csv")) {
+      if (r.sample == 0) out[r.orientation].insert(r.point);
+    }
+    return out;
+  }
+};
+
+}  // namespace helmcal::test
