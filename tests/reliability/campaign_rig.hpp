@@ -3,6 +3,8 @@
 // and pseudo-terminals), for the fault matrix: a fast sensor, zero settle, few points. Also the
 // checks every fault case ends with: coils at zero with outputs off on the simulated supply,
 // measurements.csv holding only complete rows, and after a resume every point exactly once.
+#include <fmt/format.h>
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -25,14 +27,21 @@ using namespace std::chrono_literals;
 inline constexpr int kPointsPerSweep = 5;
 inline constexpr int kSamplesPerPoint = 2;
 
-inline std::string campaign_procedure_text() {
-  const std::string sweep = "points: " + std::to_string(kPointsPerSweep) +
-                            ", samples: " + std::to_string(kSamplesPerPoint) + ", settle_s: 0.01, sample_timeout_s: 2.0}\n";
-  return "metadata: {name: fault-matrix}\n"
+// Two sweeps, before and after the turn about z. The estimate's own checks warn only and the
+// sweeps use the configured K: on a loaded machine the estimate is sometimes off (see
+// docs/reliability.md, known gaps), and these tests are about faults, not the estimate's accuracy.
+struct RigProcedure {
+  std::string name = "fault-matrix";
+  int points = kPointsPerSweep;
+  double settle_s = 0.01;
+  double sample_timeout_s = 2.0;
+};
+
+inline std::string campaign_procedure_text(const RigProcedure& p = {}) {
+  const std::string sweep = fmt::format("points: {}, samples: {}, settle_s: {}, sample_timeout_s: {}}}\n", p.points,
+                                        kSamplesPerPoint, p.settle_s, p.sample_timeout_s);
+  return "metadata: {name: " + p.name + "}\n"
          "steps:\n"
-         // The estimate's own checks warn only and the sweeps use the configured K: on a loaded
-         // machine the estimate is sometimes off (see docs/reliability.md, known gaps), and the
-         // matrix is about faults, not about the estimate's accuracy.
          "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0,"
          " on_check_failure: warn, matrix: configured}\n"
          "  - prompt: {message: Mount the satellite, orientation: initial}\n"

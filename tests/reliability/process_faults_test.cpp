@@ -45,16 +45,7 @@ void write_fast_sim_config(const fs::path& path) {
 }
 
 std::string procedure_text(int points) {
-  const std::string sweep = "points: " + std::to_string(points) + ", samples: " + std::to_string(kSamplesPerPoint) +
-                            ", settle_s: 0.02, sample_timeout_s: 0.5}\n";
-  return "metadata: {name: process-faults}\n"
-         "steps:\n"
-         "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0,"
-         " on_check_failure: warn, matrix: configured}\n"
-         "  - prompt: {message: Mount the satellite, orientation: initial}\n"
-         "  - sweep: {orientation: initial, " + sweep +
-         "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
-         "  - sweep: {orientation: z180, " + sweep;
+  return campaign_procedure_text({"process-faults", points, 0.02, 0.5});
 }
 
 long data_rows(const fs::path& csv) {

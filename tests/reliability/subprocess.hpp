@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "support/temp_dir.hpp"
 
 namespace helmcal::reliability {
 
@@ -133,30 +134,7 @@ inline RunResult run_helmcal(const std::vector<std::string>& args, const std::fi
   return r;
 }
 
-// A fresh, empty folder under the system temp folder, removed with its contents at the end.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    std::string pattern = (std::filesystem::temp_directory_path() / ("helmcal-rel-" + tag + "-XXXXXX")).string();
-    if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(path_)) names.push_back(e.path().filename().string());
-    return names;
-  }
-
- private:
-  std::filesystem::path path_;
-};
+using test_support::TempDir;
 
 // The non-empty lines of a sidecar *.expected file: message fragments that must all appear.
 inline std::vector<std::string> expected_fragments(const std::filesystem::path& expect_file) {

@@ -17,6 +17,7 @@
 #include "calibration/inverse_model.hpp"
 #include "calibration/sample.hpp"
 #include "calibration/sphere_points.hpp"
+#include "support/temp_dir.hpp"
 
 namespace helmcal::report::test {
 
@@ -61,24 +62,7 @@ inline std::string dataset_csv(const std::vector<calibration::Sample>& samples) 
   return csv.str();
 }
 
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / ("helmcal-" + tag + "-XXXXXX")).string();
-    path_ = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using test_support::TempDir;
 
 inline void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
