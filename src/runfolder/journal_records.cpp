@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "runfolder/schema.hpp"
+
 namespace helmcal::runfolder {
 
 using nlohmann::json;
@@ -26,8 +28,10 @@ Mat3 mat_from(const json& j) {
 
 // One overload per record: the event name and the keys, in the order they were always written.
 json keys(const StartRecord& r) {
-  return {{"event", "start"},   {"procedure_hash", r.procedure_hash}, {"config_hash", r.config_hash},
-          {"resume", r.resume}, {"time", r.time},                     {"csv_bytes", r.csv_bytes}};
+  // Each start record (a run, or a resume) carries the journal's schema_version.
+  return {{"event", "start"},   {"schema_version", kSchemaVersion}, {"procedure_hash", r.procedure_hash},
+          {"config_hash", r.config_hash}, {"resume", r.resume},     {"time", r.time},
+          {"csv_bytes", r.csv_bytes}};
 }
 json keys(const StateRecord& r) {
   return {{"event", "state"}, {"from", r.from}, {"to", r.to}, {"reason", r.reason}, {"time", r.time}};
@@ -58,6 +62,7 @@ json to_json(const JournalRecord& record) {
 JournalRecord journal_record_from_json(const json& j) {
   const std::string event = j.at("event").get<std::string>();
   if (event == "start") {
+    read_schema_version(j, "journal.jsonl");  // refuses a journal of a newer helmcal
     return StartRecord{j.at("procedure_hash").get<std::string>(), j.at("config_hash").get<std::string>(),
                        j.value("resume", false), j.value("time", ""), j.value("csv_bytes", std::uint64_t{0})};
   }

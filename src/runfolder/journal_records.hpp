@@ -1,7 +1,7 @@
 #pragma once
 // journal.jsonl's records, one struct per kind. The sequencer appends them (one JSON object a
 // line, each fsync'd) and resume reads them back; the "event" key names the kind:
-//   start      a run or a resume began; csv_bytes = measurements.csv's size then
+//   start      a run or a resume began; csv_bytes = measurements.csv's size then; schema_version
 //   state      a change of the run's state
 //   point      one sweep point is durable: its rows in measurements.csv end at csv_bytes, and
 //              csv_rows carries those rows' text, so resume can restore rows the csv lost

@@ -1,4 +1,6 @@
+#include "common/error.hpp"
 #include "runfolder/journal_records.hpp"
+#include "runfolder/schema.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,7 +27,7 @@ Record round_trip(const Record& r, const std::vector<std::string>& expected_keys
 
 TEST(JournalRecords, StartStateEndRoundTrip) {
   const auto s = round_trip(StartRecord{"abc", "def", true, "2026-01-01T00:00:00.000Z", 812},
-                            {"event", "procedure_hash", "config_hash", "resume", "time", "csv_bytes"});
+                            {"event", "schema_version", "procedure_hash", "config_hash", "resume", "time", "csv_bytes"});
   EXPECT_EQ(s.procedure_hash, "abc");
   EXPECT_EQ(s.config_hash, "def");
   EXPECT_TRUE(s.resume);
@@ -38,6 +40,14 @@ TEST(JournalRecords, StartStateEndRoundTrip) {
   EXPECT_EQ(e.outcome, "aborted");
   EXPECT_EQ(e.reason, "by the operator");
   EXPECT_EQ(e.time, "t2");
+}
+
+TEST(JournalRecords, AJournalOfANewerHelmcalIsRefused) {
+  json start = to_json(JournalRecord{StartRecord{"abc", "def", false, "t", 0}});
+  start["schema_version"] = kSchemaVersion + 1;
+  EXPECT_THROW(journal_record_from_json(start), InputError);
+  start.erase("schema_version");  // written before the key existed: version 1
+  EXPECT_TRUE(std::holds_alternative<StartRecord>(journal_record_from_json(start)));
 }
 
 TEST(JournalRecords, PointCarriesItsRowsExactly) {
