@@ -9,6 +9,7 @@
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/asio_read.hpp"
 #include "hardware/serial/buffered_line.hpp"
+#include "hardware/serial/device_path.hpp"
 #include "hardware/serial/serial_backends.hpp"
 
 namespace helmcal::hardware {
@@ -26,7 +27,8 @@ class AsioSerialLine final : public BufferedLine {
   void open() override {
     close();
     boost::system::error_code ec;
-    port_.open(settings_.path, ec);
+    // Resolved on every open, as for libserialport: a by-id link follows the adapter.
+    port_.open(resolve_device_path(settings_.path), ec);
     if (ec) {
       throw HardwareError("serial " + settings_.path + ": cannot open (" + ec.message() +
                           "): check the path, that the device is plugged in, and your access to it");

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/line_checksum.hpp"
 #include "hardware/serial/reopen_line.hpp"
@@ -101,6 +103,16 @@ void Hmc5883lBridge::configure_device() {
     while (Clock::now() < ask_until) {
       const auto got = line_->read_line(remaining_until(ask_until));
       if (!got) break;
+      if (starts_with(*got, "#ERR I2C")) {
+        throw HardwareError(fmt::format("{}: the bridge answers but its chip does not: '{}'", describe(), got->substr(5)));
+      }
+      if (starts_with(*got, "#ERR CHIP")) {
+        // The sketch found another magnetometer (a QMC5883L on many GY-271 boards): no retry helps.
+        throw HardwareError(fmt::format(
+            "{}: the bridge found no HMC5883L: '{}'. helmcal drives the HMC5883L (I2C 0x1E, ident H43) only; "
+            "use a board that carries one (docs/protocols.md, GY-271)",
+            describe(), got->substr(5)));
+      }
       if (starts_with(*got, "#ID")) {
         identification_ = got->substr(got->find_first_not_of(" ", 3) == std::string::npos ? got->size()
                                                                                           : got->find_first_not_of(" ", 3));
@@ -214,72 +226,109 @@ MagSample Hmc5883lBridge::read(std::chrono::milliseconds timeout) {
   }
 }
 
-Vec3 Hmc5883lBridge::average_counts(int samples, std::chrono::milliseconds timeout) {
+Hmc5883lBridge::BiasReading Hmc5883lBridge::average_counts(int samples, std::chrono::milliseconds timeout) {
   line_->discard_input();
-  Vec3 sum = Vec3::Zero();
+  BiasReading r;
   // The first sample may have been measured before the change: skip it.
   for (int i = -1; i < samples; ++i) {
     const MagSample s = read(timeout);
-    if (s.overflow) {
-      throw HardwareError(describe() + ": overflow (-4096) during self-test at gain " + std::to_string(active_gain_) +
-                          ": the ambient field is too strong; switch the coils off or shield the sensor");
-    }
-    if (i >= 0) sum += Vec3(s.raw[0], s.raw[1], s.raw[2]);
+    if (s.overflow) r.saturated = true;
+    if (i >= 0 && !s.overflow) r.counts += Vec3(s.raw[0], s.raw[1], s.raw[2]);
   }
-  return sum / samples;
+  r.counts /= samples;
+  return r;
 }
+
+Hmc5883lBridge::BiasReading Hmc5883lBridge::bias_reading(const char* mode, std::chrono::milliseconds timeout) {
+  command(fmt::format("BIAS {}", mode), "#OK BIAS");
+  return average_counts(config_.self_test_samples, timeout);
+}
+
+void Hmc5883lBridge::restore_after_self_test() {
+  command("BIAS NORMAL", "#OK BIAS");
+  command("GAIN " + std::to_string(config_.gain_lsb_per_gauss), "#OK GAIN");
+  active_gain_ = config_.gain_lsb_per_gauss;
+}
+
+namespace {
+
+// One axis's verdict: the magnitudes within the limits, the signs opposite, the two alike.
+std::string judge_axis(double pos, double neg, double min_counts, double max_counts, bool& ok) {
+  const double p = std::abs(pos);
+  const double n = std::abs(neg);
+  const auto within = [&](double v) { return v >= min_counts && v <= max_counts; };
+  ok = false;
+  if (p < min_counts / 4 && n < min_counts / 4) return "FAIL: no bias shows (a dead axis or strap)";
+  if (!within(p) || !within(n)) return fmt::format("FAIL: outside {:.0f}..{:.0f}", min_counts, max_counts);
+  if ((pos > 0) == (neg > 0)) return "FAIL: + and - bias read the same sign";
+  if (std::abs(p - n) > kHmcSelfTestSymmetry * (p + n) / 2) {
+    return fmt::format("FAIL: + and - differ by more than {:.0f} %", kHmcSelfTestSymmetry * 100);
+  }
+  ok = true;
+  return pos > 0 ? "ok" : "ok, reversed (+ bias reads negative in the sensor frame)";
+}
+
+}  // namespace
 
 SelfTestResult Hmc5883lBridge::self_test() {
   if (!line_ || !line_->is_open()) throw HardwareError(describe() + ": self-test before open()");
   const milliseconds sample_timeout =
       std::chrono::ceil<milliseconds>(std::chrono::duration<double>(3.0 / config_.rate_hz)) + milliseconds(500);
   SelfTestResult result;
-  Vec3 normal;
-  Vec3 positive;
-  Vec3 negative;
+  BiasReading positive;
+  BiasReading negative;
+  int gain = kHmcSelfTestGain;
   try {
-    command("GAIN " + std::to_string(kHmcSelfTestGain), "#OK GAIN");
-    active_gain_ = kHmcSelfTestGain;
-    command("BIAS NORMAL", "#OK BIAS");
-    normal = average_counts(config_.self_test_samples, sample_timeout);
-    command("BIAS POS", "#OK BIAS");
-    positive = average_counts(config_.self_test_samples, sample_timeout);
-    command("BIAS NEG", "#OK BIAS");
-    negative = average_counts(config_.self_test_samples, sample_timeout);
+    // Datasheet p.20: a saturated bias reading means the next gain (GN + 1), until 230 LSb/Ga.
+    for (std::size_t gi = static_cast<std::size_t>(hmc_gain_index(kHmcSelfTestGain)); gi < kHmcGains.size(); ++gi) {
+      gain = kHmcGains[gi];
+      command("GAIN " + std::to_string(gain), "#OK GAIN");
+      active_gain_ = gain;
+      positive = bias_reading("POS", sample_timeout);
+      negative = bias_reading("NEG", sample_timeout);
+      if (!positive.saturated && !negative.saturated) break;
+    }
   } catch (...) {
     try {
-      command("BIAS NORMAL", "#OK BIAS");
-      command("GAIN " + std::to_string(config_.gain_lsb_per_gauss), "#OK GAIN");
-      active_gain_ = config_.gain_lsb_per_gauss;
+      restore_after_self_test();
     } catch (const HardwareError&) {
       // The first error is the one to report.
     }
     throw;
   }
-  command("BIAS NORMAL", "#OK BIAS");
-  command("GAIN " + std::to_string(config_.gain_lsb_per_gauss), "#OK GAIN");
-  active_gain_ = config_.gain_lsb_per_gauss;
+  restore_after_self_test();
   line_->discard_input();
 
-  result.positive_bias_counts = positive - normal;
-  result.negative_bias_counts = negative - normal;
-  // The bias acts on the chip's axes; undo the configured signs to judge it there.
-  std::array<int, 3> axis_sign{1, 1, 1};
-  for (std::size_t k = 0; k < 3; ++k) axis_sign[static_cast<std::size_t>(config_.axes.order[k])] = config_.axes.sign[k];
-  std::ostringstream detail;
-  detail << "bias at gain " << kHmcSelfTestGain << " must read " << kHmcSelfTestMinCounts << ".."
-         << kHmcSelfTestMaxCounts << " counts per axis;";
+  result.positive_bias_counts = positive.counts;
+  result.negative_bias_counts = negative.counts;
+  if (positive.saturated || negative.saturated) {
+    result.passed = false;
+    result.detail = fmt::format(
+        "bias readings saturate (-4096) at every gain down to {} LSb/Ga: the ambient field is too strong; "
+        "switch the coils off or shield the sensor and run the self-test again",
+        gain);
+    return result;
+  }
+  // The limits are for gain 390 and scale with the gain (datasheet p.20).
+  const double scale = static_cast<double>(gain) / kHmcSelfTestGain;
+  const double min_counts = kHmcSelfTestMinCounts * scale;
+  const double max_counts = kHmcSelfTestMaxCounts * scale;
+  std::string detail = fmt::format(
+      "bias at gain {} must read {:.0f}..{:.0f} counts per axis, + and - of opposite sign within {:.0f} % of each "
+      "other;",
+      gain, min_counts, max_counts, kHmcSelfTestSymmetry * 100);
   result.passed = true;
   for (int a = 0; a < 3; ++a) {
-    const double pos = result.positive_bias_counts[a] * axis_sign[static_cast<std::size_t>(a)];
-    const double neg = -result.negative_bias_counts[a] * axis_sign[static_cast<std::size_t>(a)];
-    const bool ok = pos >= kHmcSelfTestMinCounts && pos <= kHmcSelfTestMaxCounts &&
-                    neg >= kHmcSelfTestMinCounts && neg <= kHmcSelfTestMaxCounts;
-    detail << " " << kAxisNames[static_cast<std::size_t>(a)] << " +" << std::lround(pos) << "/-" << std::lround(neg)
-           << (ok ? " ok" : " FAIL");
+    const double pos = result.positive_bias_counts[a];
+    const double neg = result.negative_bias_counts[a];
+    bool ok = false;
+    const std::string verdict = judge_axis(pos, neg, min_counts, max_counts, ok);
+    detail += fmt::format(" {} {:+d}/{:+d} {};", kAxisNames[static_cast<std::size_t>(a)], std::lround(pos),
+                          std::lround(neg), verdict);
     result.passed = result.passed && ok;
   }
-  result.detail = detail.str();
+  detail.pop_back();
+  result.detail = detail;
   return result;
 }
 

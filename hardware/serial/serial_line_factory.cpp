@@ -2,6 +2,7 @@
 #include <system_error>
 
 #include "common/error.hpp"
+#include "hardware/serial/device_path.hpp"
 #include "hardware/serial/serial_backends.hpp"
 
 namespace helmcal::hardware {
@@ -16,8 +17,7 @@ std::string choose_backend(const SerialSettings& settings) {
   if (settings.path.rfind("tcp://", 0) == 0) return "tcp";
   // Follow symlinks (udev's /dev/serial/by-id/..., the simulator's stable links) to the device.
   std::error_code ec;
-  const std::filesystem::path real = std::filesystem::canonical(settings.path, ec);
-  const std::string resolved = ec ? settings.path : real.string();
+  const std::string resolved = resolve_device_path(settings.path);
   if (resolved.rfind("/dev/pts/", 0) == 0 || resolved == "/dev/ptmx") return "asio";
   // libserialport finds ports through /sys/class/tty; what it does not list, Asio can still open.
   const std::string name = std::filesystem::path(resolved).filename().string();

@@ -6,6 +6,7 @@
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/buffered_line.hpp"
+#include "hardware/serial/device_path.hpp"
 #include "hardware/serial/serial_backends.hpp"
 
 namespace helmcal::hardware {
@@ -22,9 +23,12 @@ class SerialportLine final : public BufferedLine {
 
   void open() override {
     close();
-    if (sp_get_port_by_name(settings_.path.c_str(), &port_) != SP_OK) {
+    // Resolved on every open: a by-id link may point at another node after a replug.
+    const std::string device = resolve_device_path(settings_.path);
+    if (sp_get_port_by_name(device.c_str(), &port_) != SP_OK) {
       port_ = nullptr;
-      throw HardwareError("serial " + settings_.path + ": no such port (" + last_error() +
+      throw HardwareError("serial " + settings_.path + (device != settings_.path ? " (-> " + device + ")" : "") +
+                          ": no such port (" + last_error() +
                           "): check the path with `helmcal ports` and that the adapter is plugged in");
     }
     if (sp_open(port_, SP_MODE_READ_WRITE) != SP_OK) {

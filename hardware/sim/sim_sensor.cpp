@@ -9,6 +9,7 @@
 #include "hardware/serial/hmc5883l_bridge.hpp"
 #include "hardware/serial/line_checksum.hpp"
 #include "hardware/serial/magnetometer_config.hpp"
+#include "hardware/sim/hmc5883l_chip.hpp"
 #include "hardware/sim/pty_device.hpp"
 #include "hardware/sim/sim_serial_yaml.hpp"
 
@@ -16,7 +17,6 @@ namespace helmcal::sim {
 namespace {
 
 using namespace std::chrono;
-using hardware::kHmcGains;
 using hardware::kHmcOverflow;
 using hardware::kUtPerGauss;
 
@@ -86,13 +86,24 @@ SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::strin
 }
 
 struct SimSensorDevice::Impl {
-  enum class Bias { normal, positive, negative };
-
   Impl(World& w, SimSensorConfig c)
-      : world(w), config(std::move(c)), pty("sensor", config.seed, config.link_path), rng(config.seed + 1) {
-    gain = config.gain_lsb_per_gauss;
+      : world(w),
+        config(std::move(c)),
+        pty("sensor", config.seed, config.link_path),
+        rng(config.seed + 1),
+        chip(chip_config(config), [this](double) { return element_field_gauss(); }) {
     rate_hz = config.rate_hz;
     pty.set_faults(config.faults);
+    // The sketch's start-up: continuous mode at the configured gain (hmc5883l_bridge.ino setup()).
+    write_register(kRegConfigB, static_cast<std::uint8_t>(hardware::hmc_gain_index(config.gain_lsb_per_gauss) << 5));
+    write_register(kRegMode, 0x00);
+  }
+
+  static Hmc5883lChipConfig chip_config(const SimSensorConfig& c) {
+    Hmc5883lChipConfig chip;
+    for (std::size_t a = 0; a < 3; ++a) chip.bias_gauss[a] = c.self_test_bias_gauss[static_cast<Eigen::Index>(a)];
+    chip.dead_axis = c.dead_axis;
+    return chip;
   }
 
   World& world;
@@ -100,13 +111,39 @@ struct SimSensorDevice::Impl {
   PtyDevice pty;
   // State of the simulated bridge: touched only on the device thread.
   std::mt19937_64 rng;
-  int gain;
+  Hmc5883lChip chip;
   double rate_hz;
-  int averaging = 1;
-  Bias bias = Bias::normal;
   bool streaming = true;
+  // As the sketch: the measurement under way at a change was (partly) taken with the old
+  // settings, and the chip keeps the old gain for one more (datasheet p.13): drop two.
+  int discard_samples = 1;
 
   void reply(const std::string& text) { pty.send_line(text); }
+
+  // The field at the chip's element, in gauss, chip axes X, Y, Z: the distorted truth plus noise.
+  std::array<double, 3> element_field_gauss() {
+    const Vec3 f = world.field_in_sensor_frame_ut();
+    const double F = config.truth_field_ut;
+    const Vec3 raw_ut = calibration::distort(config.truth, f / F) * F;
+    std::normal_distribution<double> noise(0.0, config.noise_ut);
+    std::array<double, 3> out{};
+    for (int a = 0; a < 3; ++a) {
+      out[static_cast<std::size_t>(a)] = (raw_ut[a] + (config.noise_ut > 0 ? noise(rng) : 0.0)) / kUtPerGauss;
+    }
+    return out;
+  }
+
+  void write_register(std::uint8_t reg, std::uint8_t value) {
+    chip.i2c_start();
+    chip.i2c_write(reg);
+    chip.i2c_write(value);
+    chip.i2c_stop();
+    discard_samples = 2;
+  }
+  std::uint8_t config_a() const { return chip.peek(kRegConfigA); }
+  void set_config_a(std::uint8_t mask, std::uint8_t bits) {
+    write_register(kRegConfigA, static_cast<std::uint8_t>((config_a() & ~mask) | bits));
+  }
 
   void on_line(const std::string& line) {
     const auto t = tokens(line);
@@ -114,18 +151,21 @@ struct SimSensorDevice::Impl {
     const std::string& cmd = t[0];
     const std::string arg = t.size() > 1 ? t[1] : std::string();
     if (cmd == "ID?") {
-      reply("#ID HMC5883L-BRIDGE 1.0 SIM CHIP=H43");
+      const char id[4] = {static_cast<char>(chip.peek(kRegIdentA)), static_cast<char>(chip.peek(kRegIdentA + 1)),
+                          static_cast<char>(chip.peek(kRegIdentA + 2)), '\0'};
+      reply(std::string("#ID HMC5883L-BRIDGE 1.0 SIM CHIP=") + id);
     } else if (cmd == "GAIN" && t.size() == 2) {
       int g = 0;
       try {
         g = std::stoi(arg);
       } catch (const std::exception&) {
       }
-      if (hardware::hmc_gain_index(g) < 0) {
+      const int gi = hardware::hmc_gain_index(g);
+      if (gi < 0) {
         reply("#ERR GAIN " + arg + ": use 1370 1090 820 660 440 390 330 230");
         return;
       }
-      gain = g;
+      write_register(kRegConfigB, static_cast<std::uint8_t>(gi << 5));
       reply("#OK GAIN " + arg);
     } else if (cmd == "RATE" && t.size() == 2) {
       double r = 0;
@@ -137,18 +177,23 @@ struct SimSensorDevice::Impl {
         reply("#ERR RATE " + arg + ": use 0.75 1.5 3 7.5 15 30 75");
         return;
       }
+      // The simulator samples at any rate up to 1 kHz (faster tests); a chip rate goes to CRA too.
+      for (std::size_t i = 0; i < hardware::kHmcRatesHz.size(); ++i) {
+        if (hardware::kHmcRatesHz[i] == r) set_config_a(0x1C, static_cast<std::uint8_t>(i << 2));
+      }
       rate_hz = r;
       pty.set_tick_period(period_of(r));
       reply("#OK RATE " + arg);
     } else if (cmd == "AVG" && t.size() == 2) {
-      if (arg != "1" && arg != "2" && arg != "4" && arg != "8") {
+      const int bits = arg == "1" ? 0 : arg == "2" ? 1 : arg == "4" ? 2 : arg == "8" ? 3 : -1;
+      if (bits < 0) {
         reply("#ERR AVG " + arg + ": use 1 2 4 8");
         return;
       }
-      averaging = std::stoi(arg);
+      set_config_a(0x60, static_cast<std::uint8_t>(bits << 5));
       reply("#OK AVG " + arg);
     } else if (cmd == "BIAS" && t.size() == 2 && (arg == "NORMAL" || arg == "POS" || arg == "NEG")) {
-      bias = arg == "POS" ? Bias::positive : arg == "NEG" ? Bias::negative : Bias::normal;
+      set_config_a(0x03, arg == "POS" ? 1 : arg == "NEG" ? 2 : 0);
       reply("#OK BIAS " + arg);
     } else if (cmd == "STREAM" && t.size() == 2 && (arg == "ON" || arg == "OFF")) {
       streaming = arg == "ON";
@@ -158,34 +203,35 @@ struct SimSensorDevice::Impl {
     }
   }
 
+  // One measurement and the six data bytes read back over the register interface, as the
+  // sketch reads them: X, Z, Y, MSB first. Returned in chip axis order X, Y, Z.
   std::array<std::int32_t, 3> chip_counts() {
-    const Vec3 f = world.field_in_sensor_frame_ut();
-    const double F = config.truth_field_ut;
-    Vec3 raw_ut = calibration::distort(config.truth, f / F) * F;
-    if (bias != Bias::normal) {
-      // The on-chip strap adds its field to the sensor element, after the distortion.
-      raw_ut += config.self_test_bias_gauss * kUtPerGauss * (bias == Bias::positive ? 1.0 : -1.0);
+    chip.measure_now(0.0);
+    chip.i2c_start();
+    chip.i2c_write(kRegDataXMsb);
+    chip.i2c_start();
+    std::array<std::int32_t, 3> xzy{};
+    for (auto& v : xzy) {
+      const std::uint8_t msb = chip.i2c_read();
+      const std::uint8_t lsb = chip.i2c_read();
+      v = static_cast<std::int16_t>(static_cast<std::uint16_t>((msb << 8) | lsb));
     }
-    std::normal_distribution<double> noise(0.0, config.noise_ut / std::sqrt(static_cast<double>(averaging)));
-    const int gi = hardware::hmc_gain_index(gain);
-    const double range_gauss = hardware::kHmcRangeGauss[static_cast<std::size_t>(gi)];
-    const bool forced_overflow = pty.faults().overflow;
-    std::array<std::int32_t, 3> counts{};
-    for (int a = 0; a < 3; ++a) {
-      const double gauss = (raw_ut[a] + (config.noise_ut > 0 ? noise(rng) : 0.0)) / kUtPerGauss;
-      const long c = std::lround(gauss * gain);
-      const bool over = forced_overflow || std::abs(gauss) > range_gauss || c > 2047 || c < -2048;
-      counts[static_cast<std::size_t>(a)] = over ? kHmcOverflow : static_cast<std::int32_t>(c);
-    }
+    chip.i2c_stop();
+    std::array<std::int32_t, 3> counts{xzy[0], xzy[2], xzy[1]};
+    if (pty.faults().overflow) counts.fill(kHmcOverflow);
     return counts;
   }
 
   void on_tick() {
     if (!streaming) return;
-    const auto chip = chip_counts();
+    const auto chip_xyz = chip_counts();
+    if (discard_samples > 0) {
+      --discard_samples;
+      return;
+    }
     std::string line = "S";
     for (std::size_t k = 0; k < 3; ++k) {
-      const std::int32_t c = chip[static_cast<std::size_t>(config.emit_order[k])];
+      const std::int32_t c = chip_xyz[static_cast<std::size_t>(config.emit_order[k])];
       line += "," + std::to_string(c == kHmcOverflow ? c : config.emit_sign[k] * c);
     }
     reply(config.checksum ? hardware::with_checksum(line) : line);

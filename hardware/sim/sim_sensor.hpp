@@ -1,8 +1,10 @@
 #pragma once
 // The skCUBE's HMC5883L and its serial bridge, simulated on a pseudo-terminal. It speaks the
 // bridge protocol of docs/protocols.md, so the real driver (Hmc5883lBridge) runs against it.
-// Physics: raw = distort(truth, f / truth_field_ut) * truth_field_ut + bias + noise, quantised by
-// the gain, -4096 beyond the range, at the output rate.
+// Physics: the element sees distort(truth, f / truth_field_ut) * truth_field_ut + noise; what the
+// chip makes of it (gain, averaging, bias-mode differences, -4096 beyond the ADC's -2048..2047,
+// X-Z-Y register order) is the register model Hmc5883lChip, the one the emulated firmware reads
+// over I2C (hardware/sim_avr). This file is only the bridge: the sketch's line protocol.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -28,6 +30,7 @@ struct SimSensorConfig {
   std::array<int, 3> emit_order{0, 2, 1};
   std::array<int, 3> emit_sign{1, 1, 1};
   Vec3 self_test_bias_gauss{1.16, 1.16, 1.08};  // set to 0 to simulate a chip failing self-test
+  std::array<bool, 3> dead_axis{false, false, false};  // chip axes X, Y, Z whose element reads 0
   bool checksum = true;                   // sample lines end in *HH
   std::string link_path;                  // optional stable symlink to the slave
   SerialFaults faults;                    // faults from the start

@@ -62,13 +62,22 @@ TEST_F(BridgeTest, AxisOrderAndSignsAreConfigurable) {
   EXPECT_EQ(w.raw[2], -expected.x());
 }
 
-TEST_F(BridgeTest, BeyondRangeIsFlaggedOverflow) {
+TEST_F(BridgeTest, BeyondTheAdcIsFlaggedOverflowNotBeyondTheRecommendedRange) {
   start(quiet_config());
   SensorConfig c = driver_config();
-  c.gain_lsb_per_gauss = 1370;  // range 0.88 Ga = 88 uT
+  c.gain_lsb_per_gauss = 1370;  // recommended range 0.88 Ga; the ADC's 2047 counts are 1.49 Ga
   Hmc5883lBridge bridge(c);
   bridge.open();
-  world.set_drive_current(Vec3(2.5, 0, 0));  // x: 20 + 100 uT
+  // x: 20 + 100 uT, past the recommended range but inside the ADC: a valid reading.
+  world.set_drive_current(Vec3(2.5, 0, 0));
+  clock.advance(50ms);
+  bridge.flush();
+  bridge.read(500ms);
+  const MagSample within = bridge.read(500ms);
+  EXPECT_FALSE(within.overflow);
+  EXPECT_GT(within.raw[0], 1370);
+  EXPECT_LE(within.raw[0], 2047);
+  world.set_drive_current(Vec3(4.0, 0, 0));  // x: 20 + 160 uT, 2466 counts: beyond the ADC
   clock.advance(50ms);                       // ten L/R time constants
   bridge.flush();
   bridge.read(500ms);

@@ -19,7 +19,8 @@ using namespace std::chrono_literals;
 struct SimSensorFixture : ::testing::Test {
   // The world's time is the test's: clock.advance() settles the coils (L/R) without a sleep.
   ManualClock clock;
-  sim::World world{sim::WorldConfig{}, clock};
+  sim::World world;
+  explicit SimSensorFixture(sim::WorldConfig world_config = {}) : world(world_config, clock) {}
   std::unique_ptr<sim::SimSensorDevice> device;
 
   // Fast and noiseless unless a test says otherwise, so expected counts are exact.
