@@ -22,6 +22,9 @@ packages=(
   clang libclang-rt-14-dev   # fuzzers and sanitizer builds
   help2man        # the man page, made from `helmcal --help` at build time
   dpkg-dev        # dpkg-shlibdeps: the Debian package's dependencies (cpack -G DEB)
+  gcc-avr avr-libc arduino-core-avr   # the bridge firmware (scripts/firmware.sh)
+  simavr libsimavr-dev libelf-dev     # runs that firmware as an ATmega328P in the tests
+  avrdude         # flashes the firmware onto a real Arduino (docs/protocols.md)
 )
 
 missing=()

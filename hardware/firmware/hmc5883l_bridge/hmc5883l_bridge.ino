@@ -5,9 +5,18 @@
 // Wiring: chip SDA -> A4, SCL -> A5, VCC -> 3.3 V (a GY-271 board has its own regulator and
 // level shifting), GND -> GND. The host opens the USB serial port at 115200 8N1; the board resets
 // then, so the host asks ID? until it answers.
+//
+// Build: scripts/firmware.sh (the Makefile beside this file; Debian's gcc-avr, avr-libc and
+// arduino-core-avr). Register facts: HMC5883L datasheet (Honeywell, Rev E), pages cited inline.
+//
+// Clones: a GY-271 board may carry a QMC5883L at 0x0D instead (other registers entirely): the
+// sketch names it and refuses ("#ERR CHIP QMC5883L at 0x0D: ..."). A clone at 0x1E whose status
+// register never sets RDY gets timed reads at the output rate ("#WARN RDY ...").
 #include <Wire.h>
 
-static const uint8_t kAddress = 0x1E;
+static const uint8_t kAddress = 0x1E;      // 7-bit (datasheet p.10: 0x3C write, 0x3D read)
+static const uint8_t kQmcAddress = 0x0D;   // QMC5883L (QST datasheet 1.0, "I2C address")
+static const uint8_t kQmcRegChipId = 0x0D; // QMC5883L chip id register, reads 0xFF
 static const uint8_t kRegConfigA = 0x00;  // averaging (bits 6-5), rate (4-2), bias mode (1-0)
 static const uint8_t kRegConfigB = 0x01;  // gain (bits 7-5)
 static const uint8_t kRegMode = 0x02;     // 0 = continuous measurement
@@ -17,6 +26,11 @@ static const uint8_t kRegIdent = 0x0A;    // 'H', '4', '3'
 
 static const int kGains[8] = {1370, 1090, 820, 660, 440, 390, 330, 230};
 static const char* const kRates[7] = {"0.75", "1.5", "3", "7.5", "15", "30", "75"};
+// One output period per rate, ms (p.12, Table 5): the datasheet's read loop waits this long
+// between reads ("Wait about 67 ms (if 15 Hz rate) or monitor status register", p.18).
+static const uint16_t kPeriodMs[7] = {1333, 667, 333, 133, 67, 33, 13};
+// RDY not seen for this many periods: the chip is a clone that never sets it; read by time.
+static const uint8_t kReadyMissPeriods = 3;
 
 // The chip's settings as register fields.
 static uint8_t averaging_bits = 0;  // 1 sample
@@ -24,6 +38,11 @@ static uint8_t rate_bits = 4;       // 15 Hz, the chip's default
 static uint8_t bias_bits = 0;       // normal measurement
 static uint8_t gain_bits = 1;       // 1090 LSB/Ga
 static bool streaming = true;
+static bool timed_reads = false;       // RDY never came: read once per period regardless
+static unsigned long last_read_ms = 0;
+// Which chip answered at start-up: an HMC5883L (or a clone of it) at 0x1E, a QMC5883L at 0x0D.
+enum Chip { kChipNone, kChipHmc, kChipQmc };
+static Chip chip = kChipNone;
 // The measurement in progress at a change was (partly) taken with the old settings: drop two.
 static uint8_t discard_samples = 1;
 
@@ -37,20 +56,46 @@ static bool write_register(uint8_t reg, uint8_t value) {
   return Wire.endTransmission() == 0;
 }
 
-static bool read_registers(uint8_t reg, uint8_t* out, uint8_t count) {
-  Wire.beginTransmission(kAddress);
+static bool read_registers_at(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count) {
+  Wire.beginTransmission(address);
   Wire.write(reg);
   if (Wire.endTransmission() != 0) return false;
-  if (Wire.requestFrom(kAddress, count) != count) return false;
+  if (Wire.requestFrom(address, count) != count) return false;
   for (uint8_t i = 0; i < count; ++i) out[i] = Wire.read();
   return true;
 }
+
+static bool read_registers(uint8_t reg, uint8_t* out, uint8_t count) {
+  return read_registers_at(kAddress, reg, out, count);
+}
+
+static bool answers(uint8_t address) {
+  Wire.beginTransmission(address);
+  return Wire.endTransmission() == 0;
+}
+
+// Which chip is on the bus: an HMC5883L answers at 0x1E; a QMC5883L answers at 0x0D, and its
+// register 0x0D reads 0xFF (QMC5883L datasheet, register map).
+static Chip find_chip() {
+  if (answers(kAddress)) return kChipHmc;
+  uint8_t id = 0;
+  if (answers(kQmcAddress) && read_registers_at(kQmcAddress, kQmcRegChipId, &id, 1)) return kChipQmc;
+  return kChipNone;
+}
+
+static const char kQmcError[] =
+    "#ERR CHIP QMC5883L at 0x0D: not an HMC5883L (other registers, no self-test); "
+    "fit a board with an HMC5883L at 0x1E";
+static const char kNoChipError[] = "#ERR I2C no answer from the HMC5883L: check SDA, SCL and power";
 
 static bool apply_settings() {
   const uint8_t config_a = (averaging_bits << 5) | (rate_bits << 2) | bias_bits;
   const bool ok = write_register(kRegConfigA, config_a) && write_register(kRegConfigB, gain_bits << 5) &&
                   write_register(kRegMode, 0x00);
+  // The first measurement after a gain change still has the old gain (p.13), and the one under
+  // way was (partly) taken with the old settings: drop two.
   discard_samples = 2;
+  last_read_ms = millis();
   return ok;
 }
 
@@ -64,7 +109,7 @@ static void reply2(const char* a, const char* b) {
 
 static void reply_applied(const char* what, const char* value) {
   if (!apply_settings()) {
-    reply("#ERR I2C no answer from the HMC5883L: check SDA, SCL and power");
+    reply(kNoChipError);
     return;
   }
   Serial.print("#OK ");
@@ -91,10 +136,16 @@ static void handle_command(char* line) {
     argument = line + strlen(line);
   }
 
+  // A QMC5883L cannot be driven as an HMC5883L: every command says so (but STREAM OFF, which the
+  // host sends when it closes).
+  if (chip == kChipQmc && strcmp(line, "STREAM") != 0) {
+    reply(kQmcError);
+    return;
+  }
   if (strcmp(line, "ID?") == 0) {
     uint8_t id[3];
     if (!read_registers(kRegIdent, id, 3)) {
-      reply("#ERR I2C no answer from the HMC5883L: check SDA, SCL and power");
+      reply(kNoChipError);
       return;
     }
     char text[48];
@@ -168,11 +219,25 @@ static void read_commands() {
   }
 }
 
+// One sample per output period. RDY (status bit 0, p.16) holds a read back until the data is in;
+// when it has not come for kReadyMissPeriods periods the chip is taken for a clone that never
+// sets it, and reads go by time alone from then on.
 static void send_sample() {
-  uint8_t status = 0;
-  if (!read_registers(kRegStatus, &status, 1) || (status & 0x01) == 0) return;
+  const unsigned long now = millis();
+  const uint16_t period = kPeriodMs[rate_bits];
+  if (now - last_read_ms < period) return;
+  if (!timed_reads) {
+    uint8_t status = 0;
+    if (!read_registers(kRegStatus, &status, 1)) return;
+    if ((status & 0x01) == 0) {
+      if (now - last_read_ms < (unsigned long)period * kReadyMissPeriods) return;
+      timed_reads = true;
+      reply("#WARN RDY never set: a clone chip? reading once per output period instead");
+    }
+  }
+  last_read_ms = now;
   uint8_t data[6];
-  if (!read_registers(kRegDataX, data, 6)) {
+  if (!read_registers(kRegDataX, data, 6)) {  // all six, so the chip unlocks (LOCK, p.16)
     reply("#ERR I2C data read failed: check SDA, SCL and power");
     return;
   }
@@ -196,10 +261,15 @@ void setup() {
   Wire.begin();
   Wire.setClock(400000);
   reply("#HELLO HMC5883L-BRIDGE 1.0");
-  if (!apply_settings()) reply("#ERR I2C no answer from the HMC5883L: check SDA, SCL and power");
+  chip = find_chip();
+  if (chip == kChipQmc) {
+    reply(kQmcError);
+  } else if (!apply_settings()) {
+    reply(kNoChipError);
+  }
 }
 
 void loop() {
   read_commands();
-  if (streaming) send_sample();
+  if (streaming && chip == kChipHmc) send_sample();
 }
