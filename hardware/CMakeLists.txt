@@ -5,7 +5,7 @@ file(GLOB _hw CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/modbus/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/serial/*.cpp)
 add_library(helmcal_hardware STATIC ${_hw})
-helmcal_expose(helmcal_hardware hardware ${CMAKE_CURRENT_SOURCE_DIR} EXCLUDE sim firmware CMakeLists.txt)
+helmcal_expose(helmcal_hardware hardware ${CMAKE_CURRENT_SOURCE_DIR} EXCLUDE sim sim_avr firmware CMakeLists.txt)
 target_link_libraries(helmcal_hardware PUBLIC
   helmcal_common Eigen3::Eigen Boost::headers spdlog::spdlog yaml-cpp Threads::Threads
   PkgConfig::MODBUS PkgConfig::SERIALPORT)
@@ -16,3 +16,33 @@ file(GLOB _sim CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
 add_library(helmcal_sim STATIC ${_sim})
 helmcal_expose(helmcal_sim hardware/sim ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(helmcal_sim PUBLIC helmcal_hardware helmcal_calibration nlohmann_json::nlohmann_json util)
+
+# The bridge firmware (hardware/firmware/hmc5883l_bridge), built for the ATmega328P with Debian's
+# gcc-avr, avr-libc and arduino-core-avr: part of every build where they are installed
+# (scripts/install-deps.sh), as scripts/firmware.sh builds it.
+find_program(HELMCAL_AVR_GXX avr-g++)
+set(_arduino_core /usr/share/arduino/hardware/arduino/avr/cores/arduino)
+if(HELMCAL_AVR_GXX AND EXISTS ${_arduino_core})
+  set(_fw ${CMAKE_CURRENT_SOURCE_DIR}/firmware/hmc5883l_bridge)
+  set(HELMCAL_FIRMWARE_ELF ${CMAKE_BINARY_DIR}/firmware/hmc5883l_bridge.elf)
+  add_custom_command(
+    OUTPUT ${HELMCAL_FIRMWARE_ELF} ${CMAKE_BINARY_DIR}/firmware/hmc5883l_bridge.hex
+    COMMAND make -s -C ${_fw} OUT=${CMAKE_BINARY_DIR}/firmware
+    DEPENDS ${_fw}/hmc5883l_bridge.ino ${_fw}/Makefile
+    COMMENT "Building the HMC5883L bridge firmware (ATmega328P)")
+  add_custom_target(firmware ALL DEPENDS ${HELMCAL_FIRMWARE_ELF})
+endif()
+
+# That firmware run in simavr, with the chip model on its I2C bus (helmcal_sim_avr,
+# "hardware/sim_avr/..."), and helmcal-avr-bridge, which serves it on a pty for bring-up by hand.
+pkg_check_modules(SIMAVR IMPORTED_TARGET simavr)
+if(SIMAVR_FOUND AND TARGET firmware)
+  file(GLOB _sim_avr CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr/*.cpp)
+  add_library(helmcal_sim_avr STATIC ${_sim_avr})
+  helmcal_expose(helmcal_sim_avr hardware/sim_avr ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr)
+  target_link_libraries(helmcal_sim_avr PUBLIC helmcal_sim PkgConfig::SIMAVR elf util fmt::fmt)
+  target_compile_definitions(helmcal_sim_avr PRIVATE HELMCAL_FIRMWARE_ELF="${HELMCAL_FIRMWARE_ELF}")
+  add_dependencies(helmcal_sim_avr firmware)
+  add_executable(helmcal-avr-bridge ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr/tool/avr_bridge_main.cpp)
+  target_link_libraries(helmcal-avr-bridge PRIVATE helmcal_sim_avr)
+endif()

@@ -37,6 +37,10 @@ helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_s
 helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim
   helmcal_fuzz_root)
 helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_sim helmcal_report)
+# The bridge firmware in simavr (hardware/sim_avr): where the AVR packages are installed.
+if(TARGET helmcal_sim_avr)
+  helmcal_tests(test_firmware ${CMAKE_CURRENT_SOURCE_DIR}/firmware helmcal_sim_avr)
+endif()
 helmcal_tests_run_the_app(test_reliability)
 helmcal_tests_run_the_app(test_cli)
 

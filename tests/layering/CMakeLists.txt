@@ -7,6 +7,7 @@ set(HELMCAL_LAYERING_PROBES
   "calibration_sees_no_hardware|helmcal_calibration|hardware/lab.hpp"
   "runfolder_sees_no_report|helmcal_runfolder|report/run_report.hpp"
   "drivers_see_no_simulator|helmcal_hardware|hardware/sim/world.hpp"
+  "drivers_see_no_avr_emulation|helmcal_hardware|hardware/sim_avr/emulated_bridge.hpp"
   "report_sees_no_sequencer|helmcal_report|sequencer/engine.hpp"
   "report_sees_no_hardware|helmcal_report|hardware/lab.hpp"
   "sequencer_sees_no_simulator|helmcal_sequencer|hardware/sim/simulated_lab.hpp"
