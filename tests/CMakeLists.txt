@@ -39,9 +39,12 @@ helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_s
 helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_sim helmcal_report)
 # The bridge firmware in simavr (hardware/sim_avr): where the AVR packages are installed.
 if(TARGET helmcal_sim_avr)
-  helmcal_tests(test_firmware ${CMAKE_CURRENT_SOURCE_DIR}/firmware helmcal_sim_avr)
+  helmcal_tests(test_firmware ${CMAKE_CURRENT_SOURCE_DIR}/firmware helmcal_sim_avr nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_firmware PRIVATE HELMCAL_AVR_BRIDGE="$<TARGET_FILE:helmcal-avr-bridge>")
+  add_dependencies(test_firmware helmcal-avr-bridge)
 endif()
 helmcal_tests_run_the_app(test_reliability)
+helmcal_tests_run_the_app(test_firmware)
 helmcal_tests_run_the_app(test_cli)
 
 # The report test decodes the browser's screenshot of report.html (libpng, from install-deps).

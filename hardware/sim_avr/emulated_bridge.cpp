@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <mutex>
@@ -58,6 +59,7 @@ struct EmulatedBridge::Impl {
     avr_init(avr);
     avr->frequency = kAvrHz;
     avr_load_firmware(avr, &firmware);
+    release(firmware);
     avr->log = 0;  // simavr's own chatter (e.g. a NACKed address) is not the test's output
     open_pty();
     connect_uart();
@@ -71,6 +73,16 @@ struct EmulatedBridge::Impl {
     if (!config.link_path.empty()) std::filesystem::remove(config.link_path);
     ::close(master);
     ::close(slave);
+  }
+
+  // avr_load_firmware copied the image into the AVR: what elf_read_firmware allocated goes.
+  static void release(elf_firmware_t& f) {
+    std::free(f.flash);
+    std::free(f.eeprom);
+    std::free(f.fuse);
+    std::free(f.lockbits);
+    for (std::uint32_t i = 0; i < f.symbolcount; ++i) std::free(f.symbol[i]);
+    std::free(f.symbol);
   }
 
   void open_pty() {
