@@ -26,9 +26,10 @@ static const uint8_t kRegIdent = 0x0A;    // 'H', '4', '3'
 
 static const int kGains[8] = {1370, 1090, 820, 660, 440, 390, 330, 230};
 static const char* const kRates[7] = {"0.75", "1.5", "3", "7.5", "15", "30", "75"};
-// One output period per rate, ms (p.12, Table 5): the datasheet's read loop waits this long
-// between reads ("Wait about 67 ms (if 15 Hz rate) or monitor status register", p.18).
-static const uint16_t kPeriodMs[7] = {1333, 667, 333, 133, 67, 33, 13};
+// One output period per rate, us (p.12, Table 5): the datasheet's read loop waits this long
+// between reads ("Wait about 67 ms (if 15 Hz rate) or monitor status register", p.18). In us, not
+// ms: 13 ms instead of 13.33 would read one measurement in forty twice at 75 Hz.
+static const uint32_t kPeriodUs[7] = {1333333UL, 666667UL, 333333UL, 133333UL, 66667UL, 33333UL, 13333UL};
 // RDY not seen for this many periods: the chip is a clone that never sets it; read by time.
 static const uint8_t kReadyMissPeriods = 3;
 
@@ -39,7 +40,7 @@ static uint8_t bias_bits = 0;       // normal measurement
 static uint8_t gain_bits = 1;       // 1090 LSB/Ga
 static bool streaming = true;
 static bool timed_reads = false;       // RDY never came: read once per period regardless
-static unsigned long last_read_ms = 0;
+static unsigned long last_read_us = 0;
 // Which chip answered at start-up: an HMC5883L (or a clone of it) at 0x1E, a QMC5883L at 0x0D.
 enum Chip { kChipNone, kChipHmc, kChipQmc };
 static Chip chip = kChipNone;
@@ -95,7 +96,7 @@ static bool apply_settings() {
   // The first measurement after a gain change still has the old gain (p.13), and the one under
   // way was (partly) taken with the old settings: drop two.
   discard_samples = 2;
-  last_read_ms = millis();
+  last_read_us = micros();
   return ok;
 }
 
@@ -223,19 +224,20 @@ static void read_commands() {
 // when it has not come for kReadyMissPeriods periods the chip is taken for a clone that never
 // sets it, and reads go by time alone from then on.
 static void send_sample() {
-  const unsigned long now = millis();
-  const uint16_t period = kPeriodMs[rate_bits];
-  if (now - last_read_ms < period) return;
+  const unsigned long now = micros();
+  const uint32_t period = kPeriodUs[rate_bits];
+  if (now - last_read_us < period) return;
   if (!timed_reads) {
     uint8_t status = 0;
     if (!read_registers(kRegStatus, &status, 1)) return;
     if ((status & 0x01) == 0) {
-      if (now - last_read_ms < (unsigned long)period * kReadyMissPeriods) return;
+      if (now - last_read_us < period * kReadyMissPeriods) return;
       timed_reads = true;
       reply("#WARN RDY never set: a clone chip? reading once per output period instead");
     }
   }
-  last_read_ms = now;
+  // The next period counts from when this one was due, so the reads keep the chip's pace.
+  last_read_us = (now - last_read_us < 2 * period) ? last_read_us + period : now;
   uint8_t data[6];
   if (!read_registers(kRegDataX, data, 6)) {  // all six, so the chip unlocks (LOCK, p.16)
     reply("#ERR I2C data read failed: check SDA, SCL and power");
