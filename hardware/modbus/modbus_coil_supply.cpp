@@ -1,5 +1,6 @@
 #include "hardware/modbus/modbus_coil_supply.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -20,7 +21,9 @@ namespace helmcal::hardware {
 
 namespace {
 
-using Key = std::tuple<int, RegisterTable, int>;  // unit, table, address: one physical register
+using Key = std::tuple<std::string, int, RegisterTable, int>;  // link, unit, table, address: one physical register
+
+Key key_of(const RegisterRef& r) { return {r.link, r.unit_id, r.table, r.address}; }
 
 std::string amps(double a) {
   std::ostringstream s;
@@ -34,26 +37,49 @@ std::string channel_name(int i) { return kAxisNames[static_cast<std::size_t>(i)]
 }  // namespace
 
 struct ModbusCoilSupply::Impl {
-  Impl(SupplyConfig c, Clock& clk) : config(resolve(std::move(c))), clock(clk), link(config.link, config.name) {}
+  Impl(SupplyConfig c, Clock& clk) : config(resolve(std::move(c))), clock(clk) {
+    // One connection per link, each with its own timeouts, retries, reconnect and pacing. Its
+    // name in messages says which unit's port failed when there are several.
+    const auto used = supply_links(config);
+    for (const auto& l : used) {
+      const std::string name = used.size() > 1 || l.name != kDefaultLink ? config.name + " (link " + l.name + ")" : config.name;
+      links.emplace(l.name, std::make_unique<ModbusLink>(l.config, name));
+    }
+  }
 
-  // Every register gets its explicit unit id, so nothing below has to remember the default.
+  // Every register gets its explicit link and unit id, so nothing below has to remember defaults.
   static SupplyConfig resolve(SupplyConfig c) {
     validate_supply_config(c);
+    auto fill = [](RegisterRef& r, const std::string& link, int unit) {
+      if (r.link.empty()) r.link = link;
+      if (r.unit_id < 0) r.unit_id = unit;
+    };
     for (auto& ch : c.channels) {
-      for (RegisterRef* r : {&ch.setpoint.ref, &ch.readback.ref, &ch.output_enable.ref}) {
-        if (r->unit_id < 0) r->unit_id = ch.unit_id;
-      }
-      if (ch.polarity && ch.polarity->ref.unit_id < 0) ch.polarity->ref.unit_id = ch.unit_id;
-      if (ch.status && ch.status->ref.unit_id < 0) ch.status->ref.unit_id = ch.unit_id;
+      if (ch.link.empty()) ch.link = kDefaultLink;
+      for (RegisterRef* r : {&ch.setpoint.ref, &ch.readback.ref, &ch.output_enable.ref}) fill(*r, ch.link, ch.unit_id);
+      if (ch.polarity) fill(ch.polarity->ref, ch.link, ch.unit_id);
+      if (ch.status) fill(ch.status->ref, ch.link, ch.unit_id);
+      if (ch.identify) fill(ch.identify->ref, ch.link, ch.unit_id);
     }
-    if (c.watchdog && c.watchdog->ref.unit_id < 0) c.watchdog->ref.unit_id = c.channels[0].unit_id;
+    if (c.watchdog) fill(c.watchdog->ref, c.channels[0].link, c.channels[0].unit_id);
     return c;
   }
 
   const SupplyConfig config;
   Clock& clock;  // ramp pacing and the readback settle wait
-  mutable std::mutex mutex;  // one request at a time on the link, from any thread
-  ModbusLink link;
+  mutable std::mutex mutex;  // one request at a time, on any link, from any thread
+  std::map<std::string, std::unique_ptr<ModbusLink>> links;
+
+  ModbusLink& link(const RegisterRef& r) { return *links.at(r.link); }
+  const ModbusLink& link(const RegisterRef& r) const { return *links.at(r.link); }
+
+  // "Modbus TCP 127.0.0.1:1502", or "x: Modbus RTU /dev/ttyUSB0 ..., y: ..." with several links.
+  std::string links_text() const {
+    if (links.size() == 1) return links.begin()->second->describe();
+    std::string out;
+    for (const auto& [name, l] : links) out += (out.empty() ? "" : ", ") + name + ": " + l->describe();
+    return out;
+  }
   bool configured = false;
   bool active = false;
   Vec3 setpoint_a = Vec3::Zero();
@@ -71,17 +97,17 @@ struct ModbusCoilSupply::Impl {
     const std::uint16_t v = on ? sw.on_value : sw.off_value;
     const auto& r = sw.ref;
     if (r.table == RegisterTable::coil) {
-      link.write_coil(r.unit_id, r.address, v != 0, what);
+      link(r).write_coil(r.unit_id, r.address, v != 0, what);
     } else {
       const std::uint16_t w[1] = {v};
-      link.write_registers(r.unit_id, r.address, w, false, what);
+      link(r).write_registers(r.unit_id, r.address, w, false, what);
     }
   }
 
   bool read_switch(const SwitchRegister& sw, const std::string& what) {
     const auto& r = sw.ref;
-    if (is_bit_table(r.table)) return link.read_bit(r.unit_id, r.table, r.address, what) == (sw.on_value != 0);
-    return link.read_registers(r.unit_id, r.table, r.address, 1, what)[0] == sw.on_value;
+    if (is_bit_table(r.table)) return link(r).read_bit(r.unit_id, r.table, r.address, what) == (sw.on_value != 0);
+    return link(r).read_registers(r.unit_id, r.table, r.address, 1, what)[0] == sw.on_value;
   }
 
   // Output enables, deduplicated: a supply with one enable for all channels gets one write.
@@ -89,7 +115,7 @@ struct ModbusCoilSupply::Impl {
     std::set<Key> done;
     for (int i : channels) {
       const auto& sw = config.channels[i].output_enable;
-      if (!done.insert({sw.ref.unit_id, sw.ref.table, sw.ref.address}).second) continue;
+      if (!done.insert(key_of(sw.ref)).second) continue;
       write_switch(sw, on, channel_name(i) + " output enable");
     }
   }
@@ -105,14 +131,14 @@ struct ModbusCoilSupply::Impl {
                        " cannot be written as " + std::string(to_string(ch.setpoint.type)) + " (" + e.what() +
                        "): check supply.channels." + channel_name(i) + ".setpoint in " + config.source);
     }
-    link.write_registers(ch.setpoint.ref.unit_id, ch.setpoint.ref.address,
+    link(ch.setpoint.ref).write_registers(ch.setpoint.ref.unit_id, ch.setpoint.ref.address,
                          std::span<const std::uint16_t>(w.words.data(), static_cast<std::size_t>(w.count)),
                          ch.setpoint.write_multiple, channel_name(i) + " setpoint");
   }
 
   double read_readback(int i) {
     const auto& rb = config.channels[i].readback;
-    const auto words = link.read_registers(rb.ref.unit_id, rb.ref.table, rb.ref.address, register_count(rb.type),
+    const auto words = link(rb.ref).read_registers(rb.ref.unit_id, rb.ref.table, rb.ref.address, register_count(rb.type),
                                            channel_name(i) + " readback");
     const double a = decode_counts(words, rb.type, rb.word_order) * rb.scale_a_per_count;
     return config.channels[i].polarity ? std::abs(a) * polarity_sign[i] : a;
@@ -129,12 +155,13 @@ struct ModbusCoilSupply::Impl {
     std::set<Key> done;
     for (int i = 0; i < 3; ++i) {
       const auto& st = config.channels[i].status;
-      if (!st || !done.insert({st->ref.unit_id, st->ref.table, st->ref.address}).second) continue;
+      if (!st || !done.insert(key_of(st->ref)).second) continue;
       const std::uint16_t bits =
-          link.read_registers(st->ref.unit_id, st->ref.table, st->ref.address, 1, channel_name(i) + " status")[0];
+          link(st->ref).read_registers(st->ref.unit_id, st->ref.table, st->ref.address, 1, channel_name(i) + " status")[0];
       for (const auto& f : st->faults) {
         if (bits & (1u << f.bit)) {
-          faults.push_back(f.name + " (unit " + std::to_string(st->ref.unit_id) + ")");
+          faults.push_back(f.name + " (unit " + std::to_string(st->ref.unit_id) +
+                           (links.size() > 1 ? ", " + link(st->ref).describe() : std::string()) + ")");
         }
       }
     }
@@ -146,18 +173,29 @@ struct ModbusCoilSupply::Impl {
     if (faults.empty()) return;
     std::string list;
     for (const auto& f : faults) list += (list.empty() ? "" : ", ") + f;
-    throw HardwareError(config.name + " (" + link.describe() + ") reports " + list + " " + when +
+    throw HardwareError(config.name + " (" + links_text() + ") reports " + list + " " + when +
                         ": check the coils, the interlock and the supply's front panel, then run again");
   }
 
-  // Steps the setpoints from where they are to `to_a` at the slew limit. Channels whose value does
-  // not change are not written.
+  // Steps the setpoints from where they are to `to_a` at the slew limit. Each step goes as far as
+  // the time elapsed since the ramp began allows (plus one ramp_step, the first step's own
+  // share), so the limit holds however long the writes take: a paced link (max_requests_per_s)
+  // makes fewer, larger steps, never a faster ramp. Channels whose value does not change are not
+  // written.
   void ramp(const Vec3& to_a) {
-    const double step_a = config.limits.max_slew_a_per_s * std::chrono::duration<double>(config.ramp_step).count();
     const Vec3 from = setpoint_a;
-    const double span = (to_a - from).cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / step_a - 1e-9)));
-    for (int k = 1; k <= steps; ++k) {
+    const double span_a = (to_a - from).cwiseAbs().maxCoeff();
+    if (span_a == 0) return;
+    const double slew = config.limits.max_slew_a_per_s;
+    const double step_s = std::chrono::duration<double>(config.ramp_step).count();
+    const auto start = clock.now();
+    // Step k (1-based) of the count-based ramp ends exactly at k * step; rounding down the
+    // fraction to a whole step keeps the writes on that grid when the writes take no time.
+    const int steps = std::max(1, static_cast<int>(std::ceil(span_a / (slew * step_s) - 1e-9)));
+    int k = 0;
+    while (k < steps) {
+      const double elapsed_s = std::chrono::duration<double>(clock.now() - start).count();
+      k = std::clamp(static_cast<int>(std::floor(elapsed_s / step_s + 1e-9)) + 1, k + 1, steps);
       const Vec3 s = k == steps ? to_a : Vec3(from + (to_a - from) * (static_cast<double>(k) / steps));
       for (int i = 0; i < 3; ++i) {
         if (s(i) != setpoint_a(i)) {
@@ -191,7 +229,7 @@ struct ModbusCoilSupply::Impl {
                   amps(setpoint_a(i));
       }
     }
-    throw HardwareError(config.name + " (" + link.describe() + "): readback not within " +
+    throw HardwareError(config.name + " (" + links_text() + "): readback not within " +
                         amps(config.limits.readback_tolerance_a) + " " + when + " after " +
                         std::to_string(config.settle_timeout.count()) + " ms: " + detail +
                         ": check the coil wiring (open circuit?), the supply's voltage limit, and "
@@ -286,7 +324,7 @@ struct ModbusCoilSupply::Impl {
     if (config.watchdog) {
       const auto& w = *config.watchdog;
       const std::uint16_t v[1] = {static_cast<std::uint16_t>(std::lround(w.timeout.count() / w.ms_per_count))};
-      link.write_registers(w.ref.unit_id, w.ref.address, v, false, "watchdog timeout");
+      link(w.ref).write_registers(w.ref.unit_id, w.ref.address, v, false, "watchdog timeout");
     }
     for (int i = 0; i < 3; ++i) {
       if (config.channels[i].polarity) {
@@ -305,10 +343,35 @@ struct ModbusCoilSupply::Impl {
   }
 
   void configure() {
-    link.connect();
+    for (auto& [name, l] : links) l->connect();
+    check_identity();
     // The device answers for every unit id of the map: read each channel's readback once.
     for (int i = 0; i < 3; ++i) (void)read_readback(i);
     configured = true;
+  }
+
+  // Before anything is written: a map for one model on another scales every current wrong (the
+  // RD6006 preset on an RD6012 writes 3 A as 30 A), so the device must say it is what the map is.
+  void check_identity() {
+    std::set<Key> done;
+    for (int i = 0; i < 3; ++i) {
+      const auto& id = config.channels[i].identify;
+      if (!id || !done.insert(key_of(id->ref)).second) continue;
+      const auto& r = id->ref;
+      const long found = link(r).read_registers(r.unit_id, r.table, r.address, 1, channel_name(i) + " " + id->name)[0];
+      if (id->accepts(found)) continue;
+      const auto fits = presets_accepting(config.preset_dir, r.table, r.address, found);
+      std::string hint = "no preset in " + (config.preset_dir.empty() ? std::string("config/presets") : config.preset_dir) +
+                         " accepts it: check the device, or write a register map for it (docs/modbus.md)";
+      if (!fits.empty()) {
+        hint = "use register_map: presets/" + fits.front();
+        for (std::size_t k = 1; k < fits.size(); ++k) hint += " or presets/" + fits[k];
+      }
+      throw LimitError(fmt::format("{}: {} unit {} {} {} reads {} {}, but the register map ({}) expects {}: nothing was "
+                                   "written; {}",
+                                   config.name, link(r).describe(), r.unit_id, to_string(r.table), r.address,
+                                   id->name, found, config.source, id->expected_text(), hint));
+    }
   }
 
   // Best effort, never throws: ramp down if the link works, else zero at once; outputs off.
@@ -344,10 +407,10 @@ struct ModbusCoilSupply::Impl {
         std::unique_lock link_lock(mutex, std::try_to_lock);
         if (!link_lock.owns_lock()) continue;  // a request is in progress: that feeds it too
         // Real time, not `clock`: the device's watchdog counts real time, and so does the link.
-        if (!active || std::chrono::steady_clock::now() - link.last_success() < interval) continue;
+        const auto& w = config.watchdog->ref;
+        if (!active || std::chrono::steady_clock::now() - link(w).last_success() < interval) continue;
         try {
-          const auto& w = config.watchdog->ref;
-          (void)link.read_registers(w.unit_id, w.table, w.address, 1, "watchdog keep-alive");
+          (void)link(w).read_registers(w.unit_id, w.table, w.address, 1, "watchdog keep-alive");
         } catch (const std::exception& e) {
           spdlog::warn("{}: watchdog keep-alive failed: {}", config.name, e.what());
         }
@@ -378,7 +441,7 @@ std::string ModbusCoilSupply::describe() const {
   for (const auto& ch : impl_->config.channels) units.insert(ch.unit_id);
   std::string u;
   for (int id : units) u += (u.empty() ? "" : ",") + std::to_string(id);
-  return impl_->config.name + ", " + impl_->link.describe() + " unit" + (units.size() > 1 ? "s " : " ") + u;
+  return impl_->config.name + ", " + impl_->links_text() + " unit" + (units.size() > 1 ? "s " : " ") + u;
 }
 
 const SupplyLimits& ModbusCoilSupply::limits() const { return impl_->config.limits; }
@@ -432,7 +495,13 @@ SupplyStatus ModbusCoilSupply::status() {
 
 ModbusCoilSupply::LinkStats ModbusCoilSupply::link_stats() const {
   std::lock_guard lock(impl_->mutex);
-  return {impl_->link.requests(), impl_->link.failures(), impl_->link.reconnects()};
+  LinkStats total;
+  for (const auto& [name, l] : impl_->links) {
+    total.requests += l->requests();
+    total.failures += l->failures();
+    total.reconnects += l->reconnects();
+  }
+  return total;
 }
 
 }  // namespace helmcal::hardware

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "hardware/hardware_error.hpp"
 
 namespace helmcal::hardware {
@@ -32,9 +34,10 @@ bool is_desync(int err) {
          err == EMBMDATA || err == EMBBADSLAVE;
 }
 
-void set_timeout(modbus_t* ctx, std::chrono::milliseconds t, int (*setter)(modbus_t*, uint32_t, uint32_t)) {
+// 0 on success, as libmodbus returns.
+int set_timeout(modbus_t* ctx, std::chrono::milliseconds t, int (*setter)(modbus_t*, uint32_t, uint32_t)) {
   const auto us = std::chrono::duration_cast<std::chrono::microseconds>(t).count();
-  setter(ctx, static_cast<uint32_t>(us / 1000000), static_cast<uint32_t>(us % 1000000));
+  return setter(ctx, static_cast<uint32_t>(us / 1000000), static_cast<uint32_t>(us % 1000000));
 }
 
 }  // namespace
@@ -73,9 +76,31 @@ void ModbusLink::open_context() {
     throw HardwareError(device_name_ + ": cannot create a Modbus context for " + describe() + " (" +
                         modbus_strerror(errno) + "): check supply.link in the lab config");
   }
-  modbus_set_error_recovery(ctx_, MODBUS_ERROR_RECOVERY_NONE);
-  set_timeout(ctx_, config_.response_timeout, modbus_set_response_timeout);
-  set_timeout(ctx_, config_.response_timeout, modbus_set_byte_timeout);
+  // Each setting matters (a byte timeout left at libmodbus' default would stretch every failure),
+  // so a refusal is an error, not a silently different link.
+  const char* failed = nullptr;
+  if (modbus_set_error_recovery(ctx_, MODBUS_ERROR_RECOVERY_NONE) != 0) failed = "error recovery off";
+  else if (set_timeout(ctx_, config_.response_timeout, modbus_set_response_timeout) != 0) failed = "the response timeout";
+  else if (set_timeout(ctx_, config_.response_timeout, modbus_set_byte_timeout) != 0) failed = "the byte timeout";
+  if (failed) {
+    const std::string why = modbus_strerror(errno);
+    modbus_free(ctx_);
+    ctx_ = nullptr;
+    throw HardwareError(fmt::format("{}: libmodbus refused to set {} for {} ({}): check response_timeout_ms of this "
+                                    "link in the lab config",
+                                    device_name_, failed, describe(), why));
+  }
+}
+
+void ModbusLink::pace() {
+  if (!(config_.max_requests_per_s > 0)) return;
+  const auto interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / config_.max_requests_per_s));
+  const auto now = std::chrono::steady_clock::now();
+  if (last_request_.time_since_epoch().count() != 0 && now < last_request_ + interval) {
+    std::this_thread::sleep_until(last_request_ + interval);
+  }
+  last_request_ = std::chrono::steady_clock::now();
 }
 
 void ModbusLink::connect() {
@@ -122,7 +147,13 @@ void ModbusLink::run(int unit, RegisterTable table, int address, const std::stri
         throw HardwareError(where(unit, table, address, what) + ": " + e.what());
       }
     }
-    modbus_set_slave(ctx_, unit);
+    // libmodbus refuses RTU ids over 247; ignoring that would send the request to the unit set
+    // last. The config check refuses such ids first; this keeps a config built in code honest.
+    if (modbus_set_slave(ctx_, unit) != 0) {
+      throw HardwareError(where(unit, table, address, what) + ": libmodbus refuses unit id " + std::to_string(unit) +
+                          " (" + modbus_strerror(errno) + "): RTU unit ids are 1..247; fix unit_id in the lab config");
+    }
+    pace();
     ++requests_;
     errno = 0;
     const int rc = op(ctx_);
@@ -148,7 +179,7 @@ void ModbusLink::run(int unit, RegisterTable table, int address, const std::stri
         close();
       } else {
         std::this_thread::sleep_for(std::min(config_.response_timeout, std::chrono::milliseconds(100)));
-        modbus_flush(ctx_);
+        if (modbus_flush(ctx_) < 0) close();  // the port itself failed: reopen it
       }
     } else if (is_exception(err)) {
       // Busy or failing device: give it a growing moment, so a burst of "busy" replies is ridden

@@ -39,6 +39,7 @@ class ModbusLink {
                        const std::string& what);
   void write_coil(int unit, int address, bool on, const std::string& what);
 
+  const ModbusLinkConfig& config() const { return config_; }
   std::uint64_t requests() const { return requests_; }
   std::uint64_t failures() const { return failures_; }
   std::uint64_t reconnects() const { return reconnects_; }
@@ -48,6 +49,8 @@ class ModbusLink {
   template <typename Op>
   void run(int unit, RegisterTable table, int address, const std::string& what, Op op);
   void open_context();
+  // Waits until this request fits link.max_requests_per_s (real time: the device's own pace).
+  void pace();
   std::string where(int unit, RegisterTable table, int address, const std::string& what) const;
 
   const ModbusLinkConfig config_;
@@ -58,6 +61,7 @@ class ModbusLink {
   std::uint64_t failures_ = 0;
   std::uint64_t reconnects_ = 0;
   std::chrono::steady_clock::time_point last_success_{};
+  std::chrono::steady_clock::time_point last_request_{};
 };
 
 }  // namespace helmcal::hardware

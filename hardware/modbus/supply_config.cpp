@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -26,13 +27,14 @@ void read_u16(const yaml::Section& f, const char* key, std::uint16_t& out) {
 }
 
 void parse_ref(const yaml::Section& f, RegisterRef& ref) {
+  f.read("link", ref.link);
   f.read("unit_id", ref.unit_id);
   if (auto t = f.choice("table", {"holding", "input", "coil", "discrete_input"})) ref.table = *parse_register_table(*t);
   f.read("address", ref.address);
 }
 
 void parse_scaled(const yaml::Section& f, ScaledRegister& reg) {
-  f.allow_only({"unit_id", "table", "address", "type", "word_order", "scale_a_per_count", "write_multiple"});
+  f.allow_only({"link", "unit_id", "table", "address", "type", "word_order", "scale_a_per_count", "write_multiple"});
   parse_ref(f, reg.ref);
   if (auto t = f.choice("type", {"int16", "uint16", "int32", "uint32", "float32"})) reg.type = *parse_value_type(*t);
   // high_first is ABCD (the Modbus convention), low_first CDAB.
@@ -42,14 +44,14 @@ void parse_scaled(const yaml::Section& f, ScaledRegister& reg) {
 }
 
 void parse_switch(const yaml::Section& f, SwitchRegister& reg, const char* on_key, const char* off_key) {
-  f.allow_only({"unit_id", "table", "address", on_key, off_key});
+  f.allow_only({"link", "unit_id", "table", "address", on_key, off_key});
   parse_ref(f, reg.ref);
   read_u16(f, on_key, reg.on_value);
   read_u16(f, off_key, reg.off_value);
 }
 
 void parse_status(const yaml::Section& f, StatusRegister& reg) {
-  f.allow_only({"unit_id", "table", "address", "faults"});
+  f.allow_only({"link", "unit_id", "table", "address", "faults"});
   parse_ref(f, reg.ref);
   if (f.has("faults")) {
     const yaml::Section faults = f.child("faults");
@@ -58,6 +60,33 @@ void parse_status(const yaml::Section& f, StatusRegister& reg) {
       const long long bit = yaml::as_integer(f.file(), entry.first, faults.path() + " key");
       if (bit < 0 || bit > 15) throw faults.error_at(entry.first, faults.path() + ": bit numbers are 0..15");
       reg.faults.push_back({static_cast<int>(bit), yaml::as_text(f.file(), entry.second, faults.name(std::to_string(bit)))});
+    }
+  }
+}
+
+// `expect: [60060, {min: 60061, max: 60064}]`: single values and inclusive ranges.
+void parse_identify(const yaml::Section& f, IdentifyRegister& reg) {
+  f.allow_only({"link", "unit_id", "table", "address", "expect", "name"});
+  parse_ref(f, reg.ref);
+  f.read("name", reg.name);
+  if (!f.has("expect")) return;
+  const YAML::Node list = f.get("expect");
+  const std::string where = f.name("expect");
+  if (!list.IsSequence() || list.size() == 0) {
+    throw f.error_at(list, where + " must be a list of accepted values or {min, max} ranges, e.g. [60062, {min: 60060, max: 60064}]");
+  }
+  reg.expect.clear();
+  for (const auto& item : list) {
+    if (item.IsMap()) {
+      const yaml::Section range(f.file(), item, where, {"min", "max"});
+      const auto lo = range.integer("min", 0, 0xFFFF);
+      const auto hi = range.integer("max", 0, 0xFFFF);
+      if (!lo || !hi || *hi < *lo) throw f.error_at(item, where + ": a range needs min and max (0..65535), min <= max");
+      reg.expect.push_back({static_cast<long>(*lo), static_cast<long>(*hi)});
+    } else {
+      const long long v = yaml::as_integer(f.file(), item, where);
+      if (v < 0 || v > 0xFFFF) throw f.error_at(item, where + ": values are 0..65535 (one register)");
+      reg.expect.push_back({static_cast<long>(v), static_cast<long>(v)});
     }
   }
 }
@@ -76,7 +105,8 @@ void parse_optional(const yaml::Section& parent, const char* key, std::optional<
 }
 
 void parse_channel(const yaml::Section& f, ChannelMap& ch) {
-  f.allow_only({"unit_id", "setpoint", "readback", "output_enable", "polarity", "status"});
+  f.allow_only({"link", "unit_id", "setpoint", "readback", "output_enable", "polarity", "status", "identify"});
+  f.read("link", ch.link);
   f.read("unit_id", ch.unit_id);
   if (f.has("setpoint")) parse_scaled(f.child("setpoint"), ch.setpoint);
   if (f.has("readback")) parse_scaled(f.child("readback"), ch.readback);
@@ -86,11 +116,13 @@ void parse_channel(const yaml::Section& f, ChannelMap& ch) {
   parse_optional(f, "polarity", ch.polarity,
                  [](const yaml::Section& s, SwitchRegister& r) { parse_switch(s, r, "reversed", "normal"); });
   parse_optional(f, "status", ch.status, [](const yaml::Section& s, StatusRegister& r) { parse_status(s, r); });
+  parse_optional(f, "identify", ch.identify, [](const yaml::Section& s, IdentifyRegister& r) { parse_identify(s, r); });
 }
 
 void parse_link(const yaml::Section& f, ModbusLinkConfig& link) {
   f.allow_only({"type", "host", "port", "device", "baud", "parity", "data_bits", "stop_bits", "response_timeout_ms",
-                "retries", "reconnect_attempts", "reconnect_backoff_ms", "reconnect_backoff_max_ms"});
+                "retries", "reconnect_attempts", "reconnect_backoff_ms", "reconnect_backoff_max_ms",
+                "max_requests_per_s"});
   if (auto t = f.choice("type", {"tcp", "rtu"})) {
     link.kind = *t == "tcp" ? ModbusLinkConfig::Kind::tcp : ModbusLinkConfig::Kind::rtu;
   }
@@ -106,10 +138,22 @@ void parse_link(const yaml::Section& f, ModbusLinkConfig& link) {
   f.read("reconnect_attempts", link.reconnect_attempts);
   read_ms(f, "reconnect_backoff_ms", link.reconnect_backoff);
   read_ms(f, "reconnect_backoff_max_ms", link.reconnect_backoff_max);
+  f.read("max_requests_per_s", link.max_requests_per_s);
+}
+
+// `links: {x: {...}, y: {...}}`: each name its own link section, merged over what a preset gave.
+void parse_links(const yaml::Section& f, std::map<std::string, ModbusLinkConfig>& links) {
+  for (const auto& entry : f.node()) {
+    const std::string name = yaml::as_text(f.file(), entry.first, f.path() + " key");
+    if (name.empty() || name == kDefaultLink) {
+      throw f.error_at(entry.first, f.path() + ": '" + name + "' is not a link name here; the default link is supply.link");
+    }
+    parse_link(f.child(name.c_str()), links[name]);
+  }
 }
 
 void parse_watchdog(const yaml::Section& f, SupplyWatchdog& wd) {
-  f.allow_only({"unit_id", "table", "address", "timeout_ms", "ms_per_count"});
+  f.allow_only({"link", "unit_id", "table", "address", "timeout_ms", "ms_per_count"});
   parse_ref(f, wd.ref);
   read_ms(f, "timeout_ms", wd.timeout);
   f.read("ms_per_count", wd.ms_per_count);
@@ -119,15 +163,16 @@ void parse_watchdog(const yaml::Section& f, SupplyWatchdog& wd) {
 void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& file, bool inline_section) {
   const yaml::Section f = inline_section
                               ? yaml::Section(file, node, "supply",
-                                              {"name", "link", "limits", "ramp_step_ms", "settle_timeout_ms",
+                                              {"name", "link", "links", "limits", "ramp_step_ms", "settle_timeout_ms",
                                                "poll_interval_ms", "register_map", "channel_defaults", "channels",
                                                "watchdog"})
                               : yaml::Section(file, node, "supply",
-                                              {"description", "name", "link", "limits", "ramp_step_ms",
+                                              {"description", "name", "link", "links", "limits", "ramp_step_ms",
                                                "settle_timeout_ms", "poll_interval_ms", "channel_defaults",
                                                "channels", "watchdog"});
   f.read("name", c.name);
   if (f.has("link")) parse_link(f.child("link"), c.link);
+  if (f.has("links")) parse_links(f.child("links"), c.links);
   if (f.has("limits")) {
     const yaml::Section limits = f.child("limits", {"max_current_a", "max_slew_a_per_s", "readback_tolerance_a"});
     limits.read("max_current_a", c.limits.max_current_a);
@@ -191,12 +236,38 @@ YAML::Node node_of_problem(const YAML::Node& supply, const std::string& problem)
 
 int unit_of(const RegisterRef& r, const ChannelMap& ch) { return r.unit_id >= 0 ? r.unit_id : ch.unit_id; }
 
-std::optional<std::string> check_ref(const RegisterRef& r, const ChannelMap& ch, int count, const std::string& what,
-                                     std::initializer_list<RegisterTable> tables) {
+std::string link_name_of(const std::string& link) { return link.empty() ? kDefaultLink : link; }
+std::string link_of(const RegisterRef& r, const ChannelMap& ch) { return link_name_of(r.link.empty() ? ch.link : r.link); }
+
+std::string link_key(const std::string& name) {
+  return name == kDefaultLink ? std::string("supply.link") : "supply.links." + name;
+}
+
+std::string defined_links(const SupplyConfig& c) {
+  std::string out = kDefaultLink;
+  for (const auto& [name, link] : c.links) out += ", " + name;
+  return out;
+}
+
+std::optional<std::string> check_ref(const SupplyConfig& c, const RegisterRef& r, const ChannelMap& ch, int count,
+                                     const std::string& what, std::initializer_list<RegisterTable> tables) {
   if (!r.present()) return what + " has no address: add " + what + ".address (docs/modbus.md)";
   if (r.address + count - 1 > 0xFFFF) return what + ".address must be 0..65535";
+  const std::string link = link_of(r, ch);
+  if (link != kDefaultLink && !c.links.count(link)) {
+    return fmt::format("{}.link names '{}', which is not defined (links: {}): add supply.links.{} or fix the name",
+                       r.link.empty() ? what.substr(0, what.rfind('.')) : what, link, defined_links(c), link);
+  }
   const int unit = unit_of(r, ch);
-  if (unit < 0 || unit > 255) return what + ".unit_id must be 0..255 (got " + std::to_string(unit) + ")";
+  if (link_config(c, link).kind == ModbusLinkConfig::Kind::rtu) {
+    if (unit < kRtuMinUnit || unit > kRtuMaxUnit) {
+      return fmt::format("{}.unit_id must be {}..{} on the RTU link '{}' (got {}): 0 is the broadcast address, which "
+                         "never answers, and libmodbus refuses ids over {}; set the unit's address in its menu",
+                         what, kRtuMinUnit, kRtuMaxUnit, link, unit, kRtuMaxUnit);
+    }
+  } else if (unit < 0 || unit > 255) {
+    return what + ".unit_id must be 0..255 (got " + std::to_string(unit) + ")";
+  }
   bool ok = false;
   std::string names;
   for (auto t : tables) {
@@ -204,6 +275,49 @@ std::optional<std::string> check_ref(const RegisterRef& r, const ChannelMap& ch,
     names += (names.empty() ? "" : " or ") + std::string(to_string(t));
   }
   if (!ok) return what + ".table must be " + names + " (got " + std::string(to_string(r.table)) + ")";
+  return std::nullopt;
+}
+
+std::optional<std::string> check_link(const ModbusLinkConfig& k, const std::string& p) {
+  if (k.kind == ModbusLinkConfig::Kind::tcp) {
+    if (k.tcp.host.empty()) return p + ".host is empty: give the supply's IP address";
+    if (k.tcp.port < 1 || k.tcp.port > 65535) return p + ".port must be 1..65535";
+  } else {
+    if (k.rtu.device.empty()) return p + ".device is empty: give the serial port, e.g. /dev/ttyUSB0";
+    if (k.rtu.baud <= 0) return p + ".baud must be > 0";
+    if (k.rtu.data_bits < 5 || k.rtu.data_bits > 8) return p + ".data_bits must be 5..8";
+    if (k.rtu.stop_bits < 1 || k.rtu.stop_bits > 2) return p + ".stop_bits must be 1 or 2";
+  }
+  if (k.response_timeout.count() <= 0) return p + ".response_timeout_ms must be > 0";
+  if (k.retries < 0 || k.retries > 20) return p + ".retries must be 0..20";
+  if (k.reconnect_attempts < 0 || k.reconnect_attempts > 20) return p + ".reconnect_attempts must be 0..20";
+  if (k.reconnect_backoff_max < k.reconnect_backoff) return p + ".reconnect_backoff_max_ms must be >= reconnect_backoff_ms";
+  if (!(k.max_requests_per_s >= 0) || !std::isfinite(k.max_requests_per_s))
+    return p + ".max_requests_per_s must be >= 0 (0: unlimited)";
+  return std::nullopt;
+}
+
+// Two links on one serial port would fight over it: the second open fails, or both read each
+// other's replies. By-id paths are symlinks, so compare where they lead when they exist.
+std::string serial_identity(const std::string& device) {
+  std::error_code ec;
+  const auto canonical = std::filesystem::weakly_canonical(device, ec);
+  return ec ? std::filesystem::path(device).lexically_normal().string() : canonical.string();
+}
+
+std::optional<std::string> check_links(const SupplyConfig& c) {
+  const auto used = supply_links(c);
+  std::map<std::string, std::string> by_device;
+  for (const auto& l : used) {
+    if (auto e = check_link(l.config, link_key(l.name))) return e;
+    if (l.config.kind != ModbusLinkConfig::Kind::rtu) continue;
+    const auto [it, fresh] = by_device.emplace(serial_identity(l.config.rtu.device), l.name);
+    if (!fresh) {
+      return fmt::format("{}.device: links '{}' and '{}' are both on {}; one serial port is one link: give each unit "
+                         "its own port, or put units that share a bus on one link with different unit_id",
+                         link_key(l.name), it->second, l.name, l.config.rtu.device);
+    }
+  }
   return std::nullopt;
 }
 
@@ -215,39 +329,37 @@ std::optional<std::string> find_problem(const SupplyConfig& c) {
   if (c.ramp_step.count() <= 0) return std::string("supply.ramp_step_ms must be > 0");
   if (c.settle_timeout.count() <= 0) return std::string("supply.settle_timeout_ms must be > 0");
   if (c.poll_interval.count() <= 0) return std::string("supply.poll_interval_ms must be > 0");
-  const auto& k = c.link;
-  if (k.kind == ModbusLinkConfig::Kind::tcp) {
-    if (k.tcp.host.empty()) return std::string("supply.link.host is empty: give the supply's IP address");
-    if (k.tcp.port < 1 || k.tcp.port > 65535) return std::string("supply.link.port must be 1..65535");
-  } else {
-    if (k.rtu.device.empty()) return std::string("supply.link.device is empty: give the serial port, e.g. /dev/ttyUSB0");
-    if (k.rtu.baud <= 0) return std::string("supply.link.baud must be > 0");
-    if (k.rtu.data_bits < 5 || k.rtu.data_bits > 8) return std::string("supply.link.data_bits must be 5..8");
-    if (k.rtu.stop_bits < 1 || k.rtu.stop_bits > 2) return std::string("supply.link.stop_bits must be 1 or 2");
+  for (int i = 0; i < 3; ++i) {
+    const auto& ch = c.channels[i];
+    const std::string link = link_name_of(ch.link);
+    if (link != kDefaultLink && !c.links.count(link)) {
+      return fmt::format("supply.channels.{}.link names '{}', which is not defined (links: {}): add supply.links.{} "
+                         "or fix the name",
+                         kAxisNames[i], link, defined_links(c), link);
+    }
   }
-  if (k.response_timeout.count() <= 0) return std::string("supply.link.response_timeout_ms must be > 0");
-  if (k.retries < 0 || k.retries > 20) return std::string("supply.link.retries must be 0..20");
-  if (k.reconnect_attempts < 0 || k.reconnect_attempts > 20) return std::string("supply.link.reconnect_attempts must be 0..20");
-  if (k.reconnect_backoff_max < k.reconnect_backoff)
-    return std::string("supply.link.reconnect_backoff_max_ms must be >= reconnect_backoff_ms");
-
   for (int i = 0; i < 3; ++i) {
     const auto& ch = c.channels[i];
     const std::string p = std::string("supply.channels.") + kAxisNames[i];
-    if (auto e = check_ref(ch.setpoint.ref, ch, register_count(ch.setpoint.type), p + ".setpoint", {RegisterTable::holding}))
+    if (auto e = check_ref(c, ch.setpoint.ref, ch, register_count(ch.setpoint.type), p + ".setpoint", {RegisterTable::holding}))
       return e;
-    if (auto e = check_ref(ch.readback.ref, ch, register_count(ch.readback.type), p + ".readback",
+    if (auto e = check_ref(c, ch.readback.ref, ch, register_count(ch.readback.type), p + ".readback",
                            {RegisterTable::holding, RegisterTable::input}))
       return e;
-    if (auto e = check_ref(ch.output_enable.ref, ch, 1, p + ".output_enable", {RegisterTable::holding, RegisterTable::coil}))
+    if (auto e = check_ref(c, ch.output_enable.ref, ch, 1, p + ".output_enable", {RegisterTable::holding, RegisterTable::coil}))
       return e;
     if (ch.polarity) {
-      if (auto e = check_ref(ch.polarity->ref, ch, 1, p + ".polarity", {RegisterTable::holding, RegisterTable::coil}))
+      if (auto e = check_ref(c, ch.polarity->ref, ch, 1, p + ".polarity", {RegisterTable::holding, RegisterTable::coil}))
         return e;
     }
     if (ch.status) {
-      if (auto e = check_ref(ch.status->ref, ch, 1, p + ".status", {RegisterTable::holding, RegisterTable::input}))
+      if (auto e = check_ref(c, ch.status->ref, ch, 1, p + ".status", {RegisterTable::holding, RegisterTable::input}))
         return e;
+    }
+    if (ch.identify) {
+      if (auto e = check_ref(c, ch.identify->ref, ch, 1, p + ".identify", {RegisterTable::holding, RegisterTable::input}))
+        return e;
+      if (ch.identify->expect.empty()) return p + ".identify.expect is missing: list the accepted values";
     }
     for (const ScaledRegister* r : {&ch.setpoint, &ch.readback}) {
       if (!(r->scale_a_per_count > 0) || !std::isfinite(r->scale_a_per_count))
@@ -264,11 +376,11 @@ std::optional<std::string> find_problem(const SupplyConfig& c) {
   }
   if (c.watchdog) {
     const auto& w = *c.watchdog;
-    if (auto e = check_ref(w.ref, c.channels[0], 1, "supply.watchdog", {RegisterTable::holding})) return e;
+    if (auto e = check_ref(c, w.ref, c.channels[0], 1, "supply.watchdog", {RegisterTable::holding})) return e;
     if (!(w.ms_per_count > 0)) return std::string("supply.watchdog.ms_per_count must be > 0");
     if (w.timeout.count() / w.ms_per_count > 0xFFFF) return std::string("supply.watchdog.timeout_ms does not fit the register");
   }
-  return std::nullopt;
+  return check_links(c);
 }
 
 }  // namespace
@@ -284,10 +396,86 @@ SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file
     (void)yaml::Section(preset_path, preset, "the register map preset");
     parse_layer(preset, config, preset_path, false);
     config.source = file + " with " + preset_path;
+    config.preset_dir = std::filesystem::path(preset_path).parent_path().string();
   }
   parse_layer(node, config, file, true);
   if (auto problem = find_problem(config)) throw yaml::error(file, node_of_problem(node, *problem), *problem);
   return config;
+}
+
+bool IdentifyRegister::accepts(long value) const {
+  return std::any_of(expect.begin(), expect.end(), [&](const IdentifyRange& r) { return value >= r.min && value <= r.max; });
+}
+
+std::string IdentifyRegister::expected_text() const {
+  std::string out;
+  for (const auto& r : expect) {
+    out += (out.empty() ? "" : ", ") + (r.min == r.max ? std::to_string(r.min) : fmt::format("{}-{}", r.min, r.max));
+  }
+  return out;
+}
+
+const ModbusLinkConfig& link_config(const SupplyConfig& config, const std::string& name) {
+  if (name.empty() || name == kDefaultLink) return config.link;
+  return config.links.at(name);
+}
+
+ModbusLinkConfig& link_config(SupplyConfig& config, const std::string& name) {
+  if (name.empty() || name == kDefaultLink) return config.link;
+  return config.links.at(name);
+}
+
+std::string link_endpoint(const ModbusLinkConfig& link) {
+  if (link.kind == ModbusLinkConfig::Kind::rtu) return link.rtu.device;
+  return link.tcp.host + ":" + std::to_string(link.tcp.port);
+}
+
+std::vector<SupplyLink> supply_links(const SupplyConfig& config) {
+  std::map<std::string, std::set<int>> units;
+  auto add = [&](const RegisterRef& r, const ChannelMap& ch) { units[link_of(r, ch)].insert(unit_of(r, ch)); };
+  for (const auto& ch : config.channels) {
+    for (const RegisterRef* r : {&ch.setpoint.ref, &ch.readback.ref, &ch.output_enable.ref}) add(*r, ch);
+    if (ch.polarity) add(ch.polarity->ref, ch);
+    if (ch.status) add(ch.status->ref, ch);
+    if (ch.identify) add(ch.identify->ref, ch);
+  }
+  if (config.watchdog) add(config.watchdog->ref, config.channels[0]);
+  std::vector<SupplyLink> out;
+  for (const auto& [name, ids] : units) {
+    if (name != kDefaultLink && !config.links.count(name)) continue;
+    const auto& link = link_config(config, name);
+    out.push_back({name, link, link_endpoint(link), std::vector<int>(ids.begin(), ids.end())});
+  }
+  return out;
+}
+
+std::vector<std::string> presets_accepting(const std::string& dir, RegisterTable table, int address, long value) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (dir.empty() || !std::filesystem::is_directory(dir, ec)) return out;
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& path : files) {
+    try {
+      const YAML::Node node = YAML::LoadFile(path.string());
+      SupplyConfig preset;
+      parse_layer(node, preset, path.string(), false);
+      for (const auto& ch : preset.channels) {
+        const auto& id = ch.identify;
+        if (id && id->ref.table == table && id->ref.address == address && id->accepts(value)) {
+          const std::string description = node["description"] ? node["description"].as<std::string>() : "";
+          out.push_back(path.filename().string() + (description.empty() ? "" : " (" + description + ")"));
+          break;
+        }
+      }
+    } catch (const std::exception&) {
+      // A file that is not a supply preset cannot fit the device: skip it.
+    }
+  }
+  return out;
 }
 
 void validate_supply_config(const SupplyConfig& config) {

@@ -1,9 +1,11 @@
 #pragma once
-// The `supply:` section of a lab config: the link to a Modbus coil supply, the limits the driver
-// enforces, and the register map of its three channels. Every key is documented in docs/modbus.md.
+// The `supply:` section of a lab config: the links to the Modbus coil supplies (one per unit if
+// need be), the limits the driver enforces, and the register map of its three channels. Every key
+// is documented in docs/modbus.md.
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,13 +40,26 @@ struct ModbusLinkConfig {
   int reconnect_attempts = 3;                       // per failure, before giving up
   std::chrono::milliseconds reconnect_backoff{50};  // first wait; doubles each attempt
   std::chrono::milliseconds reconnect_backoff_max{1000};
+  // Every request on this link waits until 1/max_requests_per_s after the one before, so a slow
+  // device (stock Riden firmware) is never asked faster than it answers. 0: unlimited.
+  double max_requests_per_s = 0;
 };
 
-// Where one value lives. unit_id < 0 means "the channel's unit id" until the map is resolved.
+// The link that `supply.link` defines; the others are named in `supply.links`.
+inline constexpr const char* kDefaultLink = "default";
+
+// Unit ids a link can address: over RTU 1..247 (0 is the broadcast, which never answers, and
+// libmodbus refuses more than 247); over TCP any byte (gateways route on it).
+inline constexpr int kRtuMinUnit = 1;
+inline constexpr int kRtuMaxUnit = 247;
+
+// Where one value lives. unit_id < 0 means "the channel's unit id", and an empty link "the
+// channel's link", until the map is resolved.
 struct RegisterRef {
   int unit_id = -1;
   RegisterTable table = RegisterTable::holding;
   int address = -1;  // < 0: not in the map
+  std::string link;  // last, so that {unit, table, address} still initialises one
   bool present() const { return address >= 0; }
 };
 
@@ -74,13 +89,29 @@ struct StatusRegister {
   std::vector<FaultBit> faults;   // any named bit set is a fault
 };
 
+// A register whose value says which device answers (the Riden's model id), read at activation
+// before anything is written.
+struct IdentifyRange {
+  long min = 0;
+  long max = 0;
+};
+struct IdentifyRegister {
+  RegisterRef ref;                     // holding or input
+  std::vector<IdentifyRange> expect;   // accepted values (a single value is min == max)
+  std::string name = "identity";       // what the value means: "model id"
+  bool accepts(long value) const;
+  std::string expected_text() const;   // "60060-60064"
+};
+
 struct ChannelMap {
+  std::string link;  // empty: the default link (supply.link)
   int unit_id = 1;
   ScaledRegister setpoint;
   ScaledRegister readback;              // holding or input
   SwitchRegister output_enable;
   std::optional<SwitchRegister> polarity;  // unipolar supplies with reversing relays
   std::optional<StatusRegister> status;
+  std::optional<IdentifyRegister> identify;
 };
 
 struct SupplyWatchdog {
@@ -92,7 +123,9 @@ struct SupplyWatchdog {
 struct SupplyConfig {
   std::string name = "coil supply";   // for messages
   std::string source;                 // "lab.yaml" (+ " with presets/x.yaml"), for messages
-  ModbusLinkConfig link;
+  ModbusLinkConfig link;                          // the link named "default"
+  std::map<std::string, ModbusLinkConfig> links;  // supply.links, by name
+  std::string preset_dir;                         // the register_map preset's folder, if any
   SupplyLimits limits{2.0, 5.0, 0.01};
   std::chrono::milliseconds ramp_step{20};        // one setpoint write per step while ramping
   std::chrono::milliseconds settle_timeout{1000}; // readback must come within tolerance by then
@@ -100,6 +133,29 @@ struct SupplyConfig {
   std::array<ChannelMap, 3> channels;             // x, y, z
   std::optional<SupplyWatchdog> watchdog;
 };
+
+// One link as the drivers, the lab lock and messages see it.
+struct SupplyLink {
+  std::string name;             // "default", "x", ...
+  ModbusLinkConfig config;
+  std::string endpoint;         // "/dev/ttyUSB0" or "192.168.10.20:502"
+  std::vector<int> unit_ids;    // the units the map addresses on it, ascending
+};
+
+// The links some register of the map uses, by name. For code that must iterate them (the lab
+// lock keys on each endpoint and unit). Names not defined are skipped (validation refuses them).
+std::vector<SupplyLink> supply_links(const SupplyConfig& config);
+
+// The link named `name` ("default" or empty: supply.link). Throws std::out_of_range if undefined.
+const ModbusLinkConfig& link_config(const SupplyConfig& config, const std::string& name);
+ModbusLinkConfig& link_config(SupplyConfig& config, const std::string& name);
+
+// "/dev/ttyUSB0" or "host:port".
+std::string link_endpoint(const ModbusLinkConfig& link);
+
+// Presets in `dir` (file names, "riden-rd6012.yaml") whose identify register is at table/address
+// and accepts `value`, each with its description; for the refusal of a device the map does not fit.
+std::vector<std::string> presets_accepting(const std::string& dir, RegisterTable table, int address, long value);
 
 // Parses the `supply:` section. `file` is the config file's path, for messages and to resolve
 // `register_map: presets/x.yaml` (relative to the config file's folder); keys given inline

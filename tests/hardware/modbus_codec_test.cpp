@@ -81,10 +81,10 @@ SupplyConfig loopback_map(int port, ValueType type, WordOrder order, double scal
   for (int i = 0; i < 3; ++i) {
     auto& ch = c.channels[i];
     ch.unit_id = 1;
-    ch.setpoint = {{1, RegisterTable::holding, 10 + 2 * i}, type, order, scale, false};
+    ch.setpoint = {{1, RegisterTable::holding, 10 + 2 * i, {}}, type, order, scale, false};
     ch.readback = ch.setpoint;
-    ch.output_enable = {{1, RegisterTable::coil, 0}, 1, 0};
-    if (!is_signed(type)) ch.polarity = SwitchRegister{{1, RegisterTable::coil, 1 + i}, 1, 0};
+    ch.output_enable = {{1, RegisterTable::coil, 0, {}}, 1, 0};
+    if (!is_signed(type)) ch.polarity = SwitchRegister{{1, RegisterTable::coil, 1 + i, {}}, 1, 0};
   }
   return c;
 }
