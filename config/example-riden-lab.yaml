@@ -15,21 +15,23 @@ coils:
 
 supply:
   name: RD6006 x3 + relay board
-  register_map: presets/riden-rd6006.yaml   # units 1-3 RD6006, unit 4 relay board (polarity)
-  link:
-    # Over RS-485/TTL (RTU) as wired in the preset...
-    type: rtu
-    device: /dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A50285BI-if00-port0
-    baud: 115200
-    parity: N
-    data_bits: 8
-    stop_bits: 1
-    response_timeout_ms: 300
-    retries: 2
-    # ...or through a Modbus TCP gateway on the lab network: replace the lines above with
-    #   type: tcp
-    #   host: 192.168.10.20
-    #   port: 502
+  # Each RD6006 on its own USB port (links x, y, z), the relay board on a fourth (link relay).
+  # The preset checks each unit's model id before anything is written: an RD6012 or RD6006P on a
+  # port is refused, naming the preset that fits it (presets/riden-rd6012.yaml, ...).
+  register_map: presets/riden-rd6006.yaml
+  links:
+    # Serial adapters by id, so that a replug or a reboot cannot swap the axes (`helmcal ports`
+    # lists them). A CH340 without a serial number gives identical by-id names to every unit: then
+    # use /dev/serial/by-path/... (one name per USB socket) instead. Two links on one port are
+    # refused when the config is read.
+    x: {device: /dev/serial/by-id/usb-1a86_USB_Serial-if00-port0-x-axis}
+    y: {device: /dev/serial/by-id/usb-1a86_USB_Serial-if00-port0-y-axis}
+    z: {device: /dev/serial/by-id/usb-1a86_USB_Serial-if00-port0-z-axis}
+    relay: {device: /dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A50285BI-if00-port0, baud: 9600}
+    # The preset paces each unit at 8 requests per second (stock firmware answers fewer than
+    # about 10); raise max_requests_per_s only if your firmware keeps up.
+    # Through a Modbus TCP gateway instead: register_map: presets/riden-tcp-gateway.yaml, and
+    # give each link's host and port here.
   limits:
     max_current_a: 3.0          # per channel; keep below the coils' rating
     max_slew_a_per_s: 2.0       # the relay board must never switch under current: ramps are slow

@@ -43,7 +43,8 @@ struct ModbusCoilSupply::Impl {
     const auto used = supply_links(config);
     for (const auto& l : used) {
       const std::string name = used.size() > 1 || l.name != kDefaultLink ? config.name + " (link " + l.name + ")" : config.name;
-      links.emplace(l.name, std::make_unique<ModbusLink>(l.config, name));
+      const std::string key = l.name == kDefaultLink ? "supply.link" : "supply.links." + l.name;
+      links.emplace(l.name, std::make_unique<ModbusLink>(l.config, name, key));
     }
   }
 
@@ -369,7 +370,7 @@ struct ModbusCoilSupply::Impl {
       }
       throw LimitError(fmt::format("{}: {} unit {} {} {} reads {} {}, but the register map ({}) expects {}: nothing was "
                                    "written; {}",
-                                   config.name, link(r).describe(), r.unit_id, to_string(r.table), r.address,
+                                   link(r).name(), link(r).describe(), r.unit_id, to_string(r.table), r.address,
                                    id->name, found, config.source, id->expected_text(), hint));
     }
   }

@@ -42,8 +42,8 @@ int set_timeout(modbus_t* ctx, std::chrono::milliseconds t, int (*setter)(modbus
 
 }  // namespace
 
-ModbusLink::ModbusLink(ModbusLinkConfig config, std::string device_name)
-    : config_(std::move(config)), device_name_(std::move(device_name)) {}
+ModbusLink::ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key)
+    : config_(std::move(config)), device_name_(std::move(device_name)), config_key_(std::move(config_key)) {}
 
 ModbusLink::~ModbusLink() {
   close();
@@ -74,7 +74,7 @@ void ModbusLink::open_context() {
   }
   if (!ctx_) {
     throw HardwareError(device_name_ + ": cannot create a Modbus context for " + describe() + " (" +
-                        modbus_strerror(errno) + "): check supply.link in the lab config");
+                        modbus_strerror(errno) + "): check " + config_key_ + " in the lab config");
   }
   // Each setting matters (a byte timeout left at libmodbus' default would stretch every failure),
   // so a refusal is an error, not a silently different link.
@@ -121,8 +121,8 @@ void ModbusLink::connect() {
     last = modbus_strerror(errno);
   }
   const std::string check = config_.kind == ModbusLinkConfig::Kind::tcp
-                                ? "check the supply is powered and on the network, and supply.link.host/port"
-                                : "check the serial adapter is plugged in and supply.link.device";
+                                ? "check the supply is powered and on the network, and " + config_key_ + ".host/port"
+                                : "check the serial adapter is plugged in and " + config_key_ + ".device";
   throw HardwareError(device_name_ + ": cannot connect to " + describe() + " after " + std::to_string(attempts) +
                       " attempt(s) (" + last + "): " + check);
 }
@@ -192,7 +192,7 @@ void ModbusLink::run(int unit, RegisterTable table, int address, const std::stri
   }
   throw HardwareError(where(unit, table, address, what) + ": no valid reply after " + std::to_string(attempts) +
                       " attempt(s) (last: " + last +
-                      "): check the supply is powered, the link, the unit id and supply.link.response_timeout_ms");
+                      "): check the supply is powered, the link, the unit id and " + config_key_ + ".response_timeout_ms");
 }
 
 std::vector<std::uint16_t> ModbusLink::read_registers(int unit, RegisterTable table, int address, int count,

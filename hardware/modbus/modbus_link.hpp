@@ -18,7 +18,8 @@ namespace helmcal::hardware {
 
 class ModbusLink {
  public:
-  ModbusLink(ModbusLinkConfig config, std::string device_name);
+  // `config_key` is where the link is configured ("supply.link", "supply.links.x"), for messages.
+  ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key = "supply.link");
   ~ModbusLink();
   ModbusLink(const ModbusLink&) = delete;
   ModbusLink& operator=(const ModbusLink&) = delete;
@@ -40,6 +41,7 @@ class ModbusLink {
   void write_coil(int unit, int address, bool on, const std::string& what);
 
   const ModbusLinkConfig& config() const { return config_; }
+  const std::string& name() const { return device_name_; }
   std::uint64_t requests() const { return requests_; }
   std::uint64_t failures() const { return failures_; }
   std::uint64_t reconnects() const { return reconnects_; }
@@ -55,6 +57,7 @@ class ModbusLink {
 
   const ModbusLinkConfig config_;
   const std::string device_name_;
+  const std::string config_key_;
   _modbus* ctx_ = nullptr;
   bool connected_ = false;
   std::uint64_t requests_ = 0;

@@ -57,9 +57,20 @@ TEST(LabConfig, TheShippedSimulatedLabParses) {
 
 TEST(LabConfig, TheRidenExampleParses) {
   const auto c = hardware::load_lab_config(kSource + "/config/example-riden-lab.yaml");
-  EXPECT_EQ(c.supply.link.kind, hardware::ModbusLinkConfig::Kind::rtu);
-  EXPECT_EQ(c.supply.channels[2].unit_id, 3);
+  // Three units on three by-id ports, the relay board on a fourth: one link each.
+  const auto links = hardware::supply_links(c.supply);
+  ASSERT_EQ(links.size(), 4u);
+  for (const auto& l : links) {
+    EXPECT_EQ(l.config.kind, hardware::ModbusLinkConfig::Kind::rtu) << l.name;
+    EXPECT_EQ(l.endpoint.rfind("/dev/serial/by-id/", 0), 0u) << l.endpoint;
+    EXPECT_EQ(l.unit_ids, std::vector<int>{1}) << l.name;
+  }
+  EXPECT_EQ(c.supply.channels[2].link, "z");
   ASSERT_TRUE(c.supply.channels[0].polarity.has_value());
+  EXPECT_EQ(c.supply.channels[0].polarity->ref.link, "relay");
+  ASSERT_TRUE(c.supply.channels[1].identify.has_value());
+  EXPECT_TRUE(c.supply.channels[1].identify->accepts(60062));
+  EXPECT_FALSE(c.supply.channels[1].identify->accepts(60121)) << "an RD6012 is not an RD6006";
   EXPECT_EQ(c.sensor.axes.order, (std::array<int, 3>{0, 2, 1}));
   EXPECT_EQ(c.reference.format, "regex");
   EXPECT_DOUBLE_EQ(c.coils.matrix_ut_per_a(2, 2), 41.2);

@@ -59,29 +59,126 @@ TEST(ModbusConfig, InlineKeysOverrideThePresetAtAnyDepth) {
   EXPECT_FALSE(c.watchdog);
 }
 
-TEST(ModbusConfig, RidenPresetHasThreeUnitsAndPolarityRelays) {
+TEST(ModbusConfig, RidenPresetHasOneLinkPerUnitAndPolarityRelays) {
   const auto c = parse_supply_config(
       YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
                  "\nlimits: {max_current_a: 5.0, max_slew_a_per_s: 2.0, readback_tolerance_a: 0.02}"),
       "lab.yaml");
-  EXPECT_EQ(c.link.kind, ModbusLinkConfig::Kind::rtu);
-  EXPECT_EQ(c.link.rtu.baud, 115200);
   for (int i = 0; i < 3; ++i) {
     const auto& ch = c.channels[i];
-    EXPECT_EQ(ch.unit_id, i + 1);
+    EXPECT_EQ(ch.link, kAxisNames[i]);
+    const auto& link = link_config(c, ch.link);
+    EXPECT_EQ(link.kind, ModbusLinkConfig::Kind::rtu);
+    EXPECT_EQ(link.rtu.baud, 115200);
+    EXPECT_EQ(link.rtu.device, "/dev/ttyUSB" + std::to_string(i));
+    EXPECT_DOUBLE_EQ(link.max_requests_per_s, 8.0);
+    EXPECT_EQ(ch.unit_id, 1);
     EXPECT_EQ(ch.setpoint.ref.address, 9);
     EXPECT_EQ(ch.setpoint.type, ValueType::uint16);
     EXPECT_DOUBLE_EQ(ch.setpoint.scale_a_per_count, 1e-3);
     EXPECT_EQ(ch.readback.ref.address, 11);
     EXPECT_EQ(ch.output_enable.ref.address, 18);
     ASSERT_TRUE(ch.polarity);
-    EXPECT_EQ(ch.polarity->ref.unit_id, 4);
+    EXPECT_EQ(ch.polarity->ref.link, "relay");
     EXPECT_EQ(ch.polarity->ref.table, RegisterTable::coil);
     EXPECT_EQ(ch.polarity->ref.address, i);
     ASSERT_TRUE(ch.status);
     EXPECT_EQ(ch.status->ref.address, 16);
+    ASSERT_TRUE(ch.identify);
+    EXPECT_EQ(ch.identify->ref.address, 0);
+    EXPECT_EQ(ch.identify->expected_text(), "60060-60064");
   }
   EXPECT_FALSE(c.watchdog);
+}
+
+// Each model of the family: its model ids and its current scale (docs/modbus.md, the presets'
+// sources). A unit answering another model's id is accepted by exactly one preset.
+TEST(ModbusConfig, RidenFamilyPresetsEachAcceptTheirOwnModelIds) {
+  struct Model {
+    const char* preset;
+    long id;
+    double scale_a_per_count;
+  };
+  const Model models[] = {{"riden-rd6006.yaml", 60062, 1e-3},  {"riden-rd6006p.yaml", 60065, 1e-4},
+                          {"riden-rd6012.yaml", 60121, 1e-2},  {"riden-rd6018.yaml", 60181, 1e-2},
+                          {"riden-rd6024.yaml", 60241, 1e-2},  {"riden-tcp-gateway.yaml", 60062, 1e-3}};
+  for (const auto& m : models) {
+    const auto c = parse_supply_config(
+        YAML::Load("register_map: " + testing::preset_path(m.preset) +
+                   "\nlimits: {max_current_a: 5.0, max_slew_a_per_s: 2.0, readback_tolerance_a: 0.02}"),
+        "lab.yaml");
+    EXPECT_DOUBLE_EQ(c.channels[0].setpoint.scale_a_per_count, m.scale_a_per_count) << m.preset;
+    EXPECT_DOUBLE_EQ(c.channels[0].readback.scale_a_per_count, m.scale_a_per_count) << m.preset;
+    ASSERT_TRUE(c.channels[0].identify) << m.preset;
+    EXPECT_TRUE(c.channels[0].identify->accepts(m.id)) << m.preset;
+    EXPECT_EQ(supply_links(c).size(), 4u) << m.preset;
+  }
+  const auto fits = presets_accepting(testing::preset_path(""), RegisterTable::holding, 0, 60121);
+  ASSERT_EQ(fits.size(), 1u);
+  EXPECT_EQ(fits[0].rfind("riden-rd6012.yaml", 0), 0u) << fits[0];
+  EXPECT_EQ(presets_accepting(testing::preset_path(""), RegisterTable::holding, 0, 60065).size(), 1u);
+  EXPECT_TRUE(presets_accepting(testing::preset_path(""), RegisterTable::holding, 0, 12345).empty());
+}
+
+// RTU unit ids: 0 is the broadcast (never answers), libmodbus refuses > 247. Over TCP a gateway
+// routes on the whole byte.
+TEST(ModbusConfig, RtuUnitIdsAreOneTo247) {
+  const std::string rtu = "register_map: " + testing::preset_path("simulated-supply.yaml") +
+                          "\nlink: {type: rtu, device: /dev/ttyUSB0}\n";
+  for (const char* bad : {"0", "248", "255"}) {
+    const auto e = error_of(rtu + "channel_defaults: {unit_id: " + bad + "}");
+    EXPECT_NE(e.find("unit_id must be 1..247 on the RTU link 'default' (got " + std::string(bad) + ")"), std::string::npos) << e;
+    EXPECT_NE(e.find("broadcast"), std::string::npos) << e;
+  }
+  EXPECT_NO_THROW(parse_supply_config(YAML::Load(rtu + "channel_defaults: {unit_id: 247}"), "lab.yaml"));
+  EXPECT_NO_THROW(testing::sim_supply_config(1502, "channel_defaults: {unit_id: 255}")) << "TCP: 0..255";
+  // A register of its own on another link is checked against that link's kind.
+  const auto e = error_of("register_map: " + testing::preset_path("simulated-supply.yaml") +
+                          "\nlinks: {relay: {type: rtu, device: /dev/ttyUSB3}}\n"
+                          "channels: {x: {polarity: {link: relay, unit_id: 0, table: coil, address: 0}}}");
+  EXPECT_NE(e.find("supply.channels.x.polarity.unit_id must be 1..247 on the RTU link 'relay'"), std::string::npos) << e;
+}
+
+TEST(ModbusConfig, NamedLinksAreValidated) {
+  const std::string sim = "register_map: " + testing::preset_path("simulated-supply.yaml") + "\n";
+  auto e = error_of(sim + "channels: {y: {link: why}}");
+  EXPECT_NE(e.find("supply.channels.y.link names 'why', which is not defined (links: default)"), std::string::npos) << e;
+  EXPECT_NE(e.find("lab.yaml:"), std::string::npos) << "names the file and line: " << e;
+  e = error_of(sim + "links: {a: {type: tcp, port: 1502}}\nchannels: {z: {status: {link: b}}}");
+  EXPECT_NE(e.find("supply.channels.z.status.link names 'b', which is not defined (links: default, a)"), std::string::npos) << e;
+  e = error_of(sim + "links: {a: {type: rtu, device: /dev/ttyUSB0}, b: {type: rtu, device: /dev/ttyUSB0}}\n"
+                     "channels: {x: {link: a}, y: {link: b}}");
+  EXPECT_NE(e.find("links 'a' and 'b' are both on /dev/ttyUSB0"), std::string::npos) << e;
+  e = error_of(sim + "links: {default: {type: tcp}}");
+  EXPECT_NE(e.find("the default link is supply.link"), std::string::npos) << e;
+  e = error_of(sim + "links: {a: {type: tcp, max_requests_per_s: -1}}\nchannels: {x: {link: a}}");
+  EXPECT_NE(e.find("supply.links.a.max_requests_per_s must be >= 0"), std::string::npos) << e;
+  // A link nobody uses is not checked, so supply.link may be left out when every channel names one.
+  const auto c = parse_supply_config(
+      YAML::Load(sim + "link: {type: rtu}\nlinks: {a: {type: tcp, port: 1502}}\nwatchdog: null\n"
+                       "channel_defaults: {link: a}"),
+      "lab.yaml");
+  const auto links = supply_links(c);
+  ASSERT_EQ(links.size(), 1u);
+  EXPECT_EQ(links[0].name, "a");
+  EXPECT_EQ(links[0].endpoint, "127.0.0.1:1502");
+}
+
+TEST(ModbusConfig, IdentifyTakesValuesAndRanges) {
+  const std::string sim = "register_map: " + testing::preset_path("simulated-supply.yaml") + "\n";
+  const auto c = parse_supply_config(
+      YAML::Load(sim + "channel_defaults: {identify: {table: input, address: 9, name: model, expect: [7, {min: 10, max: 12}]}}"),
+      "lab.yaml");
+  ASSERT_TRUE(c.channels[2].identify);
+  const auto& id = *c.channels[2].identify;
+  EXPECT_TRUE(id.accepts(7));
+  EXPECT_TRUE(id.accepts(11));
+  EXPECT_FALSE(id.accepts(8));
+  EXPECT_EQ(id.expected_text(), "7, 10-12");
+  EXPECT_NE(error_of(sim + "channel_defaults: {identify: {address: 0, expect: []}}").find("must be a list"), std::string::npos);
+  EXPECT_NE(error_of(sim + "channel_defaults: {identify: {address: 0}}").find("identify.expect is missing"), std::string::npos);
+  EXPECT_NE(error_of(sim + "channel_defaults: {identify: {address: 0, expect: [{min: 5, max: 2}]}}").find("min <= max"),
+            std::string::npos);
 }
 
 TEST(ModbusConfig, UnknownKeyNamesFileLineAndColumn) {

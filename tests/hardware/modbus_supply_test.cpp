@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <thread>
 
 #include "common/clock.hpp"
@@ -171,101 +173,196 @@ TEST(ModbusSupply, KeepAliveFeedsTheDeviceWatchdog) {
   EXPECT_EQ(rig.supply.status_bits() & (1u << sim::SimSupply::kWatchdogExpired), 0u);
 }
 
-// The Riden map against a recording server playing three RD6006 and a relay board: the driver
-// writes only I-SET (9), output enable (18) and the relay coils, and reverses a channel only as
-// ramp to 0, output off, flip, output on, ramp up.
+// Three RD6006 and a relay board, each a recording server on its own port as the Riden preset's
+// four links are (a unit per USB port, each at the factory address 1).
+struct RidenLab {
+  RidenLab() {
+    for (int i = 0; i < 3; ++i) {
+      units[i].on_write([](int, modbus_mapping_t& m) {
+        m.tab_registers[11] = m.tab_registers[18] ? m.tab_registers[9] : 0;  // I-OUT follows I-SET
+      });
+      units[i].set_holding(1, 0, 60062);  // model id of an RD6006
+    }
+  }
+  // The preset with each link pointed at its server; `extra` is merged on top (YAML).
+  SupplyConfig config(const std::string& extra = "", const std::string& preset = "riden-rd6006.yaml") {
+    std::string links;
+    const char* names[] = {"x", "y", "z", "relay"};
+    for (int i = 0; i < 4; ++i) {
+      const int port = i < 3 ? units[i].port() : relay.port();
+      links += std::string(i ? ", " : "") + names[i] + ": {type: tcp, host: 127.0.0.1, port: " + std::to_string(port) +
+               ", max_requests_per_s: 0, response_timeout_ms: 100, retries: 1, reconnect_attempts: 1}";
+    }
+    YAML::Node node = YAML::Load("register_map: " + testing::preset_path(preset) + "\nlinks: {" + links +
+                                 "}\nlimits: {max_current_a: 3.0, max_slew_a_per_s: 50.0, readback_tolerance_a: 0.002}\n"
+                                 "ramp_step_ms: 2\nsettle_timeout_ms: 300\npoll_interval_ms: 1");
+    if (!extra.empty()) {
+      for (const auto& entry : YAML::Load(extra)) node[entry.first.as<std::string>()] = entry.second;
+    }
+    return parse_supply_config(node, "lab.yaml");
+  }
+  std::array<testing::ModbusTestServer, 3> units{testing::ModbusTestServer({1}), testing::ModbusTestServer({1}),
+                                                 testing::ModbusTestServer({1})};
+  testing::ModbusTestServer relay{{1}};
+};
+
+// The Riden map against recording servers: the driver writes only I-SET (9), output enable (18)
+// and the relay coils, and reverses a channel only as ramp to 0, output off, flip, output on,
+// ramp up.
 TEST(ModbusSupply, RidenMapWritesOnlyItsRegistersAndFlipsSafely) {
-  testing::ModbusTestServer server({1, 2, 3, 4});
-  server.on_write([](int unit, modbus_mapping_t& m) {
-    if (unit <= 3) m.tab_registers[11] = m.tab_registers[18] ? m.tab_registers[9] : 0;  // I-OUT follows I-SET
-  });
-  auto c = parse_supply_config(
-      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
-                 "\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(server.port()) +
-                 "}\nlimits: {max_current_a: 3.0, max_slew_a_per_s: 50.0, readback_tolerance_a: 0.002}\n"
-                 "ramp_step_ms: 2\nsettle_timeout_ms: 300\npoll_interval_ms: 1"),
-      "lab.yaml");
+  RidenLab lab;
+  auto c = lab.config();
+  auto& x = lab.units[0];
   {
     ModbusCoilSupply supply(c);
     supply.activate();
     supply.set_currents({0.5, 0.3, 0.2});
-    server.clear_requests();
+    x.clear_requests();
+    lab.relay.clear_requests();
     supply.set_currents({-0.5, 0.3, 0.2});  // x reverses
-    const auto flip = server.requests();
     const Vec3 rb = supply.read_currents();
     EXPECT_NEAR(rb(0), -0.5, 0.002);
-    EXPECT_TRUE(server.coil(4, 0));
-    EXPECT_FALSE(server.coil(4, 1));
+    EXPECT_NEAR(rb(1), 0.3, 0.002);
+    EXPECT_TRUE(lab.relay.coil(1, 0));
+    EXPECT_FALSE(lab.relay.coil(1, 1));
 
-    // Sequence for unit 1 (x): I-SET down to 0, output off, relay, output on, I-SET up.
-    int stage = 0;  // 0 ramping down, 1 at zero, 2 off, 3 flipped, 4 on
-    for (const auto& r : flip) {
+    // x's unit sees I-SET down to 0, output off, output on, I-SET up; the relay board (its own
+    // link) is written exactly once, for x.
+    int stage = 0;  // 0 ramping down, 1 at zero, 2 off, 3 on again
+    int relay_writes = 0;
+    for (const auto& r : lab.relay.requests()) relay_writes += r.values.empty() ? 0 : 1;
+    EXPECT_EQ(relay_writes, 1);
+    for (const auto& r : x.requests()) {
       if (r.values.empty()) continue;
-      if (r.unit == 1 && r.address == 9) {
+      if (r.address == 9) {
         if (stage == 0 && r.values[0] == 0) stage = 1;
-        else EXPECT_TRUE(stage == 0 || stage == 4) << "I-SET written with the output off or unflipped";
-      } else if (r.unit == 1 && r.address == 18) {
+        else EXPECT_TRUE(stage == 0 || stage == 3) << "I-SET written with the output off";
+      } else if (r.address == 18) {
         if (r.values[0] == 0) {
           EXPECT_EQ(stage, 1) << "output off only at zero current";
           stage = 2;
         } else {
-          EXPECT_EQ(stage, 3) << "output on only after the relay";
-          stage = 4;
+          EXPECT_EQ(stage, 2);
+          stage = 3;
         }
-      } else if (r.unit == 4 && r.address == 0) {
-        EXPECT_EQ(stage, 2) << "relay switched only with the output off";
-        stage = 3;
       }
     }
-    EXPECT_EQ(stage, 4);
+    EXPECT_EQ(stage, 3);
     supply.deactivate();
   }
   bool saw_write = false;
-  for (const auto& r : server.requests()) {
+  for (auto& unit : lab.units) {
+    for (const auto& r : unit.requests()) {
+      if (r.values.empty()) continue;
+      saw_write = true;
+      EXPECT_TRUE(r.address == 9 || r.address == 18) << "wrote address " << r.address;
+    }
+    EXPECT_EQ(unit.holding(1, 18), 0) << "output off";
+  }
+  for (const auto& r : lab.relay.requests()) {
     if (r.values.empty()) continue;
-    saw_write = true;
-    const bool riden = r.unit >= 1 && r.unit <= 3 && (r.address == 9 || r.address == 18);
-    const bool relay = r.unit == 4 && r.function == MODBUS_FC_WRITE_SINGLE_COIL && r.address <= 2;
-    EXPECT_TRUE(riden || relay) << "wrote unit " << r.unit << " address " << r.address;
+    EXPECT_TRUE(r.function == MODBUS_FC_WRITE_SINGLE_COIL && r.address <= 2) << "relay address " << r.address;
   }
   EXPECT_TRUE(saw_write);
-  for (int u = 1; u <= 3; ++u) EXPECT_EQ(server.holding(u, 18), 0) << "unit " << u << " output off";
+}
+
+// A unit that answers another model's id (an RD6012 on the y port): refused at activation before
+// anything is written, naming what was found and the preset that fits it.
+TEST(ModbusSupply, WrongRidenModelIsRefusedBeforeAnyWrite) {
+  RidenLab lab;
+  lab.units[1].set_holding(1, 0, 60121);
+  ModbusCoilSupply supply(lab.config());
+  try {
+    supply.activate();
+    FAIL() << "an RD6012 was driven with the RD6006 map";
+  } catch (const LimitError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("model id 60121"), std::string::npos) << m;
+    EXPECT_NE(m.find("expects 60060-60064"), std::string::npos) << m;
+    EXPECT_NE(m.find("presets/riden-rd6012.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find("link y"), std::string::npos) << "names the link: " << m;
+    EXPECT_NE(m.find("nothing was written"), std::string::npos) << m;
+  }
+  for (auto* server : {&lab.units[0], &lab.units[1], &lab.units[2], &lab.relay}) {
+    for (const auto& r : server->requests()) EXPECT_TRUE(r.values.empty()) << "wrote address " << r.address;
+  }
+  // The right preset for it drives it.
+  lab.units[1].set_holding(1, 0, 60062);
+  EXPECT_NO_THROW(ModbusCoilSupply(lab.config()).activate());
+}
+
+// Each link is its own connection: a unit that is gone is named by its link and endpoint, and the
+// other links' units were not disturbed.
+TEST(ModbusSupply, FaultOnOneLinkNamesThatLinksDevice) {
+  RidenLab lab;
+  ModbusCoilSupply supply(lab.config());
+  supply.activate();
+  supply.set_currents({0.2, 0.2, 0.2});
+  const int z_port = lab.units[2].port();
+  lab.units[2].set_silent(true);
+  try {
+    supply.set_currents({0.3, 0.3, 0.3});
+    FAIL() << "z's unit is gone";
+  } catch (const HardwareError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("(link z)"), std::string::npos) << m;
+    EXPECT_NE(m.find("127.0.0.1:" + std::to_string(z_port)), std::string::npos) << m;
+  }
+  supply.deactivate();
+  EXPECT_EQ(lab.units[0].holding(1, 18), 0) << "x output off after the fault";
+  EXPECT_EQ(lab.units[1].holding(1, 18), 0) << "y output off after the fault";
+}
+
+// max_requests_per_s spaces the requests on that link, and only on that link.
+TEST(ModbusSupply, PacedLinkSpacesItsRequests) {
+  RidenLab lab;
+  auto c = lab.config();
+  link_config(c, "x").max_requests_per_s = 50;  // at least 20 ms apart
+  ModbusCoilSupply supply(c);
+  supply.activate();
+  lab.units[0].clear_requests();
+  lab.units[1].clear_requests();
+  const auto start = std::chrono::steady_clock::now();
+  (void)supply.read_currents();
+  (void)supply.read_currents();
+  (void)supply.read_currents();
+  const auto elapsed = std::chrono::steady_clock::now() - start;
+  EXPECT_EQ(lab.units[0].requests().size(), 3u);
+  EXPECT_EQ(lab.units[1].requests().size(), 3u);
+  // Three paced requests: at least two gaps of 20 ms between them (a lower bound the pacing
+  // guarantees; load can only make it longer).
+  EXPECT_GE(elapsed, std::chrono::milliseconds(40));
+  supply.deactivate();
 }
 
 // A device left driving current (a previous run died): activate() ramps
 // it down from what it measures and turns the output off before it touches the relay.
 TEST(ModbusSupply, ActivationRampsDownALiveOutputBeforeTouchingTheRelay) {
-  testing::ModbusTestServer server({1, 2, 3, 4});
-  server.on_write([](int unit, modbus_mapping_t& m) {
-    if (unit <= 3) m.tab_registers[11] = m.tab_registers[18] ? m.tab_registers[9] : 0;
-  });
-  server.set_holding(1, 9, 1000);  // 1 A
-  server.set_holding(1, 18, 1);
-  server.set_holding(1, 11, 1000);
-  auto c = parse_supply_config(
-      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
-                 "\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(server.port()) +
-                 "}\nlimits: {max_current_a: 3.0, max_slew_a_per_s: 50.0, readback_tolerance_a: 0.002}\n"
-                 "ramp_step_ms: 2\nsettle_timeout_ms: 300\npoll_interval_ms: 1"),
-      "lab.yaml");
-  ModbusCoilSupply supply(c);
+  RidenLab lab;
+  auto& x = lab.units[0];
+  x.set_holding(1, 9, 1000);  // 1 A
+  x.set_holding(1, 18, 1);
+  x.set_holding(1, 11, 1000);
+  ModbusCoilSupply supply(lab.config());
   supply.activate();
   std::vector<int> iset;
-  bool off_seen = false;
-  for (const auto& r : server.requests()) {
+  long off_at = -1;
+  for (const auto& r : x.requests()) {
     if (r.values.empty()) continue;
-    if (r.unit == 1 && r.address == 9) iset.push_back(r.values[0]);
-    if (r.unit == 1 && r.address == 18 && r.values[0] == 0) off_seen = true;
-    if (r.unit == 4 && r.address == 0) {
-      EXPECT_TRUE(off_seen) << "relay switched with the output on";
-    }
+    if (r.address == 9) iset.push_back(r.values[0]);
+    if (r.address == 18 && r.values[0] == 0 && off_at < 0) off_at = r.sequence;
+  }
+  ASSERT_GE(off_at, 0) << "x output turned off";
+  for (const auto& r : lab.relay.requests()) {
+    if (r.values.empty() || r.address != 0) continue;
+    EXPECT_GT(r.sequence, off_at) << "relay switched with the output on";
   }
   ASSERT_GE(iset.size(), 5u) << "ramped, not dropped: 1 A at 0.1 A per step";
   EXPECT_EQ(iset.front(), 900);
   EXPECT_EQ(iset.back(), 0);
   EXPECT_TRUE(std::is_sorted(iset.rbegin(), iset.rend()));
-  EXPECT_EQ(server.holding(1, 18), 1) << "outputs on at zero current after activation";
-  EXPECT_EQ(server.holding(1, 9), 0);
+  EXPECT_EQ(x.holding(1, 18), 1) << "outputs on at zero current after activation";
+  EXPECT_EQ(x.holding(1, 9), 0);
 }
 
 TEST(ModbusSupply, UnipolarMapWithoutPolarityRefusesNegativeCurrents) {

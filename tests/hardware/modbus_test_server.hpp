@@ -26,6 +26,7 @@ class ModbusTestServer {
     int function;
     int address;
     std::vector<std::uint16_t> values;  // written values (coils: 0/1), empty for reads
+    long sequence = 0;  // order of arrival across every server of the process (several links)
   };
   using Hook = std::function<void(int unit, modbus_mapping_t& bank)>;
 
@@ -78,12 +79,19 @@ class ModbusTestServer {
     std::lock_guard lock(mutex_);
     banks_.at(unit)->tab_input_registers[address] = v;
   }
+  // Silent: requests are read and never answered, as from a unit unplugged behind its adapter.
+  void set_silent(bool silent) { silent_ = silent; }
+
   bool coil(int unit, int address) const {
     std::lock_guard lock(mutex_);
     return banks_.at(unit)->tab_bits[address] != 0;
   }
 
  private:
+  static std::atomic<long>& sequence_counter() {
+    static std::atomic<long> counter{0};
+    return counter;
+  }
   static std::uint16_t word(const std::uint8_t* q, int i) { return static_cast<std::uint16_t>((q[i] << 8) | q[i + 1]); }
 
   void serve(int fd, bool& keep) {
@@ -94,7 +102,7 @@ class ModbusTestServer {
       keep = false;
       return;
     }
-    if (rc == 0) return;
+    if (rc == 0 || silent_) return;
     const int h = modbus_get_header_length(ctx_);
     Request r{q[h - 1], q[h], word(q, h + 1), {}};
     if (r.function == MODBUS_FC_WRITE_SINGLE_REGISTER) r.values = {word(q, h + 3)};
@@ -102,6 +110,7 @@ class ModbusTestServer {
     if (r.function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS) {
       for (int i = 0; i < word(q, h + 3); ++i) r.values.push_back(word(q, h + 6 + 2 * i));
     }
+    r.sequence = ++sequence_counter();
     std::lock_guard lock(mutex_);
     requests_.push_back(r);
     auto it = banks_.find(r.unit);
@@ -149,6 +158,7 @@ class ModbusTestServer {
   std::vector<int> clients_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> silent_{false};
   mutable std::mutex mutex_;
   std::vector<Request> requests_;
   Hook hook_;
