@@ -1,0 +1,76 @@
+#include "hardware/sim/modbus_reply.hpp"
+
+#include <modbus/modbus.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace helmcal::sim {
+
+namespace {
+
+struct Write {
+  int address;
+  std::uint16_t value;
+};
+
+std::uint16_t word_at(const std::uint8_t* q, int i) {
+  return static_cast<std::uint16_t>((q[i] << 8) | q[i + 1]);
+}
+
+// The holding-register writes a request makes, so the supply can refuse bad values before the
+// reply and apply accepted ones after it. `h` is the offset of the function code.
+std::vector<Write> decode_writes(const std::uint8_t* q, int length, int h) {
+  std::vector<Write> out;
+  const int function = q[h];
+  if (function == MODBUS_FC_WRITE_SINGLE_REGISTER && length >= h + 5) {
+    out.push_back({word_at(q, h + 1), word_at(q, h + 3)});
+  } else if (function == MODBUS_FC_WRITE_MULTIPLE_REGISTERS && length >= h + 6) {
+    const int address = word_at(q, h + 1);
+    const int count = word_at(q, h + 3);
+    for (int i = 0; i < count && h + 6 + 2 * i + 1 < length; ++i) out.push_back({address + i, word_at(q, h + 6 + 2 * i)});
+  } else if (function == MODBUS_FC_WRITE_AND_READ_REGISTERS && length >= h + 10) {
+    const int address = word_at(q, h + 5);
+    const int count = word_at(q, h + 7);
+    for (int i = 0; i < count && h + 10 + 2 * i + 1 < length; ++i) out.push_back({address + i, word_at(q, h + 10 + 2 * i)});
+  }
+  return out;
+}
+
+}  // namespace
+
+void answer_request(modbus_t* ctx, const std::uint8_t* query, int length, SimSupply& supply, modbus_mapping_t* mapping) {
+  const int h = modbus_get_header_length(ctx);
+  // Over RTU, unit 0 is the broadcast: a device acts on it and never answers. The simulated
+  // supply ignores it (the driver never broadcasts).
+  if (h == 1 && query[0] == MODBUS_BROADCAST_ADDRESS) return;
+  if (query[h - 1] != supply.unit_id()) {
+    modbus_reply_exception(ctx, query, MODBUS_EXCEPTION_GATEWAY_TARGET);
+    return;
+  }
+  if (query[h] == MODBUS_FC_MASK_WRITE_REGISTER) {
+    modbus_reply_exception(ctx, query, MODBUS_EXCEPTION_ILLEGAL_FUNCTION);
+    return;
+  }
+  const auto writes = decode_writes(query, length, h);
+  bool in_range = true;
+  for (const auto& w : writes) {
+    in_range = in_range && w.address < SimSupply::kHoldingCount;
+    if (w.address < SimSupply::kHoldingCount && supply.check_write(w.address, w.value)) {
+      modbus_reply_exception(ctx, query, MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE);
+      return;
+    }
+  }
+  // Applied before the reply, so a client that has its answer sees the supply changed.
+  // Out-of-range writes are left to modbus_reply, which answers "illegal data address".
+  if (in_range) {
+    for (const auto& w : writes) supply.write_holding(w.address, w.value);
+  }
+  const auto holding = supply.holding_registers();
+  const auto input = supply.input_registers();
+  std::copy(holding.begin(), holding.end(), mapping->tab_registers);
+  std::copy(input.begin(), input.end(), mapping->tab_input_registers);
+  modbus_reply(ctx, query, length, mapping);
+}
+
+}  // namespace helmcal::sim
