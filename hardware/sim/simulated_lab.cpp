@@ -15,6 +15,7 @@
 #include "common/yaml_reader.hpp"
 #include "hardware/sim/control_protocol.hpp"
 #include "hardware/sim/control_server.hpp"
+#include "hardware/sim/modbus_rtu_server.hpp"
 #include "hardware/sim/sim_reference.hpp"
 #include "hardware/sim/sim_sensor.hpp"
 #include "hardware/sim/world_config.hpp"
@@ -29,6 +30,7 @@ struct Settings {
   std::string bind = "127.0.0.1";
   int modbus_port = 0;   // 0: a free port
   int control_port = 0;
+  bool supply_rtu = false;  // simulation.supply_link: rtu serves the supply on a pseudo-terminal too
   WorldConfig world;
   SimSupplyConfig supply;
   SimSensorConfig sensor;
@@ -45,7 +47,8 @@ Settings parse_settings(const hardware::LabConfig& config) {
                             "use config/simulated.yaml or add the section (docs/simulation.md)");
   }
   const yaml::Section f(file, node, "simulation",
-                        {"bind", "modbus_port", "control_port", "world", "supply", "sensor", "reference", "faults"});
+                        {"bind", "modbus_port", "control_port", "supply_link", "world", "supply", "sensor", "reference",
+                         "faults"});
   f.read("bind", s.bind);
   {
     in6_addr scratch{};
@@ -57,6 +60,7 @@ Settings parse_settings(const hardware::LabConfig& config) {
   // 0: a free port.
   if (auto v = f.integer("modbus_port", 0, 65535)) s.modbus_port = static_cast<int>(*v);
   if (auto v = f.integer("control_port", 0, 65535)) s.control_port = static_cast<int>(*v);
+  if (auto v = f.choice("supply_link", {"tcp", "rtu"})) s.supply_rtu = *v == "rtu";
   s.world = parse_world_config(f.get("world"), file);
   s.supply = parse_sim_supply_config(f.get("supply"), file);
   s.sensor = parse_sim_sensor_config(f.get("sensor"), file);
@@ -132,6 +136,7 @@ struct SimulatedLab::Impl : ControlTarget {
   std::unique_ptr<World> world;
   std::unique_ptr<SimSupply> supply;
   std::unique_ptr<ModbusServer> modbus;
+  std::unique_ptr<ModbusRtuServer> modbus_rtu;  // with simulation.supply_link: rtu
   std::unique_ptr<SimSensorDevice> sensor;
   std::unique_ptr<SimReferenceDevice> reference;
   std::unique_ptr<ControlServer> control;
@@ -154,6 +159,7 @@ struct SimulatedLab::Impl : ControlTarget {
     current_modbus_faults.late_ms = f.late_ms;
     current_modbus_faults.exception_probability = f.exception_probability;
     modbus->set_faults(current_modbus_faults);
+    if (modbus_rtu) modbus_rtu->set_faults(current_modbus_faults);
   }
   sim::SimModbusFaults modbus_faults_view() const {
     std::lock_guard lock(faults_mutex);
@@ -188,6 +194,10 @@ SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_
   m.supply = std::make_unique<SimSupply>(*m.world, m.settings.supply);
   m.modbus = std::make_unique<ModbusServer>(*m.supply, m.settings.bind, m.settings.modbus_port);
   m.modbus->set_faults(m.current_modbus_faults);
+  if (m.settings.supply_rtu) {
+    m.modbus_rtu = std::make_unique<ModbusRtuServer>(*m.supply);
+    m.modbus_rtu->set_faults(m.current_modbus_faults);
+  }
   m.sensor = std::make_unique<SimSensorDevice>(*m.world, m.settings.sensor);
   m.reference = std::make_unique<SimReferenceDevice>(*m.world, m.settings.reference);
   Impl* target = impl_.get();
@@ -207,6 +217,7 @@ void SimulatedLab::start() {
   if (m.running) return;
   try {
     m.modbus->start();
+    if (m.modbus_rtu) m.modbus_rtu->start();
     m.sensor->start();
     m.reference->start();
     m.control->start();
@@ -227,6 +238,7 @@ void SimulatedLab::stop() {
     m.supply->set_outputs(false);
   }
   if (m.modbus) m.modbus->stop();
+  if (m.modbus_rtu) m.modbus_rtu->stop();
   if (m.sensor) m.sensor->stop();
   if (m.reference) m.reference->stop();
   m.running = false;
@@ -238,6 +250,7 @@ Endpoints SimulatedLab::endpoints() const {
   const auto& m = *impl_;
   Endpoints e;
   e.modbus = connect_host(m.settings.bind) + ":" + std::to_string(m.modbus->port());
+  if (m.modbus_rtu) e.modbus_rtu = m.modbus_rtu->client_path();
   e.sensor = m.sensor->path();
   e.reference = m.reference->path();
   e.control = "tcp://" + connect_host(m.settings.bind) + ":" + std::to_string(m.control->port());
@@ -248,9 +261,15 @@ hardware::LabConfig SimulatedLab::lab_config() const {
   const auto& m = *impl_;
   hardware::LabConfig c = m.config;
   const Endpoints e = endpoints();
-  c.supply.link.kind = hardware::ModbusLinkConfig::Kind::tcp;
-  c.supply.link.tcp.host = connect_host(m.settings.bind);
-  c.supply.link.tcp.port = m.modbus->port();
+  if (m.modbus_rtu) {
+    c.supply.link.kind = hardware::ModbusLinkConfig::Kind::rtu;
+    c.supply.link.rtu.device = m.modbus_rtu->client_path();
+    c.supply.link.rtu.baud = m.modbus_rtu->baud();
+  } else {
+    c.supply.link.kind = hardware::ModbusLinkConfig::Kind::tcp;
+    c.supply.link.tcp.host = connect_host(m.settings.bind);
+    c.supply.link.tcp.port = m.modbus->port();
+  }
   c.sensor.serial.path = e.sensor;
   c.sensor.serial.backend = "auto";
   c.reference.serial.path = e.reference;
@@ -273,10 +292,17 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
 
   YAML::Node supply = doc["supply"];
   YAML::Node link = supply["link"] && supply["link"].IsMap() ? supply["link"] : YAML::Node(YAML::NodeType::Map);
-  for (const char* rtu_key : {"device", "baud", "parity", "data_bits", "stop_bits"}) link.remove(rtu_key);
-  link["type"] = "tcp";
-  link["host"] = connect_host(m.settings.bind);
-  link["port"] = m.modbus->port();
+  if (m.modbus_rtu) {
+    for (const char* tcp_key : {"host", "port"}) link.remove(tcp_key);
+    link["type"] = "rtu";
+    link["device"] = m.modbus_rtu->client_path();
+    link["baud"] = m.modbus_rtu->baud();
+  } else {
+    for (const char* rtu_key : {"device", "baud", "parity", "data_bits", "stop_bits"}) link.remove(rtu_key);
+    link["type"] = "tcp";
+    link["host"] = connect_host(m.settings.bind);
+    link["port"] = m.modbus->port();
+  }
   supply["link"] = link;
   // A preset path is relative to the file it is written in: make it absolute for the new file.
   if (const auto preset = supply["register_map"]; preset && preset.IsScalar()) {
@@ -304,7 +330,8 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
 
 void SimulatedLab::write_endpoints_json(const std::string& path) const {
   const Endpoints e = endpoints();
-  const nlohmann::json j = {{"modbus", e.modbus}, {"sensor", e.sensor}, {"reference", e.reference}, {"control", e.control}};
+  nlohmann::json j = {{"modbus", e.modbus}, {"sensor", e.sensor}, {"reference", e.reference}, {"control", e.control}};
+  if (!e.modbus_rtu.empty()) j["modbus_rtu"] = e.modbus_rtu;
   write_atomically(path, j.dump(2) + "\n", "endpoints file");
 }
 

@@ -15,6 +15,7 @@ namespace helmcal::sim {
 
 struct Endpoints {
   std::string modbus;     // "127.0.0.1:PORT"
+  std::string modbus_rtu; // "/dev/pts/N" with simulation.supply_link: rtu, else empty
   std::string sensor;     // pseudo-terminal (a stable symlink to it)
   std::string reference;  // pseudo-terminal (a stable symlink to it)
   std::string control;    // "tcp://127.0.0.1:PORT"
@@ -46,7 +47,8 @@ class SimulatedLab {
   // The same as YAML, for a second process to use as --config (without the `simulation:`
   // section: that process drives a running lab, it does not start one).
   void write_lab_config(const std::string& path) const;
-  // {"modbus": "127.0.0.1:PORT", "sensor": "/...", "reference": "/...", "control": "tcp://..."}
+  // {"modbus": "127.0.0.1:PORT", "sensor": "/...", "reference": "/...", "control": "tcp://..."},
+  // plus "modbus_rtu": "/dev/pts/N" when the supply is also served over RTU.
   void write_endpoints_json(const std::string& path) const;
 
   World& world();

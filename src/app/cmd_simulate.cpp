@@ -23,6 +23,7 @@ struct SimulateOptions {
   std::string bind;
   int modbus_port = -1;
   int control_port = -1;
+  std::string supply_link;  // tcp | rtu
 };
 
 int run_simulate(const SimulateOptions& o) {
@@ -37,6 +38,7 @@ int run_simulate(const SimulateOptions& o) {
   if (!o.bind.empty()) config.simulation["bind"] = o.bind;
   if (o.modbus_port >= 0) config.simulation["modbus_port"] = o.modbus_port;
   if (o.control_port >= 0) config.simulation["control_port"] = o.control_port;
+  if (!o.supply_link.empty()) config.simulation["supply_link"] = o.supply_link;
 
   StopSignal stop;
   sim::SimulatedLab lab(config);
@@ -46,7 +48,12 @@ int run_simulate(const SimulateOptions& o) {
   if (!o.write_config_path.empty()) lab.write_lab_config(o.write_config_path);
 
   std::cout << "helmcal simulate: " << config.name << " from " << path << "\n"
-            << "  supply     modbus tcp " << e.modbus << " (unit " << lab.supply().unit_id() << ")\n"
+            << "  supply     modbus tcp " << e.modbus << " (unit " << lab.supply().unit_id() << ")\n";
+  if (!e.modbus_rtu.empty()) {
+    std::cout << "  supply     modbus rtu " << e.modbus_rtu << " 115200 8N1 (unit " << lab.supply().unit_id()
+              << "; the lab config written points at this one)\n";
+  }
+  std::cout
             << "  sensor     " << e.sensor << "\n"
             << "  reference  " << e.reference << "\n"
             << "  control    " << e.control << "\n";
@@ -93,6 +100,10 @@ void add_simulate_command(CLI::App& app, Runner& runner) {
           "IP"));
   cmd->add_option("--modbus-port", options->modbus_port, "TCP port of the Modbus supply (default: a free port)")
       ->check(CLI::Range(0, 65535));
+  cmd->add_option("--supply-link", options->supply_link,
+                  "Also serve the supply as Modbus RTU on a pseudo-terminal (rtu), and point the written lab "
+                  "config at it; tcp (the default) serves Modbus TCP only")
+      ->check(CLI::IsMember({"tcp", "rtu"}));
   cmd->add_option("--control-port", options->control_port,
                   "TCP port of the simulation control (default: a free port)")
       ->check(CLI::Range(0, 65535));

@@ -115,4 +115,31 @@ TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
   fs::remove_all(fs::path(out).parent_path());
 }
 
+// The quick-check campaign with the supply over Modbus RTU: the simulated supply behind a
+// pseudo-terminal (simulation.supply_link: rtu), the driver on the other end, the whole run.
+TEST(RunCli, QuickCheckRunsWithTheSupplyOverModbusRtu) {
+  const std::string dir = helmcal::test::fresh_dir("cli-rtu");
+  const fs::path source = fs::path(HELMCAL_SOURCE_DIR) / "tests/integration/sim-fast.yaml";
+  std::ifstream in(source);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto replace = [&](const std::string& a, const std::string& b) {
+    const auto at = text.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    text.replace(at, a.size(), b);
+  };
+  replace("register_map: ../../config/presets/", "register_map: " + std::string(HELMCAL_SOURCE_DIR) + "/config/presets/");
+  replace("  modbus_port: 0", "  supply_link: rtu\n  modbus_port: 0");
+  const fs::path lab = fs::path(dir) / "lab-rtu.yaml";
+  std::ofstream(lab) << text;
+  const std::string out = dir + "/run";
+  const Result r = sh(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR + "/procedures/quick-check.yaml --config " +
+                      lab.string() + " --yes --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out + "/calibration.json"));
+  std::ifstream log(out + "/campaign.log");
+  const std::string campaign((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(campaign.find("Modbus RTU /dev/pts/"), std::string::npos) << "the supply was driven over RTU";
+  fs::remove_all(dir);
+}
+
 }  // namespace

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "common/error.hpp"
 #include "hardware/lab.hpp"
@@ -204,6 +205,57 @@ TEST(SimulatedLabConfig, BadSimulationSectionIsAnInputError) {
   }
   config.simulation = YAML::Node();
   EXPECT_THROW(sim::SimulatedLab{config}, InputError);
+}
+
+}  // namespace
+
+namespace {
+
+// simulation.supply_link: rtu: the supply is also served as Modbus RTU on a pseudo-terminal, the
+// endpoints name it and the lab config the simulator hands out drives the supply through it.
+TEST(SimulatedLabRtu, SupplyOverRtuIsInTheEndpointsAndTheLabConfig) {
+  auto config = hardware::load_lab_config(kSimulated);
+  config.simulation = YAML::Clone(config.simulation);
+  config.simulation["supply_link"] = "rtu";
+  sim::SimulatedLab lab(config);
+  lab.start();
+  const auto e = lab.endpoints();
+  EXPECT_EQ(e.modbus_rtu.rfind("/dev/pts/", 0), 0u) << e.modbus_rtu;
+  const auto c = lab.lab_config();
+  EXPECT_EQ(c.supply.link.kind, hardware::ModbusLinkConfig::Kind::rtu);
+  EXPECT_EQ(c.supply.link.rtu.device, e.modbus_rtu);
+
+  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-rtu-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  lab.write_endpoints_json((dir / "endpoints.json").string());
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "endpoints.json"));
+  EXPECT_EQ(j.at("modbus_rtu"), e.modbus_rtu);
+  EXPECT_EQ(j.at("modbus"), e.modbus) << "TCP is kept";
+  lab.write_lab_config((dir / "lab.yaml").string());
+  const auto written = hardware::load_lab_config((dir / "lab.yaml").string());
+  EXPECT_EQ(written.supply.link.kind, hardware::ModbusLinkConfig::Kind::rtu);
+  EXPECT_EQ(written.supply.link.rtu.device, e.modbus_rtu);
+  std::filesystem::remove_all(dir);
+
+  auto drivers = sim::make_lab_with_operator(c);
+  drivers.supply->activate();
+  drivers.supply->set_currents({0.2, 0.0, -0.1});
+  EXPECT_NEAR(lab.supply().setpoint_a()(0), 0.2, 1e-9);
+  EXPECT_NE(drivers.supply->describe().find("Modbus RTU"), std::string::npos) << drivers.supply->describe();
+  drivers.supply->deactivate();
+  EXPECT_FALSE(lab.supply().outputs_on());
+}
+
+TEST(SimulatedLabRtu, UnknownSupplyLinkIsRefused) {
+  auto config = hardware::load_lab_config(kSimulated);
+  config.simulation = YAML::Clone(config.simulation);
+  config.simulation["supply_link"] = "udp";
+  try {
+    sim::check_simulated_lab(config);
+    FAIL() << "udp accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("must be one of tcp, rtu"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
