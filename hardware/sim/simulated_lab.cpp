@@ -261,15 +261,21 @@ hardware::LabConfig SimulatedLab::lab_config() const {
   const auto& m = *impl_;
   hardware::LabConfig c = m.config;
   const Endpoints e = endpoints();
-  if (m.modbus_rtu) {
-    c.supply.link.kind = hardware::ModbusLinkConfig::Kind::rtu;
-    c.supply.link.rtu.device = m.modbus_rtu->client_path();
-    c.supply.link.rtu.baud = m.modbus_rtu->baud();
-  } else {
-    c.supply.link.kind = hardware::ModbusLinkConfig::Kind::tcp;
-    c.supply.link.tcp.host = connect_host(m.settings.bind);
-    c.supply.link.tcp.port = m.modbus->port();
-  }
+  // Every link of the config reaches the one simulated supply: named links (one per axis in a
+  // real lab) become separate connections to it, so a dry run exercises them.
+  auto point_at_simulator = [&](hardware::ModbusLinkConfig& link) {
+    if (m.modbus_rtu) {
+      link.kind = hardware::ModbusLinkConfig::Kind::rtu;
+      link.rtu.device = m.modbus_rtu->client_path();
+      link.rtu.baud = m.modbus_rtu->baud();
+    } else {
+      link.kind = hardware::ModbusLinkConfig::Kind::tcp;
+      link.tcp.host = connect_host(m.settings.bind);
+      link.tcp.port = m.modbus->port();
+    }
+  };
+  point_at_simulator(c.supply.link);
+  for (auto& [name, link] : c.supply.links) point_at_simulator(link);
   c.sensor.serial.path = e.sensor;
   c.sensor.serial.backend = "auto";
   c.reference.serial.path = e.reference;
@@ -291,19 +297,27 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
   doc["name"] = name + " (running, written by helmcal simulate)";
 
   YAML::Node supply = doc["supply"];
-  YAML::Node link = supply["link"] && supply["link"].IsMap() ? supply["link"] : YAML::Node(YAML::NodeType::Map);
-  if (m.modbus_rtu) {
-    for (const char* tcp_key : {"host", "port"}) link.remove(tcp_key);
-    link["type"] = "rtu";
-    link["device"] = m.modbus_rtu->client_path();
-    link["baud"] = m.modbus_rtu->baud();
-  } else {
-    for (const char* rtu_key : {"device", "baud", "parity", "data_bits", "stop_bits"}) link.remove(rtu_key);
-    link["type"] = "tcp";
-    link["host"] = connect_host(m.settings.bind);
-    link["port"] = m.modbus->port();
+  auto point_at_simulator = [&](YAML::Node link) {
+    if (m.modbus_rtu) {
+      for (const char* tcp_key : {"host", "port"}) link.remove(tcp_key);
+      link["type"] = "rtu";
+      link["device"] = m.modbus_rtu->client_path();
+      link["baud"] = m.modbus_rtu->baud();
+    } else {
+      for (const char* rtu_key : {"device", "baud", "parity", "data_bits", "stop_bits"}) link.remove(rtu_key);
+      link["type"] = "tcp";
+      link["host"] = connect_host(m.settings.bind);
+      link["port"] = m.modbus->port();
+    }
+    return link;
+  };
+  supply["link"] = point_at_simulator(supply["link"] && supply["link"].IsMap() ? supply["link"]
+                                                                               : YAML::Node(YAML::NodeType::Map));
+  if (supply["links"] && supply["links"].IsMap()) {
+    for (auto entry : supply["links"]) {
+      if (entry.second.IsMap()) supply["links"][entry.first.as<std::string>()] = point_at_simulator(entry.second);
+    }
   }
-  supply["link"] = link;
   // A preset path is relative to the file it is written in: make it absolute for the new file.
   if (const auto preset = supply["register_map"]; preset && preset.IsScalar()) {
     fs::path p(preset.Scalar());

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "tests/integration/sim_campaign.hpp"
 
@@ -115,30 +117,58 @@ TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
   fs::remove_all(fs::path(out).parent_path());
 }
 
+// sim-fast.yaml with the preset path made absolute and `edits` (from, to) applied, in `dir`.
+fs::path write_fast_lab(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& edits) {
+  const fs::path source = fs::path(HELMCAL_SOURCE_DIR) / "tests/integration/sim-fast.yaml";
+  std::ifstream in(source);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto all = edits;
+  all.insert(all.begin(), {"register_map: ../../config/presets/", "register_map: " + std::string(HELMCAL_SOURCE_DIR) + "/config/presets/"});
+  for (const auto& [a, b] : all) {
+    const auto at = text.find(a);
+    EXPECT_NE(at, std::string::npos) << a;
+    if (at != std::string::npos) text.replace(at, a.size(), b);
+  }
+  const fs::path lab = fs::path(dir) / "lab.yaml";
+  std::ofstream(lab) << text;
+  return lab;
+}
+
+std::string run_quick_check(const fs::path& lab, const std::string& out, Result& r) {
+  r = sh(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR + "/procedures/quick-check.yaml --config " +
+         lab.string() + " --yes --out " + out);
+  std::ifstream log(out + "/campaign.log");
+  return std::string((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+}
+
 // The quick-check campaign with the supply over Modbus RTU: the simulated supply behind a
 // pseudo-terminal (simulation.supply_link: rtu), the driver on the other end, the whole run.
 TEST(RunCli, QuickCheckRunsWithTheSupplyOverModbusRtu) {
   const std::string dir = helmcal::test::fresh_dir("cli-rtu");
-  const fs::path source = fs::path(HELMCAL_SOURCE_DIR) / "tests/integration/sim-fast.yaml";
-  std::ifstream in(source);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto replace = [&](const std::string& a, const std::string& b) {
-    const auto at = text.find(a);
-    ASSERT_NE(at, std::string::npos) << a;
-    text.replace(at, a.size(), b);
-  };
-  replace("register_map: ../../config/presets/", "register_map: " + std::string(HELMCAL_SOURCE_DIR) + "/config/presets/");
-  replace("  modbus_port: 0", "  supply_link: rtu\n  modbus_port: 0");
-  const fs::path lab = fs::path(dir) / "lab-rtu.yaml";
-  std::ofstream(lab) << text;
-  const std::string out = dir + "/run";
-  const Result r = sh(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR + "/procedures/quick-check.yaml --config " +
-                      lab.string() + " --yes --out " + out);
+  const fs::path lab = write_fast_lab(dir, {{"  modbus_port: 0", "  supply_link: rtu\n  modbus_port: 0"}});
+  Result r;
+  const std::string campaign = run_quick_check(lab, dir + "/run", r);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_TRUE(fs::exists(out + "/calibration.json"));
-  std::ifstream log(out + "/campaign.log");
-  const std::string campaign((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(fs::exists(dir + "/run/calibration.json"));
   EXPECT_NE(campaign.find("Modbus RTU /dev/pts/"), std::string::npos) << "the supply was driven over RTU";
+  fs::remove_all(dir);
+}
+
+// A whole dry run through named links: each channel on its own link (three connections to the
+// simulated supply, which the simulator points every link at), the watchdog on x's.
+TEST(RunCli, QuickCheckRunsThroughNamedLinks) {
+  const std::string dir = helmcal::test::fresh_dir("cli-links");
+  const fs::path lab = write_fast_lab(
+      dir, {{"  limits:\n    max_current_a: 3.0",
+             "  links:\n    x: {type: tcp, port: 1502}\n    y: {type: tcp, port: 1503}\n    z: {type: tcp, port: 1504}\n"
+             "  channels: {x: {link: x}, y: {link: y}, z: {link: z}}\n  limits:\n    max_current_a: 3.0"}});
+  Result r;
+  const std::string campaign = run_quick_check(lab, dir + "/run", r);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir + "/run/calibration.json"));
+  for (const char* name : {"x: Modbus TCP", "y: Modbus TCP", "z: Modbus TCP"}) {
+    EXPECT_NE(campaign.find(name), std::string::npos) << name << " in the supply's description:\n" << campaign.substr(0, 2000);
+  }
   fs::remove_all(dir);
 }
 
