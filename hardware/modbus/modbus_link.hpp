@@ -18,7 +18,8 @@ namespace helmcal::hardware {
 
 class ModbusLink {
  public:
-  ModbusLink(ModbusLinkConfig config, std::string device_name);
+  // `config_key` is where the link is configured ("supply.link", "supply.links.x"), for messages.
+  ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key = "supply.link");
   ~ModbusLink();
   ModbusLink(const ModbusLink&) = delete;
   ModbusLink& operator=(const ModbusLink&) = delete;
@@ -39,6 +40,8 @@ class ModbusLink {
                        const std::string& what);
   void write_coil(int unit, int address, bool on, const std::string& what);
 
+  const ModbusLinkConfig& config() const { return config_; }
+  const std::string& name() const { return device_name_; }
   std::uint64_t requests() const { return requests_; }
   std::uint64_t failures() const { return failures_; }
   std::uint64_t reconnects() const { return reconnects_; }
@@ -48,16 +51,20 @@ class ModbusLink {
   template <typename Op>
   void run(int unit, RegisterTable table, int address, const std::string& what, Op op);
   void open_context();
+  // Waits until this request fits link.max_requests_per_s (real time: the device's own pace).
+  void pace();
   std::string where(int unit, RegisterTable table, int address, const std::string& what) const;
 
   const ModbusLinkConfig config_;
   const std::string device_name_;
+  const std::string config_key_;
   _modbus* ctx_ = nullptr;
   bool connected_ = false;
   std::uint64_t requests_ = 0;
   std::uint64_t failures_ = 0;
   std::uint64_t reconnects_ = 0;
   std::chrono::steady_clock::time_point last_success_{};
+  std::chrono::steady_clock::time_point last_request_{};
 };
 
 }  // namespace helmcal::hardware
