@@ -56,6 +56,7 @@ struct ModbusCoilSupply::Impl {
   ModbusLink link;
   bool configured = false;
   bool active = false;
+  bool ever_active = false;  // this driver turned the outputs on at least once
   Vec3 setpoint_a = Vec3::Zero();
   std::array<int, 3> polarity_sign{1, 1, 1};
 
@@ -296,6 +297,7 @@ struct ModbusCoilSupply::Impl {
     }
     write_outputs({0, 1, 2}, true);
     active = true;
+    ever_active = true;
     try {
       throw_if_faulted("after turning the outputs on");
     } catch (...) {
@@ -332,6 +334,33 @@ struct ModbusCoilSupply::Impl {
       spdlog::error("{}: could not turn the outputs off: {}; turn them off at the supply", config.name, e.what());
     }
     active = false;
+  }
+
+  // A driver that never turned the outputs on does not know what the device drives: the guardian's,
+  // connecting after helmcal died mid-sweep. Start the ramp from what the device measures, so the
+  // coils are ramped down at the slew limit instead of cut at once; then leave every setpoint at
+  // zero. A channel with a polarity relay reads as a magnitude (its sign is unknown here) and its
+  // setpoint is a magnitude too: the ramp is right and the relay is never touched.
+  void zero_from_device() noexcept {
+    try {
+      const Vec3 rb = read_all();
+      for (int i = 0; i < 3; ++i) {
+        setpoint_a(i) = std::abs(rb(i)) > config.limits.readback_tolerance_a
+                            ? std::clamp(rb(i), -config.limits.max_current_a, config.limits.max_current_a)
+                            : 0.0;
+      }
+    } catch (const std::exception& e) {
+      spdlog::warn("{}: could not read what the device drives ({}); zeroing at once", config.name, e.what());
+    }
+    safe_zero();
+    for (int i = 0; i < 3; ++i) {
+      try {
+        write_setpoint(i, 0.0);
+        setpoint_a(i) = 0.0;
+      } catch (const std::exception& e) {
+        spdlog::error("{}: could not zero channel {}: {}", config.name, channel_name(i), e.what());
+      }
+    }
   }
 
   void start_keepalive() {
@@ -401,7 +430,11 @@ void ModbusCoilSupply::deactivate() noexcept {
   try {
     std::lock_guard lock(impl_->mutex);
     if (!impl_->configured) return;  // never touched the device
-    impl_->safe_zero();
+    if (!impl_->active && !impl_->ever_active) {
+      impl_->zero_from_device();
+    } else {
+      impl_->safe_zero();
+    }
   } catch (...) {
     // safe_zero does not throw; the lock cannot fail here. Nothing may escape the safe state.
   }

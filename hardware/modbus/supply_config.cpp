@@ -121,12 +121,19 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
                               ? yaml::Section(file, node, "supply",
                                               {"name", "link", "limits", "ramp_step_ms", "settle_timeout_ms",
                                                "poll_interval_ms", "register_map", "channel_defaults", "channels",
-                                               "watchdog"})
+                                               "watchdog", "guardian"})
                               : yaml::Section(file, node, "supply",
                                               {"description", "name", "link", "limits", "ramp_step_ms",
                                                "settle_timeout_ms", "poll_interval_ms", "channel_defaults",
                                                "channels", "watchdog"});
   f.read("name", c.name);
+  if (inline_section) {
+    if (auto v = f.choice("guardian", {"auto", "always", "never"})) {
+      c.guardian = *v == "always" ? GuardianPolicy::always
+                   : *v == "never" ? GuardianPolicy::never
+                                   : GuardianPolicy::automatic;
+    }
+  }
   if (f.has("link")) parse_link(f.child("link"), c.link);
   if (f.has("limits")) {
     const yaml::Section limits = f.child("limits", {"max_current_a", "max_slew_a_per_s", "readback_tolerance_a"});
@@ -272,6 +279,19 @@ std::optional<std::string> find_problem(const SupplyConfig& c) {
 }
 
 }  // namespace
+
+bool needs_guardian(const SupplyConfig& config) {
+  switch (config.guardian) {
+    case GuardianPolicy::always:
+      return true;
+    case GuardianPolicy::never:
+      return false;
+    case GuardianPolicy::automatic:
+      break;
+  }
+  // A device watchdog turns the outputs off by itself when helmcal goes silent.
+  return !config.watchdog || config.watchdog->timeout.count() == 0;
+}
 
 SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file) {
   const yaml::Section supply(file, node, "supply");

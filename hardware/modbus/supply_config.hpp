@@ -89,6 +89,10 @@ struct SupplyWatchdog {
   double ms_per_count = 1.0;
 };
 
+// Whether helmcal starts its guardian process (src/app/guardian_client.hpp) when the outputs go
+// on: `automatic` when the device has no watchdog of its own (none configured, or timeout 0).
+enum class GuardianPolicy { automatic, always, never };
+
 struct SupplyConfig {
   std::string name = "coil supply";   // for messages
   std::string source;                 // "lab.yaml" (+ " with presets/x.yaml"), for messages
@@ -99,7 +103,11 @@ struct SupplyConfig {
   std::chrono::milliseconds poll_interval{10};    // readback polling while settling
   std::array<ChannelMap, 3> channels;             // x, y, z
   std::optional<SupplyWatchdog> watchdog;
+  GuardianPolicy guardian = GuardianPolicy::automatic;  // supply.guardian: auto, always, never
 };
+
+// True when a guardian must watch this supply: `always`, or `auto` and no device watchdog.
+bool needs_guardian(const SupplyConfig& config);
 
 // Parses the `supply:` section. `file` is the config file's path, for messages and to resolve
 // `register_map: presets/x.yaml` (relative to the config file's folder); keys given inline

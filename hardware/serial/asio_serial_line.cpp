@@ -7,6 +7,7 @@
 #include <boost/asio.hpp>
 
 #include "hardware/hardware_error.hpp"
+#include "hardware/serial/exclusive_tty.hpp"
 #include "hardware/serial/asio_read.hpp"
 #include "hardware/serial/buffered_line.hpp"
 #include "hardware/serial/serial_backends.hpp"
@@ -48,11 +49,13 @@ class AsioSerialLine final : public BufferedLine {
     }
     // What the device sent before we listened is stale.
     ::tcflush(port_.native_handle(), TCIFLUSH);
+    claim_exclusive_tty(port_.native_handle());
     assembler_.clear();
   }
 
   void close() override {
     if (port_.is_open()) {
+      release_exclusive_tty(port_.native_handle());
       boost::system::error_code ignored;
       port_.close(ignored);
     }

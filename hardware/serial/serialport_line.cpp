@@ -5,6 +5,7 @@
 #include <climits>
 
 #include "hardware/hardware_error.hpp"
+#include "hardware/serial/exclusive_tty.hpp"
 #include "hardware/serial/buffered_line.hpp"
 #include "hardware/serial/serial_backends.hpp"
 
@@ -45,17 +46,26 @@ class SerialportLine final : public BufferedLine {
                           why + "): check the adapter supports it");
     }
     sp_flush(port_, SP_BUF_INPUT);
+    claim_exclusive_tty(native_fd());
     assembler_.clear();
     open_ = true;
   }
 
   void close() override {
-    if (port_ != nullptr && open_) sp_close(port_);
+    if (port_ != nullptr && open_) {
+      release_exclusive_tty(native_fd());
+      sp_close(port_);
+    }
     open_ = false;
     release();
   }
 
   bool is_open() const override { return open_; }
+
+  int native_fd() const {
+    int fd = -1;
+    return port_ != nullptr && sp_get_port_handle(port_, &fd) == SP_OK ? fd : -1;
+  }
 
   void write(std::string_view data) override {
     if (!open_) throw HardwareError("serial " + settings_.path + ": write on a closed line");

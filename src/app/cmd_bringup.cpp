@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +14,8 @@
 #include <vector>
 
 #include "app/commands.hpp"
+#include "app/guardian_client.hpp"
+#include "app/lab_lock_scope.hpp"
 #include "app/lab_session.hpp"
 #include "app/stop_signal.hpp"
 #include "common/error.hpp"
@@ -110,6 +113,7 @@ std::string stream_detail(hardware::Magnetometer& m, int n, std::chrono::millise
 
 int run_check(const CheckOptions& o) {
   LabSession session(optional_path(o.config));
+  const hardware::LabLock lab_lock = lock_lab(session.config(), "check");
   std::cout << "checking " << session.config().name << " from " << session.describe() << "\n";
   auto lab = sim::make_lab_with_operator(session.config());
   const std::chrono::milliseconds timeout(o.timeout_ms);
@@ -180,7 +184,14 @@ int run_field(const FieldOptions& o) {
     throw InputError("field " + vec(target, 2) + " uT needs " + vec(current_a, 4) + " A, beyond the supply limit of " +
                      fixed(limit, 2) + " A per channel (supply.limits.max_current_a); ask for a smaller field");
   }
+  const hardware::LabLock lab_lock = lock_lab(config, "field");
   auto lab = hardware::make_lab(config);
+  if (!session.simulated_here() && hardware::needs_guardian(config.supply)) {
+    lab.supply = std::make_unique<GuardedSupply>(
+        std::move(lab.supply),
+        GuardianLaunch{config.source_path, "", (std::filesystem::path(hardware::lock_runtime_dir()) / "guardian.log").string(),
+                       lab_lock.descriptors()});
+  }
   StopSignal stop;
   std::cout << "field " << vec(target, 2) << " uT (coil frame) from " << session.describe() << ": currents "
             << vec(current_a, 4) << " A via K^-1 of coils.matrix_ut_per_a"
@@ -222,6 +233,7 @@ struct ReadOptions {
 
 int run_read(const ReadOptions& o) {
   LabSession session(optional_path(o.config));
+  const hardware::LabLock lab_lock = lock_lab(session.config(), "read");
   auto lab = hardware::make_lab(session.config());
   hardware::Magnetometer& m = o.which == "sensor" ? *lab.sensor : *lab.reference;
   const std::string id = m.open();

@@ -11,6 +11,8 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/guardian_client.hpp"
+#include "app/lab_lock_scope.hpp"
 #include "app/lab_session.hpp"
 #include "app/run_inputs.hpp"
 #include "common/error.hpp"
@@ -72,7 +74,16 @@ int run_campaign(const RunArgs& a) {
 
   // 2. The lab (started here when simulated), its instruments, and the engine.
   LabSession session(in.config_path);
+  // One campaign per lab: a second command refuses here, before it opens any instrument.
+  const hardware::LabLock lab_lock = lock_lab(session.config(), "run", run_dir);
   hardware::Lab lab = sim::make_lab_with_operator(session.config());
+  // A lab simulated in this process dies with it: only a lab that outlives us needs a guardian.
+  if (!session.simulated_here() && hardware::needs_guardian(session.config().supply)) {
+    lab.supply = std::make_unique<GuardedSupply>(
+        std::move(lab.supply), GuardianLaunch{in.config_path, run_dir,
+                                              (std::filesystem::path(run_dir) / "guardian.log").string(),
+                                              lab_lock.descriptors()});
+  }
   sequencer::EngineLab engine_lab;
   engine_lab.supply = lab.supply.get();
   engine_lab.sensor = lab.sensor.get();

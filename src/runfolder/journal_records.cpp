@@ -53,6 +53,10 @@ json keys(const EndRecord& r) {
   return {{"event", "end"}, {"outcome", r.outcome}, {"reason", r.reason}, {"time", r.time}};
 }
 
+json keys(const GuardianRecord& r) {
+  return {{"event", "guardian"}, {"action", r.action}, {"detail", r.detail}, {"time", r.time}};
+}
+
 }  // namespace
 
 json to_json(const JournalRecord& record) {
@@ -84,6 +88,9 @@ JournalRecord journal_record_from_json(const json& j) {
   }
   if (event == "end") {
     return EndRecord{j.at("outcome").get<std::string>(), j.value("reason", ""), j.value("time", "")};
+  }
+  if (event == "guardian") {
+    return GuardianRecord{j.at("action").get<std::string>(), j.value("detail", ""), j.value("time", "")};
   }
   throw std::invalid_argument(fmt::format("unknown journal event '{}'", event));
 }

@@ -7,6 +7,8 @@
 //              csv_rows carries those rows' text, so resume can restore rows the csv lost
 //   step_done  a step finished, with what resume needs of its results
 //   end        the run ended
+//   guardian   the guardian process (helmcal guard) made the coils safe after helmcal ended
+//              without a clean exit; resume reads past it
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -61,7 +63,14 @@ struct EndRecord {
   std::string time;
 };
 
-using JournalRecord = std::variant<StartRecord, StateRecord, PointRecord, StepDoneRecord, EndRecord>;
+struct GuardianRecord {
+  std::string action;  // "made safe", or "FAILED to make safe"
+  std::string detail;  // what it found and did: readback before and after, outputs
+  std::string time;
+};
+
+using JournalRecord =
+    std::variant<StartRecord, StateRecord, PointRecord, StepDoneRecord, EndRecord, GuardianRecord>;
 
 // {"event": ..., the record's keys}.
 nlohmann::json to_json(const JournalRecord& record);

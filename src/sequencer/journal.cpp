@@ -34,6 +34,7 @@ struct Summarise {
     out.step_results[r.step] = r;
   }
   void operator()(const runfolder::EndRecord& r) const { out.outcome = r.outcome; }
+  void operator()(const runfolder::GuardianRecord&) const {}  // the coils were made safe: nothing to redo
 };
 
 }  // namespace

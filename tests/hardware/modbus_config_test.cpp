@@ -84,6 +84,21 @@ TEST(ModbusConfig, RidenPresetHasThreeUnitsAndPolarityRelays) {
   EXPECT_FALSE(c.watchdog);
 }
 
+TEST(ModbusConfig, TheGuardianWatchesASupplyWithoutADeviceWatchdog) {
+  EXPECT_FALSE(needs_guardian(testing::sim_supply_config(1502))) << "the preset's watchdog is 1000 ms";
+  EXPECT_TRUE(needs_guardian(testing::sim_supply_config(1502, "watchdog: null")));
+  EXPECT_TRUE(needs_guardian(testing::sim_supply_config(
+      1502, "watchdog: {table: holding, address: 4, timeout_ms: 0}")));
+  EXPECT_TRUE(needs_guardian(testing::sim_supply_config(1502, "guardian: always")));
+  EXPECT_FALSE(needs_guardian(testing::sim_supply_config(1502, "watchdog: null\nguardian: never")));
+  try {
+    testing::sim_supply_config(1502, "guardian: sometimes");
+    FAIL() << "guardian: sometimes was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("guardian"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModbusConfig, UnknownKeyNamesFileLineAndColumn) {
   const auto e = error_of("link: {type: tcp, host: 127.0.0.1, port: 502}\nlimitz: {}\n");
   EXPECT_NE(e.find("lab.yaml:2:1"), std::string::npos) << e;

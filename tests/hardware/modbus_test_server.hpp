@@ -78,6 +78,10 @@ class ModbusTestServer {
     std::lock_guard lock(mutex_);
     banks_.at(unit)->tab_input_registers[address] = v;
   }
+  void set_coil(int unit, int address, bool on) {
+    std::lock_guard lock(mutex_);
+    banks_.at(unit)->tab_bits[address] = on ? 1 : 0;
+  }
   bool coil(int unit, int address) const {
     std::lock_guard lock(mutex_);
     return banks_.at(unit)->tab_bits[address] != 0;

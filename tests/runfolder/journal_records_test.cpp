@@ -40,6 +40,10 @@ TEST(JournalRecords, StartStateEndRoundTrip) {
   EXPECT_EQ(e.outcome, "aborted");
   EXPECT_EQ(e.reason, "by the operator");
   EXPECT_EQ(e.time, "t2");
+  const auto g = round_trip(GuardianRecord{"made safe", "readback 0.000 A", "t3"}, {"event", "action", "detail", "time"});
+  EXPECT_EQ(g.action, "made safe");
+  EXPECT_EQ(g.detail, "readback 0.000 A");
+  EXPECT_EQ(g.time, "t3");
 }
 
 TEST(JournalRecords, AJournalOfANewerHelmcalIsRefused) {
