@@ -3,7 +3,7 @@
 // Riden RD6006 units has none. SIGKILL of the run mid-sweep and mid-ramp: its guardian (`helmcal
 // guard`) must bring every setpoint to zero and every output off within 2 s, read from the
 // device by Debian's mbpoll, and `--resume` then completes the campaign with every point once.
-// The guardian survives SIGHUP and SIGINT. A second command on the same lab is refused (exit 1,
+// The guardian survives SIGHUP and SIGINT, and SIGTERM makes it act before it ends. A second command on the same lab is refused (exit 1,
 // naming the holder) while the campaign goes on unaffected.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -98,6 +98,7 @@ class Guardian : public ::testing::Test {
       simulator->signal(SIGINT);
       simulator->wait(10s);
     }
+    ::unsetenv("HELMCAL_RUNTIME_DIR");  // the next test in this process must not inherit a removed folder
   }
 
   std::unique_ptr<Child> start(const std::vector<std::string>& args, const std::string& log) {
@@ -273,6 +274,23 @@ TEST_F(Guardian, SurvivesSighupAndSigintThenStillActs) {
   ASSERT_TRUE(helmcal::testing::eventually([&] { return !alive(guard); }, 10s));
   expect_guardian_record();
   resume_and_check();
+}
+
+TEST_F(Guardian, SigtermMakesTheCoilsSafeBeforeItEnds) {
+  start_simulator(500);
+  auto run = start_run({"--out", run_dir.string()});
+  ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
+  const pid_t guard = guardian_pid();
+  ASSERT_TRUE(alive(guard));
+  ::kill(guard, SIGTERM);
+  ASSERT_TRUE(helmcal::testing::eventually([&] { return !alive(guard); }, 10s)) << "SIGTERM did not end it";
+  const std::string log = read_text(run_dir / "guardian.log");
+  EXPECT_NE(log.find("SIGTERM: making the coils safe"), std::string::npos) << log;
+  EXPECT_NE(log.find("made safe"), std::string::npos) << log;
+  // The campaign lost its outputs under it: it stops (safely, by its own checks), it does not hang.
+  run->wait(60s);
+  EXPECT_FALSE(run->timed_out()) << run->output();
+  EXPECT_FALSE(control->supply_state().outputs_on);
 }
 
 TEST_F(Guardian, ACleanRunEndsItsGuardianAndReleasesTheLab) {
