@@ -120,6 +120,10 @@ struct SupplyWatchdog {
   double ms_per_count = 1.0;
 };
 
+// Whether helmcal starts its guardian process (src/app/guardian_client.hpp) when the outputs go
+// on: `automatic` when the device has no watchdog of its own (none configured, or timeout 0).
+enum class GuardianPolicy { automatic, always, never };
+
 struct SupplyConfig {
   std::string name = "coil supply";   // for messages
   std::string source;                 // "lab.yaml" (+ " with presets/x.yaml"), for messages
@@ -132,6 +136,7 @@ struct SupplyConfig {
   std::chrono::milliseconds poll_interval{10};    // readback polling while settling
   std::array<ChannelMap, 3> channels;             // x, y, z
   std::optional<SupplyWatchdog> watchdog;
+  GuardianPolicy guardian = GuardianPolicy::automatic;  // supply.guardian: auto, always, never
 };
 
 // One link as the drivers, the lab lock and messages see it.
@@ -156,6 +161,8 @@ std::string link_endpoint(const ModbusLinkConfig& link);
 // Presets in `dir` (file names, "riden-rd6012.yaml") whose identify register is at table/address
 // and accepts `value`, each with its description; for the refusal of a device the map does not fit.
 std::vector<std::string> presets_accepting(const std::string& dir, RegisterTable table, int address, long value);
+// True when a guardian must watch this supply: `always`, or `auto` and no device watchdog.
+bool needs_guardian(const SupplyConfig& config);
 
 // Parses the `supply:` section. `file` is the config file's path, for messages and to resolve
 // `register_map: presets/x.yaml` (relative to the config file's folder); keys given inline

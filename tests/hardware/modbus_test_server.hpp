@@ -82,6 +82,10 @@ class ModbusTestServer {
   // Silent: requests are read and never answered, as from a unit unplugged behind its adapter.
   void set_silent(bool silent) { silent_ = silent; }
 
+  void set_coil(int unit, int address, bool on) {
+    std::lock_guard lock(mutex_);
+    banks_.at(unit)->tab_bits[address] = on ? 1 : 0;
+  }
   bool coil(int unit, int address) const {
     std::lock_guard lock(mutex_);
     return banks_.at(unit)->tab_bits[address] != 0;
