@@ -370,41 +370,32 @@ TEST(ModbusSupply, ActivationRampsDownALiveOutputBeforeTouchingTheRelay) {
 // what it measures (not cut it, not start from zero), leave every I-SET at 0 and every output off,
 // and never write a relay: it does not know which way they stand, and it need not.
 TEST(ModbusSupply, AFreshDriverRampsALiveOutputDownWithoutTouchingTheRelays) {
-  testing::ModbusTestServer server({1, 2, 3, 4});
-  server.on_write([](int unit, modbus_mapping_t& m) {
-    if (unit <= 3) m.tab_registers[11] = m.tab_registers[18] ? m.tab_registers[9] : 0;
-  });
+  RidenLab lab;  // three units, each on its own link, and the relay board: as a guardian finds them
   const int amps_ma[3] = {1200, 400, 800};
-  for (int unit = 1; unit <= 3; ++unit) {
-    server.set_holding(unit, 9, amps_ma[unit - 1]);
-    server.set_holding(unit, 11, amps_ma[unit - 1]);
-    server.set_holding(unit, 18, 1);
+  for (int i = 0; i < 3; ++i) {
+    lab.units[i].set_holding(1, 9, amps_ma[i]);
+    lab.units[i].set_holding(1, 11, amps_ma[i]);
+    lab.units[i].set_holding(1, 18, 1);
   }
-  server.set_coil(4, 0, true);  // x reversed
-  auto c = parse_supply_config(
-      YAML::Load("register_map: " + testing::preset_path("riden-rd6006.yaml") +
-                 "\nlink: {type: tcp, host: 127.0.0.1, port: " + std::to_string(server.port()) +
-                 "}\nlimits: {max_current_a: 3.0, max_slew_a_per_s: 50.0, readback_tolerance_a: 0.002}\n"
-                 "ramp_step_ms: 2\nsettle_timeout_ms: 300\npoll_interval_ms: 1"),
-      "lab.yaml");
-  ModbusCoilSupply supply(c);
+  lab.relay.set_coil(1, 0, true);  // x reversed
+  ModbusCoilSupply supply(lab.config());
   supply.configure();
-  server.clear_requests();
+  for (auto& unit : lab.units) unit.clear_requests();
+  lab.relay.clear_requests();
   supply.deactivate();
+  for (const auto& r : lab.relay.requests()) EXPECT_TRUE(r.values.empty()) << "a relay was written";
   std::vector<int> iset_x;
-  for (const auto& r : server.requests()) {
-    if (r.values.empty()) continue;
-    EXPECT_NE(r.unit, 4) << "a relay was written";
-    if (r.unit == 1 && r.address == 9) iset_x.push_back(r.values[0]);
+  for (const auto& r : lab.units[0].requests()) {
+    if (!r.values.empty() && r.address == 9) iset_x.push_back(r.values[0]);
   }
   ASSERT_GE(iset_x.size(), 5u) << "ramped, not cut: 1.2 A at 0.1 A per step";
   EXPECT_EQ(iset_x.front(), 1100);
   EXPECT_TRUE(std::is_sorted(iset_x.rbegin(), iset_x.rend()));
-  for (int unit = 1; unit <= 3; ++unit) {
-    EXPECT_EQ(server.holding(unit, 9), 0) << "unit " << unit << " I-SET";
-    EXPECT_EQ(server.holding(unit, 18), 0) << "unit " << unit << " output";
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(lab.units[i].holding(1, 9), 0) << "unit " << i << " I-SET";
+    EXPECT_EQ(lab.units[i].holding(1, 18), 0) << "unit " << i << " output";
   }
-  EXPECT_TRUE(server.coil(4, 0)) << "the x relay was switched";
+  EXPECT_TRUE(lab.relay.coil(1, 0)) << "the x relay was switched";
 }
 
 TEST(ModbusSupply, UnipolarMapWithoutPolarityRefusesNegativeCurrents) {
