@@ -25,8 +25,9 @@ bool skipped_when_done(const Step& s) {
   return !std::holds_alternative<CombineStep>(s.body) && !std::holds_alternative<CalibrateStep>(s.body);
 }
 
-std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console) {
+std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console, spdlog::sink_ptr extra) {
   std::vector<spdlog::sink_ptr> sinks;
+  if (extra) sinks.push_back(std::move(extra));
   sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / "campaign.log").string()));
   if (console) {
     auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
@@ -74,17 +75,31 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
             if (log_) log_->error("journal: {}", e.what());
           }
         }
+        notify([&](RunObserver& o) { o.on_state(std::string(to_string(from)), std::string(to_string(to)), reason); });
       }) {
   if (!lab_.supply || !lab_.sensor) throw std::invalid_argument("Engine needs a supply and a sensor");
   if (!options_.operator_io || !options_.interrupts) throw std::invalid_argument("Engine needs operator io and interrupts");
   if (!options_.clock) throw std::invalid_argument("Engine needs a clock");
-  log_ = make_logger(options_.run_dir, options_.console_log);
+  observer_ = options_.observer;
+  if (observer_) observer_sink_ = std::make_shared<ObserverLogSink>(observer_);
+  log_ = make_logger(options_.run_dir, options_.console_log, observer_sink_);
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
 }
 
 Engine::~Engine() {
   // Last line of defence: whatever happened, the coils end at zero with outputs off.
   make_safe("engine destroyed");
+}
+
+std::string Engine::measurements_path() const { return (fs::path(options_.run_dir) / "measurements.csv").string(); }
+
+void Engine::drop_observer(const char* why) noexcept {
+  observer_ = nullptr;
+  if (observer_sink_) observer_sink_->detach();
+  try {
+    if (log_) log_->warn("run observer dropped ({}): the run goes on without it", why);
+  } catch (...) {
+  }
 }
 
 void Engine::make_safe(const char* why) noexcept {
@@ -110,7 +125,9 @@ void Engine::safe_point(const std::string& where) {
   state_.to(RunState::pausing, "Ctrl-C " + where);
   make_safe("pause");
   state_.to(RunState::paused, where);
+  notify([&](RunObserver& o) { o.on_prompt("resume", "paused " + where + ": resume or abort?"); });
   const bool resume = options_.operator_io->ask_resume(where);
+  notify([](RunObserver& o) { o.on_prompt_answered(); });
   irq.clear_pause();
   if (!resume || irq.abort_requested()) throw Aborted{"aborted by the operator at the pause " + where};
   state_.to(RunState::running, "resumed by the operator");
@@ -139,7 +156,10 @@ void Engine::confirm(const std::string& instruction, std::optional<Orientation> 
   std::string text = instruction;
   if (orientation) text += " [fixture: satellite " + std::string(hardware::describe(*orientation)) + "]";
   log_->info("prompt: {}", text);
-  if (!options_.operator_io->confirm(text)) throw Aborted{"the operator did not confirm: " + instruction};
+  notify([&](RunObserver& o) { o.on_prompt("confirm", text); });
+  const bool confirmed = options_.operator_io->confirm(text);
+  notify([](RunObserver& o) { o.on_prompt_answered(); });
+  if (!confirmed) throw Aborted{"the operator did not confirm: " + instruction};
   log_->info("operator confirmed");
 }
 
@@ -249,6 +269,11 @@ RunSummary Engine::run() {
       first_to_run = false;
       safe_point("before step " + std::to_string(index + 1) + " (" + step.kind() + ", " + step.location + ")");
       log_->info("step {}/{}: {} ({})", index + 1, procedure_.steps.size(), step.kind(), step.location);
+      notify([&](RunObserver& o) {
+        StepEvent e{index, static_cast<int>(procedure_.steps.size()), step.kind(), step.kind(), step.location};
+        if (const auto* sw = std::get_if<SweepStep>(&step.body)) e.name += " " + std::string(hardware::to_string(sw->orientation));
+        o.on_step(e);
+      });
       run_step(index, step);
     }
     make_safe("campaign complete");
@@ -273,6 +298,7 @@ RunSummary Engine::run() {
     if (log_) log_->error("could not record the end of the run: {}", e.what());
   }
   if (log_) log_->flush();
+  notify([&](RunObserver& o) { o.on_done(std::string(to_string(state_.state())), state_.reason(), options_.run_dir); });
   return summary_;
 }
 

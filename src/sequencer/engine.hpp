@@ -29,7 +29,9 @@
 #include "sequencer/measurements.hpp"
 #include "sequencer/operator_io.hpp"
 #include "sequencer/procedure.hpp"
+#include "sequencer/observer_log_sink.hpp"
 #include "sequencer/progress.hpp"
+#include "sequencer/run_observer.hpp"
 #include "sequencer/sweep_timing.hpp"
 #include "sequencer/run_state.hpp"
 
@@ -58,6 +60,9 @@ struct EngineOptions {
   bool console_log = true;       // also log to stderr (tests turn it off)
   // Called after each point is on disk and journaled (tests use it to interrupt mid-sweep).
   std::function<void(int step, long point)> after_point;
+  // Told of states, steps, points, prompts, log lines and the end (the live view). Borrowed, may
+  // be null; it must never block (run_observer.hpp).
+  RunObserver* observer = nullptr;
 };
 
 struct RunSummary {
@@ -100,6 +105,20 @@ class Engine {
   void restore_from_journal();
   void write_run_json(bool final_write);
 
+  // Calls the observer, if any; one that throws is dropped (logged once), never fails the run.
+  template <class F>
+  void notify(F&& call) noexcept {
+    if (!observer_) return;
+    try {
+      call(*observer_);
+    } catch (const std::exception& e) {
+      drop_observer(e.what());
+    } catch (...) {
+      drop_observer("unknown exception");
+    }
+  }
+  void drop_observer(const char* why) noexcept;
+
   // Steps: run_step visits the step's type; one run_body per type (steps.cpp), which may call
   // a step_* of its own file. `done` is the step's journal record, for what it produced.
   void run_step(int index, const Step& step);
@@ -127,11 +146,16 @@ class Engine {
     int used = 0;
   };
   Averaged read_reference(int samples, Millis settle);
+  PointEvent point_event(int index, const std::string& sweep, const calibration::PointSamples& point,
+                         const Vec3& set_a, const Vec3& readback_a, double sensor_rate_hz) const;
+  std::string measurements_path() const;
   std::optional<CalibrateStep> calibrate_options_after(int index) const;
 
   const Procedure& procedure_;
   EngineLab lab_;
   EngineOptions options_;
+  RunObserver* observer_ = nullptr;
+  std::shared_ptr<ObserverLogSink> observer_sink_;
   std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<Journal> journal_;
   std::unique_ptr<MeasurementsFile> measurements_;

@@ -33,6 +33,10 @@ std::chrono::seconds Progress::campaign_eta() const {
   return eta(campaign_start_, here, campaign_total_ - campaign_done_at_start_);
 }
 
+std::chrono::seconds Progress::sweep_eta() const {
+  return eta(sweep_start_, sweep_done_ - sweep_done_at_start_, sweep_total_ - sweep_done_at_start_);
+}
+
 void Progress::point_done(long point, const hardware::Vec3& target_ut, const hardware::Vec3& reading_ut) {
   ++sweep_done_;
   ++campaign_done_;

@@ -28,6 +28,11 @@ class Progress {
 
   // Estimated remaining time of the campaign from the rate measured so far.
   std::chrono::seconds campaign_eta() const;
+  std::chrono::seconds sweep_eta() const;
+  long campaign_done() const { return campaign_done_; }
+  long campaign_total() const { return campaign_total_; }
+  long sweep_done() const { return sweep_done_; }
+  long sweep_total() const { return sweep_total_; }
 
  private:
   void draw();

@@ -39,6 +39,7 @@ Engine::Averaged Engine::read_reference(int samples, Millis settle) {
   }
   const double n = out.used;
   out.mean_ut = sum / n;
+  notify([&](RunObserver& o) { o.on_reading({"reference", out.mean_ut, lab_.reference->rate_hz()}); });
   if (out.used > 1) {
     const Vec3 var = ((sum_sq - n * out.mean_ut.cwiseProduct(out.mean_ut)) / (n - 1)).cwiseMax(0.0);
     out.sem_ut = (var / n).cwiseSqrt();
@@ -81,6 +82,7 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
   earth_field_ut_ = est.earth_field_ut;
   matrix_used_ut_per_a_ = s.use_estimated_matrix ? est.coil_matrix_ut_per_a : lab_.configured_matrix_ut_per_a;
   have_earth_field_ = true;
+  notify([&](RunObserver& o) { o.on_earth_field(est.earth_field_ut, est.earth_field_sigma_ut); });
   log_->info("earth_field: E = ({:.3f}, {:.3f}, {:.3f}) +- ({:.3f}, {:.3f}, {:.3f}) uT", est.earth_field_ut(0),
              est.earth_field_ut(1), est.earth_field_ut(2), est.earth_field_sigma_ut(0), est.earth_field_sigma_ut(1),
              est.earth_field_sigma_ut(2));

@@ -14,6 +14,28 @@
 
 namespace helmcal::sequencer {
 
+PointEvent Engine::point_event(int index, const std::string& sweep, const calibration::PointSamples& point,
+                               const Vec3& set_a, const Vec3& readback_a,
+                               double sensor_rate_hz) const {
+  PointEvent e;
+  e.step = index;
+  e.sweep = sweep;
+  e.point = point.point;
+  e.sweep_done = progress_->sweep_done();
+  e.sweep_total = progress_->sweep_total();
+  e.points_done = progress_->campaign_done();
+  e.points_total = progress_->campaign_total();
+  e.sweep_eta_s = static_cast<double>(progress_->sweep_eta().count());
+  e.campaign_eta_s = static_cast<double>(progress_->campaign_eta().count());
+  e.target_sensor_ut = point.target_ut;
+  for (const Vec3& r : point.readings_ut) e.measured_ut += r;
+  if (!point.readings_ut.empty()) e.measured_ut /= static_cast<double>(point.readings_ut.size());
+  e.set_a = set_a;
+  e.readback_a = readback_a;
+  e.sensor_rate_hz = sensor_rate_hz;
+  return e;
+}
+
 void Engine::step_sweep(int index, const SweepStep& s) {
   if (!have_earth_field_) throw JobError("sweep: no Earth-field estimate (the earth_field step did not run)");
   const std::string name(hardware::to_string(s.orientation));
@@ -63,8 +85,11 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     std::vector<MeasurementRow> rows;
     calibration::PointSamples point{p, target_sensor, {}};
     Vec3 last = Vec3::Zero();
+    std::chrono::system_clock::time_point first_time{}, last_time{};
     for (int k = 0; k < s.samples; ++k) {
       const hardware::MagSample m = lab_.sensor->read(s.sample_timeout);
+      if (k == 0) first_time = m.time;
+      last_time = m.time;
       MeasurementRow row;
       row.orientation = name;
       row.point = p;
@@ -90,6 +115,8 @@ void Engine::step_sweep(int index, const SweepStep& s) {
 
     // One sync per point: the journal record carries the rows, so an unsynced csv append is
     // enough (resume restores the csv from the journal).
+    const double span_s = std::chrono::duration<double>(last_time - first_time).count();
+    const double rate_hz = s.samples > 1 && span_s > 0 ? (s.samples - 1) / span_s : 0.0;
     const std::string rows_csv = to_csv(rows);
     const auto storage_start = clock.now();
     const std::uint64_t bytes = measurements_->append_point(rows_csv);
@@ -98,6 +125,7 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     sweep.points.push_back(std::move(point));
     ++summary_.points_measured;
     progress_->point_done(p, target_sensor, last);
+    notify([&](RunObserver& o) { o.on_point(point_event(index, name, sweep.points.back(), current, readback, rate_hz)); });
     log_->debug("point {} {}: target ({:.2f}, {:.2f}, {:.2f}) uT, I ({:.4f}, {:.4f}, {:.4f}) A", name, p,
                 target_sensor(0), target_sensor(1), target_sensor(2), current(0), current(1), current(2));
     if (options_.after_point) options_.after_point(index, p);
@@ -106,6 +134,9 @@ void Engine::step_sweep(int index, const SweepStep& s) {
   }
   measurements_->sync();
   progress_->end_sweep();
+  notify([&](RunObserver& o) {
+    o.on_sweep_end({index, name, static_cast<long>(sweep.points.size()), measurements_path()});
+  });
   if (timing.points > 0) log_->info("sweep {}: {}", name, timing.describe());
   summary_.sweep_timing += timing;
   // Points restored on resume came first in file order, but keep the sweep in point order.

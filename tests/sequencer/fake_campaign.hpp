@@ -47,6 +47,7 @@ struct FakeCampaign {
   sequencer::Procedure procedure;
   std::string dir;
   Clock* clock = &real_clock();
+  sequencer::RunObserver* observer = nullptr;
 
   FakeCampaign(const std::string& name, const std::string& metadata = "metadata: {name: engine-test}")
       : procedure(sequencer::parse_procedure(fake_campaign_text(metadata), "engine-test.yaml")) {
@@ -72,6 +73,7 @@ struct FakeCampaign {
     o.console_log = false;
     o.after_point = std::move(hook);
     o.clock = clock;
+    o.observer = observer;
     sequencer::Engine engine(procedure, lab, o);
     return engine.run();
   }
