@@ -49,6 +49,7 @@ add_subdirectory(src/runfolder)
 add_subdirectory(hardware)
 add_subdirectory(src/report)
 add_subdirectory(src/sequencer)
+add_subdirectory(src/live)
 add_subdirectory(src/app)
 
 include(HelmcalInstall)

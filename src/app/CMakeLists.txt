@@ -3,7 +3,7 @@ file(GLOB _app CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(helmcal ${_app})
 helmcal_expose(helmcal app ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(helmcal PRIVATE HELMCAL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(helmcal PRIVATE helmcal_common helmcal_calibration helmcal_runfolder helmcal_hardware
+target_link_libraries(helmcal PRIVATE helmcal_common helmcal_calibration helmcal_runfolder helmcal_hardware helmcal_live
   helmcal_sim helmcal_report helmcal_sequencer CLI11::CLI11 spdlog::spdlog)
 
 # The executable finds its data in ../share/helmcal, relative to itself (src/app/lab_session.cpp).

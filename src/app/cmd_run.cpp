@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fmt/format.h>
+
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -16,6 +19,12 @@
 #include "common/error.hpp"
 #include "hardware/lab.hpp"
 #include "hardware/sim/lab_with_operator.hpp"
+#include "live/live_address.hpp"
+#include "live/live_observer.hpp"
+#include "live/live_operator.hpp"
+#include "live/live_server.hpp"
+#include "live/preview.hpp"
+#include "live/token.hpp"
 #include "report/run_report.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
@@ -32,6 +41,34 @@ struct RunArgs {
   std::optional<std::string> out;
   std::optional<std::string> resume;
   bool yes = false;
+  std::optional<std::string> live;   // HOST:PORT; "" = the default
+};
+
+// The live view of this run (--live): the server, the operator that answers from the terminal
+// or the page, and the engine's observer. The token goes to the terminal only.
+struct LiveView {
+  std::unique_ptr<live::LiveOperator> op;
+  std::unique_ptr<live::LiveServer> server;
+  std::unique_ptr<live::LiveObserver> observer;
+
+  LiveView(const std::string& address_text, bool yes, sequencer::Interrupts& interrupts) {
+    const live::LiveAddress address =
+        live::parse_live_address(address_text.empty() ? live::kDefaultLiveAddress : address_text);
+    op = std::make_unique<live::LiveOperator>(std::cin, std::cerr, yes, interrupts);
+    live::ServerOptions so;
+    so.host = address.host;
+    so.port = address.port;
+    so.token = live::make_token();
+    so.control = [o = op.get()](const std::string& action) { return o->control(action); };
+    so.derive = live::preview_after_sweep;
+    server = std::make_unique<live::LiveServer>(so);
+    observer = std::make_unique<live::LiveObserver>(*server);
+    if (!address.loopback) {
+      std::cerr << fmt::format("helmcal: warning: the live view listens on {}:{}, not on loopback: anyone who can "
+                               "reach this machine can watch the run (control still needs the token)\n",
+                               address.host, server->port());
+    }
+  }
 };
 
 void print_results(const sequencer::RunSummary& s) {
@@ -61,6 +98,10 @@ void print_results(const sequencer::RunSummary& s) {
 int run_campaign(const RunArgs& a) {
   // 1. Everything the operator could have got wrong, before anything is opened.
   const RunInputs in = load_and_validate(a.procedure, a.config);
+  sequencer::Interrupts interrupts;
+  // Bound before the run folder exists, so a port in use leaves nothing behind.
+  std::optional<LiveView> view;
+  if (a.live) view.emplace(*a.live, a.yes, interrupts);
   std::string run_dir;
   if (a.resume) {
     sequencer::check_resumable(*a.resume, in.procedure, in.config_text);
@@ -81,7 +122,6 @@ int run_campaign(const RunArgs& a) {
   engine_lab.configured_matrix_ut_per_a = in.config.coils.matrix_ut_per_a;
   engine_lab.earth_field_max_ut = in.config.coils.earth_field_max_ut;
 
-  sequencer::Interrupts interrupts;
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
   sequencer::EngineOptions options;
@@ -94,6 +134,13 @@ int run_campaign(const RunArgs& a) {
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
   std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << session.describe() << " -> " << run_dir
             << "\n";
+  if (view) {
+    options.operator_io = view->op.get();
+    options.observer = view->observer.get();
+    view->server->publish({{"type", "state"}, {"run_dir", run_dir}});
+    // The terminal only: the token is kept out of campaign.log and the run folder.
+    std::cerr << "live view: " << view->server->url() << "\n" << std::flush;
+  }
 
   sequencer::RunSummary summary;
   {
@@ -107,6 +154,12 @@ int run_campaign(const RunArgs& a) {
       std::cerr << "helmcal: the report could not be written (" << e.what() << "); run `helmcal report " << run_dir
                 << "` to retry\n";
     }
+  }
+  if (view) {
+    view->server->publish(live::done_event(std::string(sequencer::to_string(summary.outcome)), summary.reason,
+                                           std::filesystem::exists(std::filesystem::path(run_dir) / "report.html")));
+    // The page should see the end before the process goes; a stalled browser waits no longer.
+    view->server->flush(std::chrono::milliseconds(1000));
   }
   print_results(summary);
   if (summary.outcome != sequencer::RunState::done) {
@@ -131,6 +184,10 @@ void add_run_command(CLI::App& app, Runner& runner) {
   cmd->add_option("--out", args->out, "run folder to create (default: runs/<YYYYmmdd-HHMMSS>-<name>)");
   cmd->add_option("--resume", args->resume, "continue the run in this folder from its first incomplete point");
   cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking (unattended scripted runs)");
+  cmd->add_option("--live", args->live,
+                  "serve a live view of the run in the browser at HOST:PORT (without a value 127.0.0.1:0, a free "
+                  "port); prints the page's address with its control token")
+      ->expected(0, 1);
   cmd->callback([&runner, args] {
     if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
     runner.run = [args]() -> int { return run_campaign(*args); };

@@ -15,34 +15,49 @@ std::string lower_trimmed(std::string s) {
 }
 }  // namespace
 
+std::string confirm_banner(const std::string& instruction) { return "\n>>> " + instruction + "\n"; }
+std::string paused_banner(const std::string& where) {
+  return "\n||| Paused " + where + ". Coils are at zero with outputs off.\n";
+}
+
+std::optional<bool> parse_confirm_answer(const std::string& line) {
+  const std::string answer = lower_trimmed(line);
+  if (answer.empty() || answer == "y" || answer == "yes") return true;
+  if (answer == "abort" || answer == "a" || answer == "n" || answer == "no") return false;
+  return std::nullopt;
+}
+
+std::optional<bool> parse_resume_answer(const std::string& line) {
+  const std::string answer = lower_trimmed(line);
+  if (answer == "resume" || answer == "r") return true;
+  if (answer == "abort" || answer == "a") return false;
+  return std::nullopt;
+}
+
 ConsoleOperator::ConsoleOperator(std::istream& in, std::ostream& out, bool assume_yes)
     : in_(in), out_(out), assume_yes_(assume_yes) {}
 
 bool ConsoleOperator::confirm(const std::string& instruction) {
-  out_ << "\n>>> " << instruction << "\n";
+  out_ << confirm_banner(instruction);
   if (assume_yes_) {
     out_ << "    (confirmed by --yes)\n";
     return true;
   }
   for (;;) {
-    out_ << "    Press Enter (or type 'yes') when done, 'abort' to stop: " << std::flush;
+    out_ << kConfirmQuestion << std::flush;
     std::string line;
     if (!std::getline(in_, line)) return false;
-    const std::string answer = lower_trimmed(line);
-    if (answer.empty() || answer == "y" || answer == "yes") return true;
-    if (answer == "abort" || answer == "a" || answer == "n" || answer == "no") return false;
+    if (const auto answer = parse_confirm_answer(line)) return *answer;
   }
 }
 
 bool ConsoleOperator::ask_resume(const std::string& where) {
-  out_ << "\n||| Paused " << where << ". Coils are at zero with outputs off.\n";
+  out_ << paused_banner(where);
   for (;;) {
-    out_ << "    Type 'resume' (or r) to continue, 'abort' (or a) to stop: " << std::flush;
+    out_ << kResumeQuestion << std::flush;
     std::string line;
     if (!std::getline(in_, line)) return false;
-    const std::string answer = lower_trimmed(line);
-    if (answer == "resume" || answer == "r") return true;
-    if (answer == "abort" || answer == "a") return false;
+    if (const auto answer = parse_resume_answer(line)) return *answer;
   }
 }
 

@@ -1,0 +1,158 @@
+// The live page: follows /events, keeps the same model as the server's /state, and draws it.
+// No framework; textContent only, so nothing from the run is ever parsed as HTML.
+'use strict';
+const token = new URLSearchParams(location.search).get('token') || '';
+let model = null;
+let drawQueued = false;
+const colours = { initial: '#2558a8', z180: '#2c7a3f', y180: '#b7791f', x180: '#8e3ba8' };
+const $ = (id) => document.getElementById(id);
+
+function vec(v, digits) {
+  if (!v) return '-';
+  return '(' + v.map((x) => Number(x).toFixed(digits)).join(', ') + ')';
+}
+function clock(s) {
+  if (s === null || s === undefined) return '-';
+  s = Math.round(s);
+  const m = Math.floor(s / 60);
+  return m + ':' + String(s % 60).padStart(2, '0');
+}
+function colourOf(sweep) { return colours[sweep] || '#555'; }
+
+// Equal-area azimuthal projection of a direction onto one of two discs (z >= 0 left, z < 0 right).
+function project(t, w, h) {
+  const n = Math.hypot(t[0], t[1], t[2]) || 1;
+  const x = t[0] / n, y = t[1] / n, z = t[2] / n;
+  const r0 = Math.min(w / 4, h / 2) - 8;
+  const upper = z >= 0;
+  const k = Math.sqrt(1 / (1 + Math.abs(z)));   // Lambert: radius sqrt(2) sin(theta/2), scaled to 1 at the equator
+  const cx = upper ? w / 4 : 3 * w / 4;
+  return [cx + r0 * k * x, h / 2 - r0 * k * y];
+}
+function discs(ctx, w, h) {
+  const r0 = Math.min(w / 4, h / 2) - 8;
+  ctx.clearRect(0, 0, w, h);
+  ctx.strokeStyle = '#c2cad3';
+  for (const cx of [w / 4, 3 * w / 4]) {
+    ctx.beginPath(); ctx.arc(cx, h / 2, r0, 0, 2 * Math.PI); ctx.stroke();
+  }
+  ctx.fillStyle = '#66707a';
+  ctx.fillText('+z', 6, 12); ctx.fillText('-z', w / 2 + 6, 12);
+}
+function drawCoverage() {
+  const c = $('coverage'), ctx = c.getContext('2d');
+  discs(ctx, c.width, c.height);
+  for (const p of model.coverage || []) {
+    const [x, y] = project(p.target_ut, c.width, c.height);
+    ctx.fillStyle = colourOf(p.sweep);
+    ctx.beginPath(); ctx.arc(x, y, 3, 0, 2 * Math.PI); ctx.fill();
+  }
+  const seen = [...new Set((model.coverage || []).map((p) => p.sweep))];
+  const legend = $('legend');
+  legend.textContent = '';
+  for (const s of seen) {
+    const span = document.createElement('span');
+    span.style.color = colourOf(s);
+    span.textContent = '\u25cf ' + s + ' (' + model.coverage.filter((p) => p.sweep === s).length + ')';
+    legend.appendChild(span);
+  }
+}
+function drawResiduals() {
+  const c = $('residuals'), ctx = c.getContext('2d');
+  discs(ctx, c.width, c.height);
+  const p = model.preview;
+  if (!p || !p.residuals) return;
+  const scale = 3 * (p.residual_std_ut || 1e-9);
+  for (const r of p.residuals) {
+    const [x, y] = project(r.target_ut, c.width, c.height);
+    const a = Math.min(1, Math.abs(r.residual_ut) / scale);
+    ctx.fillStyle = r.residual_ut < 0 ? `rgba(37,88,168,${0.15 + 0.85 * a})` : `rgba(184,50,50,${0.15 + 0.85 * a})`;
+    ctx.beginPath(); ctx.arc(x, y, 3.5, 0, 2 * Math.PI); ctx.fill();
+  }
+}
+function draw() {
+  drawQueued = false;
+  const m = model;
+  const state = $('state');
+  state.textContent = m.state;
+  state.className = 'badge ' + m.state;
+  $('run-dir').textContent = m.run_dir || '';
+  $('step').textContent = m.steps ? `step ${m.step}/${m.steps}: ${m.step_name} (${m.step_location})` : 'waiting for the first step';
+  $('reason').textContent = m.reason || '';
+  const s = m.sweep;
+  $('sweep-name').textContent = s ? s.name : '';
+  $('sweep-bar').style.width = s && s.total ? (100 * s.done / s.total) + '%' : '0';
+  $('sweep-text').textContent = s ? `${s.done}/${s.total} points, ETA ${clock(s.eta_s)}` : '';
+  $('campaign-bar').style.width = m.points_total ? (100 * m.points_done / m.points_total) + '%' : '0';
+  $('campaign-text').textContent = `${m.points_done}/${m.points_total} points, ETA ${clock(m.eta_s)}`;
+  const lp = m.last_point;
+  $('last-point').textContent = lp ? `${lp.sweep} #${lp.point}` : '-';
+  $('target').textContent = lp ? vec(lp.target_ut, 2) + ' uT' : '-';
+  $('measured').textContent = lp ? vec(lp.measured_ut, 2) + ' uT' : '-';
+  $('supply-set').textContent = m.supply ? vec(m.supply.set_a, 4) + ' A' : '-';
+  $('supply-readback').textContent = m.supply ? vec(m.supply.readback_a, 4) + ' A' : '-';
+  $('sensor').textContent = m.sensor ? `${vec(m.sensor.field_ut, 2)} uT at ${m.sensor.rate_hz.toFixed(1)} Hz` : '-';
+  $('reference').textContent = m.reference ? `${vec(m.reference.field_ut, 3)} uT at ${m.reference.rate_hz.toFixed(1)} Hz` : '-';
+  const e = m.earth_field;
+  $('earth-field').textContent = e ? `${vec(e.field_ut, 3)} +- ${vec(e.sigma_ut, 3)} uT, |E| ${e.magnitude_ut.toFixed(3)} uT` : '-';
+  const p = m.preview;
+  $('preview').textContent = !p ? 'after the first sweep'
+    : p.note ? `after ${p.after_sweep}: ${p.points} points, ${p.note}`
+    : `after ${p.after_sweep}: ${p.points} points, residual std ${p.residual_std_ut.toFixed(3)} uT ` +
+      `(p-p ${p.residual_pp_ut.toFixed(3)}, noise floor ${p.noise_floor_ut.toFixed(3)}, before ${p.before_std_ut.toFixed(3)} uT)`;
+  const prompt = m.prompt;
+  $('prompt').hidden = !prompt;
+  $('prompt-text').textContent = prompt ? prompt.text : '';
+  $('confirm').hidden = !prompt || prompt.kind !== 'confirm';
+  $('report').hidden = !m.report;
+  if (m.report) $('report-link').href = m.report;
+  const log = $('log');
+  const atBottom = log.scrollTop + log.clientHeight >= log.scrollHeight - 4;
+  log.textContent = (m.log || []).map((l) => `[${l.level}] ${l.line}`).join('\n');
+  if (atBottom) log.scrollTop = log.scrollHeight;
+  drawCoverage();
+  drawResiduals();
+}
+function queueDraw() {
+  if (!drawQueued) { drawQueued = true; requestAnimationFrame(draw); }
+}
+// The same merge as the server's LiveState::apply.
+function apply(e) {
+  if (e.type === 'snapshot') { model = e; return; }
+  if (!model) return;
+  for (const [k, v] of Object.entries(e)) {
+    if (k !== 'type' && k !== 'log') model[k] = v;
+  }
+  if (e.type === 'point' && e.last_point) {
+    model.coverage.push({ sweep: e.last_point.sweep, target_ut: e.last_point.target_ut, measured_ut: e.last_point.measured_ut });
+  }
+  if (e.type === 'log' && e.log) {
+    model.log.push(e.log);
+    if (model.log.length > 200) model.log.shift();
+  }
+}
+function connect() {
+  const source = new EventSource('/events');
+  source.onmessage = (m) => { apply(JSON.parse(m.data)); queueDraw(); };
+  source.onerror = () => {
+    if (model && ['done', 'failed', 'aborted'].includes(model.state)) source.close();
+    if (model) { $('link').textContent = 'disconnected'; }
+  };
+  source.onopen = () => { $('link').textContent = ''; };
+}
+async function control(action) {
+  const out = $('control-result');
+  try {
+    const r = await fetch('/control', {
+      method: 'POST', headers: { 'Content-Type': 'application/json', 'X-Helmcal-Token': token },
+      body: JSON.stringify({ action }),
+    });
+    const body = await r.json();
+    out.textContent = (r.ok ? '' : r.status + ': ') + body.message;
+  } catch (err) {
+    out.textContent = 'no answer: ' + err;
+  }
+}
+for (const a of ['pause', 'resume', 'abort', 'confirm']) $(a).addEventListener('click', () => control(a));
+if (!token) $('control-result').textContent = 'no token in the address: the buttons will be refused (403)';
+connect();
