@@ -37,6 +37,8 @@ helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_s
 helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim
   helmcal_fuzz_root)
 helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_sim helmcal_report)
+helmcal_tests(test_live ${CMAKE_CURRENT_SOURCE_DIR}/live helmcal_live helmcal_sim)
+helmcal_tests_run_the_app(test_live)
 helmcal_tests_run_the_app(test_reliability)
 helmcal_tests_run_the_app(test_cli)
 

@@ -10,7 +10,9 @@ set(HELMCAL_LAYERING_PROBES
   "report_sees_no_sequencer|helmcal_report|sequencer/engine.hpp"
   "report_sees_no_hardware|helmcal_report|hardware/lab.hpp"
   "sequencer_sees_no_simulator|helmcal_sequencer|hardware/sim/simulated_lab.hpp"
-  "sequencer_sees_no_app|helmcal_sequencer|app/lab_session.hpp")
+  "sequencer_sees_no_app|helmcal_sequencer|app/lab_session.hpp"
+  "sequencer_sees_no_live_view|helmcal_sequencer|live/live_server.hpp"
+  "live_view_sees_no_simulator|helmcal_live|hardware/sim/simulated_lab.hpp")
 foreach(probe IN LISTS HELMCAL_LAYERING_PROBES)
   string(REPLACE "|" ";" fields "${probe}")
   list(GET fields 0 name)
