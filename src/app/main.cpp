@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   app::add_apply_command(app, runner);
   app::add_report_command(app, runner);
   app::add_simulate_command(app, runner);
+  app::add_serve_command(app, runner);
   app::add_bringup_commands(app, runner);
 
   try {

@@ -91,10 +91,12 @@ function draw() {
   $('measured').textContent = lp ? vec(lp.measured_ut, 2) + ' uT' : '-';
   $('supply-set').textContent = m.supply ? vec(m.supply.set_a, 4) + ' A' : '-';
   $('supply-readback').textContent = m.supply ? vec(m.supply.readback_a, 4) + ' A' : '-';
-  $('sensor').textContent = m.sensor ? `${vec(m.sensor.field_ut, 2)} uT at ${m.sensor.rate_hz.toFixed(1)} Hz` : '-';
-  $('reference').textContent = m.reference ? `${vec(m.reference.field_ut, 3)} uT at ${m.reference.rate_hz.toFixed(1)} Hz` : '-';
+  const rate = (r) => (r.rate_hz > 0 ? ` at ${r.rate_hz.toFixed(1)} Hz` : '');
+  $('sensor').textContent = m.sensor ? `${vec(m.sensor.field_ut, 2)} uT${rate(m.sensor)}` : '-';
+  $('reference').textContent = m.reference ? `${vec(m.reference.field_ut, 3)} uT${rate(m.reference)}` : '-';
   const e = m.earth_field;
-  $('earth-field').textContent = e ? `${vec(e.field_ut, 3)} +- ${vec(e.sigma_ut, 3)} uT, |E| ${e.magnitude_ut.toFixed(3)} uT` : '-';
+  $('earth-field').textContent = !e ? '-'
+    : `${vec(e.field_ut, 3)}${e.sigma_ut ? ' +- ' + vec(e.sigma_ut, 3) : ''} uT, |E| ${e.magnitude_ut.toFixed(3)} uT`;
   const p = m.preview;
   $('preview').textContent = !p ? 'after the first sweep'
     : p.note ? `after ${p.after_sweep}: ${p.points} points, ${p.note}`
