@@ -52,13 +52,15 @@ void expect_token_nowhere(const fs::path& dir, const std::string& token) {
   }
 }
 
-TEST(LiveRun, AnEventStreamFollowsADryRunPointByPointToTheEnd) {
+TEST(LiveRun, AnEventStreamFollowsADryRunPointByPointToTheEndBesideAStalledOne) {
   TempDir dir("live-run");
   Child run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes",
              "--live", "--out", (dir.path() / "run").string()},
             dir.path(), dir.path() / "run.log");
   const auto url = wait_for_url(run);
   ASSERT_TRUE(url) << run.output();
+  // A browser that stops reading (a 1 KiB receive buffer, never read): the run must not notice.
+  test::EventStream stalled(url->port, 1024);
   test::EventStream stream(url->port);
   const auto snapshot = stream.next();
   ASSERT_TRUE(snapshot) << run.output();
