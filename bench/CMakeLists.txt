@@ -7,6 +7,10 @@ foreach(src ${_benches})
   # while the hardware and sequencer libraries are being changed.
   if(name STREQUAL "calibration_bench")
     target_link_libraries(${name} PRIVATE helmcal_calibration benchmark::benchmark)
+  elseif(name STREQUAL "live_bench")
+    # It reuses the live tests' plain-socket SSE client (tests/live/http_client.hpp).
+    target_link_libraries(${name} PRIVATE helmcal_live benchmark::benchmark)
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   else()
     target_link_libraries(${name} PRIVATE helmcal_sequencer helmcal_sim benchmark::benchmark)
   endif()
