@@ -42,9 +42,11 @@ if(TARGET helmcal_sim_avr)
   helmcal_tests(test_firmware ${CMAKE_CURRENT_SOURCE_DIR}/firmware helmcal_sim_avr nlohmann_json::nlohmann_json)
   target_compile_definitions(test_firmware PRIVATE HELMCAL_AVR_BRIDGE="$<TARGET_FILE:helmcal-avr-bridge>")
   add_dependencies(test_firmware helmcal-avr-bridge)
+  helmcal_tests_run_the_app(test_firmware)
 endif()
+helmcal_tests(test_live ${CMAKE_CURRENT_SOURCE_DIR}/live helmcal_live helmcal_sim)
+helmcal_tests_run_the_app(test_live)
 helmcal_tests_run_the_app(test_reliability)
-helmcal_tests_run_the_app(test_firmware)
 helmcal_tests_run_the_app(test_cli)
 
 # The report test decodes the browser's screenshot of report.html (libpng, from install-deps).
