@@ -7,6 +7,7 @@
 #include "calibration/error_stats.hpp"
 #include "calibration/heading.hpp"
 #include "calibration/inverse_model.hpp"
+#include "calibration/noise_choice.hpp"
 #include "calibration/noise_floor.hpp"
 #include "calibration/preprocess.hpp"
 #include "calibration/solvers.hpp"
@@ -63,17 +64,9 @@ CalibrationReport calibrate(const std::vector<Sample>& samples, const Calibratio
   report.before = error_stats(magnitude_deltas(data.raw), options.field_ut);
   report.after = error_stats(magnitude_deltas(corrected), options.field_ut);
 
-  if (options.noise_ut) {
-    report.noise_sigma_ut = *options.noise_ut;
-    report.noise_source = "option";
-  } else if (data.repeat_noise_ut && *data.repeat_noise_ut > 0.0 && data.repeat_noise_dof >= 30) {
-    // 30 degrees of freedom: the estimate is then good to about 13 %.
-    report.noise_sigma_ut = *data.repeat_noise_ut;
-    report.noise_source = "repeats";
-  } else {
-    report.noise_sigma_ut = kDatasheetNoiseUt;
-    report.noise_source = "datasheet";
-  }
+  const NoiseChoice noise = choose_noise(options, data);
+  report.noise_sigma_ut = noise.sigma_ut;
+  report.noise_source = noise.source;
   report.noise_floor_ut = noise_floor_ut(report.fit.constants, data.raw, data.samples_per_point,
                                          report.noise_sigma_ut, kParameterCount);
   report.residual_to_floor = report.noise_floor_ut > 0.0

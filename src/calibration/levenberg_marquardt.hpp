@@ -83,13 +83,15 @@ HistoryEntry history_entry(int iteration, const NormalEquations<N>& ne) {
   return h;
 }
 
-template <int N, class RowFn>
-LmOutcome<N> levenberg_marquardt(const RowFn& row, std::size_t n, Eigen::Matrix<double, N, 1> p,
-                                 const std::vector<double>* weights, const LmSettings& settings) {
+// The general form: accumulate(p) returns the normal equations at p. Fits whose residuals come
+// in blocks (the vector fit: three per point, one Jacobian block) accumulate them themselves.
+template <int N, class AccumulateFn>
+LmOutcome<N> levenberg_marquardt_on(const AccumulateFn& accumulate, Eigen::Matrix<double, N, 1> p,
+                                    const LmSettings& settings) {
   using Vec = Eigen::Matrix<double, N, 1>;
   using Mat = Eigen::Matrix<double, N, N>;
   LmOutcome<N> out;
-  NormalEquations<N> current = accumulate_normal_equations<N>(row, n, p, weights);
+  NormalEquations<N> current = accumulate(p);
   out.history.push_back(history_entry(0, current));
   double lambda = 1e-3;
   out.stop_reason = "iteration cap reached";
@@ -106,7 +108,7 @@ LmOutcome<N> levenberg_marquardt(const RowFn& row, std::size_t n, Eigen::Matrix<
       damped.diagonal() += lambda * current.jtj.diagonal().cwiseMax(1e-30);
       const Vec step = damped.ldlt().solve(-current.jtr);
       const Vec trial = p + step;
-      NormalEquations<N> next = accumulate_normal_equations<N>(row, n, trial, weights);
+      NormalEquations<N> next = accumulate(trial);
       if (step.allFinite() && std::isfinite(next.weighted_ssr) &&
           next.weighted_ssr <= current.weighted_ssr) {
         const double decrease = current.weighted_ssr - next.weighted_ssr;
@@ -137,6 +139,16 @@ LmOutcome<N> levenberg_marquardt(const RowFn& row, std::size_t n, Eigen::Matrix<
   out.params = p;
   out.at_solution = current;
   return out;
+}
+
+template <int N, class RowFn>
+LmOutcome<N> levenberg_marquardt(const RowFn& row, std::size_t n, Eigen::Matrix<double, N, 1> p,
+                                 const std::vector<double>* weights, const LmSettings& settings) {
+  return levenberg_marquardt_on<N>(
+      [&](const Eigen::Matrix<double, N, 1>& q) {
+        return accumulate_normal_equations<N>(row, n, q, weights);
+      },
+      std::move(p), settings);
 }
 
 }  // namespace helmcal::calibration

@@ -50,6 +50,44 @@ struct Verdict {
   std::vector<std::string> reasons;  // empty when accepted
 };
 
+// The vector fit's errors against the applied field, fixture frame: |R g(raw) - b| (uT) and the
+// heading error of R g(raw) against b (calibration/heading.hpp).
+struct VectorMetrics {
+  double rms_ut = 0.0;
+  double max_ut = 0.0;
+  double heading_rms_deg = 0.0;
+  double heading_max_deg = 0.0;
+};
+
+// The vector calibration (calibration/vector_calibration.hpp): b_fixture = R . g(raw).
+struct VectorReport {
+  FitResult fit;                                     // the 12 constants with sigma
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // sensor -> fixture
+  Vec3 rotation_axis = Vec3::Zero();                 // unit axis; zero when there is no rotation
+  double rotation_angle_deg = 0.0;
+  Vec3 rotation_sigma_deg = Vec3::Zero();            // about the fixture's x, y, z
+  std::optional<Vec3> residual_field_ut;             // campaigns: e, coil frame
+  std::optional<Vec3> residual_field_sigma_ut;
+  VectorMetrics metrics;
+  double noise_floor_ut = 0.0;                       // the rms |error| that noise alone leaves
+  Verdict verdict;
+};
+
+// The algebraic ellipsoid fit of Li & Griffiths (2004), for comparison only:
+// corrected = W (raw - offset), W symmetric, scaled so the corrected magnitude is the field.
+struct EllipsoidMetrics {
+  double std_ut = 0.0;   // of |corrected| - F
+  double pp_ut = 0.0;
+  double rms_ut = 0.0;   // |corrected - applied|, when the applied field is known (else NaN)
+  double heading_max_deg = 0.0;  // NaN without the applied field
+};
+
+struct EllipsoidReport {
+  Vec3 offset_ut = Vec3::Zero();
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+  EllipsoidMetrics metrics;
+};
+
 struct CalibrationReport {
   double field_ut = 0.0;
   int samples_used = 0;        // rows after rejection
@@ -67,6 +105,8 @@ struct CalibrationReport {
   std::optional<HeadingStats> heading_offsets_only;
   std::optional<HeadingStats> heading_after;
   Verdict verdict;
+  std::optional<VectorReport> vector;        // when the vector method ran
+  std::optional<EllipsoidReport> ellipsoid;  // when the ellipsoid method ran
 };
 
 }  // namespace helmcal::calibration

@@ -18,6 +18,9 @@ struct SimulationSpec {
   double noise_ut = 0.15;
   std::uint64_t seed = 7;
   bool with_applied = true;
+  // Sensor -> fixture rotation: the sensor reads mounting^T b for the fixture-frame field b, and
+  // the applied field the rows carry is b (identity: the frames agree).
+  Eigen::Matrix3d mounting = Eigen::Matrix3d::Identity();
 };
 
 inline std::vector<Sample> simulate(const SimulationSpec& spec,
@@ -28,7 +31,7 @@ inline std::vector<Sample> simulate(const SimulationSpec& spec,
   long id = 0;
   for (const Vec3& d : directions) {
     const Vec3 field_ut = d * spec.field_ut;
-    const Vec3 clean_ut = distort(spec.truth, d) * spec.field_ut;
+    const Vec3 clean_ut = distort(spec.truth, spec.mounting.transpose() * d) * spec.field_ut;
     for (int k = 0; k < spec.samples_per_point; ++k) {
       Sample s;
       s.reading_ut = clean_ut + Vec3(noise(rng), noise(rng), noise(rng));
