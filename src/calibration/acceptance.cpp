@@ -42,6 +42,12 @@ Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double r
   if (!fit.sigma.to_vector().allFinite())
     r.push_back("the constants' uncertainty is not finite: the data do not determine all 12 "
                 "constants (cover the whole sphere)");
+  // Reasons by cause: a collapsed fit (the cause) before the bounds its constants then break.
+  const double spread = smallest_spread(corrected);
+  if (spread < b.spread_min)
+    r.push_back(fmt("corrected points span only %.3f (need %.2f) in their narrowest direction: "
+                    "the fit collapsed the data to a patch, or the points do not cover the sphere",
+                    spread, b.spread_min));
   static const char* axes = "xyz";
   for (int i = 0; i < 3; ++i) {
     const double scale = fit.constants.B(i);
@@ -72,11 +78,6 @@ Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double r
     r.push_back(fmt("calibrated std is %.2f times the noise floor (limit %.1f): the field was not "
                     "steady, the data have outliers (try --huber) or the coil constants are wrong",
                     residual_to_floor, b.residual_to_floor_max));
-  const double spread = smallest_spread(corrected);
-  if (spread < b.spread_min)
-    r.push_back(fmt("corrected points span only %.3f (need %.2f) in their narrowest direction: "
-                    "the fit collapsed the data to a patch, or the points do not cover the sphere",
-                    spread, b.spread_min));
   v.accepted = r.empty();
   return v;
 }

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "calibration/acceptance.hpp"
+#include "calibration/coverage.hpp"
 #include "calibration/error_stats.hpp"
 #include "calibration/heading.hpp"
 #include "calibration/inverse_model.hpp"
@@ -32,6 +33,18 @@ void add_heading(CalibrationReport& report, const PreparedData& data, const Cons
   report.heading_before = heading_error(data.raw, applied);
   report.heading_offsets_only = heading_error(offsets_only, applied);
   report.heading_after = heading_error(full, applied);
+}
+
+// The applied field's directions when every point has one (what the coils covered), else the
+// readings' (the sensor's offsets shift them a little: good enough to see a missing hemisphere).
+std::vector<Vec3> directions(const PreparedData& data) {
+  std::vector<Vec3> out;
+  out.reserve(data.raw.size());
+  for (const auto& a : data.applied) {
+    if (!a) return data.raw;
+    out.push_back(*a);
+  }
+  return out;
 }
 
 }  // namespace
@@ -73,7 +86,17 @@ CalibrationReport calibrate(const std::vector<Sample>& samples, const Calibratio
                                  ? report.after.std_ut / report.noise_floor_ut
                                  : std::numeric_limits<double>::infinity();
   add_heading(report, data, report.fit.constants);
-  report.verdict = judge(report.fit, corrected, report.residual_to_floor);
+  AcceptanceBounds bounds;
+  bounds.cubic_abs_max = options.max_cubic;
+  bounds.scale_min = options.scale_min;
+  bounds.scale_max = options.scale_max;
+  report.verdict = judge(report.fit, corrected, report.residual_to_floor, bounds);
+  // Coverage is the first cause: a fit on part of the sphere breaks the other bounds as a result.
+  report.coverage = coverage(directions(data));
+  if (const std::string problem = coverage_problem(report.coverage); !problem.empty()) {
+    report.verdict.reasons.insert(report.verdict.reasons.begin(), problem);
+    report.verdict.accepted = false;
+  }
   return report;
 }
 

@@ -15,6 +15,10 @@ struct CalibrationOptions {
   std::uint64_t seed = 1;          // the random reordering of the points
   bool huber = false;              // robust weighting against outliers
   double huber_k = 1.345;          // Huber threshold in robust standard deviations (95 % efficient)
+  // Acceptance bounds that a user may move (calibration/acceptance.hpp says why the defaults).
+  double max_cubic = 0.05;         // |C| above it rejects the fit
+  double scale_min = 0.5;          // B outside [scale_min, scale_max] rejects the fit
+  double scale_max = 2.0;
   std::optional<double> noise_ut;  // per-axis sensor noise of one sample (uT); else estimated
                                    // from repeats within points, else the datasheet's 0.15
 };

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "calibration/constants.hpp"
+#include "calibration/coverage.hpp"
 
 namespace helmcal::calibration {
 
@@ -105,6 +106,7 @@ struct CalibrationReport {
   std::optional<HeadingStats> heading_offsets_only;
   std::optional<HeadingStats> heading_after;
   Verdict verdict;
+  Coverage coverage;                         // of the point directions (calibration/coverage.hpp)
   std::optional<VectorReport> vector;        // when the vector method ran
   std::optional<EllipsoidReport> ellipsoid;  // when the ellipsoid method ran
 };

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "calibration/scalar_residual.hpp"
 #include "calibration/solvers.hpp"
 
@@ -17,7 +19,10 @@ FitResult solve_sgd(const std::vector<Vec3>& raw, const CalibrationOptions& opti
   const double alpha = options.learning_rate;
   std::vector<double> weights(raw.size(), 1.0);
   std::vector<double> epoch_residuals(options.huber ? raw.size() : 0);
-  fit.stop_reason = "epoch cap reached before the constants settled";
+  fit.stop_reason = fmt::format(
+      "epoch cap ({}) reached before the constants settled: raise --epochs, or use --solver lm "
+      "(the least-squares optimum in a few iterations)",
+      options.max_epochs);
   bool diverged = false;
   for (int epoch = 1; epoch <= options.max_epochs; ++epoch) {
     const std::array<double, kParameterCount> start = k;

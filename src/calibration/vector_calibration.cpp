@@ -34,7 +34,9 @@ double vector_floor_ut(const Constants& k, const std::vector<VectorPoint>& point
 }
 
 VectorReport finish(const VectorFit& fit, const std::vector<VectorPoint>& points,
-                    const std::vector<int>& samples_per_point, double noise_ut, double field_ut) {
+                    const std::vector<int>& samples_per_point, double noise_ut,
+                    const CalibrationOptions& options) {
+  const double field_ut = options.field_ut;
   VectorReport out;
   out.fit = fit.fit;
   out.rotation = fit.rotation;
@@ -60,7 +62,11 @@ VectorReport finish(const VectorFit& fit, const std::vector<VectorPoint>& points
       vector_floor_ut(fit.fit.constants, points, samples_per_point, noise_ut, parameters);
   // The bounds on the constants are the scalar fit's; the residual is judged as an rms vector
   // error against its own floor (the scalar check is skipped by passing 0).
-  out.verdict = judge(fit.fit, corrected, 0.0);
+  AcceptanceBounds bounds;
+  bounds.cubic_abs_max = options.max_cubic;
+  bounds.scale_min = options.scale_min;
+  bounds.scale_max = options.scale_max;
+  out.verdict = judge(fit.fit, corrected, 0.0, bounds);
   if (!fit.rotation_sigma_rad.allFinite())
     out.verdict.reasons.push_back(
         "the rotation's uncertainty is not finite: the applied fields do not span three "
@@ -120,8 +126,7 @@ VectorReport calibrate_vector(const std::vector<Sample>& samples, const Calibrat
   VectorFitSettings settings;
   settings.max_iterations = options.max_iterations;
   const VectorFit fit = fit_vector(vp, settings);
-  return finish(fit, vp, data.samples_per_point, choose_noise(options, data).sigma_ut,
-                options.field_ut);
+  return finish(fit, vp, data.samples_per_point, choose_noise(options, data).sigma_ut, options);
 }
 
 VectorReport calibrate_vector_campaign(const std::vector<OrientedSample>& samples,
@@ -148,7 +153,7 @@ VectorReport calibrate_vector_campaign(const std::vector<OrientedSample>& sample
   settings.fit_residual_field = true;
   const VectorFit fit = fit_vector(vp, settings);
   const NoiseChoice noise = choose_noise(options, PreparedData{});
-  return finish(fit, vp, std::vector<int>(vp.size(), 1), noise.sigma_ut, options.field_ut);
+  return finish(fit, vp, std::vector<int>(vp.size(), 1), noise.sigma_ut, options);
 }
 
 }  // namespace helmcal::calibration

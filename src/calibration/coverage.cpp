@@ -1,0 +1,57 @@
+#include "calibration/coverage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "calibration/sphere_points.hpp"
+
+namespace helmcal::calibration {
+
+Coverage coverage(const std::vector<Vec3>& directions) {
+  std::vector<Vec3> unit;
+  unit.reserve(directions.size());
+  for (const Vec3& d : directions)
+    if (d.allFinite() && d.norm() > 0.0) unit.push_back(d.normalized());
+  Coverage c;
+  if (unit.empty()) return c;
+  static const std::vector<Vec3> candidates = equal_area_points(2000);
+  static const std::vector<Vec3> cells = equal_area_points(50);
+  // The largest empty cap: the candidate centre farthest from its nearest direction. A centre
+  // with a direction nearer than the worst so far cannot be the answer, so its scan stops there
+  // (the points come shuffled, so that is soon): calibrate() on 10^5 samples barely notices.
+  double worst_nearest_dot = 2.0;
+  for (const Vec3& centre : candidates) {
+    double nearest = -1.0;
+    for (const Vec3& u : unit) {
+      nearest = std::max(nearest, centre.dot(u));
+      if (nearest >= worst_nearest_dot) break;
+    }
+    worst_nearest_dot = std::min(worst_nearest_dot, nearest);
+  }
+  c.largest_empty_cap_deg = std::acos(std::clamp(worst_nearest_dot, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  std::vector<char> hit(cells.size(), 0);
+  for (const Vec3& u : unit) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < cells.size(); ++i)
+      if (cells[i].dot(u) > cells[best].dot(u)) best = i;
+    hit[best] = 1;
+  }
+  c.grid_fraction = static_cast<double>(std::count(hit.begin(), hit.end(), 1)) /
+                    static_cast<double>(cells.size());
+  return c;
+}
+
+std::string coverage_problem(const Coverage& c) {
+  if (c.largest_empty_cap_deg <= kMaxEmptyCapDeg && c.grid_fraction >= kMinGridFraction) return {};
+  return fmt::format(
+      "the points do not cover the sphere: a cap of {:.0f} deg radius holds no point (limit {:.0f}) "
+      "and they reach {:.0f} % of an equal-area grid (need {:.0f} %); a fit on part of the sphere "
+      "cannot tell scale from offset. Measure more fixture orientations or a wider sweep",
+      c.largest_empty_cap_deg, kMaxEmptyCapDeg, 100.0 * c.grid_fraction, 100.0 * kMinGridFraction);
+}
+
+}  // namespace helmcal::calibration
