@@ -4,7 +4,9 @@
 // sample updates per second.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
+#include <numbers>
 #include <random>
 
 #include "calibration/calibrate.hpp"
@@ -12,7 +14,10 @@
 #include "calibration/inverse_model.hpp"
 #include "calibration/noise_floor.hpp"
 #include "calibration/solvers.hpp"
+#include "calibration/rotation.hpp"
 #include "calibration/sphere_points.hpp"
+#include "calibration/vector_calibration.hpp"
+#include "calibration/vector_fit.hpp"
 
 namespace {
 
@@ -96,6 +101,81 @@ void BM_CalibratePaperDataSet(benchmark::State& state) {
   state.counters["std_over_floor"] = r.residual_to_floor;
 }
 
+// The vector fit (calibration/vector_fit.hpp) on the Table I sensor mounted 1.7 deg about an
+// oblique axis; the applied field is known. 200 points, and 10^6 one-sample points (10^6 samples).
+const Eigen::Matrix3d& mounting() {
+  static const Eigen::Matrix3d r = rotation_exp(Vec3(1, 2, 3).normalized() * (1.7 * std::numbers::pi / 180.0));
+  return r;
+}
+
+std::vector<VectorPoint> vector_points(int n, std::uint64_t seed) {
+  const Constants truth = Constants::paper_table1();
+  const std::vector<Vec3> dirs = n <= 200 ? equal_area_points(n) : uniform_random_points(n, 11);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, kNoiseUt / kFieldUt);
+  std::vector<VectorPoint> pts;
+  pts.reserve(dirs.size());
+  for (const Vec3& d : dirs)
+    pts.push_back({distort(truth, mounting().transpose() * d) + Vec3(noise(rng), noise(rng), noise(rng)), d});
+  return pts;
+}
+
+void BM_Vector(benchmark::State& state) {
+  const auto pts = vector_points(static_cast<int>(state.range(0)), 3);
+  VectorFit fit;
+  for (auto _ : state) {
+    fit = fit_vector(pts, VectorFitSettings{});
+    benchmark::DoNotOptimize(fit.rotation);
+  }
+  state.counters["iterations"] = fit.fit.iterations;
+  state.counters["converged"] = fit.fit.converged ? 1 : 0;
+  state.counters["angle_error_deg"] =
+      rotation_log(fit.rotation * mounting().transpose()).norm() * 180.0 / std::numbers::pi;
+}
+
+// The honesty figure: over 200 noise draws of 200 points x 4 samples at 0.15 uT, the
+// spread of the rotation error about each axis over the mean reported sigma (goal: 0.8-1.2), and
+// the worst heading error after the vector and the scalar fit over the draws.
+void BM_VectorSigmaHonesty(benchmark::State& state) {
+  const int draws = 200;
+  for (auto _ : state) {
+    Vec3 sum = Vec3::Zero(), sq = Vec3::Zero(), sigma = Vec3::Zero();
+    double heading_vector = 0.0, heading_scalar = 0.0, worst_angle_error = 0.0;
+    for (int d = 0; d < draws; ++d) {
+      std::vector<Sample> samples;
+      const Constants truth = Constants::paper_table1();
+      std::mt19937_64 rng(500 + d);
+      std::normal_distribution<double> noise(0.0, 0.15);
+      long id = 0;
+      for (const Vec3& u : equal_area_points(200)) {
+        const Vec3 raw = distort(truth, mounting().transpose() * u) * kFieldUt;
+        for (int k = 0; k < 4; ++k)
+          samples.push_back({raw + Vec3(noise(rng), noise(rng), noise(rng)), id, u * kFieldUt, false});
+        ++id;
+      }
+      const VectorReport v = calibrate_vector(samples, CalibrationOptions{});
+      const CalibrationReport s = calibrate(samples, CalibrationOptions{});
+      const Vec3 e = rotation_log(v.rotation * mounting().transpose()) * 180.0 / std::numbers::pi;
+      sum += e;
+      sq += e.cwiseProduct(e);
+      sigma += v.rotation_sigma_deg;
+      worst_angle_error = std::max(worst_angle_error, e.norm());
+      heading_vector = std::max(heading_vector, v.metrics.heading_max_deg);
+      heading_scalar = std::max(heading_scalar, s.heading_after->max_deg);
+    }
+    for (int a = 0; a < 3; ++a) {
+      const double mean = sum(a) / draws;
+      const double spread = std::sqrt((sq(a) - draws * mean * mean) / (draws - 1));
+      state.counters[std::string("spread_over_sigma_") + "xyz"[a]] = spread / (sigma(a) / draws);
+    }
+    state.counters["worst_angle_error_deg"] = worst_angle_error;
+    state.counters["worst_heading_vector_deg"] = heading_vector;
+    state.counters["worst_heading_scalar_deg"] = heading_scalar;
+  }
+}
+
+BENCHMARK(BM_Vector)->Arg(200)->Arg(1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VectorSigmaHonesty)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lm)->Arg(200)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMillisecond);
 // Epoch caps: 200 points need ~10^3 epochs to settle; large sets settle in fewer epochs (more
 // updates per epoch), and 10^6 is capped so one run stays near a second.

@@ -18,18 +18,34 @@ struct ApplyArgs {
   std::string calibration_path;
   std::string data_path;
   std::string out_path;  // empty: stdout
+  std::string method = "scalar";  // scalar | vector
+  bool force = false;             // apply a rejected calibration anyway
 };
 
 int run_apply(const ApplyArgs& args) {
   const calibration::CalibrationReport calibration =
       report::read_calibration_json(args.calibration_path);
+  const bool vector = args.method == "vector";
+  if (vector && !calibration.vector)
+    throw InputError(args.calibration_path +
+                     ": holds no vector calibration; make one with 'helmcal calibrate DATA.csv "
+                     "--method vector' (the data need bx,by,bz), or apply with --method scalar");
+  const calibration::Verdict& verdict = vector ? calibration.vector->verdict : calibration.verdict;
   std::ifstream in(args.data_path, std::ios::binary);
   if (!in) {
     throw InputError(args.data_path + ": cannot open; check the path of the data CSV");
   }
   // The whole output is made before anything is written: bad input leaves no half file.
   const std::string corrected = report::apply_calibration_csv(
-      calibration.fit.constants, calibration.field_ut, in, args.data_path, args.calibration_path);
+      vector ? calibration.vector->fit.constants : calibration.fit.constants, calibration.field_ut,
+      in, args.data_path, args.calibration_path, vector ? &calibration.vector->rotation : nullptr);
+  // Checked after the data, so a broken data file is named first; nothing is written either way.
+  if (!verdict.accepted && !args.force) {
+    std::string why;
+    for (const std::string& reason : verdict.reasons) why += "\n  - " + reason;
+    throw InputError(args.calibration_path + ": holds a REJECTED " + args.method +
+                     " calibration; recalibrate, or pass --force to apply it anyway" + why);
+  }
   if (args.out_path.empty()) {
     std::cout << corrected;
     std::cout.flush();
@@ -37,9 +53,10 @@ int run_apply(const ApplyArgs& args) {
   } else {
     write_file_atomically(args.out_path, corrected);
   }
-  if (!calibration.verdict.accepted) {
+  if (!verdict.accepted) {
     std::cerr << "helmcal: warning: " << args.calibration_path
-              << " holds a REJECTED calibration; the corrected values may be wrong\n";
+              << " holds a REJECTED calibration, applied because of --force; the corrected values "
+                 "may be wrong\n";
   }
   return kExitDone;
 }
@@ -59,6 +76,14 @@ void add_apply_command(CLI::App& app, Runner& runner) {
   cmd->add_option("DATA", args->data_path,
                   "CSV with a header row and columns x, y, z: sensor readings in uT, sensor frame")
       ->required();
+  cmd->add_option("--method", args->method,
+                  "scalar: the 12 constants, sensor frame (default); vector: R . g(raw), the field "
+                  "in the fixture frame (needs a calibration made with --method vector or all)")
+      ->check(CLI::IsMember({"scalar", "vector"}))
+      ->capture_default_str();
+  cmd->add_flag("--force", args->force,
+                "apply a calibration whose fit was rejected (accepted=false); without it apply "
+                "refuses (exit 2)");
   cmd->add_option("--out,-o", args->out_path,
                   "write the corrected CSV to this file (atomically) instead of stdout");
   cmd->callback([&runner, args] { runner.run = [args] { return run_apply(*args); }; });

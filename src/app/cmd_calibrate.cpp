@@ -3,9 +3,14 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "app/commands.hpp"
 #include "calibration/calibrate.hpp"
+#include "calibration/ellipsoid.hpp"
+#include "calibration/vector_calibration.hpp"
 #include "common/error.hpp"
 #include "report/calibration_json.hpp"
 #include "report/dataset_csv.hpp"
@@ -18,6 +23,7 @@ struct CalibrateArgs {
   std::string data_path;
   std::string out_dir = ".";
   calibration::CalibrationOptions options;
+  std::string method = "scalar";  // scalar | vector | ellipsoid | all
   double noise_ut = 0.0;
   CLI::Option* noise_option = nullptr;  // given or not: without it the noise is estimated
 };
@@ -52,7 +58,38 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
     std::printf("verdict: REJECTED\n");
     for (const std::string& reason : r.verdict.reasons) std::printf("  - %s\n", reason.c_str());
   }
+  if (r.vector) {
+    const auto& v = *r.vector;
+    fmt::print("\nvector method ({}: {} iterations, {}):\n", v.fit.solver, v.fit.iterations,
+               v.fit.converged ? "converged" : "NOT converged");
+    fmt::print("  rotation {:.4f} deg about [{:.4f}, {:.4f}, {:.4f}], sigma [{:.4f}, {:.4f}, {:.4f}] deg\n",
+               v.rotation_angle_deg, v.rotation_axis.x(), v.rotation_axis.y(), v.rotation_axis.z(),
+               v.rotation_sigma_deg.x(), v.rotation_sigma_deg.y(), v.rotation_sigma_deg.z());
+    fmt::print("  vector error rms {:.4f} uT, max {:.4f} uT (floor {:.4f} uT); heading rms {:.3f} deg, max {:.3f} deg\n",
+               v.metrics.rms_ut, v.metrics.max_ut, v.noise_floor_ut, v.metrics.heading_rms_deg,
+               v.metrics.heading_max_deg);
+    fmt::print("  verdict: {}\n", v.verdict.accepted ? "ACCEPTED" : "REJECTED");
+    for (const std::string& reason : v.verdict.reasons) fmt::print("    - {}\n", reason);
+  }
+  if (r.ellipsoid) {
+    const auto& e = *r.ellipsoid;
+    fmt::print("\nellipsoid (Li & Griffiths 2004, comparison only): offset [{:.3f}, {:.3f}, {:.3f}] uT\n",
+               e.offset_ut.x(), e.offset_ut.y(), e.offset_ut.z());
+    fmt::print("  |B| std {:.4f} uT, p-p {:.3f} uT; vector rms {:.4f} uT; heading max {:.3f} deg\n",
+               e.metrics.std_ut, e.metrics.pp_ut, e.metrics.rms_ut, e.metrics.heading_max_deg);
+  }
   std::printf("wrote %s\n", json_path.c_str());
+}
+
+// The verdicts that decide the exit code: the scalar fit's, and the vector fit's when it ran
+// (the ellipsoid is a comparison and is never judged).
+std::vector<std::string> rejections(const calibration::CalibrationReport& r) {
+  std::vector<std::string> out;
+  if (!r.verdict.accepted)
+    for (const std::string& reason : r.verdict.reasons) out.push_back("scalar: " + reason);
+  if (r.vector && !r.vector->verdict.accepted)
+    for (const std::string& reason : r.vector->verdict.reasons) out.push_back("vector: " + reason);
+  return out;
 }
 
 int run_calibrate(const CalibrateArgs& args) {
@@ -69,6 +106,10 @@ int run_calibrate(const CalibrateArgs& args) {
   calibration::CalibrationReport result;
   try {
     result = calibration::calibrate(samples, options);
+    if (args.method == "vector" || args.method == "all")
+      result.vector = calibration::calibrate_vector(samples, options);
+    if (args.method == "ellipsoid" || args.method == "all")
+      result.ellipsoid = calibration::calibrate_ellipsoid(samples, options);
   } catch (const InputError& e) {
     throw InputError(args.data_path + ": " + e.what());
   }
@@ -80,9 +121,10 @@ int run_calibrate(const CalibrateArgs& args) {
   const std::string json_path = (out_dir / "calibration.json").string();
   report::write_calibration_json(json_path, result);
   print_summary(result, json_path);
-  if (!result.verdict.accepted) {
+  const std::vector<std::string> rejected = rejections(result);
+  if (!rejected.empty()) {
     std::cerr << "helmcal: the fit was rejected (calibration.json has accepted=false):\n";
-    for (const std::string& reason : result.verdict.reasons) std::cerr << "  - " << reason << "\n";
+    for (const std::string& reason : rejected) std::cerr << "  - " << reason << "\n";
     return kExitFailed;
   }
   return kExitDone;
@@ -99,7 +141,7 @@ void add_calibrate_command(CLI::App& app, Runner& runner) {
       "rejected (the file is still written, accepted=false), 2 bad input.");
   cmd->add_option("data", args->data_path,
                   "CSV with a header row: x,y,z (sensor reading, uT) required; point (rows of one "
-                  "point are averaged), bx,by,bz (applied field, uT, sensor frame), overflow "
+                  "point are averaged), bx,by,bz (applied field, uT, fixture frame: the sensor frame unless the sensor is mounted rotated), overflow "
                   "(0/1) optional; '#' lines are comments")
       ->required();
   cmd->add_option("--field-ut", args->options.field_ut,
@@ -110,6 +152,13 @@ void add_calibrate_command(CLI::App& app, Runner& runner) {
                   "per-sample gradient descent")
       ->check(CLI::IsMember({"lm", "sgd"}))
       ->capture_default_str();
+  cmd->add_option("--method", args->method,
+                  "scalar: the paper's |B| fit (default); vector: also b_fixture = R g(raw), the "
+                  "rotation against the fixture (needs bx,by,bz: applied field, fixture frame, "
+                  "uT); ellipsoid: also the Li & Griffiths ellipsoid fit, for comparison; all: "
+                  "the three. Exit 1 when the scalar or the vector fit is rejected")
+      ->check(CLI::IsMember({"scalar", "vector", "ellipsoid", "all"}))
+      ->capture_default_str();
   cmd->add_option("--learning-rate", args->options.learning_rate,
                   "sgd learning rate alpha, dimensionless (paper: 0.01)")
       ->capture_default_str();
@@ -118,6 +167,15 @@ void add_calibrate_command(CLI::App& app, Runner& runner) {
       ->capture_default_str();
   cmd->add_option("--seed", args->options.seed,
                   "seed of the random reordering of the points (default 1)")
+      ->capture_default_str();
+  cmd->add_option("--max-cubic", args->options.max_cubic,
+                  "acceptance: reject when any |C| exceeds this (default 0.05; Table I has 0.008)")
+      ->capture_default_str();
+  cmd->add_option("--scale-min", args->options.scale_min,
+                  "acceptance: reject when any scale B is below this (default 0.5)")
+      ->capture_default_str();
+  cmd->add_option("--scale-max", args->options.scale_max,
+                  "acceptance: reject when any scale B is above this (default 2)")
       ->capture_default_str();
   cmd->add_flag("--huber", args->options.huber,
                 "robust Huber weighting (k = 1.345 robust sigma) against outlying points");

@@ -26,7 +26,8 @@ std::string number(double v) {
 
 std::string apply_calibration_csv(const calibration::Constants& constants, double field_ut,
                                   std::istream& in, const std::string& source_name,
-                                  const std::string& calibration_name) {
+                                  const std::string& calibration_name,
+                                  const Eigen::Matrix3d* rotation) {
   if (!(field_ut > 0.0) || !std::isfinite(field_ut)) {
     throw InputError(calibration_name + ": field_ut must be a positive number of uT (got " +
                      number(field_ut) + "); recalibrate or fix the file");
@@ -46,13 +47,16 @@ std::string apply_calibration_csv(const calibration::Constants& constants, doubl
     }
   }
   out << "# corrected by helmcal " << version() << " apply with " << calibration_name << " (field "
-      << number(field_ut) << " uT); x_corrected, y_corrected, z_corrected and magnitude in uT\n";
+      << number(field_ut) << " uT"
+      << (rotation ? ", vector method: fixture frame" : "")
+      << "); x_corrected, y_corrected, z_corrected and magnitude in uT\n";
   out << csv.header_text() << ",x_corrected,y_corrected,z_corrected,magnitude\n";
 
   int rows = 0;
   while (csv.next_row()) {
     const calibration::Vec3 raw(csv.number(column[0]), csv.number(column[1]), csv.number(column[2]));
-    const calibration::Vec3 corrected = calibration::correct(constants, raw / field_ut) * field_ut;
+    calibration::Vec3 corrected = calibration::correct(constants, raw / field_ut) * field_ut;
+    if (rotation) corrected = *rotation * corrected;
     out << csv.row_text() << "," << number(corrected.x()) << "," << number(corrected.y()) << ","
         << number(corrected.z()) << "," << number(corrected.norm()) << "\n";
     ++rows;

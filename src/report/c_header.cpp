@@ -26,9 +26,53 @@ std::string comment_safe(std::string s) {
   return s;
 }
 
+// The vector method's block: its constants, R and helmcal_apply_vector().
+std::string vector_block(const calibration::VectorReport& v) {
+  const calibration::Constants& k = v.fit.constants;
+  std::ostringstream h;
+  auto triple = [&](const char* name, const calibration::Vec3& a) {
+    h << "static const double " << name << "[3] = {" << c_double(a.x()) << ", " << c_double(a.y())
+      << ", " << c_double(a.z()) << "};\n";
+  };
+  h << "/* The vector method (helmcal calibrate --method vector): its own constants (same model,\n"
+       " * same units) and the rotation R from the sensor frame to the fixture (body) frame.\n"
+       " * R is " << c_double(v.rotation_angle_deg) << " deg about its axis. */\n";
+  triple("helmcal_vector_C", k.C);
+  triple("helmcal_vector_B", k.B);
+  triple("helmcal_vector_A", k.A);
+  h << "static const double helmcal_vector_O_yx = " << c_double(k.O_yx) << ";\n";
+  h << "static const double helmcal_vector_O_zy = " << c_double(k.O_zy) << ";\n";
+  h << "static const double helmcal_vector_O_zx = " << c_double(k.O_zx) << ";\n";
+  h << "static const double helmcal_R[3][3] = {\n";
+  for (int i = 0; i < 3; ++i)
+    h << "    {" << c_double(v.rotation(i, 0)) << ", " << c_double(v.rotation(i, 1)) << ", "
+      << c_double(v.rotation(i, 2)) << "}" << (i < 2 ? "," : "") << "\n";
+  h << "};\n\n";
+  h << "/* raw_ut[3]: the sensor's reading in uT, sensor frame; fixture_ut[3]: the field in uT in\n"
+       " * the fixture (body) frame, R . (F . model(raw / F)). raw_ut and fixture_ut may be the same\n"
+       " * array. */\n"
+       "static inline void helmcal_apply_vector(const double raw_ut[3], double fixture_ut[3])\n"
+       "{\n"
+       "    const double x = raw_ut[0] / HELMCAL_FIELD_UT, y = raw_ut[1] / HELMCAL_FIELD_UT,\n"
+       "                 z = raw_ut[2] / HELMCAL_FIELD_UT;\n"
+       "    double g[3];\n"
+       "    int i;\n"
+       "    g[0] = helmcal_vector_C[0] * x * x * x + helmcal_vector_B[0] * x + helmcal_vector_A[0];\n"
+       "    g[1] = helmcal_vector_C[1] * y * y * y + helmcal_vector_B[1] * y + helmcal_vector_A[1]\n"
+       "         + helmcal_vector_O_yx * x;\n"
+       "    g[2] = helmcal_vector_C[2] * z * z * z + helmcal_vector_B[2] * z + helmcal_vector_A[2]\n"
+       "         + helmcal_vector_O_zy * y + helmcal_vector_O_zx * x;\n"
+       "    for (i = 0; i < 3; ++i)\n"
+       "        fixture_ut[i] = (helmcal_R[i][0] * g[0] + helmcal_R[i][1] * g[1] + helmcal_R[i][2] * g[2])\n"
+       "                      * HELMCAL_FIELD_UT;\n"
+       "}\n\n";
+  return h.str();
+}
+
 }  // namespace
 
-std::string c_header(const calibration::Constants& k, double field_ut, const CHeaderInfo& info) {
+std::string c_header(const calibration::Constants& k, double field_ut, const CHeaderInfo& info,
+                     const calibration::VectorReport* vector) {
   std::ostringstream h;
   h << "/* calibration.h: magnetometer calibration written by helmcal " << version() << ".\n";
   if (!info.satellite.empty()) h << " * Satellite: " << comment_safe(info.satellite) << "\n";
@@ -80,8 +124,9 @@ std::string c_header(const calibration::Constants& k, double field_ut, const CHe
        "    corrected_ut[0] = n[0] * HELMCAL_FIELD_UT;\n"
        "    corrected_ut[1] = n[1] * HELMCAL_FIELD_UT;\n"
        "    corrected_ut[2] = n[2] * HELMCAL_FIELD_UT;\n"
-       "}\n\n"
-       "#endif /* HELMCAL_CALIBRATION_H */\n";
+       "}\n\n";
+  if (vector) h << vector_block(*vector);
+  h << "#endif /* HELMCAL_CALIBRATION_H */\n";
   return h.str();
 }
 

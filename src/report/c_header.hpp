@@ -4,6 +4,7 @@
 #include <string>
 
 #include "calibration/constants.hpp"
+#include "calibration/result.hpp"
 
 namespace helmcal::report {
 
@@ -17,7 +18,11 @@ struct CHeaderInfo {
 // reading after its gain (LSB / (LSB/Gauss) * 100); the function divides by HELMCAL_FIELD_UT, applies
 // the model in the paper's normalised units and multiplies back. helmcal_correct_normalised() takes
 // and returns normalised units, for code that normalises itself.
+// With `vector` (the vector method ran), the header also carries that fit's own constants and
+// its rotation R (sensor -> fixture), and helmcal_apply_vector(raw_ut, fixture_ut) computes
+// b_fixture_ut = R . (F . inverse_model(raw_ut / F)), as `helmcal apply --method vector` does.
 std::string c_header(const calibration::Constants& constants, double field_ut,
-                     const CHeaderInfo& info = {});
+                     const CHeaderInfo& info = {},
+                     const calibration::VectorReport* vector = nullptr);
 
 }  // namespace helmcal::report

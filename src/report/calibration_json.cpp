@@ -44,6 +44,46 @@ json matrix_json(const ParameterMatrix& m) {
   return rows;
 }
 
+json matrix3_json(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back(vec3(m.row(i).transpose()));
+  return rows;
+}
+
+json vector_json(const VectorReport& v) {
+  json j;
+  j["solver"] = {{"name", v.fit.solver},
+                 {"iterations", v.fit.iterations},
+                 {"converged", v.fit.converged},
+                 {"stop_reason", v.fit.stop_reason}};
+  j["constants"] = constants_json(v.fit.constants);
+  j["sigma"] = constants_json(v.fit.sigma);
+  j["rotation"] = {{"matrix", matrix3_json(v.rotation)},
+                   {"axis", vec3(v.rotation_axis)},
+                   {"angle_deg", num(v.rotation_angle_deg)},
+                   {"sigma_deg", vec3(v.rotation_sigma_deg)}};
+  if (v.residual_field_ut) j["residual_field_ut"] = vec3(*v.residual_field_ut);
+  if (v.residual_field_sigma_ut) j["residual_field_sigma_ut"] = vec3(*v.residual_field_sigma_ut);
+  j["metrics"] = {{"rms_ut", num(v.metrics.rms_ut)},
+                  {"max_ut", num(v.metrics.max_ut)},
+                  {"heading_rms_deg", num(v.metrics.heading_rms_deg)},
+                  {"heading_max_deg", num(v.metrics.heading_max_deg)}};
+  j["noise_floor_ut"] = num(v.noise_floor_ut);
+  j["accepted"] = v.verdict.accepted;
+  j["reasons"] = v.verdict.reasons;
+  return j;
+}
+
+json ellipsoid_json(const EllipsoidReport& e) {
+  return {{"offset_ut", vec3(e.offset_ut)},
+          {"matrix", matrix3_json(e.matrix)},
+          {"metrics",
+           {{"std_ut", num(e.metrics.std_ut)},
+            {"pp_ut", num(e.metrics.pp_ut)},
+            {"rms_ut", num(e.metrics.rms_ut)},
+            {"heading_max_deg", num(e.metrics.heading_max_deg)}}}};
+}
+
 json heading_json(const HeadingStats& h) {
   return {{"max_deg", num(h.max_deg)}, {"rms_deg", num(h.rms_deg)}};
 }
@@ -98,6 +138,91 @@ struct Reader {
     e.std_ut = number(s, "std_ut", w);
     if (s.contains("mean_ut")) e.mean_ut = number(s, "mean_ut", w);
     return e;
+  }
+  Eigen::Matrix3d matrix3(const json& j, const std::string& key, const std::string& where) const {
+    const json& v = at(j, key, where);
+    if (!v.is_array() || v.size() != 3) fail(where + key, "must be a 3x3 array");
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 row = vec(v, i, where + key);
+      m.row(i) = row.transpose();
+    }
+    return m;
+  }
+  Vec3 vec(const json& rows, int i, const std::string& where) const {
+    const json& v = rows[i];
+    if (!v.is_array() || v.size() != 3) fail(where, "must be a 3x3 array");
+    Vec3 out;
+    for (int c = 0; c < 3; ++c)
+      out(c) = v[c].is_number() ? v[c].get<double>() : std::numeric_limits<double>::quiet_NaN();
+    return out;
+  }
+  bool boolean(const json& j, const std::string& key, const std::string& where) const {
+    const json& v = at(j, key, where);
+    if (!v.is_boolean()) fail(where + key, "must be true or false");
+    return v.get<bool>();
+  }
+  std::vector<std::string> strings(const json& j, const std::string& key,
+                                   const std::string& where) const {
+    const json& v = at(j, key, where);
+    if (!v.is_array()) fail(where + key, "must be a list of strings");
+    std::vector<std::string> out;
+    for (const json& s : v) {
+      if (!s.is_string()) fail(where + key, "must be a list of strings");
+      out.push_back(s.get<std::string>());
+    }
+    return out;
+  }
+  Constants constants_at(const json& c, const std::string& key) const {
+    Constants k;
+    k.C = vec(c, "C", key + ".");
+    k.B = vec(c, "B", key + ".");
+    k.A = vec(c, "A", key + ".");
+    const json& o = at(c, "O", key + ".");
+    k.O_yx = number(o, "yx", key + ".O.");
+    k.O_zy = number(o, "zy", key + ".O.");
+    k.O_zx = number(o, "zx", key + ".O.");
+    return k;
+  }
+  VectorReport vector_report(const json& v) const {
+    VectorReport out;
+    const json& solver = at(v, "solver", "vector.");
+    if (solver.contains("name") && solver["name"].is_string())
+      out.fit.solver = solver["name"].get<std::string>();
+    out.fit.iterations = static_cast<int>(number(solver, "iterations", "vector.solver."));
+    out.fit.converged = boolean(solver, "converged", "vector.solver.");
+    if (solver.contains("stop_reason") && solver["stop_reason"].is_string())
+      out.fit.stop_reason = solver["stop_reason"].get<std::string>();
+    out.fit.constants = constants_at(at(v, "constants", "vector."), "vector.constants");
+    out.fit.sigma = constants_at(at(v, "sigma", "vector."), "vector.sigma");
+    const json& rot = at(v, "rotation", "vector.");
+    out.rotation = matrix3(rot, "matrix", "vector.rotation.");
+    out.rotation_axis = vec(rot, "axis", "vector.rotation.");
+    out.rotation_angle_deg = number(rot, "angle_deg", "vector.rotation.");
+    out.rotation_sigma_deg = vec(rot, "sigma_deg", "vector.rotation.");
+    if (v.contains("residual_field_ut")) out.residual_field_ut = vec(v, "residual_field_ut", "vector.");
+    if (v.contains("residual_field_sigma_ut"))
+      out.residual_field_sigma_ut = vec(v, "residual_field_sigma_ut", "vector.");
+    const json& m = at(v, "metrics", "vector.");
+    out.metrics.rms_ut = number(m, "rms_ut", "vector.metrics.");
+    out.metrics.max_ut = number(m, "max_ut", "vector.metrics.");
+    out.metrics.heading_rms_deg = number(m, "heading_rms_deg", "vector.metrics.");
+    out.metrics.heading_max_deg = number(m, "heading_max_deg", "vector.metrics.");
+    out.noise_floor_ut = number(v, "noise_floor_ut", "vector.");
+    out.verdict.accepted = boolean(v, "accepted", "vector.");
+    out.verdict.reasons = strings(v, "reasons", "vector.");
+    return out;
+  }
+  EllipsoidReport ellipsoid_report(const json& e) const {
+    EllipsoidReport out;
+    out.offset_ut = vec(e, "offset_ut", "ellipsoid.");
+    out.matrix = matrix3(e, "matrix", "ellipsoid.");
+    const json& m = at(e, "metrics", "ellipsoid.");
+    out.metrics.std_ut = number(m, "std_ut", "ellipsoid.metrics.");
+    out.metrics.pp_ut = number(m, "pp_ut", "ellipsoid.metrics.");
+    out.metrics.rms_ut = number(m, "rms_ut", "ellipsoid.metrics.");
+    out.metrics.heading_max_deg = number(m, "heading_max_deg", "ellipsoid.metrics.");
+    return out;
   }
   ParameterMatrix matrix(const json& j, const std::string& key) const {
     ParameterMatrix m = ParameterMatrix::Zero();
@@ -158,6 +283,10 @@ std::string calibration_json_text(const CalibrationReport& r) {
     if (r.heading_after) h["after"] = heading_json(*r.heading_after);
     j["heading"] = h;
   }
+  j["coverage"] = {{"largest_empty_cap_deg", num(r.coverage.largest_empty_cap_deg)},
+                   {"grid_fraction", num(r.coverage.grid_fraction)}};
+  if (r.vector) j["vector"] = vector_json(*r.vector);
+  if (r.ellipsoid) j["ellipsoid"] = ellipsoid_json(*r.ellipsoid);
   return j.dump(2) + "\n";
 }
 
@@ -242,6 +371,13 @@ CalibrationReport read_calibration_json(const std::string& path) {
     r.heading_offsets_only = one("offsets_only");
     r.heading_after = one("after");
   }
+  if (j.contains("coverage")) {
+    r.coverage.largest_empty_cap_deg =
+        rd.number(j["coverage"], "largest_empty_cap_deg", "coverage.");
+    r.coverage.grid_fraction = rd.number(j["coverage"], "grid_fraction", "coverage.");
+  }
+  if (j.contains("vector")) r.vector = rd.vector_report(j["vector"]);
+  if (j.contains("ellipsoid")) r.ellipsoid = rd.ellipsoid_report(j["ellipsoid"]);
   return r;
 }
 

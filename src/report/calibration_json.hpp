@@ -8,7 +8,12 @@
 //   accepted, reasons [..], points, samples_used, rejected {non_finite, overflow},
 //   parameter_order [Cx..Ozx], covariance and correlation (12x12, that order),
 //   history [{iteration, delta_min, delta_max, delta_std, loss}],
-//   heading {before, offsets_only, after} each {max_deg, rms_deg}, when the applied field is known.
+//   heading {before, offsets_only, after} each {max_deg, rms_deg}, when the applied field is known;
+//   vector {solver, constants, sigma, rotation {matrix, axis, angle_deg, sigma_deg},
+//   residual_field_ut and residual_field_sigma_ut (campaigns), metrics {rms_ut, max_ut,
+//   heading_rms_deg, heading_max_deg}, noise_floor_ut, accepted, reasons} when the vector method ran;
+//   ellipsoid {offset_ut, matrix, metrics {std_ut, pp_ut, rms_ut, heading_max_deg}} likewise;
+//   coverage {largest_empty_cap_deg, grid_fraction} of the point directions (always).
 // Non-finite numbers are written as null and read back as NaN.
 #include <string>
 

@@ -32,7 +32,8 @@ void write_run_report(const std::string& run_dir) {
     }
     info.source = (dir / "calibration.json").string();
     write_file_atomically(dir / "calibration.h",
-                          c_header(view.calibration->fit.constants, view.calibration->field_ut, info));
+                          c_header(view.calibration->fit.constants, view.calibration->field_ut, info,
+                                   view.calibration->vector ? &*view.calibration->vector : nullptr));
   }
   write_file_atomically(dir / "report.html", rendered.html);
 }

@@ -1,0 +1,76 @@
+// calibration.json's vector, ellipsoid and coverage blocks: written when computed, read back
+// exactly, and absent (with every old key kept) when only the scalar fit ran.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "report/calibration_json.hpp"
+#include "report_test_support.hpp"
+
+namespace helmcal::report {
+namespace {
+
+calibration::VectorReport some_vector() {
+  calibration::VectorReport v;
+  v.fit.solver = "lm-vector";
+  v.fit.iterations = 6;
+  v.fit.converged = true;
+  v.fit.constants = calibration::Constants::paper_table1();
+  v.fit.sigma.B = calibration::Vec3(0.001, 0.002, 0.003);
+  v.rotation << 0.99, -0.1, 0.02, 0.1, 0.99, -0.03, -0.02, 0.03, 0.999;
+  v.rotation_axis = calibration::Vec3(0.2673, 0.5345, 0.8018);
+  v.rotation_angle_deg = 1.7;
+  v.rotation_sigma_deg = calibration::Vec3(0.01, 0.02, 0.03);
+  v.residual_field_ut = calibration::Vec3(0.9, -0.6, 0.5);
+  v.residual_field_sigma_ut = calibration::Vec3(0.006, 0.007, 0.008);
+  v.metrics = {0.25, 0.7, 0.1, 0.3};
+  v.noise_floor_ut = 0.24;
+  v.verdict.accepted = false;
+  v.verdict.reasons = {"one", "two"};
+  return v;
+}
+
+TEST(CalibrationJsonMethods, VectorAndEllipsoidRoundTrip) {
+  test::TempDir dir("cal-json-methods");
+  calibration::CalibrationReport r = test::simulated_report(test::simulated_samples(40, 0.15));
+  r.vector = some_vector();
+  calibration::EllipsoidReport e;
+  e.offset_ut = calibration::Vec3(1.5, -2.5, 3.5);
+  e.matrix << 1.1, 0.01, 0.02, 0.01, 0.9, 0.03, 0.02, 0.03, 1.05;
+  e.metrics = {0.09, 0.5, 0.8, 1.2};
+  r.ellipsoid = e;
+  const std::string path = (dir.path() / "calibration.json").string();
+  write_calibration_json(path, r);
+  const auto back = read_calibration_json(path);
+  ASSERT_TRUE(back.vector && back.ellipsoid);
+  const auto& v = *back.vector;
+  EXPECT_EQ(v.fit.solver, "lm-vector");
+  EXPECT_EQ(v.fit.iterations, 6);
+  EXPECT_EQ(v.rotation, r.vector->rotation);
+  EXPECT_EQ(v.rotation_axis, r.vector->rotation_axis);
+  EXPECT_EQ(v.rotation_sigma_deg, r.vector->rotation_sigma_deg);
+  EXPECT_EQ(*v.residual_field_ut, *r.vector->residual_field_ut);
+  EXPECT_EQ(v.fit.constants.to_vector(), r.vector->fit.constants.to_vector());
+  EXPECT_EQ(v.fit.sigma.B, r.vector->fit.sigma.B);
+  EXPECT_EQ(v.metrics.heading_max_deg, 0.3);
+  EXPECT_FALSE(v.verdict.accepted);
+  EXPECT_EQ(v.verdict.reasons, r.vector->verdict.reasons);
+  EXPECT_EQ(back.ellipsoid->offset_ut, e.offset_ut);
+  EXPECT_EQ(back.ellipsoid->matrix, e.matrix);
+  EXPECT_EQ(back.ellipsoid->metrics.rms_ut, 0.8);
+  EXPECT_EQ(back.coverage.grid_fraction, r.coverage.grid_fraction);
+}
+
+TEST(CalibrationJsonMethods, ScalarOnlyHasNoMethodBlocksAndKeepsItsKeys) {
+  const auto r = test::simulated_report(test::simulated_samples(40, 0.15));
+  const auto j = nlohmann::json::parse(calibration_json_text(r));
+  EXPECT_FALSE(j.contains("vector"));
+  EXPECT_FALSE(j.contains("ellipsoid"));
+  for (const char* key : {"schema_version", "field_ut", "solver", "constants", "sigma", "metrics",
+                          "noise_floor_ut", "accepted", "reasons", "covariance", "history",
+                          "heading", "coverage"})
+    EXPECT_TRUE(j.contains(key)) << key;
+}
+
+}  // namespace
+}  // namespace helmcal::report
