@@ -1,7 +1,9 @@
 #include "hardware/sim/sim_sensor.hpp"
 
 #include <atomic>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -40,7 +42,7 @@ SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::strin
   SimSensorConfig c;
   if (!node || node.IsNull()) return c;
   const yaml::Section f(file, node, "simulation.sensor");
-  f.allow_only({"truth", "truth_field_ut", "noise_ut", "rate_hz", "gain_lsb_per_gauss", "seed", "axis_order",
+  f.allow_only({"truth", "mounting_rotation_deg", "truth_field_ut", "noise_ut", "rate_hz", "gain_lsb_per_gauss", "seed", "axis_order",
                 "axis_signs", "self_test_bias_gauss", "checksum", "link_path", "faults"});
   if (f.has("truth")) {
     const YAML::Node t = f.get("truth");
@@ -61,6 +63,16 @@ SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::strin
         f.fail("truth", "must have B > 0 and C >= 0 on every axis (a monotonic sensor)");
       }
     }
+  }
+  if (f.has("mounting_rotation_deg")) {
+    Vec3 deg = Vec3::Zero();
+    f.read_vec3("mounting_rotation_deg", deg);
+    if (!deg.allFinite() || (deg.array().abs() > 180.0).any())
+      f.fail("mounting_rotation_deg", "must be three angles in degrees, each within +-180");
+    const Vec3 rad = deg * (std::numbers::pi / 180.0);
+    c.mounting = (Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rad.y(), Vec3::UnitY()) *
+                  Eigen::AngleAxisd(rad.x(), Vec3::UnitX()))
+                     .toRotationMatrix();
   }
   f.read("truth_field_ut", c.truth_field_ut);
   if (!(c.truth_field_ut > 0)) f.fail("truth_field_ut", "must be positive (the paper's 60 uT)");
@@ -159,7 +171,8 @@ struct SimSensorDevice::Impl {
   }
 
   std::array<std::int32_t, 3> chip_counts() {
-    const Vec3 f = world.field_in_sensor_frame_ut();
+    // The world's field is at the fixture; the element, mounted rotated, sees it turned back.
+    const Vec3 f = config.mounting.transpose() * world.field_in_sensor_frame_ut();
     const double F = config.truth_field_ut;
     Vec3 raw_ut = calibration::distort(config.truth, f / F) * F;
     if (bias != Bias::normal) {

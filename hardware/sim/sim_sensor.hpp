@@ -1,13 +1,15 @@
 #pragma once
 // The skCUBE's HMC5883L and its serial bridge, simulated on a pseudo-terminal. It speaks the
 // bridge protocol of docs/protocols.md, so the real driver (Hmc5883lBridge) runs against it.
-// Physics: raw = distort(truth, f / truth_field_ut) * truth_field_ut + bias + noise, quantised by
+// Physics: raw = distort(truth, M^T f / truth_field_ut) * truth_field_ut + bias + noise (M the
+// mounting rotation), quantised by
 // the gain, -4096 beyond the range, at the output rate.
 #include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
 #include "calibration/constants.hpp"
@@ -18,6 +20,10 @@ namespace helmcal::sim {
 
 struct SimSensorConfig {
   calibration::Constants truth = calibration::Constants::paper_table1();
+  // How the sensor is mounted: the rotation sensor -> fixture (identity: the frames agree). The
+  // sensor element sees mounting^T f for the field f at the fixture. From
+  // `mounting_rotation_deg: [rx, ry, rz]`: mounting = Rz(rz) Ry(ry) Rx(rx), degrees.
+  Eigen::Matrix3d mounting = Eigen::Matrix3d::Identity();
   double truth_field_ut = 60;
   double noise_ut = 0.15;                 // per axis, 1 sigma, before on-chip averaging
   double rate_hz = 75;                    // start-up rate; RATE changes it (up to 1000 Hz here)

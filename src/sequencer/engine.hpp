@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/calibration_options.hpp"
 #include "calibration/combine.hpp"
 #include "calibration/earth_field.hpp"
 #include "calibration/result.hpp"
@@ -119,6 +120,7 @@ class Engine {
   void step_self_test(const SelfTestStep& s);
   void step_combine(int index, const CombineStep& s);
   void step_calibrate(int index, const CalibrateStep& s);
+  void add_vector_method(calibration::CalibrationReport& rep, const calibration::CalibrationOptions& opts);
 
   // Helpers for sampling.
   struct Averaged {

@@ -108,6 +108,10 @@ struct CalibrateStep {
   bool huber = false;
   double huber_k = 1.345;
   std::optional<double> noise_ut;
+  std::string method = "scalar";  // scalar | vector | all (calibrate --method)
+  double max_cubic = 0.05;         // acceptance bounds (calibration/acceptance.hpp)
+  double scale_min = 0.5;
+  double scale_max = 2.0;
 };
 
 struct ZeroStep {

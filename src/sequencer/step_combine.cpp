@@ -4,6 +4,8 @@
 #include <filesystem>
 
 #include "calibration/calibrate.hpp"
+#include "calibration/ellipsoid.hpp"
+#include "calibration/vector_calibration.hpp"
 #include "calibration/joint_fit.hpp"
 #include "common/error.hpp"
 #include "common/durable_file.hpp"
@@ -28,6 +30,9 @@ calibration::CalibrationOptions to_options(const std::optional<CalibrateStep>& c
     o.huber = c->huber;
     o.huber_k = c->huber_k;
     o.noise_ut = c->noise_ut;
+    o.max_cubic = c->max_cubic;
+    o.scale_min = c->scale_min;
+    o.scale_max = c->scale_max;
   }
   return o;
 }
@@ -157,6 +162,28 @@ void Engine::step_combine(int index, const CombineStep& s) {
   log_->info("combine: {} samples in dataset.csv ({})", dataset_.size(), to_string(s.use));
 }
 
+// The vector method on the un-averaged sweeps: with two or more orientations the residual field e
+// is fitted jointly (calibrate_vector_campaign), with one the dataset's points are fitted as they
+// are. A fit that cannot run is logged and left out, the scalar result still stands.
+void Engine::add_vector_method(calibration::CalibrationReport& rep,
+                               const calibration::CalibrationOptions& opts) {
+  std::vector<calibration::OrientedSample> samples;
+  for (const auto& [o, sw] : sweeps_)
+    for (const auto& p : sw.points)
+      for (const Vec3& r : p.readings_ut) samples.push_back({r, p.target_ut, sw.rotation, p.point});
+  try {
+    rep.vector = sweeps_.size() >= 2 ? calibration::calibrate_vector_campaign(samples, opts)
+                                     : calibration::calibrate_vector(to_samples(dataset_), opts);
+    const auto& v = *rep.vector;
+    log_->info("calibrate (vector): rotation {:.3f} deg, rms {:.3f} uT, heading max {:.3f} deg; verdict {}",
+               v.rotation_angle_deg, v.metrics.rms_ut, v.metrics.heading_max_deg,
+               v.verdict.accepted ? "accepted" : "REJECTED");
+    for (const auto& r : v.verdict.reasons) log_->warn("calibrate (vector): {}", r);
+  } catch (const InputError& e) {
+    log_->warn("calibrate (vector): not computed: {}", e.what());
+  }
+}
+
 void Engine::step_calibrate(int index, const CalibrateStep& s) {
   const double field_ut = sweep_field_ut(procedure_);
   if (!have_dataset_) {
@@ -172,7 +199,16 @@ void Engine::step_calibrate(int index, const CalibrateStep& s) {
     have_dataset_ = true;
     write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
   }
-  const calibration::CalibrationReport rep = calibration::calibrate(to_samples(dataset_), to_options(s, field_ut));
+  const calibration::CalibrationOptions opts = to_options(s, field_ut);
+  calibration::CalibrationReport rep = calibration::calibrate(to_samples(dataset_), opts);
+  if (s.method == "vector" || s.method == "all") add_vector_method(rep, opts);
+  if (s.method == "all") {
+    try {
+      rep.ellipsoid = calibration::calibrate_ellipsoid(to_samples(dataset_), opts);
+    } catch (const InputError& e) {
+      log_->warn("calibrate (ellipsoid): not computed: {}", e.what());
+    }
+  }
   report::write_calibration_json((fs::path(options_.run_dir) / "calibration.json").string(), rep);
   summary_.calibration = rep;
   log_->info("calibrate ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "

@@ -122,8 +122,14 @@ CombineStep CombineStep::parse(const StepInput& in) {
 
 CalibrateStep CalibrateStep::parse(const StepInput& in) {
   const auto f = in.fields({"solver", "learning_rate", "max_epochs", "max_iterations", "seed", "huber", "huber_k",
-                            "noise_ut"});
+                            "noise_ut", "method", "max_cubic", "scale_min", "scale_max"});
   CalibrateStep s;
+  if (auto v = f.choice("method", {"scalar", "vector", "all"})) s.method = *v;
+  if (auto v = f.positive("max_cubic")) s.max_cubic = *v;
+  if (auto v = f.positive("scale_min")) s.scale_min = *v;
+  if (auto v = f.positive("scale_max")) s.scale_max = *v;
+  if (!(s.scale_max > s.scale_min))
+    throw f.error_at(in.where, "calibrate: scale_max must be above scale_min (defaults 0.5 and 2)");
   if (auto v = f.choice("solver", {"lm", "sgd"})) s.solver = *v;
   if (auto v = f.positive("learning_rate")) s.learning_rate = *v;
   if (auto v = f.integer("max_epochs", 1, kMaxInt)) s.max_epochs = static_cast<int>(*v);
