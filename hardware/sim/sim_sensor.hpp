@@ -1,7 +1,8 @@
 #pragma once
 // The skCUBE's HMC5883L and its serial bridge, simulated on a pseudo-terminal. It speaks the
 // bridge protocol of docs/protocols.md, so the real driver (Hmc5883lBridge) runs against it.
-// Physics: the element sees distort(truth, f / truth_field_ut) * truth_field_ut + noise; what the
+// Physics: the element sees distort(truth, M^T f / truth_field_ut) * truth_field_ut + noise (M the
+// mounting rotation, f the field at the fixture); what the
 // chip makes of it (gain, averaging, bias-mode differences, -4096 beyond the ADC's -2048..2047,
 // X-Z-Y register order) is the register model Hmc5883lChip, the one the emulated firmware reads
 // over I2C (hardware/sim_avr). This file is only the bridge: the sketch's line protocol.
@@ -10,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
 #include "calibration/constants.hpp"
@@ -20,6 +22,10 @@ namespace helmcal::sim {
 
 struct SimSensorConfig {
   calibration::Constants truth = calibration::Constants::paper_table1();
+  // How the sensor is mounted: the rotation sensor -> fixture (identity: the frames agree). The
+  // sensor element sees mounting^T f for the field f at the fixture. From
+  // `mounting_rotation_deg: [rx, ry, rz]`: mounting = Rz(rz) Ry(ry) Rx(rx), degrees.
+  Eigen::Matrix3d mounting = Eigen::Matrix3d::Identity();
   double truth_field_ut = 60;
   double noise_ut = 0.15;                 // per axis, 1 sigma, before on-chip averaging
   double rate_hz = 75;                    // start-up rate; RATE changes it (up to 1000 Hz here)

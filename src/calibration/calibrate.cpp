@@ -4,9 +4,11 @@
 #include <string>
 
 #include "calibration/acceptance.hpp"
+#include "calibration/coverage.hpp"
 #include "calibration/error_stats.hpp"
 #include "calibration/heading.hpp"
 #include "calibration/inverse_model.hpp"
+#include "calibration/noise_choice.hpp"
 #include "calibration/noise_floor.hpp"
 #include "calibration/preprocess.hpp"
 #include "calibration/solvers.hpp"
@@ -31,6 +33,18 @@ void add_heading(CalibrationReport& report, const PreparedData& data, const Cons
   report.heading_before = heading_error(data.raw, applied);
   report.heading_offsets_only = heading_error(offsets_only, applied);
   report.heading_after = heading_error(full, applied);
+}
+
+// The applied field's directions when every point has one (what the coils covered), else the
+// readings' (the sensor's offsets shift them a little: good enough to see a missing hemisphere).
+std::vector<Vec3> directions(const PreparedData& data) {
+  std::vector<Vec3> out;
+  out.reserve(data.raw.size());
+  for (const auto& a : data.applied) {
+    if (!a) return data.raw;
+    out.push_back(*a);
+  }
+  return out;
 }
 
 }  // namespace
@@ -63,24 +77,26 @@ CalibrationReport calibrate(const std::vector<Sample>& samples, const Calibratio
   report.before = error_stats(magnitude_deltas(data.raw), options.field_ut);
   report.after = error_stats(magnitude_deltas(corrected), options.field_ut);
 
-  if (options.noise_ut) {
-    report.noise_sigma_ut = *options.noise_ut;
-    report.noise_source = "option";
-  } else if (data.repeat_noise_ut && *data.repeat_noise_ut > 0.0 && data.repeat_noise_dof >= 30) {
-    // 30 degrees of freedom: the estimate is then good to about 13 %.
-    report.noise_sigma_ut = *data.repeat_noise_ut;
-    report.noise_source = "repeats";
-  } else {
-    report.noise_sigma_ut = kDatasheetNoiseUt;
-    report.noise_source = "datasheet";
-  }
+  const NoiseChoice noise = choose_noise(options, data);
+  report.noise_sigma_ut = noise.sigma_ut;
+  report.noise_source = noise.source;
   report.noise_floor_ut = noise_floor_ut(report.fit.constants, data.raw, data.samples_per_point,
                                          report.noise_sigma_ut, kParameterCount);
   report.residual_to_floor = report.noise_floor_ut > 0.0
                                  ? report.after.std_ut / report.noise_floor_ut
                                  : std::numeric_limits<double>::infinity();
   add_heading(report, data, report.fit.constants);
-  report.verdict = judge(report.fit, corrected, report.residual_to_floor);
+  AcceptanceBounds bounds;
+  bounds.cubic_abs_max = options.max_cubic;
+  bounds.scale_min = options.scale_min;
+  bounds.scale_max = options.scale_max;
+  report.verdict = judge(report.fit, corrected, report.residual_to_floor, bounds);
+  // Coverage is the first cause: a fit on part of the sphere breaks the other bounds as a result.
+  report.coverage = coverage(directions(data));
+  if (const std::string problem = coverage_problem(report.coverage); !problem.empty()) {
+    report.verdict.reasons.insert(report.verdict.reasons.begin(), problem);
+    report.verdict.accepted = false;
+  }
   return report;
 }
 
