@@ -45,6 +45,7 @@ helmcal_expose(helmcal_fuzz_root fuzz ${PROJECT_SOURCE_DIR}/fuzz)
 # The modules, each after those it uses (docs/architecture.md draws the graph).
 add_subdirectory(src/common)
 add_subdirectory(src/calibration)
+add_subdirectory(src/orbit)
 add_subdirectory(src/runfolder)
 add_subdirectory(hardware)
 add_subdirectory(src/report)

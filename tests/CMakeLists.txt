@@ -29,6 +29,7 @@ endfunction()
 
 helmcal_tests(test_common ${CMAKE_CURRENT_SOURCE_DIR}/common helmcal_common)
 helmcal_tests(test_calibration ${CMAKE_CURRENT_SOURCE_DIR}/calibration helmcal_calibration)
+helmcal_tests(test_orbit ${CMAKE_CURRENT_SOURCE_DIR}/orbit helmcal_orbit)
 helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_sim)
 helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
 helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
