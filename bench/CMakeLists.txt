@@ -7,6 +7,8 @@ foreach(src ${_benches})
   # while the hardware and sequencer libraries are being changed.
   if(name STREQUAL "calibration_bench")
     target_link_libraries(${name} PRIVATE helmcal_calibration benchmark::benchmark)
+  elseif(name STREQUAL "orbit_bench")
+    target_link_libraries(${name} PRIVATE helmcal_orbit benchmark::benchmark)
   else()
     target_link_libraries(${name} PRIVATE helmcal_sequencer helmcal_sim benchmark::benchmark)
   endif()

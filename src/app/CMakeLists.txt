@@ -4,7 +4,7 @@ add_executable(helmcal ${_app})
 helmcal_expose(helmcal app ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(helmcal PRIVATE HELMCAL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(helmcal PRIVATE helmcal_common helmcal_calibration helmcal_runfolder helmcal_hardware
-  helmcal_sim helmcal_report helmcal_sequencer CLI11::CLI11 spdlog::spdlog)
+  helmcal_sim helmcal_report helmcal_sequencer helmcal_orbit CLI11::CLI11 spdlog::spdlog)
 
 # The executable finds its data in ../share/helmcal, relative to itself (src/app/lab_session.cpp).
 # Installed that is <prefix>/share/helmcal; here the build tree stages links to the source

@@ -19,5 +19,6 @@ void add_run_command(CLI::App& app, Runner& runner);        // cmd_run.cpp
 void add_validate_command(CLI::App& app, Runner& runner);   // cmd_validate.cpp
 void add_simulate_command(CLI::App& app, Runner& runner);   // cmd_simulate.cpp
 void add_bringup_commands(CLI::App& app, Runner& runner);   // cmd_bringup.cpp: ports, check, field, read
+void add_orbit_command(CLI::App& app, Runner& runner);      // cmd_orbit.cpp
 
 }  // namespace helmcal::app
