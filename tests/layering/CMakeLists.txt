@@ -11,6 +11,7 @@ set(HELMCAL_LAYERING_PROBES
   "report_sees_no_hardware|helmcal_report|hardware/lab.hpp"
   "sequencer_sees_no_simulator|helmcal_sequencer|hardware/sim/simulated_lab.hpp"
   "orbit_sees_no_hardware|helmcal_orbit|hardware/lab.hpp"
+  "playback_sees_no_hardware|helmcal_playback|hardware/lab.hpp"
   "sequencer_sees_no_app|helmcal_sequencer|app/lab_session.hpp")
 foreach(probe IN LISTS HELMCAL_LAYERING_PROBES)
   string(REPLACE "|" ";" fields "${probe}")
