@@ -20,5 +20,6 @@ void add_validate_command(CLI::App& app, Runner& runner);   // cmd_validate.cpp
 void add_simulate_command(CLI::App& app, Runner& runner);   // cmd_simulate.cpp
 void add_bringup_commands(CLI::App& app, Runner& runner);   // cmd_bringup.cpp: ports, check, field, read
 void add_orbit_command(CLI::App& app, Runner& runner);      // cmd_orbit.cpp
+void add_play_command(CLI::App& app, Runner& runner);       // cmd_play.cpp
 
 }  // namespace helmcal::app

@@ -11,6 +11,7 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.matrix_ut_per_a = config.coils.matrix_ut_per_a;
   l.earth_field_max_ut = config.coils.earth_field_max_ut;
   l.max_current_a = config.supply.limits.max_current_a;
+  l.max_slew_a_per_s = config.supply.limits.max_slew_a_per_s;
   l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
   return l;
 }

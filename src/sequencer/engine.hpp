@@ -112,6 +112,7 @@ class Engine {
   void run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const ZeroStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const WaitStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord& done);
   void step_check();
   void step_earth_field(int index, const EarthFieldStep& s);
   void step_prompt(const PromptStep& s);
@@ -119,6 +120,7 @@ class Engine {
   void step_self_test(const SelfTestStep& s);
   void step_combine(int index, const CombineStep& s);
   void step_calibrate(int index, const CalibrateStep& s);
+  void step_playback(int index, const PlaybackStep& s);  // step_playback.cpp
 
   // Helpers for sampling.
   struct Averaged {

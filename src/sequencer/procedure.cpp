@@ -1,5 +1,10 @@
 #include "sequencer/procedure.hpp"
 
+#include <limits>
+
+#include "playback/profile.hpp"
+#include "playback/profile_check.hpp"
+
 #include <Eigen/LU>
 #include <fmt/format.h>
 
@@ -62,6 +67,17 @@ void check_order(const Procedure& p, const std::string& file, const std::vector<
       }
       if (!swept.insert(sweep->orientation).second) {
         throw yaml::error(file, node, "orientation " + o + " is swept twice: each orientation is swept once");
+      }
+    } else if (const auto* play = std::get_if<PlaybackStep>(&step.body)) {
+      if (!have_earth_field) {
+        throw yaml::error(file, node, "playback needs an earth_field step before it (the currents compensate the "
+                                     "estimated Earth field)");
+      }
+      if (play->orientation != fixture) {
+        const std::string o(hardware::to_string(play->orientation));
+        throw yaml::error(file, node, "playback asks for orientation " + o + " but the fixture is " +
+                                         std::string(hardware::to_string(fixture)) +
+                                         ": add a prompt with 'orientation: " + o + "' before it");
       }
     } else if (const auto* combine = std::get_if<CombineStep>(&step.body)) {
       std::vector<Orientation> need{Orientation::initial, Orientation::z180, Orientation::y180};
@@ -188,6 +204,17 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
       std::ostringstream what;
       what << "a " << sweep->field_ut << " uT sweep";
       over(step, what.str(), need);
+    } else if (const auto* play = std::get_if<PlaybackStep>(&step.body)) {
+      // The whole profile, before anything moves: the first sample that fails names its line.
+      playback::SupplyEnvelope supply;
+      supply.coil_matrix_ut_per_a = k;
+      supply.max_current_a = limits.max_current_a;
+      supply.max_slew_a_per_s =
+          limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
+      supply.config_path = limits.config_path;
+      playback::check_profile(playback::read_profile_csv(play->profile), supply,
+                              {.earth_field_ut = std::nullopt, .earth_field_max_ut = limits.earth_field_max_ut},
+                              {.speed = play->speed, .fixture_to_coil = hardware::rotation(play->orientation)});
     }
   }
 }

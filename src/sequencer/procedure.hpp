@@ -122,8 +122,21 @@ struct WaitStep {
   std::string reason;
 };
 
+// Plays a field profile (docs/playback.md) through the coils on its timestamps, recording the
+// reference and the sensor all along.
+struct PlaybackStep {
+  static constexpr std::string_view kName = "playback";
+  static PlaybackStep parse(const StepInput& in);
+  std::string profile;                 // the CSV, resolved against the procedure file's folder
+  Orientation orientation = Orientation::initial;  // the fixture's; must match the last prompt
+  double speed = 1.0;                  // profile seconds per wall-clock second
+  int loop = 1;                        // times the profile is played
+  int ambient_samples = 8;             // reference samples of the ambient field, coils off
+  Millis sample_timeout{2000};
+};
+
 using StepBody = std::variant<CheckStep, EarthFieldStep, PromptStep, SweepStep, SelfTestStep, CombineStep,
-                              CalibrateStep, ZeroStep, WaitStep>;
+                              CalibrateStep, ZeroStep, WaitStep, PlaybackStep>;
 
 struct Step {
   std::string location;  // "procedures/x.yaml:12:5", for messages
@@ -147,10 +160,12 @@ struct LabLimits {
   Mat3 matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;  // configured K
   double earth_field_max_ut = kDefaultEarthFieldMaxUt;
   double max_current_a = 0.0;
+  double max_slew_a_per_s = 0.0;                    // 0: not checked
   std::string config_path;                          // for messages
 };
 
-// Every current any step can command must be within max_current_a with the configured K and any
+// Every current any step can command must be within max_current_a (and a playback's current steps
+// within the slew limit) with the configured K and any
 // ambient field up to earth_field_max_ut. Throws InputError naming the step's file:line:column.
 void check_physics(const Procedure& procedure, const LabLimits& limits);
 

@@ -2,6 +2,7 @@
 // docs/procedures.md documents each key.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <limits>
 #include <set>
 
@@ -132,6 +133,22 @@ CalibrateStep CalibrateStep::parse(const StepInput& in) {
   f.read("huber", s.huber);
   if (auto v = f.positive("huber_k")) s.huber_k = *v;
   if (auto v = f.positive("noise_ut")) s.noise_ut = *v;
+  return s;
+}
+
+PlaybackStep PlaybackStep::parse(const StepInput& in) {
+  const auto f = in.fields({"profile", "orientation", "speed", "loop", "ambient_samples", "sample_timeout_s"});
+  PlaybackStep s;
+  s.profile = f.text("profile").value_or("");
+  if (s.profile.empty()) throw f.error_at(in.where, "playback: missing 'profile' (the CSV of t_s,bx_ut,by_ut,bz_ut)");
+  // Relative to the procedure file, so a procedure and its profiles move together.
+  const std::filesystem::path p(s.profile);
+  if (p.is_relative()) s.profile = (std::filesystem::path(in.file).parent_path() / p).lexically_normal().string();
+  if (f.has("orientation")) s.orientation = read_orientation(f);
+  if (auto v = f.positive("speed")) s.speed = *v;
+  if (auto v = f.integer("loop", 1, kMaxInt)) s.loop = static_cast<int>(*v);
+  if (auto v = f.integer("ambient_samples", 1, kMaxInt)) s.ambient_samples = static_cast<int>(*v);
+  if (auto v = f.positive("sample_timeout_s")) s.sample_timeout = seconds_to_ms(*v);
   return s;
 }
 

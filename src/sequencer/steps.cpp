@@ -51,6 +51,8 @@ void Engine::run_body(int, const WaitStep& s, runfolder::StepDoneRecord&) {
   sleep_interruptible(s.duration);
 }
 
+void Engine::run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord&) { step_playback(index, s); }
+
 void Engine::step_check() {
   const hardware::SupplyStatus st = lab_.supply->status();
   if (!st.faults.empty()) {

@@ -14,7 +14,8 @@ namespace {
 
 TEST(StepRegistry, EachParserMakesItsOwnStepType) {
   // The keys a step cannot go without; every other step parses from its bare name.
-  const std::map<std::string, std::string> required{{"prompt", "{message: mount it}"}, {"wait", "{duration_s: 1}"}};
+  const std::map<std::string, std::string> required{{"prompt", "{message: mount it}"}, {"wait", "{duration_s: 1}"},
+                                                {"playback", "{profile: p.csv}"}};
   for (std::size_t i = 0; i < kStepTable.size(); ++i) {
     const StepKind& k = kStepTable[i];
     SCOPED_TRACE(std::string(k.name));
@@ -28,7 +29,7 @@ TEST(StepRegistry, EachParserMakesItsOwnStepType) {
 }
 
 TEST(StepRegistry, MessagesListEveryStepInOrder) {
-  EXPECT_EQ(step_names(), "check, earth_field, prompt, sweep, self_test, combine, calibrate, zero, wait");
+  EXPECT_EQ(step_names(), "check, earth_field, prompt, sweep, self_test, combine, calibrate, zero, wait, playback");
 }
 
 TEST(StepRegistry, EveryStepIsDocumented) {

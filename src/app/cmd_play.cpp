@@ -1,0 +1,144 @@
+// `helmcal play PROFILE.csv [--config LAB] [--speed X] [--loop N] [--out DIR | --resume DIR] [--yes]`:
+// a field profile through the coils, recorded. It runs a procedure made on the spot (check,
+// earth_field with its defaults, playback) through the same engine as `helmcal run`, so pause,
+// abort, faults and resume behave as in sweeps; the procedure is copied into the run folder.
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "app/commands.hpp"
+#include "app/lab_session.hpp"
+#include "app/run_inputs.hpp"
+#include "common/error.hpp"
+#include "hardware/lab.hpp"
+#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/sim/simulated_lab.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/interrupts.hpp"
+#include "sequencer/operator_io.hpp"
+#include "sequencer/run_folder.hpp"
+
+namespace helmcal::app {
+namespace {
+
+struct PlayArgs {
+  std::string profile;
+  std::optional<std::string> config;
+  double speed = 1.0;
+  int loop = 1;
+  std::optional<std::string> out;
+  std::optional<std::string> resume;
+  bool yes = false;
+};
+
+// Letters, digits and -_. only, as metadata.name requires.
+std::string run_name(const std::string& profile) {
+  std::string stem = std::filesystem::path(profile).stem().string();
+  for (char& c : stem) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '-';
+  }
+  return "play-" + (stem.empty() ? std::string("profile") : stem);
+}
+
+std::string procedure_text(const PlayArgs& a) {
+  std::error_code ec;
+  const std::string profile = std::filesystem::absolute(a.profile, ec).lexically_normal().string();
+  return fmt::format(
+      "# Made by `helmcal play`: the Earth-field estimate with its defaults, then the profile.\n"
+      "metadata:\n  name: {}\n\nsteps:\n  - check\n  - earth_field\n  - playback:\n      profile: \"{}\"\n"
+      "      speed: {}\n      loop: {}\n",
+      run_name(a.profile), profile, a.speed, a.loop);
+}
+
+int run_play(const PlayArgs& a) {
+  if (!(a.speed > 0.0)) throw InputError(fmt::format("--speed {}: give a positive factor", a.speed));
+  if (a.loop < 1) throw InputError(fmt::format("--loop {}: give 1 or more", a.loop));
+  // Everything checked before anything is opened: the procedure, the lab, the whole profile.
+  RunInputs in;
+  in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal play " + a.profile);
+  in.config_path = a.config ? *a.config : default_lab_config_path();
+  in.config_text = sequencer::read_text_file(in.config_path, "lab config");
+  in.config = hardware::load_lab_config(in.config_path);
+  if (in.config.simulation && in.config.simulation.IsMap() && !in.config.simulation_control) {
+    sim::check_simulated_lab(in.config);
+  }
+  sequencer::check_physics(in.procedure, lab_limits(in.config));
+
+  std::string run_dir;
+  if (a.resume) {
+    sequencer::check_resumable(*a.resume, in.procedure, in.config_text);
+    run_dir = *a.resume;
+  } else {
+    run_dir = sequencer::create_run_folder(a.out, "runs", in.procedure.metadata.name, std::chrono::system_clock::now());
+    sequencer::copy_inputs(run_dir, in.procedure.text, in.config_text);
+  }
+
+  LabSession session(in.config_path);
+  hardware::Lab lab = sim::make_lab_with_operator(session.config());
+  sequencer::EngineLab engine_lab;
+  engine_lab.supply = lab.supply.get();
+  engine_lab.sensor = lab.sensor.get();
+  engine_lab.reference = lab.reference.get();
+  engine_lab.fixture = lab.fixture.get();
+  engine_lab.configured_matrix_ut_per_a = in.config.coils.matrix_ut_per_a;
+  engine_lab.earth_field_max_ut = in.config.coils.earth_field_max_ut;
+
+  sequencer::Interrupts interrupts;
+  sequencer::SignalScope signals(interrupts);
+  sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
+  sequencer::EngineOptions options;
+  options.run_dir = run_dir;
+  options.resume = a.resume.has_value();
+  options.config_text = in.config_text;
+  options.config_path = in.config_path;
+  options.operator_io = &console;
+  options.interrupts = &interrupts;
+  options.tty_progress = ::isatty(STDERR_FILENO) == 1;
+  std::cerr << "helmcal play: " << a.profile << " on " << session.describe() << " -> " << run_dir << "\n";
+
+  sequencer::RunSummary summary;
+  {
+    sequencer::Engine engine(in.procedure, engine_lab, options);
+    summary = engine.run();
+  }
+  std::printf("\nplayback %s: %s%s%s\n  results in    %s (playback.csv, playback_samples.csv, playback.json)\n",
+              run_dir.c_str(), std::string(sequencer::to_string(summary.outcome)).c_str(),
+              summary.reason.empty() ? "" : ": ", summary.reason.c_str(), run_dir.c_str());
+  if (summary.outcome != sequencer::RunState::done) {
+    std::cerr << "helmcal: the playback " << sequencer::to_string(summary.outcome)
+              << "; continue it with `helmcal play " << a.profile << (a.config ? " --config " + *a.config : "")
+              << " --speed " << a.speed << " --loop " << a.loop << " --resume " << run_dir << "`\n";
+    return kExitFailed;
+  }
+  return kExitDone;
+}
+
+}  // namespace
+
+void add_play_command(CLI::App& app, Runner& runner) {
+  auto args = std::make_shared<PlayArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "play", "Play a field profile (CSV t_s,bx_ut,by_ut,bz_ut; `helmcal orbit` writes one) through the coils and\n"
+              "record the reference and the sensor (playback.csv). Runs the earth_field step first. The whole\n"
+              "profile is checked against the supply before anything moves (exit 2 at the first bad sample).");
+  cmd->add_option("profile", args->profile, "the profile CSV")->required();
+  cmd->add_option("--config", args->config, "lab config (default: the built-in simulated lab)");
+  cmd->add_option("--speed", args->speed, "profile seconds per wall-clock second")->capture_default_str();
+  cmd->add_option("--loop", args->loop, "times the profile is played")->capture_default_str();
+  cmd->add_option("--out", args->out, "run folder to create (default: runs/<YYYYmmdd-HHMMSS>-play-<name>)");
+  cmd->add_option("--resume", args->resume, "continue the playback in this folder from its first update not on disk");
+  cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking");
+  cmd->callback([&runner, args] {
+    if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
+    runner.run = [args]() -> int { return run_play(*args); };
+  });
+}
+
+}  // namespace helmcal::app

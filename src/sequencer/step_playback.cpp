@@ -1,0 +1,217 @@
+// playback: a field profile through the coils on its timestamps (docs/playback.md). For target b
+// (fixture frame) the coils command R b, I = K^-1 (R b - E_hat), as sweeps do. Each update's row
+// is fsync'd to playback.csv before the next update, so resume continues from the first update
+// not on disk; every sensor sample read goes to playback_samples.csv (appended, not synced: it
+// is the raw stream, the rows carry the reading of each update). The ambient field is measured
+// with the coils off before and after, and its drift written to playback.json.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "calibration/earth_field.hpp"
+#include "common/durable_file.hpp"
+#include "common/error.hpp"
+#include "hardware/hardware_error.hpp"
+#include "playback/profile.hpp"
+#include "playback/profile_check.hpp"
+#include "sequencer/engine.hpp"
+#include "sequencer/json_eigen.hpp"
+#include "sequencer/time_text.hpp"
+
+namespace helmcal::sequencer {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kPlaybackHeader =
+    "update,t_scheduled_s,t_actual_s,target_x_ut,target_y_ut,target_z_ut,set_x_a,set_y_a,set_z_a,readback_x_a,"
+    "readback_y_a,readback_z_a,reference_t_s,reference_x_ut,reference_y_ut,reference_z_ut,sensor_t_s,sensor_x_ut,"
+    "sensor_y_ut,sensor_z_ut,loop,profile_line\n";
+constexpr const char* kSamplesHeader = "update,t_s,x_ut,y_ut,z_ut,overflow,invalid\n";
+
+// Complete rows already in playback.csv (a cut last line is dropped from the file), after the
+// header: the updates that are on disk.
+long updates_on_disk(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return 0;
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  const std::size_t last_newline = s.rfind('\n');
+  if (last_newline == std::string::npos) {
+    truncate_file(path, 0);
+    return 0;
+  }
+  if (last_newline + 1 != s.size()) truncate_file(path, last_newline + 1);
+  const long lines = static_cast<long>(std::count(s.begin(), s.begin() + static_cast<long>(last_newline) + 1, '\n'));
+  return std::max(0L, lines - 1);
+}
+
+double seconds_between(std::chrono::system_clock::time_point from, std::chrono::system_clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
+  return v[std::min(i, v.size() - 1)];
+}
+
+}  // namespace
+
+void Engine::step_playback(int index, const PlaybackStep& s) {
+  if (!have_earth_field_) throw JobError("playback: no Earth-field estimate (the earth_field step did not run)");
+  const playback::Profile profile = playback::read_profile_csv(s.profile);
+  const Mat3 r = hardware::rotation(s.orientation);
+  const hardware::SupplyLimits& limits = lab_.supply->limits();
+
+  // The check again, now with the measured E_hat and K: a profile that fits the bound fits here
+  // unless the estimate is off; say so as a job failure, not as bad input.
+  playback::SupplyEnvelope envelope;
+  envelope.coil_matrix_ut_per_a = matrix_used_ut_per_a_;
+  envelope.max_current_a = limits.max_current_a;
+  envelope.max_slew_a_per_s =
+      limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
+  envelope.config_path = options_.config_path;
+  try {
+    playback::check_profile(profile, envelope, {.earth_field_ut = earth_field_ut_, .earth_field_max_ut = 0.0},
+                            {.speed = s.speed, .fixture_to_coil = r});
+  } catch (const InputError& e) {
+    throw JobError(fmt::format("playback with the measured Earth field and coil matrix: {}", e.what()));
+  }
+
+  const fs::path dir(options_.run_dir);
+  const std::string rows_path = (dir / "playback.csv").string();
+  const std::string samples_path = (dir / "playback_samples.csv").string();
+  const long first = updates_on_disk(rows_path);
+  const long per_loop = static_cast<long>(profile.samples.size());
+  const long total = per_loop * s.loop;
+  // A loop restarts one (last) interval after the profile's end.
+  const double last_interval_s =
+      per_loop > 1 ? profile.samples.back().t_s - profile.samples[per_loop - 2].t_s : 1.0;
+  const double loop_period_s = profile.duration_s() + last_interval_s;
+  const auto scheduled_s = [&](long u) {
+    return ((u / per_loop) * loop_period_s + profile.samples[static_cast<std::size_t>(u % per_loop)].t_s) / s.speed;
+  };
+  log_->info("playback {}: {} updates ({} x {}), {:.1f} s at speed {}{}", s.profile, total, s.loop, per_loop,
+             scheduled_s(total - 1), s.speed, first > 0 ? fmt::format(", resuming at update {}", first) : "");
+
+  // Ambient at the start, coils off.
+  make_safe("ambient field before the playback");
+  const Vec3 ambient_start = read_reference(s.ambient_samples, Millis(200)).mean_ut;
+
+  AppendFile rows_file(rows_path);
+  AppendFile samples_file(samples_path);
+  if (rows_file.size() == 0) rows_file.append_synced(kPlaybackHeader);
+  if (samples_file.size() == 0) samples_file.append_unsynced(kSamplesHeader);
+
+  Clock& clock = *options_.clock;
+  // The playback's time origin: steady for scheduling, wall for the instruments' time stamps. On
+  // resume the schedule continues where the disk ends.
+  auto origin = clock.now() - std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(scheduled_s(first)));
+  auto wall_origin = clock.wall_now() - std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                                            std::chrono::duration<double>(scheduled_s(first)));
+  const auto since_origin_s = [&](Clock::SteadyTime t) { return std::chrono::duration<double>(t - origin).count(); };
+  const auto log_sample = [&](long update, const hardware::MagSample& m) {
+    samples_file.append_unsynced(fmt::format("{},{:.6f},{:.5f},{:.5f},{:.5f},{},{}\n", update,
+                                             seconds_between(wall_origin, m.time), m.field_ut(0), m.field_ut(1),
+                                             m.field_ut(2), m.overflow ? 1 : 0, m.invalid ? 1 : 0));
+  };
+  const double sensor_period_s = lab_.sensor->rate_hz() > 0 ? 1.0 / lab_.sensor->rate_hz() : 0.1;
+  const auto margin = std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(2.0 * sensor_period_s + 0.005));
+
+  std::vector<double> lateness_s;
+  std::vector<double> tracking_sq;
+  for (long u = first; u < total; ++u) {
+    const playback::ProfileSample& sample = profile.samples[static_cast<std::size_t>(u % per_loop)];
+    // A pause stops the clock of the playback: its time is added to the origin.
+    const auto before_safe = clock.now();
+    safe_point(fmt::format("in playback before update {}", u));
+    const auto paused = clock.now() - before_safe;
+    if (paused > Millis(100)) {
+      origin += paused;
+      wall_origin += std::chrono::duration_cast<std::chrono::system_clock::duration>(paused);
+    }
+    const auto deadline = origin + std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(scheduled_s(u)));
+    // Until just before the update, keep reading the sensor's stream; then sleep to the time.
+    if (u > first) {
+      while (clock.now() + margin < deadline) {
+        if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+        log_sample(u - 1, lab_.sensor->read(s.sample_timeout));
+      }
+    }
+    while (clock.now() < deadline) {
+      if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+      clock.sleep_until(std::min(deadline, clock.now() + Millis(20)));
+    }
+    ensure_active();
+    const double t_actual_s = since_origin_s(clock.now());
+    const Vec3 target_coil = r * sample.field_ut;
+    const Vec3 current = calibration::compensation_currents_a(matrix_used_ut_per_a_, earth_field_ut_, target_coil);
+    lab_.supply->set_currents(current);
+    const Vec3 readback = lab_.supply->read_currents();
+    const auto settled_wall = clock.wall_now();
+    // The latest readings taken after the update settled.
+    lab_.reference->flush();
+    const hardware::MagSample ref = lab_.reference->read(s.sample_timeout);
+    hardware::MagSample sensor;
+    do {
+      sensor = lab_.sensor->read(s.sample_timeout);
+      log_sample(u, sensor);
+    } while (sensor.time < settled_wall);
+
+    rows_file.append_synced(fmt::format(
+        "{},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},"
+        "{:.6f},{:.5f},{:.5f},{:.5f},{},{}\n",
+        u, scheduled_s(u), t_actual_s, sample.field_ut(0), sample.field_ut(1), sample.field_ut(2), current(0),
+        current(1), current(2), readback(0), readback(1), readback(2), seconds_between(wall_origin, ref.time),
+        ref.field_ut(0), ref.field_ut(1), ref.field_ut(2), seconds_between(wall_origin, sensor.time),
+        sensor.field_ut(0), sensor.field_ut(1), sensor.field_ut(2), u / per_loop, sample.line));
+    lateness_s.push_back(t_actual_s - scheduled_s(u));
+    tracking_sq.push_back((ref.field_ut - target_coil).squaredNorm());
+    ++summary_.points_measured;
+    if (options_.after_point) options_.after_point(index, u);
+  }
+  samples_file.sync();
+
+  // Ambient at the end, coils off, and its drift over the playback.
+  make_safe("ambient field after the playback");
+  const Vec3 ambient_end = read_reference(s.ambient_samples, Millis(200)).mean_ut;
+  const Vec3 drift = ambient_end - ambient_start;
+  double sum_sq = 0.0;
+  for (double v : tracking_sq) sum_sq += v;
+  const double tracking_rms_ut = tracking_sq.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(tracking_sq.size()));
+  std::vector<double> jitter_abs;
+  for (double v : lateness_s) jitter_abs.push_back(std::abs(v));
+  nlohmann::json out = {
+      {"schema_version", 1},
+      {"profile", s.profile},
+      {"speed", s.speed},
+      {"loop", s.loop},
+      {"updates", total},
+      {"updates_this_invocation", static_cast<long>(lateness_s.size())},
+      {"ambient_start_ut", vec_json(ambient_start)},
+      {"ambient_end_ut", vec_json(ambient_end)},
+      {"ambient_drift_ut", vec_json(drift)},
+      {"ambient_drift_norm_ut", drift.norm()},
+      {"tracking_rms_ut", tracking_rms_ut},
+      {"timing_error_p99_ms", 1000.0 * percentile(jitter_abs, 0.99)},
+      {"timing_error_max_ms", 1000.0 * percentile(jitter_abs, 1.0)},
+      {"time", iso_utc_now(clock)},
+  };
+  write_file_atomically((dir / "playback.json").string(), out.dump(2) + "\n");
+  log_->info("playback: {} updates, tracking (reference - target) {:.4f} uT rms, timing p99 {:.2f} ms, max {:.2f} ms; "
+             "ambient drift ({:.3f}, {:.3f}, {:.3f}) uT",
+             lateness_s.size(), tracking_rms_ut, 1000.0 * percentile(jitter_abs, 0.99),
+             1000.0 * percentile(jitter_abs, 1.0), drift(0), drift(1), drift(2));
+  (void)index;
+}
+
+}  // namespace helmcal::sequencer
