@@ -1,0 +1,85 @@
+// The playback step against the in-test fake lab: rows on disk, safety, resume.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sequencer/engine.hpp"
+#include "sequencer/fake_campaign.hpp"
+
+namespace helmcal::sequencer {
+namespace {
+
+using Bench = test::FakeCampaign;
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+// Five updates 50 ms apart; the procedure plays them after the Earth-field estimate.
+void use_playback(Bench& b, const std::string& extra = "") {
+  const std::string profile = b.dir + "/profile.csv";
+  std::ofstream(profile) << "# test\nt_s,bx_ut,by_ut,bz_ut\n0,0,0,0\n0.05,5,0,0\n0.1,5,5,0\n0.15,0,5,5\n0.2,0,0,0\n";
+  b.procedure = parse_procedure(
+      "metadata: {name: playback-test}\nsteps:\n  - check\n"
+      "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0, verify_ut: [[0, 0, 0]], max_error_ut: 0.01}\n"
+      "  - playback: {profile: \"" + profile + "\", ambient_samples: 2" + extra + "}\n",
+      "playback-test.yaml");
+}
+
+TEST(Playback, RecordsOneRowPerUpdateAndEndsSafe) {
+  Bench b("playback");
+  use_playback(b);
+  const RunSummary s = b.run();
+  ASSERT_EQ(s.outcome, RunState::done) << s.reason;
+  EXPECT_FALSE(b.world.outputs_on);
+  EXPECT_TRUE(b.world.current_a.isZero());
+  const std::vector<std::string> rows = lines_of(b.dir + "/playback.csv");
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_EQ(rows[0].rfind("update,t_scheduled_s,t_actual_s,target_x_ut,target_y_ut,target_z_ut,set_x_a,set_y_a,"
+                          "set_z_a,readback_x_a,readback_y_a,readback_z_a,reference_t_s,reference_x_ut,reference_y_ut,"
+                          "reference_z_ut,sensor_t_s,sensor_x_ut,sensor_y_ut,sensor_z_ut",
+                          0),
+            0u);
+  EXPECT_EQ(rows[2].rfind("1,0.050000,", 0), 0u) << rows[2];
+  EXPECT_GE(lines_of(b.dir + "/playback_samples.csv").size(), 6u);
+  std::ifstream json(b.dir + "/playback.json");
+  const auto j = nlohmann::json::parse(json);
+  EXPECT_EQ(j["updates"], 5);
+  // The fake reference reads the field the coils make (plus its offset, which E_hat absorbs).
+  EXPECT_LT(j["tracking_rms_ut"].get<double>(), 1e-6);
+  EXPECT_LT(j["ambient_drift_norm_ut"].get<double>(), 1e-9);
+}
+
+TEST(Playback, AbortLeavesCoilsAtZeroAndResumeContinuesFromTheFirstUpdateNotOnDisk) {
+  Bench b("playback-resume");
+  use_playback(b, ", loop: 2");
+  const RunSummary first = b.run(false, [&](int step, long update) {
+    if (step == 2 && update == 6) b.irq.request_abort();
+  });
+  ASSERT_EQ(first.outcome, RunState::aborted);
+  EXPECT_FALSE(b.world.outputs_on);
+  EXPECT_TRUE(b.world.current_a.isZero());
+  EXPECT_EQ(lines_of(b.dir + "/playback.csv").size(), 1u + 7u);
+  // A crash mid-append leaves a cut row: resume drops it and plays that update again.
+  std::ofstream(b.dir + "/playback.csv", std::ios::app) << "7,0.2";
+  const RunSummary second = b.resume();
+  ASSERT_EQ(second.outcome, RunState::done) << second.reason;
+  const std::vector<std::string> rows = lines_of(b.dir + "/playback.csv");
+  ASSERT_EQ(rows.size(), 1u + 10u);
+  std::multiset<long> updates;
+  for (std::size_t i = 1; i < rows.size(); ++i) updates.insert(std::stol(rows[i].substr(0, rows[i].find(','))));
+  for (long u = 0; u < 10; ++u) EXPECT_EQ(updates.count(u), 1u) << "update " << u;
+  EXPECT_FALSE(b.world.outputs_on);
+}
+
+}  // namespace
+}  // namespace helmcal::sequencer
