@@ -124,8 +124,8 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
                                              seconds_between(wall_origin, m.time), m.field_ut(0), m.field_ut(1),
                                              m.field_ut(2), m.overflow ? 1 : 0, m.invalid ? 1 : 0));
   };
-  const double sensor_period_s = lab_.sensor->rate_hz() > 0 ? 1.0 / lab_.sensor->rate_hz() : 0.1;
-  const auto margin = std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(2.0 * sensor_period_s + 0.005));
+  // Reading stops this long before each update, for the read's own return and the wake-up.
+  const auto read_guard = std::chrono::duration_cast<Clock::Duration>(Millis(5));
 
   std::vector<double> lateness_s;
   std::vector<double> tracking_sq;
@@ -140,11 +140,22 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
       wall_origin += std::chrono::duration_cast<std::chrono::system_clock::duration>(paused);
     }
     const auto deadline = origin + std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(scheduled_s(u)));
-    // Until just before the update, keep reading the sensor's stream; then sleep to the time.
+    // Until just before the update, keep reading the sensor's stream; then sleep to the time. Each
+    // read may wait only for the time left before the update: a read with the full sample timeout
+    // started just before it overran the schedule by up to that timeout whenever the next sample
+    // came late. A sensor that sends nothing in the window is not a fault here; the read after
+    // the update, with the full timeout, is the one that reports a stalled stream.
     if (u > first) {
-      while (clock.now() + margin < deadline) {
+      const auto stop_reading = deadline - read_guard;
+      while (true) {
         if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
-        log_sample(u - 1, lab_.sensor->read(s.sample_timeout));
+        const auto left = std::chrono::duration_cast<Millis>(stop_reading - clock.now());
+        if (left < Millis(1)) break;
+        try {
+          log_sample(u - 1, lab_.sensor->read(std::min(left, s.sample_timeout)));
+        } catch (const hardware::HardwareError&) {
+          break;
+        }
       }
     }
     while (clock.now() < deadline) {

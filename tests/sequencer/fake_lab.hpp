@@ -2,6 +2,7 @@
 // A tiny in-test lab: one world (E, K, fixture orientation) behind a fake supply, a fake
 // HMC5883L (Table I distortion, optional noise) and a fake reference with an offset. No threads,
 // no sleeps: the engine's logic is tested here, the real protocols in tests/integration.
+#include <algorithm>
 #include <functional>
 #include <random>
 #include <string>
@@ -26,6 +27,7 @@ struct FakeWorld {
   Vec3 current_a = Vec3::Zero();
   bool outputs_on = false;
   Orientation orientation = Orientation::initial;
+  long current_sets = 0;  // every accepted set_currents, so a sensor can tell one update from the next
   Vec3 centre_ut() const { return earth_ut + (outputs_on ? Vec3(k * current_a) : Vec3::Zero()); }
 };
 
@@ -50,6 +52,7 @@ class FakeSupply : public hardware::CoilSupply {
     if (!w_.outputs_on && i.norm() > 0) throw hardware::HardwareError("fake supply: current set with outputs off");
     if (fail_after_sets >= 0 && sets >= fail_after_sets) throw hardware::HardwareError("fake supply: tripped");
     w_.current_a = i;
+    ++w_.current_sets;
     ++sets;
   }
   Vec3 read_currents() override { return w_.current_a; }
@@ -72,7 +75,16 @@ class FakeMagnetometer : public hardware::Magnetometer {
   std::string open() override { return sensor_ ? "HMC5883L fake" : "reference fake"; }
   void close() override {}
   void flush() override {}
-  hardware::MagSample read(std::chrono::milliseconds) override {
+  hardware::MagSample read(std::chrono::milliseconds timeout) override {
+    if (stall_between_updates) {
+      // One sample per current update, then a stalled stream: the read fails at once (no sleep),
+      // as a real read would after `timeout`.
+      if (w_.current_sets == sets_seen_) {
+        longest_stalled_read_ms = std::max(longest_stalled_read_ms, static_cast<long>(timeout.count()));
+        throw hardware::HardwareError("fake HMC5883L: no sample within the timeout (stream stalled)");
+      }
+      sets_seen_ = w_.current_sets;
+    }
     hardware::MagSample s;
     s.time = std::chrono::system_clock::now();
     Vec3 f = w_.centre_ut();
@@ -96,9 +108,12 @@ class FakeMagnetometer : public hardware::Magnetometer {
   hardware::SelfTestResult self_test() override { return {true, Vec3(1, 1, 1), Vec3(-1, -1, -1), "fake"}; }
 
   int reads = 0;
+  bool stall_between_updates = false;
+  long longest_stalled_read_ms = 0;  // the longest timeout a read was given while stalled
 
  private:
   FakeWorld& w_;
+  long sets_seen_ = -1;
   bool sensor_;
   Vec3 offset_;
   double noise_;

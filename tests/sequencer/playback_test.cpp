@@ -59,6 +59,23 @@ TEST(Playback, RecordsOneRowPerUpdateAndEndsSafe) {
   EXPECT_LT(j["ambient_drift_norm_ut"].get<double>(), 1e-9);
 }
 
+// A sensor that sends one sample per update and then nothing: the reads between updates must
+// give up by the next update's time (they used to wait the full sample timeout, 2 s, past it) and
+// a quiet stream between updates is not a fault.
+TEST(Playback, ReadsBetweenUpdatesWaitNoLongerThanTheTimeLeftBeforeTheNextUpdate) {
+  Bench b("playback-stall");
+  use_playback(b);
+  const RunSummary s = b.run(false, [&](int step, long update) {
+    if (step == 2 && update == 0) b.sensor.stall_between_updates = true;
+  });
+  ASSERT_EQ(s.outcome, RunState::done) << s.reason;
+  EXPECT_EQ(lines_of(b.dir + "/playback.csv").size(), 1u + 5u);
+  EXPECT_GT(b.sensor.longest_stalled_read_ms, 0);
+  // The updates are 50 ms apart: no read between them may be given longer.
+  EXPECT_LE(b.sensor.longest_stalled_read_ms, 50);
+  EXPECT_TRUE(b.world.current_a.isZero());
+}
+
 TEST(Playback, AbortLeavesCoilsAtZeroAndResumeContinuesFromTheFirstUpdateNotOnDisk) {
   Bench b("playback-resume");
   use_playback(b, ", loop: 2");
