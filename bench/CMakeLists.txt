@@ -11,6 +11,8 @@ foreach(src ${_benches})
     # It reuses the live tests' plain-socket SSE client (tests/live/http_client.hpp).
     target_link_libraries(${name} PRIVATE helmcal_live benchmark::benchmark)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  elseif(name STREQUAL "orbit_bench")
+    target_link_libraries(${name} PRIVATE helmcal_orbit benchmark::benchmark)
   else()
     target_link_libraries(${name} PRIVATE helmcal_sequencer helmcal_sim benchmark::benchmark)
   endif()

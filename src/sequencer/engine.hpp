@@ -132,6 +132,7 @@ class Engine {
   void run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const ZeroStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const WaitStep& s, runfolder::StepDoneRecord& done);
+  void run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord& done);
   void step_check();
   void step_earth_field(int index, const EarthFieldStep& s);
   void step_prompt(const PromptStep& s);
@@ -140,6 +141,7 @@ class Engine {
   void step_combine(int index, const CombineStep& s);
   void step_calibrate(int index, const CalibrateStep& s);
   void add_vector_method(calibration::CalibrationReport& rep, const calibration::CalibrationOptions& opts);
+  void step_playback(int index, const PlaybackStep& s);  // step_playback.cpp
 
   // Helpers for sampling.
   struct Averaged {
