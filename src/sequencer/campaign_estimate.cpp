@@ -1,0 +1,180 @@
+#include "sequencer/campaign_estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <variant>
+
+#include <Eigen/LU>
+#include <spdlog/fmt/fmt.h>
+
+#include "calibration/sphere_points.hpp"
+#include "hardware/orientation.hpp"
+#include "sequencer/sweep_order.hpp"
+
+namespace helmcal::sequencer {
+
+namespace {
+
+double seconds(Millis d) { return std::chrono::duration<double>(d).count(); }
+
+// The driver's requests on a clock of the model's own: each link waits its interval after its
+// previous request began (ModbusLink::pace), then takes one round trip.
+class SupplyModel {
+ public:
+  explicit SupplyModel(const SupplyFigures& f) : f_(f), last_start_s_(f.link_min_interval_s.size(), -1e9) {}
+
+  double now_s() const { return t_s_; }
+  void wait(double s) { t_s_ += s; }
+
+  void request(int link) {
+    const std::size_t l = static_cast<std::size_t>(link) < last_start_s_.size() ? static_cast<std::size_t>(link) : 0;
+    const double start = std::max(t_s_, last_start_s_[l] + f_.link_min_interval_s[l]);
+    last_start_s_[l] = start;
+    t_s_ = start + f_.request_s;
+  }
+
+  // CoilSupply::set_currents: faults, ramp, readback until within tolerance (taken as the first
+  // poll: the lab config does not know the coils' L/R), faults again.
+  void set_currents(const Vec3& to_a) {
+    read_status();
+    ramp(to_a);
+    read_currents();
+    read_status();
+  }
+
+  void read_currents() {
+    for (int i = 0; i < 3; ++i) request(f_.channel_link[static_cast<std::size_t>(i)]);
+  }
+
+ private:
+  void read_status() {
+    for (int link : f_.status_links) request(link);
+  }
+
+  // The same stepping as the driver's ramp(): each step goes as far as the elapsed time allows.
+  void ramp(const Vec3& to_a) {
+    const Vec3 from = setpoint_a_;
+    const double span_a = (to_a - from).cwiseAbs().maxCoeff();
+    if (span_a == 0) return;
+    const double step_s = f_.ramp_step_s;
+    const int steps = std::max(1, static_cast<int>(std::ceil(span_a / (f_.max_slew_a_per_s * step_s) - 1e-9)));
+    const double start = t_s_;
+    int k = 0;
+    while (k < steps) {
+      k = std::clamp(static_cast<int>(std::floor((t_s_ - start) / step_s + 1e-9)) + 1, k + 1, steps);
+      const Vec3 s = k == steps ? to_a : Vec3(from + (to_a - from) * (static_cast<double>(k) / steps));
+      for (int i = 0; i < 3; ++i) {
+        if (s(i) != setpoint_a_(i)) {
+          request(f_.channel_link[static_cast<std::size_t>(i)]);
+          setpoint_a_(i) = s(i);
+        }
+      }
+      if (k < steps) wait(step_s);
+    }
+  }
+
+  const SupplyFigures& f_;
+  std::vector<double> last_start_s_;
+  double t_s_ = 0;
+  Vec3 setpoint_a_ = Vec3::Zero();
+};
+
+// After a flush the next sample comes on average half a period later, then one per period.
+double sampling_s(int samples, double rate_hz) {
+  return samples > 0 && rate_hz > 0 ? (samples - 0.5) / rate_hz : 0.0;
+}
+
+void model_sweep(SupplyModel& supply, const SweepStep& s, const CampaignFigures& f) {
+  const std::vector<Vec3> directions = s.distribution == PointDistribution::equal_area
+                                           ? calibration::equal_area_points(s.points)
+                                           : calibration::uniform_random_points(s.points, s.seed);
+  std::vector<long> order;
+  if (s.nearest_neighbour_order) {
+    order = nearest_neighbour_order(directions);
+  } else {
+    for (long p = 0; p < s.points; ++p) order.push_back(p);
+  }
+  // I = K^-1 (R b - E): the Earth field is not known yet, and moves every point by the same
+  // current, so the steps between points (what the ramps cost) do not depend on it.
+  const Mat3 k_inv = f.matrix_ut_per_a.inverse();
+  const Mat3 r = hardware::rotation(s.orientation);
+  for (const long p : order) {
+    supply.set_currents(k_inv * (r * (s.field_ut * directions[static_cast<std::size_t>(p)])));
+    supply.wait(seconds(s.settle) + sampling_s(s.samples, f.sensor_rate_hz));
+    supply.read_currents();
+    supply.wait(f.overhead_s_per_point);
+  }
+}
+
+void model_earth_field(SupplyModel& supply, const EarthFieldStep& s, const CampaignFigures& f) {
+  for (int j = 0; j < 3; ++j) {
+    for (int sign : {+1, -1}) {
+      Vec3 current = Vec3::Zero();
+      current(j) = sign * s.current_a;
+      supply.set_currents(current);
+      supply.wait(seconds(s.settle) + sampling_s(s.samples, f.reference_rate_hz));
+    }
+  }
+  const Mat3 k_inv = f.matrix_ut_per_a.inverse();
+  for (const Vec3& v : s.verify_ut) {
+    supply.set_currents(k_inv * v);
+    supply.wait(seconds(s.settle) + sampling_s(s.samples, f.reference_rate_hz));
+  }
+}
+
+}  // namespace
+
+CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFigures& figures) {
+  CampaignEstimate out;
+  SupplyModel supply(figures.supply);
+  for (const Step& step : procedure.steps) {
+    StepEstimate e{step.kind(), step.location, 0, 0};
+    const double start = supply.now_s();
+    std::visit(
+        [&](const auto& body) {
+          using T = std::decay_t<decltype(body)>;
+          if constexpr (std::is_same_v<T, SweepStep>) {
+            model_sweep(supply, body, figures);
+            e.points = body.points;
+          } else if constexpr (std::is_same_v<T, EarthFieldStep>) {
+            model_earth_field(supply, body, figures);
+          } else if constexpr (std::is_same_v<T, CheckStep>) {
+            supply.read_currents();
+            supply.wait(sampling_s(1, figures.sensor_rate_hz) + sampling_s(1, figures.reference_rate_hz));
+          } else if constexpr (std::is_same_v<T, SelfTestStep>) {
+            // Three bias states (positive, negative, off), each averaged.
+            supply.wait(3 * sampling_s(figures.self_test_samples, figures.sensor_rate_hz));
+          } else if constexpr (std::is_same_v<T, ZeroStep>) {
+            supply.set_currents(Vec3::Zero());
+          } else if constexpr (std::is_same_v<T, WaitStep>) {
+            supply.wait(seconds(body.duration));
+          } else if constexpr (std::is_same_v<T, PromptStep>) {
+            ++out.prompts;  // the outputs go off for the operator: the next change ramps from zero
+            supply.set_currents(Vec3::Zero());
+          }
+          // combine and calibrate are computation: milliseconds.
+        },
+        step.body);
+    e.seconds = supply.now_s() - start;
+    out.total_s += e.seconds;
+    out.steps.push_back(e);
+  }
+  return out;
+}
+
+double estimate_sweep_s(const SweepStep& sweep, const CampaignFigures& figures) {
+  SupplyModel supply(figures.supply);
+  model_sweep(supply, sweep, figures);
+  return supply.now_s();
+}
+
+std::string duration_text(double s) {
+  if (!(s >= 0)) return "unknown";
+  if (s < 60) return fmt::format("{:.1f} s", s);
+  const long total = std::lround(s);
+  if (total < 3600) return fmt::format("{} min {:02d} s", total / 60, total % 60);
+  return fmt::format("{} h {:02d} min", total / 3600, (total % 3600) / 60);
+}
+
+}  // namespace helmcal::sequencer

@@ -1,0 +1,91 @@
+// The campaign-time estimator: each lab figure moves the prediction the way the driver's loop
+// would, and the paced ramp costs what its requests cost.
+#include <gtest/gtest.h>
+
+#include "sequencer/campaign_estimate.hpp"
+
+namespace helmcal::sequencer {
+namespace {
+
+Procedure one_sweep(int points, int samples, int settle_ms) {
+  return parse_procedure("metadata: {name: t}\nsteps:\n  - check\n  - earth_field: {settle_s: 0}\n"
+                         "  - prompt: {message: turn}\n  - sweep: {points: " + std::to_string(points) +
+                             ", samples: " + std::to_string(samples) + ", settle_s: " +
+                             std::to_string(settle_ms / 1000.0) + "}\n",
+                         "t.yaml");
+}
+
+SweepStep sweep(int points, int samples, int settle_ms) {
+  SweepStep s;
+  s.points = points;
+  s.samples = samples;
+  s.settle = Millis(settle_ms);
+  return s;
+}
+
+TEST(CampaignEstimate, SettleAndSamplesAddTheirTimePerPoint) {
+  CampaignFigures f;
+  const double base = estimate_sweep_s(sweep(50, 1, 0), f);
+  EXPECT_NEAR(estimate_sweep_s(sweep(50, 1, 100), f) - base, 50 * 0.1, 1e-6);
+  EXPECT_NEAR(estimate_sweep_s(sweep(50, 5, 0), f) - base, 50 * 4 / f.sensor_rate_hz, 1e-6);
+}
+
+TEST(CampaignEstimate, RampTimeFollowsTheSlewLimit) {
+  CampaignFigures f;
+  f.overhead_s_per_point = 0;
+  f.supply.max_slew_a_per_s = 2.0;
+  const double slow = estimate_sweep_s(sweep(40, 1, 0), f);
+  f.supply.max_slew_a_per_s = 20.0;
+  const double fast = estimate_sweep_s(sweep(40, 1, 0), f);
+  EXPECT_GT(slow, 3 * fast);
+  // A 60 uT sphere at 40 uT/A spans 3 A; the nearest-neighbour walk is a fraction of that per
+  // point, so at 2 A/s each point's ramp takes a sizeable fraction of a second.
+  EXPECT_GT(slow / 40, 0.1);
+}
+
+TEST(CampaignEstimate, APacedLinkCostsItsIntervalPerRequest) {
+  CampaignFigures f;
+  const double unpaced = estimate_sweep_s(sweep(20, 1, 0), f);
+  f.supply.link_min_interval_s = {1.0 / 8};
+  const double paced = estimate_sweep_s(sweep(20, 1, 0), f);
+  // Per point at least the three readbacks after the ramp and the three after sampling, 1/8 s each.
+  EXPECT_GT(paced - unpaced, 20 * 6 / 8.0 * 0.9);
+  // Three links at 8 requests/s each go three times as fast as one link at 8/s for the same
+  // requests (each channel has its own budget).
+  f.supply.link_min_interval_s = {1.0 / 8, 1.0 / 8, 1.0 / 8};
+  f.supply.channel_link = {0, 1, 2};
+  const double per_axis = estimate_sweep_s(sweep(20, 1, 0), f);
+  EXPECT_LT(per_axis, paced * 0.6);
+}
+
+TEST(CampaignEstimate, StatusRegistersAreReadBeforeAndAfterEachChange) {
+  CampaignFigures f;
+  f.supply.link_min_interval_s = {0.1};
+  const double none = estimate_sweep_s(sweep(10, 1, 0), f);
+  f.supply.status_links = {0};
+  const double one = estimate_sweep_s(sweep(10, 1, 0), f);
+  EXPECT_NEAR(one - none, 10 * 2 * 0.1, 0.1 * 10 * 0.5);
+}
+
+TEST(CampaignEstimate, PromptsAreExcludedAndStepsAddUp) {
+  CampaignFigures f;
+  const CampaignEstimate e = estimate_campaign(one_sweep(30, 2, 50), f);
+  ASSERT_EQ(e.steps.size(), 4u);
+  EXPECT_EQ(e.prompts, 1);
+  double sum = 0;
+  for (const auto& s : e.steps) sum += s.seconds;
+  EXPECT_NEAR(sum, e.total_s, 1e-9);
+  EXPECT_EQ(e.steps[3].kind, "sweep");
+  EXPECT_EQ(e.steps[3].points, 30);
+  EXPECT_GT(e.steps[3].seconds, 30 * (0.05 + 1.5 / f.sensor_rate_hz));
+  EXPECT_GT(e.steps[1].seconds, 0.0);  // earth_field: six reversals and the verification
+}
+
+TEST(CampaignEstimate, DurationText) {
+  EXPECT_EQ(duration_text(14.24), "14.2 s");
+  EXPECT_EQ(duration_text(185), "3 min 05 s");
+  EXPECT_EQ(duration_text(3720), "1 h 02 min");
+}
+
+}  // namespace
+}  // namespace helmcal::sequencer
