@@ -24,6 +24,10 @@ supply:
     port: 1502                 # placeholder: the simulator listens on a free port
     response_timeout_ms: 200
     retries: 2
+  # For the campaign-time prediction only: the last ramp step (<= 0.4 A) at the simulated
+  # supply's 50 A/s takes 8 ms, then the coils' L/R of 5 ms needs ~15 ms (ln 20 time constants)
+  # to come within the 5 mA tolerance.
+  readback_settle_ms: 25
   limits:
     max_current_a: 3.0         # 60 uT against a 48 uT Earth field needs up to ~2.7 A
     max_slew_a_per_s: 20.0

@@ -164,11 +164,12 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
   const yaml::Section f = inline_section
                               ? yaml::Section(file, node, "supply",
                                               {"name", "link", "links", "limits", "ramp_step_ms", "settle_timeout_ms",
-                                               "poll_interval_ms", "register_map", "channel_defaults", "channels",
+                                               "poll_interval_ms", "readback_settle_ms", "register_map", "channel_defaults", "channels",
                                                "watchdog"})
                               : yaml::Section(file, node, "supply",
                                               {"description", "name", "link", "links", "limits", "ramp_step_ms",
-                                               "settle_timeout_ms", "poll_interval_ms", "channel_defaults",
+                                               "settle_timeout_ms", "poll_interval_ms", "readback_settle_ms",
+                                               "channel_defaults",
                                                "channels", "watchdog"});
   f.read("name", c.name);
   if (f.has("link")) parse_link(f.child("link"), c.link);
@@ -182,6 +183,7 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
   read_ms(f, "ramp_step_ms", c.ramp_step);
   read_ms(f, "settle_timeout_ms", c.settle_timeout);
   read_ms(f, "poll_interval_ms", c.poll_interval);
+  read_ms(f, "readback_settle_ms", c.readback_settle);
   if (f.has("channel_defaults")) {
     for (auto& ch : c.channels) parse_channel(f.child("channel_defaults"), ch);
   }

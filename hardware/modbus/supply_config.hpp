@@ -130,6 +130,9 @@ struct SupplyConfig {
   std::chrono::milliseconds ramp_step{20};        // one setpoint write per step while ramping
   std::chrono::milliseconds settle_timeout{1000}; // readback must come within tolerance by then
   std::chrono::milliseconds poll_interval{10};    // readback polling while settling
+  // How long the readback usually takes to come within tolerance after the ramp's last write (the
+  // supply's own slew and the coils' L/R). Only the campaign-time prediction uses it; 0: at once.
+  std::chrono::milliseconds readback_settle{0};
   std::array<ChannelMap, 3> channels;             // x, y, z
   std::optional<SupplyWatchdog> watchdog;
 };

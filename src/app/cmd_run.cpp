@@ -92,14 +92,18 @@ int run_campaign(const RunArgs& a) {
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
+  options.campaign_figures = campaign_figures(in.config);
   std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << session.describe() << " -> " << run_dir
             << "\n";
+  std::cerr << "helmcal run: campaign time " << predicted_text(in.procedure, in.config) << "\n";
 
   sequencer::RunSummary summary;
+  const auto started = std::chrono::steady_clock::now();
   {
     sequencer::Engine engine(in.procedure, engine_lab, options);
     summary = engine.run();
   }
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (summary.outcome == sequencer::RunState::done) {
     try {
       report::write_run_report(run_dir);
@@ -109,6 +113,8 @@ int run_campaign(const RunArgs& a) {
     }
   }
   print_results(summary);
+  std::printf("  campaign time %s, %s\n", sequencer::duration_text(took_s).c_str(),
+              predicted_text(in.procedure, in.config).c_str());
   if (summary.outcome != sequencer::RunState::done) {
     std::cerr << "helmcal: the run " << sequencer::to_string(summary.outcome) << "; continue it with `helmcal run "
               << a.procedure << (a.config ? " --config " + *a.config : std::string()) << " --resume " << run_dir

@@ -37,7 +37,8 @@ void add_validate_command(CLI::App& app, Runner& runner) {
         }
       }
       std::cout << args->procedure << ": valid against " << in.config_path << " (" << in.procedure.steps.size()
-                << " steps, " << sweeps << " sweeps, " << points << " points)\n";
+                << " steps, " << sweeps << " sweeps, " << points << " points)\n"
+                << "  campaign time " << predicted_text(in.procedure, in.config) << "\n";
       return kExitDone;
     };
   });

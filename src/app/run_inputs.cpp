@@ -1,5 +1,11 @@
 #include "app/run_inputs.hpp"
 
+#include <map>
+#include <set>
+#include <tuple>
+
+#include <spdlog/fmt/fmt.h>
+
 #include "app/lab_session.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/run_folder.hpp"
@@ -13,6 +19,51 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.max_current_a = config.supply.limits.max_current_a;
   l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
   return l;
+}
+
+sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
+  using hardware::kDefaultLink;
+  const hardware::SupplyConfig& supply = config.supply;
+  sequencer::CampaignFigures f;
+  f.matrix_ut_per_a = config.coils.matrix_ut_per_a;
+  f.sensor_rate_hz = config.sensor.rate_hz;
+  f.reference_rate_hz = config.reference.rate_hz;
+  f.self_test_samples = config.sensor.self_test_samples;
+  auto& s = f.supply;
+  s.max_slew_a_per_s = supply.limits.max_slew_a_per_s;
+  s.ramp_step_s = std::chrono::duration<double>(supply.ramp_step).count();
+  s.poll_interval_s = std::chrono::duration<double>(supply.poll_interval).count();
+  s.readback_settle_s = std::chrono::duration<double>(supply.readback_settle).count();
+  s.link_min_interval_s.clear();
+  std::map<std::string, int> index;
+  auto link_index = [&](const std::string& named) {
+    const std::string name = named.empty() ? kDefaultLink : named;
+    if (auto it = index.find(name); it != index.end()) return it->second;
+    const double rate = hardware::link_config(supply, name).max_requests_per_s;
+    s.link_min_interval_s.push_back(rate > 0 ? 1.0 / rate : 0.0);
+    return index[name] = static_cast<int>(s.link_min_interval_s.size()) - 1;
+  };
+  std::set<std::tuple<std::string, int, int, int>> statuses;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& ch = supply.channels[i];
+    const std::string& rb_link = ch.readback.ref.link.empty() ? ch.link : ch.readback.ref.link;
+    s.channel_link[i] = link_index(rb_link);
+    if (ch.status) {
+      const auto& r = ch.status->ref;
+      const std::string link = r.link.empty() ? ch.link : r.link;
+      const int unit = r.unit_id < 0 ? ch.unit_id : r.unit_id;
+      if (statuses.insert({link, unit, static_cast<int>(r.table), r.address}).second) {
+        s.status_links.push_back(link_index(link));
+      }
+    }
+  }
+  return f;
+}
+
+std::string predicted_text(const sequencer::Procedure& procedure, const hardware::LabConfig& config) {
+  const sequencer::CampaignEstimate e = sequencer::estimate_campaign(procedure, campaign_figures(config));
+  return fmt::format("predicted {}{}", sequencer::duration_text(e.total_s),
+                     e.prompts > 0 ? fmt::format(" (operator prompts excluded: {})", e.prompts) : std::string());
 }
 
 RunInputs load_and_validate(const std::string& procedure_path, const std::optional<std::string>& config_path) {

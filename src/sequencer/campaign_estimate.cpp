@@ -34,12 +34,18 @@ class SupplyModel {
     t_s_ = start + f_.request_s;
   }
 
-  // CoilSupply::set_currents: faults, ramp, readback until within tolerance (taken as the first
-  // poll: the lab config does not know the coils' L/R), faults again.
+  // CoilSupply::set_currents: faults, ramp, readback polled until within tolerance (for
+  // supply.readback_settle_ms after the last write: the lab config's figure for the supply's own
+  // slew and the coils' L/R), faults again.
   void set_currents(const Vec3& to_a) {
     read_status();
-    ramp(to_a);
+    const bool moved = ramp(to_a);
+    const double last_write_s = t_s_;
     read_currents();
+    while (moved && t_s_ - last_write_s < f_.readback_settle_s) {
+      wait(f_.poll_interval_s);
+      read_currents();
+    }
     read_status();
   }
 
@@ -53,10 +59,10 @@ class SupplyModel {
   }
 
   // The same stepping as the driver's ramp(): each step goes as far as the elapsed time allows.
-  void ramp(const Vec3& to_a) {
+  bool ramp(const Vec3& to_a) {
     const Vec3 from = setpoint_a_;
     const double span_a = (to_a - from).cwiseAbs().maxCoeff();
-    if (span_a == 0) return;
+    if (span_a == 0) return false;
     const double step_s = f_.ramp_step_s;
     const int steps = std::max(1, static_cast<int>(std::ceil(span_a / (f_.max_slew_a_per_s * step_s) - 1e-9)));
     const double start = t_s_;
@@ -72,6 +78,7 @@ class SupplyModel {
       }
       if (k < steps) wait(step_s);
     }
+    return true;
   }
 
   const SupplyFigures& f_;
@@ -80,9 +87,11 @@ class SupplyModel {
   Vec3 setpoint_a_ = Vec3::Zero();
 };
 
-// After a flush the next sample comes on average half a period later, then one per period.
+// A flush drops the sample being received, so the first one read comes on average one and a half
+// periods later, then one per period (measured: 24 one-sample points at 75 Hz sample in 0.5 s,
+// `helmcal run procedures/quick-check.yaml --yes`).
 double sampling_s(int samples, double rate_hz) {
-  return samples > 0 && rate_hz > 0 ? (samples - 0.5) / rate_hz : 0.0;
+  return samples > 0 && rate_hz > 0 ? (samples + 0.5) / rate_hz : 0.0;
 }
 
 void model_sweep(SupplyModel& supply, const SweepStep& s, const CampaignFigures& f) {

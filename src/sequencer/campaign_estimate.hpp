@@ -18,6 +18,7 @@ struct SupplyFigures {
   double max_slew_a_per_s = 5.0;
   double ramp_step_s = 0.020;
   double poll_interval_s = 0.010;
+  double readback_settle_s = 0.0;  // supply.readback_settle_ms: polls go on this long after the ramp
   // The link (index into link_min_interval_s) of each channel's setpoint and readback.
   std::array<int, 3> channel_link{0, 0, 0};
   // Per link: 1 / max_requests_per_s, 0 when unlimited.

@@ -24,6 +24,7 @@
 #include "hardware/fixture_control.hpp"
 #include "hardware/magnetometer.hpp"
 #include "runfolder/run_file.hpp"
+#include "sequencer/campaign_estimate.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/journal.hpp"
 #include "sequencer/measurements.hpp"
@@ -58,6 +59,8 @@ struct EngineOptions {
   bool console_log = true;       // also log to stderr (tests turn it off)
   // Called after each point is on disk and journaled (tests use it to interrupt mid-sweep).
   std::function<void(int step, long point)> after_point;
+  // The lab's figures: each sweep's log line then compares its predicted and actual time.
+  std::optional<CampaignFigures> campaign_figures;
 };
 
 struct RunSummary {

@@ -106,7 +106,17 @@ void Engine::step_sweep(int index, const SweepStep& s) {
   }
   measurements_->sync();
   progress_->end_sweep();
-  if (timing.points > 0) log_->info("sweep {}: {}", name, timing.describe());
+  if (timing.points > 0) {
+    std::string predicted;
+    // A resumed sweep measures only part of its points: no comparison then.
+    if (options_.campaign_figures && done.empty()) {
+      const double predicted_s = estimate_sweep_s(s, *options_.campaign_figures);
+      const double actual_s = std::chrono::duration<double>(timing.total).count();
+      predicted = fmt::format("; predicted {:.1f} s, actual {:.1f} s ({:+.0f} %)", predicted_s, actual_s,
+                              predicted_s > 0 ? 100.0 * (actual_s - predicted_s) / predicted_s : 0.0);
+    }
+    log_->info("sweep {}: {}{}", name, timing.describe(), predicted);
+  }
   summary_.sweep_timing += timing;
   // Points restored on resume came first in file order, but keep the sweep in point order.
   std::sort(sweep.points.begin(), sweep.points.end(),

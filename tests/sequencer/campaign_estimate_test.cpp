@@ -67,6 +67,15 @@ TEST(CampaignEstimate, StatusRegistersAreReadBeforeAndAfterEachChange) {
   EXPECT_NEAR(one - none, 10 * 2 * 0.1, 0.1 * 10 * 0.5);
 }
 
+TEST(CampaignEstimate, TheReadbackIsPolledForItsSettleTime) {
+  CampaignFigures f;
+  const double at_once = estimate_sweep_s(sweep(10, 1, 0), f);
+  f.supply.readback_settle_s = 0.025;
+  const double polled = estimate_sweep_s(sweep(10, 1, 0), f);
+  // Three polls of 10 ms reach 25 ms after the last write.
+  EXPECT_NEAR(polled - at_once, 10 * 0.030, 10 * 0.005);
+}
+
 TEST(CampaignEstimate, PromptsAreExcludedAndStepsAddUp) {
   CampaignFigures f;
   const CampaignEstimate e = estimate_campaign(one_sweep(30, 2, 50), f);
