@@ -94,6 +94,29 @@ TEST(RunCli, ASupplyLimitOverTheSimulatedDevicesIsBadInputBeforeAnythingMoves) {
   fs::remove_all(out);
 }
 
+// The predicted campaign time follows the lab's request budget: the same procedure at 8 requests
+// per second is predicted in minutes, not seconds (every ramp step's three writes take 375 ms).
+TEST(RunCli, ValidatePrintsThePredictedCampaignTimeFromTheLabsFigures) {
+  const std::string out = helmcal::test::fresh_dir("cli-predict");
+  const std::string procedure = std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml";
+  const fs::path fast = fs::path(out) / "fast.yaml";
+  const fs::path paced = fs::path(out) / "paced.yaml";
+  write_changed_lab(fast, "    retries: 2\n", "    retries: 2\n");
+  write_changed_lab(paced, "    retries: 2\n", "    retries: 2\n    max_requests_per_s: 8\n");
+  const Result f = sh(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + fast.string());
+  const Result p = sh(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + paced.string());
+  ASSERT_EQ(f.code, 0) << f.output;
+  ASSERT_EQ(p.code, 0) << p.output;
+  const auto predicted = [](const std::string& text) {
+    const auto at = text.find("campaign time predicted ");
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
+  };
+  EXPECT_NE(predicted(f.output).find(" s (operator prompts excluded: 4)"), std::string::npos) << f.output;
+  EXPECT_EQ(predicted(f.output).find("min"), std::string::npos) << f.output;
+  EXPECT_NE(predicted(p.output).find(" min "), std::string::npos) << p.output;
+  fs::remove_all(out);
+}
+
 TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
   const std::string out = helmcal::test::fresh_dir("cli-run") + "/run";
   const std::string cmd = std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +
