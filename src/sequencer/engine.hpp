@@ -25,6 +25,7 @@
 #include "hardware/fixture_control.hpp"
 #include "hardware/magnetometer.hpp"
 #include "runfolder/run_file.hpp"
+#include "sequencer/campaign_estimate.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/journal.hpp"
 #include "sequencer/measurements.hpp"
@@ -64,6 +65,8 @@ struct EngineOptions {
   // Told of states, steps, points, prompts, log lines and the end (the live view). Borrowed, may
   // be null; it must never block (run_observer.hpp).
   RunObserver* observer = nullptr;
+  // The lab's figures: each sweep's log line then compares its predicted and actual time.
+  std::optional<CampaignFigures> campaign_figures;
 };
 
 struct RunSummary {
