@@ -35,7 +35,8 @@ TEST(GoldenKeys, CalibrationJson) {
   r.heading_before = calibration::HeadingStats{56.2, 20.1};
   r.heading_offsets_only = calibration::HeadingStats{5.1, 2.0};
   r.heading_after = calibration::HeadingStats{0.3, 0.08};
-  Keys expected = {"accepted", "constants", "correlation", "covariance", "field_ut", "heading", "heading.after",
+  Keys expected = {"accepted", "constants", "correlation", "covariance", "coverage", "coverage.grid_fraction",
+                   "coverage.largest_empty_cap_deg", "field_ut", "heading", "heading.after",
                    "heading.after.max_deg", "heading.after.rms_deg", "heading.before", "heading.before.max_deg",
                    "heading.before.rms_deg", "heading.offsets_only", "heading.offsets_only.max_deg",
                    "heading.offsets_only.rms_deg", "helmcal_version", "history", "history[].delta_max",
