@@ -47,6 +47,10 @@ find_package(PNG REQUIRED)
 if(TARGET test_report)
   target_link_libraries(test_report PRIVATE PNG::PNG)
 endif()
+# So does the live page's browser test (tests/live/live_browser_test.cpp).
+if(TARGET test_live)
+  target_link_libraries(test_live PRIVATE PNG::PNG)
+endif()
 
 add_subdirectory(layering)
 add_subdirectory(package)

@@ -11,6 +11,7 @@
 
 #include "support/eventually.hpp"
 #include "tests/live/http_client.hpp"
+#include "tests/live/live_url.hpp"
 #include "tests/reliability/subprocess.hpp"
 
 namespace helmcal::live {
@@ -23,26 +24,7 @@ using reliability::Child;
 using reliability::read_text;
 using test_support::TempDir;
 
-struct LiveUrl {
-  unsigned short port = 0;
-  std::string token;
-};
-
-// The "live view: http://127.0.0.1:PORT/?token=TOKEN" line the run prints before its first step.
-std::optional<LiveUrl> wait_for_url(const Child& run) {
-  std::optional<LiveUrl> url;
-  helmcal::testing::eventually(
-      [&] {
-        std::smatch m;
-        const std::string out = run.output();
-        if (!std::regex_search(out, m, std::regex(R"(live view: http://127\.0\.0\.1:(\d+)/\?token=([0-9a-f]{32}))")))
-          return false;
-        url = LiveUrl{static_cast<unsigned short>(std::stoi(m[1])), m[2]};
-        return true;
-      },
-      30s);
-  return url;
-}
+using test::wait_for_url;
 
 // Every file of the run folder, read whole: the token must be in none of them.
 void expect_token_nowhere(const fs::path& dir, const std::string& token) {

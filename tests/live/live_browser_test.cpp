@@ -1,0 +1,200 @@
+// The live page as an operator sees it: Debian's headless Chromium renders it from the real
+// `helmcal run --live` paused half-way through a quick-check dry run, then from `helmcal serve`
+// of the finished run folder, and the screenshots' pixels are checked (decoded with libpng).
+// Colours are page.css's and page.js's: a change there must change this test.
+#include <gtest/gtest.h>
+#include <png.h>
+
+#include <cstdlib>
+#include <optional>
+
+#include "tests/live/http_client.hpp"
+#include "tests/live/live_url.hpp"
+
+namespace helmcal::live {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using reliability::Child;
+using test_support::TempDir;
+
+struct Rgb {
+  int r, g, b;
+};
+// page.css: the progress fill and its track, the badges.
+constexpr Rgb kBarFill{0x2c, 0x7a, 0x3f};
+constexpr Rgb kBarTrack{0xe3, 0xe7, 0xec};
+constexpr Rgb kBadgePaused{0xb7, 0x79, 0x1f};
+constexpr Rgb kBadgeDone{0x25, 0x58, 0xa8};
+constexpr Rgb kCanvasBackground{0xfb, 0xfc, 0xfd};
+// page.js: one dot colour per sweep.
+constexpr Rgb kInitial{0x25, 0x58, 0xa8};
+constexpr Rgb kZ180{0x2c, 0x7a, 0x3f};
+constexpr Rgb kY180{0xb7, 0x79, 0x1f};
+constexpr Rgb kX180{0x8e, 0x3b, 0xa8};
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> rgb;
+  bool is(int x, int y, Rgb c, int tolerance = 8) const {
+    const unsigned char* p = &rgb[3 * (static_cast<std::size_t>(y) * width + x)];
+    return std::abs(p[0] - c.r) <= tolerance && std::abs(p[1] - c.g) <= tolerance && std::abs(p[2] - c.b) <= tolerance;
+  }
+};
+
+std::optional<Image> read_png(const fs::path& file) {
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&image, file.c_str())) return std::nullopt;
+  image.format = PNG_FORMAT_RGB;
+  Image out;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.rgb.resize(PNG_IMAGE_SIZE(image));
+  if (!png_image_finish_read(&image, nullptr, out.rgb.data(), 0, nullptr)) return std::nullopt;
+  return out;
+}
+
+// The event stream never ends, so Chromium's --virtual-time-budget would wait forever: --timeout
+// takes the picture 3 s after the load began, time enough for the snapshot event and one frame.
+std::optional<Image> screenshot(unsigned short port, const fs::path& dir, const std::string& name) {
+  const fs::path profile = dir / (name + "-profile");
+  const fs::path png = dir / (name + ".png");
+  fs::create_directories(profile);
+  const std::string cmd = "HOME='" + dir.string() + "' timeout 60 /usr/bin/chromium --headless --no-sandbox "
+                          "--disable-gpu --disable-background-networking --disable-component-update --disable-sync "
+                          "--disable-quic --no-first-run --user-data-dir='" + profile.string() +
+                          "' --window-size=1280,1000 --timeout=3000 --screenshot='" + png.string() +
+                          "' http://127.0.0.1:" + std::to_string(port) + "/ >'" + (dir / (name + ".log")).string() +
+                          "' 2>&1";
+  std::system(cmd.c_str());
+  return read_png(png);
+}
+
+// Pixels of colour `c` in the rows [y0, y1).
+long count(const Image& im, Rgb c, int y0, int y1, int tolerance = 8) {
+  long n = 0;
+  for (int y = std::max(0, y0); y < std::min(im.height, y1); ++y)
+    for (int x = 0; x < im.width; ++x) n += im.is(x, y, c, tolerance) ? 1 : 0;
+  return n;
+}
+
+// Rows where a progress fill of at least 20 px ends in at least 20 px of empty track: a bar
+// part-way, neither empty nor full.
+int part_filled_bar_rows(const Image& im) {
+  int rows = 0;
+  for (int y = 0; y < im.height; ++y) {
+    int fill = 0;
+    for (int x = 0; x < im.width; ++x) {
+      if (im.is(x, y, kBarFill, 4)) { ++fill; continue; }
+      if (fill >= 20) {
+        int track = 0;
+        // Anti-aliasing may blend a pixel or two at the fill's end.
+        for (int k = x; k < std::min(im.width, x + 24); ++k) track += im.is(k, y, kBarTrack, 3) ? 1 : 0;
+        if (track >= 20) { ++rows; break; }
+      }
+      fill = 0;
+    }
+  }
+  return rows;
+}
+
+// The coverage map is the first canvas on the page (440 x 230, background #fbfcfd, told from the
+// sections' white by an exact match): its rows.
+std::pair<int, int> coverage_rows(const Image& im) {
+  for (int y = 0; y < im.height; ++y) {
+    if (count(im, kCanvasBackground, y, y + 1, 0) > 300) return {y, y + 230};
+  }
+  return {0, 0};
+}
+
+struct Dots {
+  long initial = 0, z180 = 0, y180 = 0, x180 = 0;
+};
+Dots dots_in_rows(const Image& im, int y0, int y1) {
+  return {count(im, kInitial, y0, y1), count(im, kZ180, y0, y1), count(im, kY180, y0, y1), count(im, kX180, y0, y1)};
+}
+Dots coverage_dots(const Image& im) {
+  const auto [y0, y1] = coverage_rows(im);
+  return dots_in_rows(im, y0, y1);
+}
+// The legend under the map ("* initial (24)" in the sweep's colour), below the caption.
+Dots legend_dots(const Image& im) {
+  const auto [y0, y1] = coverage_rows(im);
+  return dots_in_rows(im, y1, y1 + 90);
+}
+
+// The header: the first 50 rows (the state badge sits in it).
+constexpr int kHeaderRows = 50;
+
+TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfter) {
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh)";
+  TempDir dir("live-browser");
+  const fs::path run_dir = dir.path() / "run";
+  Child run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes",
+             "--live", "--out", run_dir.string()},
+            dir.path(), dir.path() / "run.log");
+  const auto url = test::wait_for_url(run);
+  ASSERT_TRUE(url) << run.output();
+  test::EventStream stream(url->port);
+  // Pause six points into the second sweep (z180, points 25-48; a point takes about 90 ms, so
+  // the pause lands long before the sweep ends).
+  long points_done = 0;
+  for (auto e = stream.next(30s); e && points_done < 30; e = stream.next(30s)) points_done = e->value("points_done", points_done);
+  ASSERT_EQ(points_done, 30) << run.output();
+  ASSERT_EQ(test::control(url->port, "pause", url->token).status, 200);
+  bool paused = false;
+  for (auto e = stream.next(30s); e && !paused; e = stream.next(30s)) paused = e->value("state", "") == "paused";
+  ASSERT_TRUE(paused) << run.output();
+
+  const auto mid = screenshot(url->port, dir.path(), "mid");
+  ASSERT_TRUE(mid) << "no screenshot: " << reliability::read_text(dir.path() / "mid.log");
+  EXPECT_EQ(mid->width, 1280);
+  EXPECT_GT(count(*mid, kBadgePaused, 0, kHeaderRows), 100) << "no paused badge";
+  EXPECT_EQ(count(*mid, kBadgeDone, 0, kHeaderRows), 0) << "done badge mid-run";
+  EXPECT_GE(part_filled_bar_rows(*mid), 8) << "no part-filled progress bar";
+  const Dots mid_dots = coverage_dots(*mid);
+  EXPECT_GT(mid_dots.initial, 24 * 8) << "the first sweep's points are not on the coverage map";
+  EXPECT_GT(mid_dots.z180, 8) << "the second sweep's first points are not on the coverage map";
+  EXPECT_EQ(mid_dots.y180 + mid_dots.x180, 0) << "points of sweeps not yet run on the coverage map";
+  EXPECT_EQ(legend_dots(*mid).y180 + legend_dots(*mid).x180, 0) << "sweeps not yet run in the legend";
+
+  ASSERT_EQ(test::control(url->port, "resume", url->token).status, 200);
+  bool done = false;
+  for (auto e = stream.next(30s); e && !done; e = stream.next(30s)) done = (*e)["type"] == "done";
+  ASSERT_TRUE(done) << run.output();
+  ASSERT_EQ(run.wait(30s).code, 0) << run.output();
+
+  // After the run: `helmcal serve` of its folder.
+  Child serve({HELMCAL_BINARY, "serve", run_dir.string()}, dir.path(), dir.path() / "serve.log");
+  const auto serve_url = test::wait_for_url(serve);
+  ASSERT_TRUE(serve_url) << serve.output();
+  const auto end = screenshot(serve_url->port, dir.path(), "end");
+  ASSERT_TRUE(end) << "no screenshot: " << reliability::read_text(dir.path() / "end.log");
+  EXPECT_GT(count(*end, kBadgeDone, 0, kHeaderRows), 100) << "no done badge";
+  EXPECT_EQ(count(*end, kBadgePaused, 0, kHeaderRows), 0);
+  EXPECT_EQ(part_filled_bar_rows(*end), 0) << "a progress bar short of full after the run";
+  EXPECT_GT(count(*end, kBarFill, kHeaderRows, end->height), count(*mid, kBarFill, kHeaderRows, mid->height))
+      << "the bars did not grow";
+  // Every sweep visits the same 24 targets, so the last sweep's dots cover the others' on the map;
+  // the legend names all four.
+  EXPECT_GT(coverage_dots(*end).x180, 24 * 8) << "the last sweep's points are not on the coverage map";
+  const Dots legend = legend_dots(*end);
+  EXPECT_GT(legend.initial, 10);
+  EXPECT_GT(legend.z180, 10);
+  EXPECT_GT(legend.y180, 10);
+  EXPECT_GT(legend.x180, 10);
+  serve.signal(SIGINT);
+  serve.wait(10s);
+  // For a person to look at: HELMCAL_KEEP_SCREENSHOTS=<folder> keeps both pictures.
+  if (const char* keep = std::getenv("HELMCAL_KEEP_SCREENSHOTS")) {
+    fs::create_directories(keep);
+    for (const char* f : {"mid.png", "end.png"})
+      fs::copy_file(dir.path() / f, fs::path(keep) / f, fs::copy_options::overwrite_existing);
+  }
+}
+
+}  // namespace
+}  // namespace helmcal::live
