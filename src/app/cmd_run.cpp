@@ -23,6 +23,7 @@
 #include "live/live_observer.hpp"
 #include "live/live_operator.hpp"
 #include "live/live_server.hpp"
+#include "live/resumed_coverage.hpp"
 #include "live/preview.hpp"
 #include "live/token.hpp"
 #include "report/run_report.hpp"
@@ -138,6 +139,8 @@ int run_campaign(const RunArgs& a) {
     options.operator_io = view->op.get();
     options.observer = view->observer.get();
     view->server->publish({{"type", "state"}, {"run_dir", run_dir}});
+    // A resumed run's engine reports only the points it measures: the map starts from the file.
+    if (a.resume) view->server->publish(live::resumed_coverage_event(run_dir));
     // The terminal only: the token is kept out of campaign.log and the run folder.
     std::cerr << "live view: " << view->server->url() << "\n" << std::flush;
   }
