@@ -18,6 +18,9 @@ EarthFieldEstimate estimate_earth_field(const std::array<ReversalReading, 3>& ax
       throw std::invalid_argument("reversal current on axis " + std::to_string(j) + " must be > 0");
     }
     out.coil_matrix_ut_per_a.col(j) = (r.plus_ut - r.minus_ut) / (2.0 * r.current_a);
+    // Column j is (plus - minus) / 2I: the two means' standard errors add in quadrature.
+    out.coil_matrix_sigma_ut_per_a.col(j) =
+        (r.plus_sem_ut.array().square() + r.minus_sem_ut.array().square()).sqrt().matrix() / (2.0 * r.current_a);
     per_axis[j] = (r.plus_ut + r.minus_ut) / 2.0;
     sum += per_axis[j];
     propagated_var += (r.plus_sem_ut.array().square() + r.minus_sem_ut.array().square()).matrix() / 4.0;

@@ -30,6 +30,7 @@ struct EarthFieldEstimate {
   Vec3 earth_field_ut = Vec3::Zero();        // E_hat = E + reference offset
   Vec3 earth_field_sigma_ut = Vec3::Zero();  // 1-sigma, from the sample noise and the axes' spread
   Mat3 coil_matrix_ut_per_a = Mat3::Identity();
+  Mat3 coil_matrix_sigma_ut_per_a = Mat3::Zero();  // 1-sigma of each element, from the sample noise
 };
 
 // axes[j] is the reversal on coil axis j. Throws std::invalid_argument for a non-positive current.

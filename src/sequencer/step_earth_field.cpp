@@ -10,6 +10,8 @@
 #include "common/durable_file.hpp"
 #include "runfolder/earth_field_file.hpp"
 #include "sequencer/engine.hpp"
+#include "runfolder/cage_file.hpp"
+#include "sequencer/journal.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -127,6 +129,20 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
   file.time = iso_utc_now(*options_.clock);
   write_file_atomically((fs::path(options_.run_dir) / runfolder::EarthFieldFile::kFileName).string(),
                                 runfolder::file_text(file));
+
+  // What a later `helmcal play --cage` needs to skip this step (docs/playback.md).
+  runfolder::CageFile cage;
+  cage.earth_field_ut = est.earth_field_ut;
+  cage.earth_field_sigma_ut = est.earth_field_sigma_ut;
+  cage.coil_matrix_ut_per_a = est.coil_matrix_ut_per_a;
+  cage.coil_matrix_sigma_ut_per_a = est.coil_matrix_sigma_ut_per_a;
+  cage.matrix_used_ut_per_a = matrix_used_ut_per_a_;
+  cage.matrix_used = file.matrix_used;
+  cage.time = file.time;
+  cage.lab_config = options_.config_path;
+  cage.lab_config_hash = text_hash(options_.config_text);
+  write_file_atomically((fs::path(options_.run_dir) / runfolder::CageFile::kFileName).string(),
+                        runfolder::file_text(cage));
 
   for (const auto& c : checks) {
     if (c.passed) continue;

@@ -10,7 +10,9 @@
 #include "golden_keys.hpp"
 #include "key_paths.hpp"
 #include "report/run_view.hpp"
+#include "runfolder/cage_file.hpp"
 #include "sequencer/engine.hpp"
+#include "sequencer/journal.hpp"
 #include "sequencer/fake_campaign.hpp"
 
 namespace helmcal::runfolder {
@@ -50,6 +52,19 @@ TEST_F(EngineWrites, EarthFieldJsonHasTheGoldenKeysAndReadsBack) {
   const EarthFieldFile f = j.get<EarthFieldFile>();
   EXPECT_EQ(f.reversals.size(), 6u);
   EXPECT_EQ(f.verification.size(), 2u);
+}
+
+TEST_F(EngineWrites, CageJsonHasTheGoldenKeysAndTheEarthFieldStepsEstimate) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  const json j = file(CageFile::kFileName);
+  EXPECT_EQ(test::key_paths(j), test::kCageKeys);
+  const CageFile cage = j.get<CageFile>();
+  const EarthFieldFile earth = file(EarthFieldFile::kFileName).get<EarthFieldFile>();
+  EXPECT_EQ(cage.earth_field_ut, earth.earth_field_ut);
+  EXPECT_EQ(cage.coil_matrix_ut_per_a, earth.coil_matrix_ut_per_a);
+  EXPECT_EQ(cage.time, earth.time);
+  EXPECT_EQ(cage.lab_config_hash, sequencer::text_hash("lab: fake"));
+  EXPECT_GE(cage.coil_matrix_sigma_ut_per_a.minCoeff(), 0.0);
 }
 
 TEST_F(EngineWrites, CombineJsonHasTheGoldenKeysAndReadsBack) {

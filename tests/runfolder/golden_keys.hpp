@@ -17,6 +17,10 @@ inline const Keys kEarthFieldKeys = {"checks", "checks[].detail", "checks[].name
                          "time", "verification", "verification[].current_a", "verification[].error_ut",
                          "verification[].measured_ut", "verification[].target_ut"};
 
+inline const Keys kCageKeys = {"coil_matrix_sigma_ut_per_a", "coil_matrix_ut_per_a", "earth_field_sigma_ut",
+                         "earth_field_ut", "lab_config", "lab_config_hash", "matrix_used", "matrix_used_ut_per_a",
+                         "schema_version", "time"};
+
 inline const Keys kCombineKeys = {"field_ut", "methods", "methods[].after_pp_ut", "methods[].after_std_ut",
                          "methods[].converged", "methods[].error", "methods[].method", "methods[].offset_bias_ut",
                          "methods[].offsets", "methods[].offsets_sigma_ut", "methods[].offsets_ut",

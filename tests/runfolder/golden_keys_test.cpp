@@ -17,6 +17,10 @@ TEST(GoldenKeys, EarthFieldJson) {
   EXPECT_EQ(test::key_paths(json(test::sample_earth_field())), test::kEarthFieldKeys);
 }
 
+TEST(GoldenKeys, CageJson) {
+  EXPECT_EQ(test::key_paths(json(test::sample_cage())), test::kCageKeys);
+}
+
 TEST(GoldenKeys, CombineJson) {
   EXPECT_EQ(test::key_paths(json(test::sample_combine())), test::kCombineKeys);
 }

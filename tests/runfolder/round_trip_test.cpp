@@ -18,6 +18,21 @@ File through_text(const File& f) {
   return json::parse(file_text(f)).template get<File>();
 }
 
+TEST(RoundTrip, CageKeepsEveryField) {
+  const CageFile a = test::sample_cage();
+  const CageFile b = through_text(a);
+  EXPECT_EQ(b.schema_version, kSchemaVersion);
+  EXPECT_EQ(b.earth_field_ut, a.earth_field_ut);
+  EXPECT_EQ(b.earth_field_sigma_ut, a.earth_field_sigma_ut);
+  EXPECT_EQ(b.coil_matrix_ut_per_a, a.coil_matrix_ut_per_a);
+  EXPECT_EQ(b.coil_matrix_sigma_ut_per_a, a.coil_matrix_sigma_ut_per_a);
+  EXPECT_EQ(b.matrix_used_ut_per_a, a.matrix_used_ut_per_a);
+  EXPECT_EQ(b.matrix_used, "configured");
+  EXPECT_EQ(b.time, a.time);
+  EXPECT_EQ(b.lab_config, "lab.yaml");
+  EXPECT_EQ(b.lab_config_hash, "0123abcd");
+}
+
 TEST(RoundTrip, EarthFieldKeepsEveryField) {
   const EarthFieldFile a = test::sample_earth_field();
   const EarthFieldFile b = through_text(a);

@@ -4,12 +4,28 @@
 #include <cmath>
 #include <limits>
 
+#include "runfolder/cage_file.hpp"
 #include "runfolder/combine_file.hpp"
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/run_file.hpp"
 #include "runfolder/self_test_file.hpp"
 
 namespace helmcal::runfolder::test {
+
+inline CageFile sample_cage() {
+  CageFile f;
+  f.earth_field_ut = Vec3(20.2, 1.35, 43.6);
+  f.earth_field_sigma_ut = Vec3(0.001, 0.0012, 0.002);
+  f.coil_matrix_ut_per_a << 40.1, 0.2, -0.1, 0.15, 39.9, 0.05, -0.2, 0.1, 40.3;
+  f.coil_matrix_sigma_ut_per_a = Mat3::Constant(0.004);
+  f.coil_matrix_sigma_ut_per_a(1, 2) = 0.006;
+  f.matrix_used_ut_per_a = Mat3::Identity() * 40.0;
+  f.matrix_used = "configured";
+  f.time = "2026-12-16T09:00:00Z";
+  f.lab_config = "lab.yaml";
+  f.lab_config_hash = "0123abcd";
+  return f;
+}
 
 inline EarthFieldFile sample_earth_field() {
   EarthFieldFile f;

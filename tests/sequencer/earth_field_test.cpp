@@ -37,6 +37,15 @@ TEST(EarthField, SigmaReflectsSampleNoiseAndSpread) {
   EXPECT_GT(estimate_earth_field(axes).earth_field_sigma_ut(0), 0.5);
 }
 
+TEST(EarthField, MatrixSigmaIsTheReversalsStandardErrorsInQuadratureOverTwiceTheCurrent) {
+  auto axes = reversal(true_k(), Vec3(20, 1.5, 43.5), Vec3::Zero(), 0.5);
+  for (auto& a : axes) a.plus_sem_ut = a.minus_sem_ut = Vec3::Constant(0.03);
+  axes[2].minus_sem_ut = Vec3(0.04, 0.03, 0.03);
+  const EarthFieldEstimate est = estimate_earth_field(axes);
+  EXPECT_NEAR(est.coil_matrix_sigma_ut_per_a(1, 1), std::sqrt(2 * 0.03 * 0.03) / (2 * 0.5), 1e-12);
+  EXPECT_NEAR(est.coil_matrix_sigma_ut_per_a(0, 2), std::sqrt(0.03 * 0.03 + 0.04 * 0.04) / (2 * 0.5), 1e-12);
+}
+
 TEST(EarthField, RejectsNonPositiveCurrent) {
   auto axes = reversal(true_k(), Vec3::Zero(), Vec3::Zero(), 0.5);
   axes[1].current_a = 0.0;
