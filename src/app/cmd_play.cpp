@@ -98,6 +98,7 @@ int run_play(const PlayArgs& a) {
   options.resume = a.resume.has_value();
   options.config_text = in.config_text;
   options.config_path = in.config_path;
+  options.campaign_figures = campaign_figures(in.config);  // the links' request budgets, for the re-check
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;

@@ -19,6 +19,9 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.max_current_a = config.supply.limits.max_current_a;
   l.max_slew_a_per_s = config.supply.limits.max_slew_a_per_s;
   l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
+  const sequencer::UpdateBudget budget = sequencer::update_budget(campaign_figures(config).supply);
+  l.max_requests_per_s = budget.max_requests_per_s;
+  l.requests_per_update = budget.requests_per_update;
   return l;
 }
 

@@ -17,10 +17,10 @@ struct SupplyEnvelope {
   Mat3 coil_matrix_ut_per_a = Mat3::Identity();
   double max_current_a = 0.0;
   double max_slew_a_per_s = 0.0;
-  // Modbus requests the link may carry per second. Issue 10 adds link.max_requests_per_s; until
-  // it lands the budget is unlimited (std::nullopt) and only reported.
+  // Modbus requests the tightest link may carry per second (its link.max_requests_per_s; none:
+  // unlimited, only reported) and the requests one update costs on it: a setpoint write and a
+  // readback read per channel on that link (sequencer::update_budget).
   std::optional<double> max_requests_per_s;
-  // Requests one update costs: a setpoint write and a readback read per channel.
   int requests_per_update = 6;
   std::string config_path;  // for messages
 };

@@ -1,5 +1,7 @@
 #include "sequencer/campaign_estimate.hpp"
 
+#include <limits>
+
 #include <algorithm>
 #include <cmath>
 #include <type_traits>
@@ -184,6 +186,24 @@ std::string duration_text(double s) {
   const long total = std::lround(s);
   if (total < 3600) return fmt::format("{} min {:02d} s", total / 60, total % 60);
   return fmt::format("{} h {:02d} min", total / 3600, (total % 3600) / 60);
+}
+
+UpdateBudget update_budget(const SupplyFigures& supply) {
+  UpdateBudget tightest;
+  double least_updates_per_s = std::numeric_limits<double>::infinity();
+  for (std::size_t link = 0; link < supply.link_min_interval_s.size(); ++link) {
+    const double interval_s = supply.link_min_interval_s[link];
+    if (interval_s <= 0) continue;  // unlimited
+    int requests = 0;
+    for (int channel_link : supply.channel_link) requests += channel_link == static_cast<int>(link) ? 2 : 0;
+    if (requests == 0) continue;
+    const double rate = 1.0 / interval_s;
+    if (rate / requests < least_updates_per_s) {
+      least_updates_per_s = rate / requests;
+      tightest = {rate, requests};
+    }
+  }
+  return tightest;
 }
 
 }  // namespace helmcal::sequencer

@@ -7,6 +7,7 @@
 // sized by elapsed time, readback, status read; then settle, sampling, readback) on a clock of
 // its own, so a paced link costs what it costs there. Pure: no hardware, no real time.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,15 @@ struct CampaignEstimate {
 };
 
 CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFigures& figures);
+
+// What a playback update costs the tightest link: a setpoint write and a readback read for each
+// channel on it. With one link per unit (the Riden presets) that is 2 requests on each of three
+// links, not 6 on one; the link with the least budget per request decides.
+struct UpdateBudget {
+  std::optional<double> max_requests_per_s;  // none: every link unlimited
+  int requests_per_update = 6;
+};
+UpdateBudget update_budget(const SupplyFigures& supply);
 
 // One sweep alone, starting from zero current (what each sweep's log line compares against).
 double estimate_sweep_s(const SweepStep& sweep, const CampaignFigures& figures);

@@ -211,6 +211,8 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
       supply.max_current_a = limits.max_current_a;
       supply.max_slew_a_per_s =
           limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
+      supply.max_requests_per_s = limits.max_requests_per_s;
+      supply.requests_per_update = limits.requests_per_update;
       supply.config_path = limits.config_path;
       playback::check_profile(playback::read_profile_csv(play->profile), supply,
                               {.earth_field_ut = std::nullopt, .earth_field_max_ut = limits.earth_field_max_ut},

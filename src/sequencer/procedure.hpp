@@ -165,6 +165,10 @@ struct LabLimits {
   double earth_field_max_ut = kDefaultEarthFieldMaxUt;
   double max_current_a = 0.0;
   double max_slew_a_per_s = 0.0;                    // 0: not checked
+  // A playback update's budget on its tightest link (update_budget in campaign_estimate.hpp):
+  // that link's link.max_requests_per_s (none: unlimited) and the requests one update costs there.
+  std::optional<double> max_requests_per_s;
+  int requests_per_update = 6;
   std::string config_path;                          // for messages
 };
 

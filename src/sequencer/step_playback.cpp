@@ -19,6 +19,7 @@
 #include "hardware/hardware_error.hpp"
 #include "playback/profile.hpp"
 #include "playback/profile_check.hpp"
+#include "sequencer/campaign_estimate.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/time_text.hpp"
@@ -79,6 +80,11 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   envelope.max_current_a = limits.max_current_a;
   envelope.max_slew_a_per_s =
       limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
+  if (options_.campaign_figures) {
+    const UpdateBudget budget = update_budget(options_.campaign_figures->supply);
+    envelope.max_requests_per_s = budget.max_requests_per_s;
+    envelope.requests_per_update = budget.requests_per_update;
+  }
   envelope.config_path = options_.config_path;
   try {
     playback::check_profile(profile, envelope, {.earth_field_ut = earth_field_ut_, .earth_field_max_ut = 0.0},

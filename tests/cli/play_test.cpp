@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/support/temp_dir.hpp"
@@ -66,6 +68,36 @@ TEST(PlayCli, AProfileTheSupplyCannotFollowExitsTwoBeforeAnythingMoves) {
   EXPECT_EQ(fast.exit_code, 2) << fast.output;
   EXPECT_NE(fast.output.find("fast.csv:3"), std::string::npos) << fast.output;
   EXPECT_NE(fast.output.find("slews at most 20 A/s"), std::string::npos) << fast.output;
+  EXPECT_FALSE(fs::exists(run));
+}
+
+// The simulated lab with its supply link paced as a stock Riden's (8 requests per second).
+void write_paced_lab(const fs::path& path) {
+  const fs::path config = fs::path(HELMCAL_SOURCE_DIR) / "config";
+  std::ifstream in(config / "simulated.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"register_map: presets/",
+                                                                     "register_map: " + (config / "presets").string() + "/"},
+                                 {"    retries: 2\n", "    retries: 2\n    max_requests_per_s: 8\n"}}) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  }
+  std::ofstream(path) << text;
+}
+
+// Five updates a second cost 30 requests a second on the one link; paced at 8 that is refused
+// at the first fast sample, before anything moves.
+TEST(PlayCli, AProfileFasterThanTheLinksRequestBudgetExitsTwo) {
+  test_support::TempDir dir("play-cli");
+  write_paced_lab(dir.path() / "paced.yaml");
+  std::ofstream(dir.path() / "p.csv") << "t_s,bx_ut,by_ut,bz_ut\n0,0,0,0\n0.2,1,0,0\n";
+  const fs::path run = dir.path() / "run";
+  const Outcome o = run_play((dir.path() / "p.csv").string() + " --config " + (dir.path() / "paced.yaml").string() +
+                             " --out " + run.string() + " --yes");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("p.csv:3"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("30 Modbus requests per second, but the link allows 8"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(run));
 }
 
