@@ -23,6 +23,8 @@
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
+#include "runfolder/cage_file.hpp"
+#include "sequencer/journal.hpp"
 #include "sequencer/run_folder.hpp"
 
 namespace helmcal::app {
@@ -36,6 +38,8 @@ struct PlayArgs {
   std::optional<std::string> out;
   std::optional<std::string> resume;
   bool yes = false;
+  std::optional<std::string> cage;       // a cage.json instead of the earth_field step
+  std::optional<double> max_age_h;       // the playback step's max_age_h
 };
 
 // Letters, digits and -_. only, as metadata.name requires.
@@ -50,14 +54,46 @@ std::string run_name(const std::string& profile) {
 std::string procedure_text(const PlayArgs& a) {
   std::error_code ec;
   const std::string profile = std::filesystem::absolute(a.profile, ec).lexically_normal().string();
+  const std::string max_age = a.max_age_h ? fmt::format("      max_age_h: {}\n", *a.max_age_h) : "";
+  if (a.cage) {
+    const std::string cage = std::filesystem::absolute(*a.cage, ec).lexically_normal().string();
+    return fmt::format(
+        "# Made by `helmcal play --cage`: E_hat and K from {}, then the profile.\n"
+        "metadata:\n  name: {}\n\nsteps:\n  - check\n  - playback:\n      profile: \"{}\"\n"
+        "      speed: {}\n      loop: {}\n{}",
+        cage, run_name(a.profile), profile, a.speed, a.loop, max_age);
+  }
   return fmt::format(
       "# Made by `helmcal play`: the Earth-field estimate with its defaults, then the profile.\n"
       "metadata:\n  name: {}\n\nsteps:\n  - check\n  - earth_field\n  - playback:\n      profile: \"{}\"\n"
-      "      speed: {}\n      loop: {}\n",
-      run_name(a.profile), profile, a.speed, a.loop);
+      "      speed: {}\n      loop: {}\n{}",
+      run_name(a.profile), profile, a.speed, a.loop, max_age);
+}
+
+// The cage file, refused (InputError, exit 2) unless it was measured on this lab config's text:
+// E_hat and K belong to the coils and the reference as that config describes them, and a changed
+// config (another supply, another matrix, a moved reference) makes them wrong without a sign. The
+// same text under another path is the same lab: a warning only.
+runfolder::CageFile read_matching_cage(const std::string& path, const std::string& config_path,
+                                       const std::string& config_text) {
+  runfolder::CageFile cage = runfolder::read_cage_file(path);
+  if (cage.lab_config_hash != sequencer::text_hash(config_text)) {
+    throw InputError(fmt::format("--cage {}: measured with another lab config ({}, hash {}) than {} (hash {}): play "
+                                 "with --config {} or without --cage to measure the Earth field on this one",
+                                 path, cage.lab_config, cage.lab_config_hash, config_path,
+                                 sequencer::text_hash(config_text), cage.lab_config));
+  }
+  std::error_code ec;
+  const auto same_path = [&](const std::string& x) { return std::filesystem::weakly_canonical(x, ec).string(); };
+  if (same_path(cage.lab_config) != same_path(config_path)) {
+    std::cerr << fmt::format("helmcal play: warning: --cage {} was measured with the lab config {}, this run uses {} "
+                             "(same text, so it is used)\n", path, cage.lab_config, config_path);
+  }
+  return cage;
 }
 
 int run_play(const PlayArgs& a) {
+  if (a.max_age_h && !(*a.max_age_h > 0.0)) throw InputError(fmt::format("--max-age-h {}: give a positive number of hours", *a.max_age_h));
   if (!(a.speed > 0.0)) throw InputError(fmt::format("--speed {}: give a positive factor", a.speed));
   if (a.loop < 1) throw InputError(fmt::format("--loop {}: give 1 or more", a.loop));
   // Everything checked before anything is opened: the procedure, the lab, the whole profile.
@@ -70,6 +106,8 @@ int run_play(const PlayArgs& a) {
     sim::check_simulated_lab(in.config);
   }
   sequencer::check_physics(in.procedure, lab_limits(in.config));
+  std::optional<runfolder::CageFile> cage;
+  if (a.cage) cage = read_matching_cage(*a.cage, in.config_path, in.config_text);
 
   std::string run_dir;
   if (a.resume) {
@@ -99,6 +137,8 @@ int run_play(const PlayArgs& a) {
   options.config_text = in.config_text;
   options.config_path = in.config_path;
   options.campaign_figures = campaign_figures(in.config);  // the links' request budgets, for the re-check
+  options.cage = cage;
+  if (a.cage) options.cage_path = *a.cage;
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
@@ -115,7 +155,8 @@ int run_play(const PlayArgs& a) {
   if (summary.outcome != sequencer::RunState::done) {
     std::cerr << "helmcal: the playback " << sequencer::to_string(summary.outcome)
               << "; continue it with `helmcal play " << a.profile << (a.config ? " --config " + *a.config : "")
-              << " --speed " << a.speed << " --loop " << a.loop << " --resume " << run_dir << "`\n";
+              << (a.cage ? " --cage " + *a.cage : "") << " --speed " << a.speed << " --loop " << a.loop
+              << " --resume " << run_dir << "`\n";
     return kExitFailed;
   }
   return kExitDone;
@@ -127,7 +168,8 @@ void add_play_command(CLI::App& app, Runner& runner) {
   auto args = std::make_shared<PlayArgs>();
   CLI::App* cmd = app.add_subcommand(
       "play", "Play a field profile (CSV t_s,bx_ut,by_ut,bz_ut; `helmcal orbit` writes one) through the coils and\n"
-              "record the reference and the sensor (playback.csv). Runs the earth_field step first. The whole\n"
+              "record the reference and the sensor (playback.csv). Runs the earth_field step first (or takes\n"
+              "E_hat and K from --cage FILE). The whole\n"
               "profile is checked against the supply before anything moves (exit 2 at the first bad sample).");
   cmd->add_option("profile", args->profile, "the profile CSV")->required();
   cmd->add_option("--config", args->config, "lab config (default: the built-in simulated lab)");
@@ -136,6 +178,9 @@ void add_play_command(CLI::App& app, Runner& runner) {
   cmd->add_option("--out", args->out, "run folder to create (default: runs/<YYYYmmdd-HHMMSS>-play-<name>)");
   cmd->add_option("--resume", args->resume, "continue the playback in this folder from its first update not on disk");
   cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking");
+  cmd->add_option("--cage", args->cage, "use this cage.json (from an earlier run's earth_field step) instead of "
+                                        "measuring E_hat and K again; refused if measured on another lab config");
+  cmd->add_option("--max-age-h", args->max_age_h, "with --cage: warn when the file is older than this (default 8 h)");
   cmd->callback([&runner, args] {
     if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
     runner.run = [args]() -> int { return run_play(*args); };

@@ -1,5 +1,12 @@
 #include "runfolder/cage_file.hpp"
 
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
+
 namespace helmcal::runfolder {
 
 using nlohmann::json;
@@ -30,6 +37,23 @@ void from_json(const json& j, CageFile& f) {
   f.time = j.at("time").get<std::string>();
   f.lab_config = j.at("lab_config").get<std::string>();
   f.lab_config_hash = j.at("lab_config_hash").get<std::string>();
+}
+
+CageFile read_cage_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError(fmt::format("{}: cannot read it: give the cage.json of a run folder whose earth_field step ran", path));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str()).get<CageFile>();
+  } catch (const InputError& e) {  // a schema_version this helmcal does not read
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not a readable cage.json ({}): give the cage.json an earth_field step wrote, "
+                                 "or play without --cage to measure the Earth field again", path, e.what()));
+  }
 }
 
 }  // namespace helmcal::runfolder

@@ -31,4 +31,8 @@ void to_json(nlohmann::json& j, const CageFile& f);
 // schema_version this helmcal does not read.
 void from_json(const nlohmann::json& j, CageFile& f);
 
+// The file at path; InputError (saying what to give instead) when it is missing, not JSON, lacks a
+// key or has a newer schema_version.
+CageFile read_cage_file(const std::string& path);
+
 }  // namespace helmcal::runfolder

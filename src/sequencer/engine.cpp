@@ -84,6 +84,12 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
   if (observer_) observer_sink_ = std::make_shared<ObserverLogSink>(observer_);
   log_ = make_logger(options_.run_dir, options_.console_log, observer_sink_);
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
+  if (options_.cage) {
+    // The state the earth_field step leaves behind, so the steps after it cannot tell the difference.
+    earth_field_ut_ = options_.cage->earth_field_ut;
+    matrix_used_ut_per_a_ = options_.cage->matrix_used_ut_per_a;
+    have_earth_field_ = true;
+  }
 }
 
 Engine::~Engine() {

@@ -24,6 +24,7 @@
 #include "hardware/coil_supply.hpp"
 #include "hardware/fixture_control.hpp"
 #include "hardware/magnetometer.hpp"
+#include "runfolder/cage_file.hpp"
 #include "runfolder/run_file.hpp"
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/interrupts.hpp"
@@ -67,6 +68,10 @@ struct EngineOptions {
   RunObserver* observer = nullptr;
   // The lab's figures: each sweep's log line then compares its predicted and actual time.
   std::optional<CampaignFigures> campaign_figures;
+  // `helmcal play --cage FILE`: E_hat and the K used come from this file, as if an earth_field
+  // step had run (docs/playback.md); the playback step then reports the drift since it.
+  std::optional<runfolder::CageFile> cage;
+  std::string cage_path;
 };
 
 struct RunSummary {

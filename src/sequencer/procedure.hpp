@@ -136,6 +136,7 @@ struct PlaybackStep {
   double speed = 1.0;                  // profile seconds per wall-clock second
   int loop = 1;                        // times the profile is played
   int ambient_samples = 8;             // reference samples of the ambient field, coils off
+  double max_age_h = 8.0;              // with --cage: an older cage file is used with a warning
   Millis sample_timeout{2000};
 };
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -19,6 +20,7 @@
 #include "hardware/hardware_error.hpp"
 #include "playback/profile.hpp"
 #include "playback/profile_check.hpp"
+#include "runfolder/cage_age.hpp"
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/json_eigen.hpp"
@@ -69,6 +71,14 @@ double percentile(std::vector<double> v, double q) {
 
 void Engine::step_playback(int index, const PlaybackStep& s) {
   if (!have_earth_field_) throw JobError("playback: no Earth-field estimate (the earth_field step did not run)");
+  if (options_.cage) {
+    const double age_h = runfolder::age_hours(options_.cage->time, options_.clock->wall_now());
+    if (age_h > s.max_age_h) {
+      log_->warn("playback: the cage file {} is {:.1f} h old, older than max_age_h {} h: the Earth field and K may "
+                 "have drifted since; play without --cage to measure them again",
+                 options_.cage_path, age_h, s.max_age_h);
+    }
+  }
   const playback::Profile profile = playback::read_profile_csv(s.profile);
   const Mat3 r = hardware::rotation(s.orientation);
   const hardware::SupplyLimits& limits = lab_.supply->limits();
@@ -112,6 +122,15 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   // Ambient at the start, coils off.
   make_safe("ambient field before the playback");
   const Vec3 ambient_start = read_reference(s.ambient_samples, Millis(200)).mean_ut;
+  // With --cage, how far the ambient field has moved since the cage was characterised. E_hat is
+  // the field the reference reads with the coils off, so the two compare directly.
+  std::optional<Vec3> drift_since_cage;
+  if (options_.cage) {
+    drift_since_cage = ambient_start - options_.cage->earth_field_ut;
+    log_->info("playback: ambient now - E_hat of {} ({}) = ({:.3f}, {:.3f}, {:.3f}) uT, |{:.3f}| uT",
+               options_.cage_path, options_.cage->time, (*drift_since_cage)(0), (*drift_since_cage)(1),
+               (*drift_since_cage)(2), drift_since_cage->norm());
+  }
 
   AppendFile rows_file(rows_path);
   AppendFile samples_file(samples_path);
@@ -223,6 +242,13 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
       {"timing_error_max_ms", 1000.0 * percentile(jitter_abs, 1.0)},
       {"time", iso_utc_now(clock)},
   };
+  if (options_.cage) {
+    out["cage_file"] = options_.cage_path;
+    out["cage_time"] = options_.cage->time;
+    out["cage_earth_field_ut"] = vec_json(options_.cage->earth_field_ut);
+    out["drift_since_cage_ut"] = vec_json(*drift_since_cage);
+    out["drift_since_cage_norm_ut"] = drift_since_cage->norm();
+  }
   write_file_atomically((dir / "playback.json").string(), out.dump(2) + "\n");
   log_->info("playback: {} updates, tracking (reference - target) {:.4f} uT rms, timing p99 {:.2f} ms, max {:.2f} ms; "
              "ambient drift ({:.3f}, {:.3f}, {:.3f}) uT",
