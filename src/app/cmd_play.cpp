@@ -98,7 +98,7 @@ int run_play(const PlayArgs& a) {
   if (a.loop < 1) throw InputError(fmt::format("--loop {}: give 1 or more", a.loop));
   // Everything checked before anything is opened: the procedure, the lab, the whole profile.
   RunInputs in;
-  in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal play " + a.profile);
+  in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal play " + a.profile, a.cage.has_value());
   in.config_path = a.config ? *a.config : default_lab_config_path();
   in.config_text = sequencer::read_text_file(in.config_path, "lab config");
   in.config = hardware::load_lab_config(in.config_path);

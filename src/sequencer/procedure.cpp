@@ -42,9 +42,10 @@ Step parse_step(const std::string& file, const YAML::Node& item) {
 }
 
 // Order rules that keep a run meaningful: what each step needs from the ones before it.
-void check_order(const Procedure& p, const std::string& file, const std::vector<YAML::Node>& nodes) {
+void check_order(const Procedure& p, const std::string& file, const std::vector<YAML::Node>& nodes,
+                 bool earth_field_given) {
   Orientation fixture = Orientation::initial;
-  bool have_earth_field = false;
+  bool have_earth_field = earth_field_given;
   std::set<Orientation> swept;
   bool combined = false;
   for (std::size_t i = 0; i < p.steps.size(); ++i) {
@@ -111,12 +112,12 @@ std::string_view to_string(PointDistribution d) {
 }
 
 namespace {
-Procedure parse_procedure_fields(const std::string& text, const std::string& file);
+Procedure parse_procedure_fields(const std::string& text, const std::string& file, bool earth_field_given);
 }
 
-Procedure parse_procedure(const std::string& text, const std::string& file) {
+Procedure parse_procedure(const std::string& text, const std::string& file, bool earth_field_given) {
   try {
-    return parse_procedure_fields(text, file);
+    return parse_procedure_fields(text, file, earth_field_given);
   } catch (const YAML::Exception& e) {
     // A backstop: every field reader reports its own location, but no yaml-cpp error may reach the
     // operator as a job failure.
@@ -126,7 +127,7 @@ Procedure parse_procedure(const std::string& text, const std::string& file) {
 }
 
 namespace {
-Procedure parse_procedure_fields(const std::string& text, const std::string& file) {
+Procedure parse_procedure_fields(const std::string& text, const std::string& file, bool earth_field_given) {
   const YAML::Node root = yaml::parse_text(text, file);
   Procedure p;
   p.source_path = file;
@@ -158,7 +159,7 @@ Procedure parse_procedure_fields(const std::string& text, const std::string& fil
     p.steps.push_back(parse_step(file, item));
     nodes.push_back(item);
   }
-  check_order(p, file, nodes);
+  check_order(p, file, nodes, earth_field_given);
   return p;
 }
 }  // namespace

@@ -158,7 +158,9 @@ struct Procedure {
 
 // Throws InputError "file:line:column: what, and what to do".
 Procedure load_procedure(const std::string& path);
-Procedure parse_procedure(const std::string& text, const std::string& source_path);
+// earth_field_given: the engine is seeded with an Earth-field estimate (EngineOptions::cage,
+// `helmcal play --cage`), so sweeps and playbacks need no earth_field step before them.
+Procedure parse_procedure(const std::string& text, const std::string& source_path, bool earth_field_given = false);
 
 // What the physics check needs to know of the lab.
 struct LabLimits {
