@@ -101,5 +101,34 @@ TEST(PlayCli, AProfileFasterThanTheLinksRequestBudgetExitsTwo) {
   EXPECT_FALSE(fs::exists(run));
 }
 
+// A cage calibration reused: the second play measures no Earth field, takes E_hat and K from the
+// first run's cage.json and reports the drift since; a corrupt cage file is bad input.
+TEST(PlayCli, ACageFileFromAnEarlierRunReplacesTheEarthFieldStep) {
+  test_support::TempDir dir("play-cli");
+  std::ofstream(dir.path() / "p.csv") << "t_s,bx_ut,by_ut,bz_ut\n0,0,0,0\n0.3,10,0,0\n";
+  const fs::path first = dir.path() / "first";
+  const Outcome a = run_play((dir.path() / "p.csv").string() + " --out " + first.string() + " --yes");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_TRUE(fs::exists(first / "cage.json"));
+
+  const fs::path second = dir.path() / "second";
+  const Outcome b = run_play((dir.path() / "p.csv").string() + " --cage " + (first / "cage.json").string() +
+                             " --out " + second.string() + " --yes");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_FALSE(fs::exists(second / "earth_field.json")) << "the Earth field was measured again";
+  EXPECT_EQ(line_count(second / "playback.csv"), 3u);
+  std::ifstream json(second / "playback.json");
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("drift_since_cage_ut"), std::string::npos) << text;
+
+  std::ofstream(dir.path() / "bad.json") << "{\"schema_version\": 1, \"earth";
+  const fs::path third = dir.path() / "third";
+  const Outcome c = run_play((dir.path() / "p.csv").string() + " --cage " + (dir.path() / "bad.json").string() +
+                             " --out " + third.string() + " --yes");
+  EXPECT_EQ(c.exit_code, 2) << c.output;
+  EXPECT_NE(c.output.find("bad.json"), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(third));
+}
+
 }  // namespace
 }  // namespace helmcal
