@@ -5,6 +5,7 @@
 
 #include "calibration/acceptance.hpp"
 #include "calibration/coverage.hpp"
+#include "calibration/cross_validation.hpp"
 #include "calibration/error_stats.hpp"
 #include "calibration/heading.hpp"
 #include "calibration/inverse_model.hpp"
@@ -97,6 +98,9 @@ CalibrationReport calibrate(const std::vector<Sample>& samples, const Calibratio
     report.verdict.reasons.insert(report.verdict.reasons.begin(), problem);
     report.verdict.accepted = false;
   }
+  // On the averaged points (a few hundred), not the raw samples: five refits stay cheap. A
+  // flagged fit is a warning, not a rejection (docs/calibration.md says why).
+  report.cross_validation = cross_validate_scalar(data.raw, options, report.fit.constants);
   return report;
 }
 

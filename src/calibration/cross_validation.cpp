@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "calibration/ellipsoid.hpp"
 #include "calibration/inverse_model.hpp"
 #include "calibration/solvers.hpp"
@@ -56,8 +58,13 @@ CrossValidation judge_cross_validation(double in_sample_rms_ut, double held_out_
 
 CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw, const CalibrationOptions& options) {
   const FitResult all = options.solver == "sgd" ? solve_sgd(raw, options) : solve_lm(raw, options);
+  return cross_validate_scalar(raw, options, all.constants);
+}
+
+CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw, const CalibrationOptions& options,
+                                      const Constants& fitted) {
   double in_sq = 0.0;
-  for (const Vec3& x : raw) in_sq += magnitude_error_sq(correct(all.constants, x));
+  for (const Vec3& x : raw) in_sq += magnitude_error_sq(correct(fitted, x));
   double out_sq = 0.0;
   std::size_t predicted = 0;
   for (int fold = 0; fold < kCrossValidationFolds; ++fold) {
@@ -127,6 +134,14 @@ CrossValidation cross_validate_ellipsoid(const std::vector<Vec3>& raw, double fi
                                               static_cast<int>(raw.size()), 9);
   cv.folds_used = folds_used;
   return cv;
+}
+
+std::string cross_validation_reason(const std::string& method, const CrossValidation& cv) {
+  return fmt::format(
+      "the {} fit predicts held-out points worse than noise allows: held-out rms {:.3f} uT, "
+      "in-sample {:.3f} uT, ratio {:.2f} above the limit {:.2f}; the fit bends to its points: "
+      "measure more field directions over the sphere",
+      method, cv.held_out_rms_ut, cv.in_sample_rms_ut, cv.ratio, cv.limit_ratio);
 }
 
 }  // namespace helmcal::calibration

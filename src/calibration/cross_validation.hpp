@@ -14,6 +14,7 @@
 // flagged when held_out / in_sample > expected * (1 + 3 / sqrt(m)): three standard deviations
 // beyond what its statistics allow. Model error that generalises (the ellipsoid on the paper's
 // sensor) raises both rms together and is not flagged; a fit that bends to its points is.
+#include <string>
 #include <vector>
 
 #include "calibration/calibration_options.hpp"
@@ -24,18 +25,8 @@ namespace helmcal::calibration {
 
 inline constexpr int kCrossValidationFolds = 5;
 
-// Held-out against in-sample residual of one method (uT), and the verdict of the rule above.
-struct CrossValidation {
-  double in_sample_rms_ut = 0.0;
-  double held_out_rms_ut = 0.0;
-  double ratio = 0.0;           // held_out / in_sample
-  double expected_ratio = 0.0;  // what noise alone gives
-  double limit_ratio = 0.0;     // expected * (1 + 3 / sqrt(m))
-  int residuals = 0;            // m
-  int parameters = 0;           // p
-  int folds_used = 0;
-  bool overfit = false;         // ratio > limit_ratio
-};
+// CrossValidation (held-out against in-sample rms) is declared in calibration/result.hpp.
+
 
 // The rule above, filled in from the two rms values.
 CrossValidation judge_cross_validation(double in_sample_rms_ut, double held_out_rms_ut,
@@ -44,6 +35,9 @@ CrossValidation judge_cross_validation(double in_sample_rms_ut, double held_out_
 // Scalar: residual (|g(raw)| - 1) F, p = 12, refitted with the options' solver.
 CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw_normalised,
                                       const CalibrationOptions& options);
+// The same with the fit on all points already done (calibrate() has it): five refits, not six.
+CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw_normalised,
+                                      const CalibrationOptions& options, const Constants& fitted);
 
 // Vector: residual |R g(raw) - b| F (3 per point), p = 15 (18 with the residual field).
 CrossValidation cross_validate_vector(const std::vector<VectorPoint>& points,
@@ -52,5 +46,8 @@ CrossValidation cross_validate_vector(const std::vector<VectorPoint>& points,
 // Ellipsoid: residual (|W (raw - o)| - 1) F, p = 9. Folds whose fit is no ellipsoid are skipped
 // (their points count as not predicted: folds_used says how many ran).
 CrossValidation cross_validate_ellipsoid(const std::vector<Vec3>& raw_normalised, double field_ut);
+
+// The verdict reason for a flagged fit, naming the method, both rms values and the limit.
+std::string cross_validation_reason(const std::string& method, const CrossValidation& cv);
 
 }  // namespace helmcal::calibration

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "calibration/calibrate.hpp"
+#include "calibration/cross_validation.hpp"
 #include "calibration/error_stats.hpp"
 #include "calibration/heading.hpp"
 #include "calibration/preprocess.hpp"
@@ -109,6 +110,7 @@ EllipsoidReport calibrate_ellipsoid(const std::vector<Sample>& samples,
   out.offset_ut = fit.offset * options.field_ut;
   out.matrix = fit.matrix;
   out.metrics = ellipsoid_metrics(corrected, applied, options.field_ut);
+  out.cross_validation = cross_validate_ellipsoid(data.raw, options.field_ut);
   return out;
 }
 

@@ -40,6 +40,20 @@ struct FitResult {
   std::vector<HistoryEntry> history;
 };
 
+// 5-fold cross-validation of one method: calibration/cross_validation.hpp has the rule.
+// Held-out against in-sample residual of one method (uT), and the verdict of the rule above.
+struct CrossValidation {
+  double in_sample_rms_ut = 0.0;
+  double held_out_rms_ut = 0.0;
+  double ratio = 0.0;           // held_out / in_sample
+  double expected_ratio = 0.0;  // what noise alone gives
+  double limit_ratio = 0.0;     // expected * (1 + 3 / sqrt(m))
+  int residuals = 0;            // m
+  int parameters = 0;           // p
+  int folds_used = 0;
+  bool overfit = false;         // ratio > limit_ratio
+};
+
 // Heading error: defined and documented in calibration/heading.hpp.
 struct HeadingStats {
   double max_deg = 0.0;
@@ -72,6 +86,7 @@ struct VectorReport {
   VectorMetrics metrics;
   double noise_floor_ut = 0.0;                       // the rms |error| that noise alone leaves
   Verdict verdict;
+  std::optional<CrossValidation> cross_validation;  // on the points (calibration/cross_validation.hpp)
 };
 
 // The algebraic ellipsoid fit of Li & Griffiths (2004), for comparison only:
@@ -87,6 +102,7 @@ struct EllipsoidReport {
   Vec3 offset_ut = Vec3::Zero();
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
   EllipsoidMetrics metrics;
+  std::optional<CrossValidation> cross_validation;
 };
 
 struct CalibrationReport {
@@ -107,6 +123,7 @@ struct CalibrationReport {
   std::optional<HeadingStats> heading_after;
   Verdict verdict;
   Coverage coverage;                         // of the point directions (calibration/coverage.hpp)
+  std::optional<CrossValidation> cross_validation;  // of the scalar fit, on the points
   std::optional<VectorReport> vector;        // when the vector method ran
   std::optional<EllipsoidReport> ellipsoid;  // when the ellipsoid method ran
 };

@@ -8,6 +8,7 @@
 
 #include "calibration/acceptance.hpp"
 #include "calibration/calibrate.hpp"
+#include "calibration/cross_validation.hpp"
 #include "calibration/heading.hpp"
 #include "calibration/model_gradient.hpp"
 #include "calibration/noise_choice.hpp"
@@ -83,6 +84,12 @@ VectorReport finish(const VectorFit& fit, const std::vector<VectorPoint>& points
   return out;
 }
 
+void add_cross_validation(VectorReport& out, const std::vector<VectorPoint>& points,
+                          const VectorFitSettings& settings, double field_ut) {
+  // A flagged fit is a warning the CLI prints, not a rejection (docs/calibration.md).
+  out.cross_validation = cross_validate_vector(points, settings, field_ut);
+}
+
 }  // namespace
 
 VectorMetrics vector_metrics(const std::vector<Vec3>& corrected, const std::vector<Vec3>& applied,
@@ -126,7 +133,10 @@ VectorReport calibrate_vector(const std::vector<Sample>& samples, const Calibrat
   VectorFitSettings settings;
   settings.max_iterations = options.max_iterations;
   const VectorFit fit = fit_vector(vp, settings);
-  return finish(fit, vp, data.samples_per_point, choose_noise(options, data).sigma_ut, options);
+  VectorReport out =
+      finish(fit, vp, data.samples_per_point, choose_noise(options, data).sigma_ut, options);
+  add_cross_validation(out, vp, settings, options.field_ut);
+  return out;
 }
 
 VectorReport calibrate_vector_campaign(const std::vector<OrientedSample>& samples,
@@ -153,7 +163,9 @@ VectorReport calibrate_vector_campaign(const std::vector<OrientedSample>& sample
   settings.fit_residual_field = true;
   const VectorFit fit = fit_vector(vp, settings);
   const NoiseChoice noise = choose_noise(options, PreparedData{});
-  return finish(fit, vp, std::vector<int>(vp.size(), 1), noise.sigma_ut, options);
+  VectorReport out = finish(fit, vp, std::vector<int>(vp.size(), 1), noise.sigma_ut, options);
+  add_cross_validation(out, vp, settings, options.field_ut);
+  return out;
 }
 
 }  // namespace helmcal::calibration
