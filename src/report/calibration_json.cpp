@@ -50,6 +50,19 @@ json matrix3_json(const Eigen::Matrix3d& m) {
   return rows;
 }
 
+// The 5-fold cross-validation of one method (calibration/cross_validation.hpp).
+json cross_validation_json(const CrossValidation& cv) {
+  return {{"in_sample_rms_ut", num(cv.in_sample_rms_ut)},
+          {"held_out_rms_ut", num(cv.held_out_rms_ut)},
+          {"ratio", num(cv.ratio)},
+          {"expected_ratio", num(cv.expected_ratio)},
+          {"limit_ratio", num(cv.limit_ratio)},
+          {"residuals", cv.residuals},
+          {"parameters", cv.parameters},
+          {"folds_used", cv.folds_used},
+          {"flagged", cv.overfit}};
+}
+
 json vector_json(const VectorReport& v) {
   json j;
   j["solver"] = {{"name", v.fit.solver},
@@ -71,17 +84,20 @@ json vector_json(const VectorReport& v) {
   j["noise_floor_ut"] = num(v.noise_floor_ut);
   j["accepted"] = v.verdict.accepted;
   j["reasons"] = v.verdict.reasons;
+  if (v.cross_validation) j["cross_validation"] = cross_validation_json(*v.cross_validation);
   return j;
 }
 
 json ellipsoid_json(const EllipsoidReport& e) {
-  return {{"offset_ut", vec3(e.offset_ut)},
+  json j = {{"offset_ut", vec3(e.offset_ut)},
           {"matrix", matrix3_json(e.matrix)},
           {"metrics",
            {{"std_ut", num(e.metrics.std_ut)},
             {"pp_ut", num(e.metrics.pp_ut)},
             {"rms_ut", num(e.metrics.rms_ut)},
             {"heading_max_deg", num(e.metrics.heading_max_deg)}}}};
+  if (e.cross_validation) j["cross_validation"] = cross_validation_json(*e.cross_validation);
+  return j;
 }
 
 json heading_json(const HeadingStats& h) {
@@ -184,6 +200,21 @@ struct Reader {
     k.O_zx = number(o, "zx", key + ".O.");
     return k;
   }
+  CrossValidation cross_validation(const json& j, const std::string& where) const {
+    const json& c = at(j, "cross_validation", where);
+    const std::string w = where + "cross_validation.";
+    CrossValidation cv;
+    cv.in_sample_rms_ut = number(c, "in_sample_rms_ut", w);
+    cv.held_out_rms_ut = number(c, "held_out_rms_ut", w);
+    cv.ratio = number(c, "ratio", w);
+    cv.expected_ratio = number(c, "expected_ratio", w);
+    cv.limit_ratio = number(c, "limit_ratio", w);
+    cv.residuals = static_cast<int>(number(c, "residuals", w));
+    cv.parameters = static_cast<int>(number(c, "parameters", w));
+    cv.folds_used = static_cast<int>(number(c, "folds_used", w));
+    cv.overfit = boolean(c, "flagged", w);
+    return cv;
+  }
   VectorReport vector_report(const json& v) const {
     VectorReport out;
     const json& solver = at(v, "solver", "vector.");
@@ -211,6 +242,7 @@ struct Reader {
     out.noise_floor_ut = number(v, "noise_floor_ut", "vector.");
     out.verdict.accepted = boolean(v, "accepted", "vector.");
     out.verdict.reasons = strings(v, "reasons", "vector.");
+    if (v.contains("cross_validation")) out.cross_validation = cross_validation(v, "vector.");
     return out;
   }
   EllipsoidReport ellipsoid_report(const json& e) const {
@@ -222,6 +254,7 @@ struct Reader {
     out.metrics.pp_ut = number(m, "pp_ut", "ellipsoid.metrics.");
     out.metrics.rms_ut = number(m, "rms_ut", "ellipsoid.metrics.");
     out.metrics.heading_max_deg = number(m, "heading_max_deg", "ellipsoid.metrics.");
+    if (e.contains("cross_validation")) out.cross_validation = cross_validation(e, "ellipsoid.");
     return out;
   }
   ParameterMatrix matrix(const json& j, const std::string& key) const {
@@ -285,6 +318,7 @@ std::string calibration_json_text(const CalibrationReport& r) {
   }
   j["coverage"] = {{"largest_empty_cap_deg", num(r.coverage.largest_empty_cap_deg)},
                    {"grid_fraction", num(r.coverage.grid_fraction)}};
+  if (r.cross_validation) j["cross_validation"] = cross_validation_json(*r.cross_validation);
   if (r.vector) j["vector"] = vector_json(*r.vector);
   if (r.ellipsoid) j["ellipsoid"] = ellipsoid_json(*r.ellipsoid);
   return j.dump(2) + "\n";
@@ -376,6 +410,7 @@ CalibrationReport read_calibration_json(const std::string& path) {
         rd.number(j["coverage"], "largest_empty_cap_deg", "coverage.");
     r.coverage.grid_fraction = rd.number(j["coverage"], "grid_fraction", "coverage.");
   }
+  if (j.contains("cross_validation")) r.cross_validation = rd.cross_validation(j, "");
   if (j.contains("vector")) r.vector = rd.vector_report(j["vector"]);
   if (j.contains("ellipsoid")) r.ellipsoid = rd.ellipsoid_report(j["ellipsoid"]);
   return r;

@@ -13,7 +13,10 @@
 //   residual_field_ut and residual_field_sigma_ut (campaigns), metrics {rms_ut, max_ut,
 //   heading_rms_deg, heading_max_deg}, noise_floor_ut, accepted, reasons} when the vector method ran;
 //   ellipsoid {offset_ut, matrix, metrics {std_ut, pp_ut, rms_ut, heading_max_deg}} likewise;
-//   coverage {largest_empty_cap_deg, grid_fraction} of the point directions (always).
+//   coverage {largest_empty_cap_deg, grid_fraction} of the point directions (always);
+//   cross_validation {in_sample_rms_ut, held_out_rms_ut, ratio, expected_ratio, limit_ratio,
+//   residuals, parameters, folds_used, flagged}: the scalar fit's at the top level (always from
+//   helmcal calibrate), and the same block inside vector and ellipsoid when they ran.
 // Non-finite numbers are written as null and read back as NaN.
 #include <string>
 

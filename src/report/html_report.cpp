@@ -46,6 +46,8 @@ RenderedReport render_report(const RunView& v) {
     h << "<h2>Errors before and after</h2>" << html::metrics_table(*v.calibration);
     h << "<h2>Calibration constants</h2>" << html::constants_table(*v.calibration)
       << html::correlation_table(*v.calibration);
+    if (const std::string methods = html::methods_section(*v.calibration); !methods.empty())
+      h << "<h2>Methods compared</h2>" << methods;
   }
 
   h << "<h2>Figures</h2>\n";

@@ -19,6 +19,9 @@ std::string verdict_section(const RunView& view);
 std::string metrics_table(const calibration::CalibrationReport& c);
 std::string constants_table(const calibration::CalibrationReport& c);
 std::string correlation_table(const calibration::CalibrationReport& c);
+// Scalar, vector and ellipsoid side by side, in-sample and held out; empty when only the scalar
+// fit ran (calibration.json without vector and ellipsoid).
+std::string methods_section(const calibration::CalibrationReport& c);
 
 std::string earth_field_section(const runfolder::EarthFieldFile& e);
 std::string combine_section(const runfolder::CombineFile& c);

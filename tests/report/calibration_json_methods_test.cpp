@@ -61,6 +61,59 @@ TEST(CalibrationJsonMethods, VectorAndEllipsoidRoundTrip) {
   EXPECT_EQ(back.coverage.grid_fraction, r.coverage.grid_fraction);
 }
 
+calibration::CrossValidation some_cross_validation(double held_out_rms_ut, bool flagged) {
+  calibration::CrossValidation cv;
+  cv.in_sample_rms_ut = 0.125;
+  cv.held_out_rms_ut = held_out_rms_ut;
+  cv.ratio = held_out_rms_ut / cv.in_sample_rms_ut;
+  cv.expected_ratio = 1.0625;
+  cv.limit_ratio = 1.25;
+  cv.residuals = 120;
+  cv.parameters = 15;
+  cv.folds_used = 4;
+  cv.overfit = flagged;
+  return cv;
+}
+
+void expect_same(const calibration::CrossValidation& a, const calibration::CrossValidation& b) {
+  EXPECT_EQ(a.in_sample_rms_ut, b.in_sample_rms_ut);
+  EXPECT_EQ(a.held_out_rms_ut, b.held_out_rms_ut);
+  EXPECT_EQ(a.ratio, b.ratio);
+  EXPECT_EQ(a.expected_ratio, b.expected_ratio);
+  EXPECT_EQ(a.limit_ratio, b.limit_ratio);
+  EXPECT_EQ(a.residuals, b.residuals);
+  EXPECT_EQ(a.parameters, b.parameters);
+  EXPECT_EQ(a.folds_used, b.folds_used);
+  EXPECT_EQ(a.overfit, b.overfit);
+}
+
+TEST(CalibrationJsonMethods, CrossValidationOfEachMethodRoundTrips) {
+  test::TempDir dir("cal-json-cv");
+  calibration::CalibrationReport r = test::simulated_report(test::simulated_samples(40, 0.15));
+  ASSERT_TRUE(r.cross_validation) << "calibrate() cross-validates the scalar fit";
+  r.vector = some_vector();
+  r.vector->cross_validation = some_cross_validation(0.5, true);
+  r.ellipsoid = calibration::EllipsoidReport{};
+  r.ellipsoid->cross_validation = some_cross_validation(0.140625, false);
+  const std::string path = (dir.path() / "calibration.json").string();
+  write_calibration_json(path, r);
+  const auto back = read_calibration_json(path);
+  ASSERT_TRUE(back.cross_validation && back.vector && back.vector->cross_validation &&
+              back.ellipsoid && back.ellipsoid->cross_validation);
+  expect_same(*back.cross_validation, *r.cross_validation);
+  expect_same(*back.vector->cross_validation, *r.vector->cross_validation);
+  expect_same(*back.ellipsoid->cross_validation, *r.ellipsoid->cross_validation);
+}
+
+TEST(CalibrationJsonMethods, FileWithoutCrossValidationStillReads) {
+  test::TempDir dir("cal-json-no-cv");
+  calibration::CalibrationReport r = test::simulated_report(test::simulated_samples(40, 0.15));
+  r.cross_validation.reset();
+  const std::string path = (dir.path() / "calibration.json").string();
+  write_calibration_json(path, r);
+  EXPECT_FALSE(read_calibration_json(path).cross_validation);
+}
+
 TEST(CalibrationJsonMethods, ScalarOnlyHasNoMethodBlocksAndKeepsItsKeys) {
   const auto r = test::simulated_report(test::simulated_samples(40, 0.15));
   const auto j = nlohmann::json::parse(calibration_json_text(r));
@@ -68,7 +121,7 @@ TEST(CalibrationJsonMethods, ScalarOnlyHasNoMethodBlocksAndKeepsItsKeys) {
   EXPECT_FALSE(j.contains("ellipsoid"));
   for (const char* key : {"schema_version", "field_ut", "solver", "constants", "sigma", "metrics",
                           "noise_floor_ut", "accepted", "reasons", "covariance", "history",
-                          "heading", "coverage"})
+                          "heading", "coverage", "cross_validation"})
     EXPECT_TRUE(j.contains(key)) << key;
 }
 
