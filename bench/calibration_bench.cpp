@@ -10,6 +10,7 @@
 #include <random>
 
 #include "calibration/calibrate.hpp"
+#include "calibration/cross_validation.hpp"
 #include "calibration/error_stats.hpp"
 #include "calibration/inverse_model.hpp"
 #include "calibration/noise_floor.hpp"
@@ -61,6 +62,21 @@ void BM_Lm(benchmark::State& state) {
     benchmark::DoNotOptimize(fit.constants);
   }
   report(state, fit, raw);
+}
+
+// What calibrate() adds for the scalar cross-validation: five LM refits on 4/5 of the points
+// (the fit on all of them is calibrate()'s own). 25000 points: scripts/bench-calibrate.sh's file.
+void BM_CrossValidateScalar(benchmark::State& state) {
+  const auto& raw = data_set(static_cast<int>(state.range(0)));
+  CalibrationOptions options;
+  const Constants fitted = solve_lm(raw, options).constants;
+  CrossValidation cv;
+  for (auto _ : state) {
+    cv = cross_validate_scalar(raw, options, fitted);
+    benchmark::DoNotOptimize(cv.held_out_rms_ut);
+  }
+  state.counters["ratio"] = cv.ratio;
+  state.counters["limit"] = cv.limit_ratio;
 }
 
 void BM_Sgd(benchmark::State& state) {
@@ -180,6 +196,7 @@ BENCHMARK(BM_Lm)->Arg(200)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMilliseco
 // Epoch caps: 200 points need ~10^3 epochs to settle; large sets settle in fewer epochs (more
 // updates per epoch), and 10^6 is capped so one run stays near a second.
 BENCHMARK(BM_Sgd)->Args({200, 20000})->Args({10000, 2000})->Args({1000000, 30})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CrossValidateScalar)->Arg(200)->Arg(25000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CalibratePaperDataSet)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -13,6 +13,19 @@ namespace {
 using nlohmann::json;
 using test::Keys;
 
+// The cross_validation block's keys below its own name (scalar, vector and ellipsoid alike).
+const Keys kCrossValidationKeys = {"",          ".expected_ratio",   ".flagged", ".folds_used",
+                                   ".held_out_rms_ut", ".in_sample_rms_ut", ".limit_ratio",
+                                   ".parameters", ".ratio", ".residuals"};
+
+// The key paths of `all` that start with `prefix`.
+Keys under(const Keys& all, const std::string& prefix) {
+  Keys out;
+  for (const std::string& k : all)
+    if (k.rfind(prefix, 0) == 0) out.push_back(k.substr(prefix.size()));
+  return out;
+}
+
 TEST(GoldenKeys, EarthFieldJson) {
   EXPECT_EQ(test::key_paths(json(test::sample_earth_field())), test::kEarthFieldKeys);
 }
@@ -39,6 +52,7 @@ TEST(GoldenKeys, CalibrationJson) {
   r.heading_before = calibration::HeadingStats{56.2, 20.1};
   r.heading_offsets_only = calibration::HeadingStats{5.1, 2.0};
   r.heading_after = calibration::HeadingStats{0.3, 0.08};
+  r.cross_validation = calibration::CrossValidation{};
   Keys expected = {"accepted", "constants", "correlation", "covariance", "coverage", "coverage.grid_fraction",
                    "coverage.largest_empty_cap_deg", "field_ut", "heading", "heading.after",
                    "heading.after.max_deg", "heading.after.rms_deg", "heading.before", "heading.before.max_deg",
@@ -49,6 +63,7 @@ TEST(GoldenKeys, CalibrationJson) {
                    "parameter_order", "points", "reasons", "rejected", "rejected.non_finite", "rejected.overflow",
                    "residual_sigma", "residual_to_floor", "samples_used", "schema_version", "sigma", "solver",
                    "solver.converged", "solver.iterations", "solver.name", "solver.stop_reason"};
+  for (const std::string& k : kCrossValidationKeys) expected.push_back("cross_validation" + k);
   for (const char* set : {"constants", "sigma"}) {
     for (const char* k : {"A", "B", "C", "O", "O.yx", "O.zx", "O.zy"}) expected.push_back(std::string(set) + "." + k);
   }
@@ -59,6 +74,18 @@ TEST(GoldenKeys, CalibrationJson) {
   }
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(test::key_paths(json::parse(report::calibration_json_text(r))), expected);
+}
+
+TEST(GoldenKeys, CalibrationJsonMethodsCrossValidation) {
+  calibration::CalibrationReport r;
+  r.vector = calibration::VectorReport{};
+  r.vector->cross_validation = calibration::CrossValidation{};
+  r.ellipsoid = calibration::EllipsoidReport{};
+  r.ellipsoid->cross_validation = calibration::CrossValidation{};
+  const Keys keys = test::key_paths(json::parse(report::calibration_json_text(r)));
+  EXPECT_EQ(under(keys, "vector.cross_validation"), kCrossValidationKeys);
+  EXPECT_EQ(under(keys, "ellipsoid.cross_validation"), kCrossValidationKeys);
+  EXPECT_TRUE(under(keys, "cross_validation").empty()) << "no scalar block when it did not run";
 }
 
 }  // namespace
