@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "calibration/calibrate.hpp"
+#include "calibration/cross_validation.hpp"
 #include "calibration/ellipsoid.hpp"
 #include "calibration/vector_calibration.hpp"
 #include "common/error.hpp"
@@ -27,6 +29,16 @@ struct CalibrateArgs {
   double noise_ut = 0.0;
   CLI::Option* noise_option = nullptr;  // given or not: without it the noise is estimated
 };
+
+// One line per method; a flagged fit is a warning, not a rejection (docs/calibration.md).
+void print_cross_validation(const std::string& indent, const std::string& method,
+                            const std::optional<calibration::CrossValidation>& cv) {
+  if (!cv) return;
+  fmt::print("{}held-out rms {:.4f} uT (in-sample {:.4f} uT, ratio {:.3f}, limit {:.3f})\n", indent,
+             cv->held_out_rms_ut, cv->in_sample_rms_ut, cv->ratio, cv->limit_ratio);
+  if (cv->overfit)
+    fmt::print("{}warning: {}\n", indent, calibration::cross_validation_reason(method, *cv));
+}
 
 void print_summary(const calibration::CalibrationReport& r, const std::string& json_path) {
   using calibration::parameter_name;
@@ -52,6 +64,7 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
                 r.heading_before->max_deg,
                 r.heading_offsets_only ? r.heading_offsets_only->max_deg : 0.0,
                 r.heading_after->max_deg);
+  print_cross_validation("", "scalar", r.cross_validation);
   if (r.verdict.accepted) {
     std::printf("verdict: ACCEPTED\n");
   } else {
@@ -68,6 +81,7 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
     fmt::print("  vector error rms {:.4f} uT, max {:.4f} uT (floor {:.4f} uT); heading rms {:.3f} deg, max {:.3f} deg\n",
                v.metrics.rms_ut, v.metrics.max_ut, v.noise_floor_ut, v.metrics.heading_rms_deg,
                v.metrics.heading_max_deg);
+    print_cross_validation("  ", "vector", v.cross_validation);
     fmt::print("  verdict: {}\n", v.verdict.accepted ? "ACCEPTED" : "REJECTED");
     for (const std::string& reason : v.verdict.reasons) fmt::print("    - {}\n", reason);
   }
@@ -77,6 +91,7 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
                e.offset_ut.x(), e.offset_ut.y(), e.offset_ut.z());
     fmt::print("  |B| std {:.4f} uT, p-p {:.3f} uT; vector rms {:.4f} uT; heading max {:.3f} deg\n",
                e.metrics.std_ut, e.metrics.pp_ut, e.metrics.rms_ut, e.metrics.heading_max_deg);
+    print_cross_validation("  ", "ellipsoid", e.cross_validation);
   }
   std::printf("wrote %s\n", json_path.c_str());
 }

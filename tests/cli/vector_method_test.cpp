@@ -67,6 +67,16 @@ TEST_F(VectorMethodCli, MethodAllWritesTheThreeMethodsAndKeepsTheScalarKeys) {
   EXPECT_GT(cal.heading_after->max_deg, 2.0);  // the scalar fit cannot see the mounting
   EXPECT_GT(cal.ellipsoid->metrics.std_ut, cal.after.std_ut);
   EXPECT_NE(r.output.find("vector method"), std::string::npos) << r.output;
+  // One cross-validation line per method, and each method's block in the file.
+  int lines = 0;
+  for (auto at = r.output.find("held-out rms "); at != std::string::npos;
+       at = r.output.find("held-out rms ", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 3) << r.output;
+  EXPECT_NE(r.output.find("(in-sample "), std::string::npos) << r.output;
+  ASSERT_TRUE(cal.cross_validation && cal.vector->cross_validation && cal.ellipsoid->cross_validation);
+  EXPECT_EQ(cal.vector->cross_validation->residuals, 3 * 200);
+  EXPECT_FALSE(cal.cross_validation->overfit);
 }
 
 TEST_F(VectorMethodCli, VectorWithoutTheAppliedColumnsExitsTwoAndNamesThem) {
