@@ -24,6 +24,18 @@ std::vector<T> training_set(const std::vector<T>& all, int fold) {
   return out;
 }
 
+// Every k-th point, so that at most kCrossValidationMaxPoints remain (the order is already the
+// seeded shuffle of prepare(), so a stride is a fair sample).
+template <typename T>
+std::vector<T> capped(const std::vector<T>& all) {
+  if (all.size() <= kCrossValidationMaxPoints) return all;
+  const std::size_t stride = (all.size() + kCrossValidationMaxPoints - 1) / kCrossValidationMaxPoints;
+  std::vector<T> out;
+  out.reserve(all.size() / stride + 1);
+  for (std::size_t i = 0; i < all.size(); i += stride) out.push_back(all[i]);
+  return out;
+}
+
 double rms(double sum_squares, std::size_t count) {
   return count == 0 ? std::numeric_limits<double>::quiet_NaN()
                     : std::sqrt(sum_squares / static_cast<double>(count));
@@ -61,8 +73,13 @@ CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw, const Calibr
   return cross_validate_scalar(raw, options, all.constants);
 }
 
-CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw, const CalibrationOptions& options,
-                                      const Constants& fitted) {
+CrossValidation cross_validate_scalar(const std::vector<Vec3>& all_raw, const CalibrationOptions& options,
+                                      const Constants& all_fitted) {
+  // Over the cap the in-sample fit is redone on the subset, so that both sides of the ratio
+  // come from the same m points (the rule's expected inflation assumes so).
+  const std::vector<Vec3> raw = capped(all_raw);
+  const Constants fitted = raw.size() == all_raw.size() ? all_fitted
+                           : (options.solver == "sgd" ? solve_sgd(raw, options) : solve_lm(raw, options)).constants;
   double in_sq = 0.0;
   for (const Vec3& x : raw) in_sq += magnitude_error_sq(correct(fitted, x));
   double out_sq = 0.0;
@@ -83,8 +100,9 @@ CrossValidation cross_validate_scalar(const std::vector<Vec3>& raw, const Calibr
   return cv;
 }
 
-CrossValidation cross_validate_vector(const std::vector<VectorPoint>& points,
+CrossValidation cross_validate_vector(const std::vector<VectorPoint>& all_points,
                                       const VectorFitSettings& settings, double field_ut) {
+  const std::vector<VectorPoint> points = capped(all_points);
   const auto error_sq = [](const VectorFit& f, const VectorPoint& p) {
     const Vec3 predicted = apply_vector(f.fit.constants, f.rotation, p.raw);
     const Vec3 target = p.applied + (f.residual_field ? Vec3(p.orientation * *f.residual_field)
@@ -112,7 +130,8 @@ CrossValidation cross_validate_vector(const std::vector<VectorPoint>& points,
   return cv;
 }
 
-CrossValidation cross_validate_ellipsoid(const std::vector<Vec3>& raw, double field_ut) {
+CrossValidation cross_validate_ellipsoid(const std::vector<Vec3>& all_raw, double field_ut) {
+  const std::vector<Vec3> raw = capped(all_raw);
   const EllipsoidFit all = fit_ellipsoid(raw);
   double in_sq = 0.0;
   for (const Vec3& x : raw) in_sq += magnitude_error_sq(apply_ellipsoid(all, x));

@@ -1,4 +1,5 @@
 #pragma once
+#include <cstddef>
 // 5-fold cross-validation by point, for each method: does the fit predict points it did not see
 // as well as the ones it was fitted on?
 //
@@ -24,6 +25,10 @@
 namespace helmcal::calibration {
 
 inline constexpr int kCrossValidationFolds = 5;
+// Cross-validation uses at most this many points, evenly strided through the seeded order: the
+// held-out statistic is settled long before that (its relative spread is ~1/sqrt(m)), and five
+// refits on 25 000 point means would cost more than the calibration itself.
+inline constexpr std::size_t kCrossValidationMaxPoints = 2000;
 
 // CrossValidation (held-out against in-sample rms) is declared in calibration/result.hpp.
 
