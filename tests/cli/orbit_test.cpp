@@ -1,15 +1,13 @@
 // `helmcal orbit` as an operator runs it: the real executable in a subprocess.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/support/run_app.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal {
@@ -17,22 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
+using Outcome = test_support::AppOutcome;
 
-Outcome run_orbit(const std::string& args) {
-  const std::string command = std::string(HELMCAL_BINARY) + " orbit " + args + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return o;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) o.output += buf.data();
-  const int status = pclose(pipe);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+Outcome run_orbit(const std::string& args) { return test_support::run_app("orbit", args); }
 
 std::vector<std::string> data_lines(const fs::path& p) {
   std::ifstream in(p);

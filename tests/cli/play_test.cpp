@@ -1,9 +1,6 @@
 // `helmcal play` as an operator runs it: the real executable on the built-in simulated lab.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -11,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/support/run_app.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal {
@@ -18,22 +16,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
+using Outcome = test_support::AppOutcome;
 
-Outcome run_play(const std::string& args) {
-  const std::string command = std::string(HELMCAL_BINARY) + " play " + args + " 2>&1";
-  Outcome o;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return o;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) o.output += buf.data();
-  const int status = pclose(pipe);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+Outcome run_play(const std::string& args) { return test_support::run_app("play", args); }
 
 std::size_t line_count(const fs::path& p) {
   std::ifstream in(p);
