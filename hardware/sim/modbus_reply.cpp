@@ -73,4 +73,23 @@ void answer_request(modbus_t* ctx, const std::uint8_t* query, int length, SimSup
   modbus_reply(ctx, query, length, mapping);
 }
 
+FaultDraw draw_fault(const ModbusFaults& faults, ModbusServer::Stats& stats, std::mt19937_64& rng) {
+  ++stats.requests;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  FaultDraw d;
+  if (faults.drop_probability > 0 && u(rng) < faults.drop_probability) {
+    ++stats.dropped;
+    d.kind = FaultDraw::Kind::drop;
+  } else if (faults.exception_probability > 0 && u(rng) < faults.exception_probability) {
+    ++stats.exceptions;
+    d.kind = FaultDraw::Kind::exception;
+    d.exception_code = faults.exception_code;
+  } else if (faults.late_probability > 0 && u(rng) < faults.late_probability) {
+    ++stats.late;
+    d.kind = FaultDraw::Kind::late;
+    d.late_ms = faults.late_ms;
+  }
+  return d;
+}
+
 }  // namespace helmcal::sim

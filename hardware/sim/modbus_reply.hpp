@@ -2,7 +2,9 @@
 // How the simulated supply answers one Modbus request, whatever carries it (TCP or RTU): the
 // unit check, the refusals a real device makes, writes applied before the reply.
 #include <cstdint>
+#include <random>
 
+#include "hardware/sim/modbus_server.hpp"
 #include "hardware/sim/sim_supply.hpp"
 
 struct _modbus;
@@ -13,5 +15,14 @@ namespace helmcal::sim {
 // `query` and `length` as modbus_receive returned them on `ctx`; `mapping` is the server's
 // register bank (holding and input sized for SimSupply), refreshed from `supply` before replying.
 void answer_request(_modbus* ctx, const std::uint8_t* query, int length, SimSupply& supply, _modbus_mapping_t* mapping);
+
+// The injected fault for one request (ModbusFaults: drop, exception, late, in that order of
+// precedence), counted in `stats`. Both transports draw it alike; each carries it out its own way.
+struct FaultDraw {
+  enum class Kind { reply, drop, late, exception } kind = Kind::reply;
+  int late_ms = 0;
+  int exception_code = 0;
+};
+FaultDraw draw_fault(const ModbusFaults& faults, ModbusServer::Stats& stats, std::mt19937_64& rng);
 
 }  // namespace helmcal::sim

@@ -97,29 +97,6 @@ struct ModbusRtuServer::Impl {
     }
   }
 
-  enum class Action { reply, drop, late, exception };
-
-  Action draw(int& late_ms, int& code) {
-    std::lock_guard lock(mutex);
-    ++stats.requests;
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    if (faults.drop_probability > 0 && u(rng) < faults.drop_probability) {
-      ++stats.dropped;
-      return Action::drop;
-    }
-    if (faults.exception_probability > 0 && u(rng) < faults.exception_probability) {
-      ++stats.exceptions;
-      code = faults.exception_code;
-      return Action::exception;
-    }
-    if (faults.late_probability > 0 && u(rng) < faults.late_probability) {
-      ++stats.late;
-      late_ms = faults.late_ms;
-      return Action::late;
-    }
-    return Action::reply;
-  }
-
   void serve_loop() {
     std::array<std::uint8_t, MODBUS_RTU_MAX_ADU_LENGTH> query{};
     while (!stopping) {
@@ -132,13 +109,18 @@ struct ModbusRtuServer::Impl {
       }
       if (rc == 0) continue;  // for another unit id: not ours to answer
       supply.touch();
-      int late_ms = 0;
-      int code = 0;
-      switch (draw(late_ms, code)) {
-        case Action::drop: continue;
-        case Action::exception: modbus_reply_exception(ctx, query.data(), static_cast<unsigned>(code)); continue;
-        case Action::late: std::this_thread::sleep_for(std::chrono::milliseconds(late_ms)); break;
-        case Action::reply: break;
+      FaultDraw fault;
+      {
+        std::lock_guard lock(mutex);
+        fault = draw_fault(faults, stats, rng);
+      }
+      switch (fault.kind) {
+        case FaultDraw::Kind::drop: continue;
+        case FaultDraw::Kind::exception:
+          modbus_reply_exception(ctx, query.data(), static_cast<unsigned>(fault.exception_code));
+          continue;
+        case FaultDraw::Kind::late: std::this_thread::sleep_for(std::chrono::milliseconds(fault.late_ms)); break;
+        case FaultDraw::Kind::reply: break;
       }
       answer_request(ctx, query.data(), rc, supply, mapping);
     }

@@ -84,31 +84,6 @@ struct ModbusServer::Impl {
     return !cv.wait_for(lock, std::chrono::milliseconds(ms), [this] { return stopping; });
   }
 
-  enum class Action { reply, drop, late, exception, close };
-
-  Action draw(Client& c, int& late_ms, int& code) {
-    std::lock_guard lock(mutex);
-    ++stats.requests;
-    ++c.requests;
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    if (faults.close_after_requests > 0 && c.requests >= faults.close_after_requests) return Action::close;
-    if (faults.drop_probability > 0 && u(rng) < faults.drop_probability) {
-      ++stats.dropped;
-      return Action::drop;
-    }
-    if (faults.exception_probability > 0 && u(rng) < faults.exception_probability) {
-      ++stats.exceptions;
-      code = faults.exception_code;
-      return Action::exception;
-    }
-    if (faults.late_probability > 0 && u(rng) < faults.late_probability) {
-      ++stats.late;
-      late_ms = faults.late_ms;
-      return Action::late;
-    }
-    return Action::reply;
-  }
-
   // One request from one client; false when the connection is to be closed.
   bool serve_one(Client& c) {
     std::uint8_t query[MODBUS_TCP_MAX_ADU_LENGTH];
@@ -117,16 +92,26 @@ struct ModbusServer::Impl {
     if (rc < 0) return false;  // peer closed or garbage
     if (rc == 0) return true;
     supply.touch();  // any request feeds the watchdog, as on the real device
-    int late_ms = 0;
-    int code = 0;
-    switch (draw(c, late_ms, code)) {
-      case Action::close: return false;
-      case Action::drop: return true;
-      case Action::exception: modbus_reply_exception(ctx, query, static_cast<unsigned>(code)); return true;
-      case Action::late:
-        if (!wait_ms(late_ms)) return false;
+    FaultDraw fault;
+    {
+      std::lock_guard lock(mutex);
+      ++c.requests;
+      // The TCP-only fault: the connection closed after so many requests, before any other draw.
+      if (faults.close_after_requests > 0 && c.requests >= faults.close_after_requests) {
+        ++stats.requests;
+        return false;
+      }
+      fault = draw_fault(faults, stats, rng);
+    }
+    switch (fault.kind) {
+      case FaultDraw::Kind::drop: return true;
+      case FaultDraw::Kind::exception:
+        modbus_reply_exception(ctx, query, static_cast<unsigned>(fault.exception_code));
+        return true;
+      case FaultDraw::Kind::late:
+        if (!wait_ms(fault.late_ms)) return false;
         break;
-      case Action::reply: break;
+      case FaultDraw::Kind::reply: break;
     }
     answer_request(ctx, query, rc, supply, mapping);
     return true;
