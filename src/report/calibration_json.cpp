@@ -132,18 +132,7 @@ struct Reader {
     }
     return out;
   }
-  Constants constants(const json& j, const std::string& key) const {
-    const json& c = at(j, key, "");
-    Constants k;
-    k.C = vec(c, "C", key + ".");
-    k.B = vec(c, "B", key + ".");
-    k.A = vec(c, "A", key + ".");
-    const json& o = at(c, "O", key + ".");
-    k.O_yx = number(o, "yx", key + ".O.");
-    k.O_zy = number(o, "zy", key + ".O.");
-    k.O_zx = number(o, "zx", key + ".O.");
-    return k;
-  }
+  Constants constants(const json& j, const std::string& key) const { return constants_at(at(j, key, ""), key); }
   ErrorStats stats(const json& j, const std::string& key) const {
     const json& s = at(j, key, "metrics.");
     const std::string w = "metrics." + key + ".";
