@@ -52,6 +52,7 @@ add_subdirectory(hardware)
 add_subdirectory(src/report)
 add_subdirectory(src/sequencer)
 add_subdirectory(src/live)
+add_subdirectory(src/session)
 add_subdirectory(src/app)
 
 include(HelmcalInstall)

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <string>
 
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
 

@@ -1,5 +1,5 @@
 # What `cmake --install` and `cpack -G DEB` ship. The layout is the one the executable looks for
-# relative to itself (src/app/lab_session.cpp): <prefix>/bin/helmcal and <prefix>/share/helmcal.
+# relative to itself (src/session/lab_source.cpp): <prefix>/bin/helmcal and <prefix>/share/helmcal.
 install(TARGETS helmcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/procedures
   DESTINATION ${CMAKE_INSTALL_DATADIR}/helmcal)

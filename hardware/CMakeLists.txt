@@ -5,7 +5,7 @@ file(GLOB _hw CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/modbus/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/serial/*.cpp)
 add_library(helmcal_hardware STATIC ${_hw})
-helmcal_expose(helmcal_hardware hardware ${CMAKE_CURRENT_SOURCE_DIR} EXCLUDE sim sim_avr firmware CMakeLists.txt)
+helmcal_expose(helmcal_hardware hardware ${CMAKE_CURRENT_SOURCE_DIR} EXCLUDE sim sim_avr assembly firmware CMakeLists.txt)
 target_link_libraries(helmcal_hardware PUBLIC
   helmcal_common Eigen3::Eigen Boost::headers spdlog::spdlog yaml-cpp Threads::Threads
   PkgConfig::MODBUS PkgConfig::SERIALPORT)
@@ -16,6 +16,15 @@ file(GLOB _sim CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
 add_library(helmcal_sim STATIC ${_sim})
 helmcal_expose(helmcal_sim hardware/sim ${CMAKE_CURRENT_SOURCE_DIR}/sim)
 target_link_libraries(helmcal_sim PUBLIC helmcal_hardware helmcal_calibration nlohmann_json::nlohmann_json util)
+
+# A lab's instruments built from its config ("hardware/assembly/..."): the drivers, and the
+# simulated operator when the config names a simulation control. A module of its own so that the
+# commands cannot see it: they get their instruments from the lab session (src/session), which
+# takes the lab lock and starts the guardian first (tests/layering proves it).
+file(GLOB _assembly CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assembly/*.cpp)
+add_library(helmcal_lab_assembly STATIC ${_assembly})
+helmcal_expose(helmcal_lab_assembly hardware/assembly ${CMAKE_CURRENT_SOURCE_DIR}/assembly)
+target_link_libraries(helmcal_lab_assembly PUBLIC helmcal_sim)
 
 # The bridge firmware (hardware/firmware/hmc5883l_bridge), built for the ATmega328P with Debian's
 # gcc-avr, avr-libc and arduino-core-avr: part of every build where they are installed

@@ -31,12 +31,12 @@ helmcal_tests(test_common ${CMAKE_CURRENT_SOURCE_DIR}/common helmcal_common)
 helmcal_tests(test_calibration ${CMAKE_CURRENT_SOURCE_DIR}/calibration helmcal_calibration)
 helmcal_tests(test_orbit ${CMAKE_CURRENT_SOURCE_DIR}/orbit helmcal_orbit)
 helmcal_tests(test_playback ${CMAKE_CURRENT_SOURCE_DIR}/playback helmcal_playback helmcal_orbit)
-helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_sim)
+helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_lab_assembly)
 helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
 helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
 helmcal_tests(test_runfolder ${CMAKE_CURRENT_SOURCE_DIR}/runfolder helmcal_runfolder helmcal_report helmcal_sequencer)
-helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_sim helmcal_report)
-helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_sim
+helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_lab_assembly helmcal_report)
+helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_lab_assembly
   helmcal_fuzz_root)
 helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_sim helmcal_report)
 # The bridge firmware in simavr (hardware/sim_avr): where the AVR packages are installed.

@@ -1,12 +1,17 @@
-# The helmcal executable: the commands, the lab session, and the wiring of the simulated fixture.
+# The commands (helmcal_commands, "app/..."): one file per subcommand. They open labs only through
+# the lab session (src/session) and do not see the lab assembly (tests/layering). The executable
+# is main() alone.
 file(GLOB _app CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(helmcal ${_app})
-helmcal_expose(helmcal app ${CMAKE_CURRENT_SOURCE_DIR})
+list(REMOVE_ITEM _app ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(helmcal_commands STATIC ${_app})
+helmcal_expose(helmcal_commands app ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(helmcal_commands PUBLIC helmcal_common helmcal_calibration helmcal_runfolder helmcal_hardware
+  helmcal_live helmcal_sim helmcal_report helmcal_sequencer helmcal_orbit helmcal_session CLI11::CLI11 spdlog::spdlog)
+add_executable(helmcal ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 target_compile_definitions(helmcal PRIVATE HELMCAL_VERSION="${PROJECT_VERSION}")
-target_link_libraries(helmcal PRIVATE helmcal_common helmcal_calibration helmcal_runfolder helmcal_hardware helmcal_live
-  helmcal_sim helmcal_report helmcal_sequencer helmcal_orbit CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(helmcal PRIVATE helmcal_commands)
 
-# The executable finds its data in ../share/helmcal, relative to itself (src/app/lab_session.cpp).
+# The executable finds its data in ../share/helmcal, relative to itself (src/session/lab_source.cpp).
 # Installed that is <prefix>/share/helmcal; here the build tree stages links to the source
 # folders at the same place relative to build/src/app/helmcal, so that one rule serves both.
 set(HELMCAL_STAGED_SHARE ${CMAKE_CURRENT_BINARY_DIR}/../share/helmcal)

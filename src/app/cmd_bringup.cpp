@@ -14,15 +14,11 @@
 #include <vector>
 
 #include "app/commands.hpp"
-#include "app/guardian_client.hpp"
-#include "app/lab_lock_scope.hpp"
-#include "app/lab_session.hpp"
 #include "app/stop_signal.hpp"
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/serial/port_list.hpp"
+#include "session/lab_session.hpp"
 
 namespace helmcal::app {
 
@@ -112,10 +108,8 @@ std::string stream_detail(hardware::Magnetometer& m, int n, std::chrono::millise
 }
 
 int run_check(const CheckOptions& o) {
-  LabSession session(optional_path(o.config));
-  const hardware::LabLock lab_lock = lock_lab(session.config(), "check");
-  std::cout << "checking " << session.config().name << " from " << session.describe() << "\n";
-  auto lab = sim::make_lab_with_operator(session.config());
+  session::InstrumentSession lab(optional_path(o.config), {"check", ""});
+  std::cout << "checking " << lab.config().name << " from " << lab.describe() << "\n";
   const std::chrono::milliseconds timeout(o.timeout_ms);
   std::vector<std::vector<std::string>> rows{{"INSTRUMENT", "RESULT", "DETAIL"}};
   bool all_ok = true;
@@ -128,32 +122,32 @@ int run_check(const CheckOptions& o) {
     }
   };
   check("supply", [&] {
-    lab.supply->configure();
-    const auto s = lab.supply->status();
-    std::string d = lab.supply->describe() + "; outputs " + (s.outputs_on ? "on" : "off") + "; readback " +
-                    vec(s.readback_a, 4) + " A; limit " + fixed(lab.supply->limits().max_current_a, 2) + " A";
+    lab.supply().configure();
+    const auto s = lab.supply().status();
+    std::string d = lab.supply().describe() + "; outputs " + (s.outputs_on ? "on" : "off") + "; readback " +
+                    vec(s.readback_a, 4) + " A; limit " + fixed(lab.supply().limits().max_current_a, 2) + " A";
     d += s.faults.empty() ? "; no faults" : "; FAULTS:";
     for (const auto& f : s.faults) d += " " + f;
     if (!s.faults.empty()) throw hardware::HardwareError(d + " (clear the fault on the supply, then retry)");
     return d;
   });
   check("sensor", [&] {
-    const std::string id = lab.sensor->open();
-    const std::string d = lab.sensor->describe() + ": " + id + "; " + stream_detail(*lab.sensor, o.samples, timeout);
-    lab.sensor->close();
+    const std::string id = lab.sensor().open();
+    const std::string d = lab.sensor().describe() + ": " + id + "; " + stream_detail(lab.sensor(), o.samples, timeout);
+    lab.sensor().close();
     return d;
   });
   check("reference", [&] {
-    const std::string id = lab.reference->open();
+    const std::string id = lab.reference().open();
     const std::string d =
-        lab.reference->describe() + ": " + id + "; " + stream_detail(*lab.reference, o.samples, timeout);
-    lab.reference->close();
+        lab.reference().describe() + ": " + id + "; " + stream_detail(lab.reference(), o.samples, timeout);
+    lab.reference().close();
     return d;
   });
-  if (lab.fixture) {
+  if (lab.fixture()) {
     check("fixture", [&] {
-      return "simulated operator at " + *session.config().simulation_control + ", satellite " +
-             std::string(hardware::describe(lab.fixture->orientation()));
+      return "simulated operator at " + *lab.config().simulation_control + ", satellite " +
+             std::string(hardware::describe(lab.fixture()->orientation()));
     });
   } else {
     rows.push_back({"fixture", "-", "turned by hand (no simulation control)"});
@@ -173,8 +167,10 @@ struct FieldOptions {
 };
 
 int run_field(const FieldOptions& o) {
-  LabSession session(optional_path(o.config));
-  const auto& config = session.config();
+  // The field is checked against the config before the lab is opened: bad input is exit 2, even
+  // while another command holds the lab.
+  const std::string config_path = o.config.empty() ? session::default_lab_config_path() : o.config;
+  const hardware::LabConfig config = hardware::load_lab_config(config_path);
   const Vec3 target(o.field_ut[0], o.field_ut[1], o.field_ut[2]);
   const Vec3 ambient = o.ambient_ut.size() == 3 ? Vec3(o.ambient_ut[0], o.ambient_ut[1], o.ambient_ut[2]) : Vec3::Zero();
   // I = K^-1 (b - E): the coils make b - E, the ambient field E adds to it.
@@ -184,24 +180,19 @@ int run_field(const FieldOptions& o) {
     throw InputError("field " + vec(target, 2) + " uT needs " + vec(current_a, 4) + " A, beyond the supply limit of " +
                      fixed(limit, 2) + " A per channel (supply.limits.max_current_a); ask for a smaller field");
   }
-  const hardware::LabLock lab_lock = lock_lab(config, "field");
-  auto lab = hardware::make_lab(config);
-  if (!session.simulated_here() && hardware::needs_guardian(config.supply)) {
-    lab.supply = std::make_unique<GuardedSupply>(
-        std::move(lab.supply),
-        GuardianLaunch{config.source_path, "", (std::filesystem::path(hardware::lock_runtime_dir()) / "guardian.log").string(),
-                       lab_lock.descriptors()});
-  }
+  // The lab, locked for this command, with its guardian when the supply has no watchdog.
+  session::CoilSession lab(config_path, {"field", ""});
+  hardware::CoilSupply& supply = lab.supply();
   StopSignal stop;
-  std::cout << "field " << vec(target, 2) << " uT (coil frame) from " << session.describe() << ": currents "
+  std::cout << "field " << vec(target, 2) << " uT (coil frame) from " << lab.describe() << ": currents "
             << vec(current_a, 4) << " A via K^-1 of coils.matrix_ut_per_a"
             << (o.ambient_ut.size() == 3 ? " minus the ambient " + vec(ambient, 2) + " uT" : std::string()) << "\n";
-  lab.supply->configure();
+  supply.configure();
   int code = kExitDone;
   try {
-    lab.supply->activate();
-    lab.supply->set_currents(current_a);
-    std::cout << "holding; readback " << vec(lab.supply->read_currents(), 4) << " A; "
+    supply.activate();
+    supply.set_currents(current_a);
+    std::cout << "holding; readback " << vec(supply.read_currents(), 4) << " A; "
               << (o.hold_s >= 0 ? "for " + fixed(o.hold_s, 1) + " s" : std::string("press Enter or Ctrl-C to stop"))
               << std::endl;
     const auto limit_ms = o.hold_s >= 0 ? std::optional<std::chrono::milliseconds>(
@@ -211,13 +202,13 @@ int run_field(const FieldOptions& o) {
   } catch (...) {
     // Whatever failed, the coils must not be left energised.
     try {
-      lab.supply->deactivate();
+      supply.deactivate();
     } catch (const std::exception& e) {
       std::cerr << "helmcal: could not ramp the supply down: " << e.what() << "\n";
     }
     throw;
   }
-  lab.supply->deactivate();
+  supply.deactivate();
   std::cout << "ramped to zero, outputs off" << std::endl;
   return code;
 }
@@ -232,10 +223,8 @@ struct ReadOptions {
 };
 
 int run_read(const ReadOptions& o) {
-  LabSession session(optional_path(o.config));
-  const hardware::LabLock lab_lock = lock_lab(session.config(), "read");
-  auto lab = hardware::make_lab(session.config());
-  hardware::Magnetometer& m = o.which == "sensor" ? *lab.sensor : *lab.reference;
+  session::InstrumentSession lab(optional_path(o.config), {"read", ""});
+  hardware::Magnetometer& m = o.which == "sensor" ? lab.sensor() : lab.reference();
   const std::string id = m.open();
   std::cout << "# " << m.describe() << ": " << id << "\n"
             << "# t_s,raw_0,raw_1,raw_2,bx_ut,by_ut,bz_ut,b_ut,flags\n";

@@ -1,10 +1,7 @@
 // `helmcal guard` (hidden from --help): the guardian process that src/app/guardian_client.cpp
 // starts. It listens on stdin (a socket pair with its parent) and logs what the parent reports.
-// "bye" ends it. End of file without "bye" means the parent died: it reconnects with the lab
-// config through the same lab-building code `run` uses (LabSession, make_lab), ramps every
-// channel to zero at the slew limit from what the device measures, turns the outputs off
-// (polarity relays are never touched), verifies by readback, and records it in guardian.log and
-// on the run's journal. SIGINT and SIGHUP are ignored; SIGTERM makes the coils safe, then ends.
+// "bye" ends it. End of file without "bye" means the parent died: it makes the coils safe
+// (session/coils_made_safe.hpp) and records it in guardian.log and on the run's journal. SIGINT and SIGHUP are ignored; SIGTERM makes the coils safe, then ends.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -21,11 +18,9 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
-#include "app/lab_session.hpp"
 #include "common/durable_file.hpp"
 #include "common/error.hpp"
-#include "hardware/lab.hpp"
-#include "hardware/serial/exclusive_tty.hpp"
+#include "session/coils_made_safe.hpp"
 #include "runfolder/journal_records.hpp"
 
 namespace helmcal::app {
@@ -33,11 +28,6 @@ namespace helmcal::app {
 namespace {
 
 using namespace std::chrono_literals;
-
-// How long the port may stay taken after the parent died (the kernel closes its descriptors as
-// it exits; a Modbus TCP server notices the closed connection at once, a serial port is free then).
-constexpr auto kReconnectFor = 10s;
-constexpr auto kVerifyFor = 3s;
 
 std::atomic<bool> g_terminate{false};
 extern "C" void on_sigterm(int) { g_terminate.store(true); }
@@ -72,71 +62,6 @@ class GuardLog {
  private:
   std::string path_;
 };
-
-std::string amps(const hardware::Vec3& a) { return fmt::format("{:.4f} {:.4f} {:.4f} A", a(0), a(1), a(2)); }
-
-// The parent set TIOCEXCL on its RTU supply tty; the flag belongs to the tty, which stays open
-// after the parent died because this process inherited the lab lock's descriptor of the same
-// device node. Cleared here (no privilege needed), or an unprivileged guardian's own open of the
-// port would fail with EBUSY. The inherited descriptors are the only ttys this process has.
-void release_inherited_tty_claims() {
-  for (int fd = 3; fd < 1024; ++fd) {
-    if (::isatty(fd)) hardware::release_exclusive_tty(fd);
-  }
-}
-
-// Makes the coils safe. Returns true once the device confirms: outputs off, every readback zero.
-bool make_safe(const GuardArgs& a, GuardLog& log, std::string& detail) {
-  release_inherited_tty_claims();
-  // The same lab-building code `run` uses, so the guardian reaches every link the lab has.
-  LabSession session(a.config);
-  hardware::Lab lab = hardware::make_lab(session.config());
-  hardware::CoilSupply& supply = *lab.supply;
-  const auto deadline = std::chrono::steady_clock::now() + kReconnectFor;
-  std::string last_error;
-  while (true) {
-    try {
-      supply.configure();
-      break;
-    } catch (const std::exception& e) {
-      if (last_error != e.what()) log.line(fmt::format("waiting for the supply: {}", e.what()));
-      last_error = e.what();
-      if (std::chrono::steady_clock::now() >= deadline) {
-        detail = "could not reach the supply within 10 s: " + last_error;
-        return false;
-      }
-      std::this_thread::sleep_for(50ms);
-    }
-  }
-  hardware::SupplyStatus before;
-  try {
-    before = supply.status();
-  } catch (const std::exception& e) {
-    log.line(fmt::format("status before: {}", e.what()));
-  }
-  log.line(fmt::format("connected to {}: outputs {}, readback {}", supply.describe(), before.outputs_on ? "on" : "off",
-                       amps(before.readback_a)));
-  supply.deactivate();  // a fresh driver: ramps down from what the device measures, setpoints 0, outputs off
-  const auto verify_until = std::chrono::steady_clock::now() + kVerifyFor;
-  hardware::SupplyStatus after;
-  while (true) {
-    try {
-      after = supply.status();
-      if (!after.outputs_on && after.readback_a.cwiseAbs().maxCoeff() <= supply.limits().readback_tolerance_a) break;
-    } catch (const std::exception& e) {
-      log.line(fmt::format("verify: {}", e.what()));
-    }
-    if (std::chrono::steady_clock::now() >= verify_until) {
-      detail = fmt::format("after the ramp the device still reads outputs {}, {}: turn the supply off by hand",
-                           after.outputs_on ? "on" : "off", amps(after.readback_a));
-      return false;
-    }
-    std::this_thread::sleep_for(20ms);
-  }
-  detail = fmt::format("{}: before outputs {} readback {}; after outputs off readback {}", supply.describe(),
-                       before.outputs_on ? "on" : "off", amps(before.readback_a), amps(after.readback_a));
-  return true;
-}
 
 void journal(const GuardArgs& a, const std::string& action, const std::string& detail, GuardLog& log) {
   if (a.run_dir.empty()) return;
@@ -199,7 +124,10 @@ int run_guard(const GuardArgs& a) {
   std::string detail;
   bool ok = false;
   try {
-    ok = make_safe(a, log, detail);
+    const session::SafeOutcome outcome =
+        session::make_coils_safe(a.config, [&log](const std::string& line) { log.line(line); });
+    ok = outcome.safe;
+    detail = outcome.detail;
   } catch (const std::exception& e) {
     detail = e.what();
   }

@@ -15,11 +15,9 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/lab_session.hpp"
+#include "app/live_view.hpp"
 #include "app/run_inputs.hpp"
 #include "common/error.hpp"
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
@@ -27,6 +25,8 @@
 #include "runfolder/cage_file.hpp"
 #include "sequencer/journal.hpp"
 #include "sequencer/run_folder.hpp"
+#include "session/lab_source.hpp"
+#include "session/lab_session.hpp"
 
 namespace helmcal::app {
 namespace {
@@ -42,6 +42,7 @@ struct PlayArgs {
   std::optional<std::string> cage;       // a cage.json instead of the earth_field step
   std::optional<double> max_age_h;       // the playback step's max_age_h
   std::optional<std::string> calibration;  // a calibration.json to check in the loop
+  std::optional<std::string> live;         // HOST:PORT; "" = the default
 };
 
 // Letters, digits and -_. only, as metadata.name requires.
@@ -97,7 +98,7 @@ int run_play(const PlayArgs& a) {
   // Everything checked before anything is opened: the procedure, the lab, the whole profile.
   RunInputs in;
   in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal play " + a.profile, a.cage.has_value());
-  in.config_path = a.config ? *a.config : default_lab_config_path();
+  in.config_path = a.config ? *a.config : session::default_lab_config_path();
   in.config_text = sequencer::read_text_file(in.config_path, "lab config");
   in.config = hardware::load_lab_config(in.config_path);
   if (in.config.simulation && in.config.simulation.IsMap() && !in.config.simulation_control) {
@@ -107,6 +108,10 @@ int run_play(const PlayArgs& a) {
   std::optional<runfolder::CageFile> cage;
   if (a.cage) cage = read_matching_cage(*a.cage, in.config_path, in.config_text);
 
+  // Bound before the run folder exists, so a port in use leaves nothing behind.
+  sequencer::Interrupts interrupts;
+  std::optional<LiveView> view;
+  if (a.live) view.emplace(*a.live, a.yes, interrupts);
   std::string run_dir;
   if (a.resume) {
     sequencer::check_resumable(*a.resume, in.procedure, in.config_text);
@@ -116,17 +121,11 @@ int run_play(const PlayArgs& a) {
     sequencer::copy_inputs(run_dir, in.procedure.text, in.config_text);
   }
 
-  LabSession session(in.config_path);
-  hardware::Lab lab = sim::make_lab_with_operator(session.config());
-  sequencer::EngineLab engine_lab;
-  engine_lab.supply = lab.supply.get();
-  engine_lab.sensor = lab.sensor.get();
-  engine_lab.reference = lab.reference.get();
-  engine_lab.fixture = lab.fixture.get();
-  engine_lab.configured_matrix_ut_per_a = in.config.coils.matrix_ut_per_a;
-  engine_lab.earth_field_max_ut = in.config.coils.earth_field_max_ut;
+  // The lab, locked for this playback (a campaign or a second playback on it is refused before it
+  // opens any instrument), with its guardian when the supply has no watchdog: as `run` has it.
+  session::CoilSession lab(in.config_path, {"play", run_dir});
+  sequencer::EngineLab engine_lab = lab.engine_lab();
 
-  sequencer::Interrupts interrupts;
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
   sequencer::EngineOptions options;
@@ -140,13 +139,21 @@ int run_play(const PlayArgs& a) {
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
-  std::cerr << "helmcal play: " << a.profile << " on " << session.describe() << " -> " << run_dir << "\n";
+  std::cerr << "helmcal play: " << a.profile << " on " << lab.describe() << " -> " << run_dir << "\n";
+  if (view) {
+    options.operator_io = view->op.get();
+    options.observer = view->observer.get();
+    view->server->publish({{"type", "state"}, {"run_dir", run_dir}});
+    // The terminal only: the token is kept out of campaign.log and the run folder.
+    std::cerr << "live view: " << view->server->url() << "\n" << std::flush;
+  }
 
   sequencer::RunSummary summary;
   {
     sequencer::Engine engine(in.procedure, engine_lab, options);
     summary = engine.run();
   }
+  if (view) view->publish_done(std::string(sequencer::to_string(summary.outcome)), summary.reason, false);
   std::printf("\nplayback %s: %s%s%s\n  results in    %s (playback.csv, playback_samples.csv, playback.json)\n",
               run_dir.c_str(), std::string(sequencer::to_string(summary.outcome)).c_str(),
               summary.reason.empty() ? "" : ": ", summary.reason.c_str(), run_dir.c_str());
@@ -154,8 +161,9 @@ int run_play(const PlayArgs& a) {
     std::cerr << "helmcal: the playback " << sequencer::to_string(summary.outcome)
               << "; continue it with `helmcal play " << a.profile << (a.config ? " --config " + *a.config : "")
               << (a.cage ? " --cage " + *a.cage : "")
-              << (a.calibration ? " --calibration " + *a.calibration : "") << " --speed " << a.speed << " --loop " << a.loop
-              << " --resume " << run_dir << "`\n";
+              << (a.calibration ? " --calibration " + *a.calibration : "")
+              << (a.max_age_h ? fmt::format(" --max-age-h {}", *a.max_age_h) : std::string()) << " --speed " << a.speed
+              << " --loop " << a.loop << " --resume " << run_dir << "`\n";
     return kExitFailed;
   }
   return kExitDone;
@@ -183,6 +191,10 @@ void add_play_command(CLI::App& app, Runner& runner) {
   cmd->add_option("--calibration", args->calibration,
                   "a calibration.json (helmcal calibrate) to check in the loop: each sensor reading corrected\n"
                   "with it and compared with the applied field (playback.csv, playback.json); refused if rejected");
+  cmd->add_option("--live", args->live,
+                  "serve a live view of the playback in the browser at HOST:PORT (without a value 127.0.0.1:0, a "
+                  "free port): updates, tracking error, the traces; prints the page's address with its control token")
+      ->expected(0, 1);
   cmd->callback([&runner, args] {
     if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
     runner.run = [args]() -> int { return run_play(*args); };

@@ -14,25 +14,16 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/guardian_client.hpp"
-#include "app/lab_lock_scope.hpp"
-#include "app/lab_session.hpp"
+#include "app/live_view.hpp"
 #include "app/run_inputs.hpp"
 #include "common/error.hpp"
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
-#include "live/live_address.hpp"
-#include "live/live_observer.hpp"
-#include "live/live_operator.hpp"
-#include "live/live_server.hpp"
 #include "live/resumed_coverage.hpp"
-#include "live/preview.hpp"
-#include "live/token.hpp"
 #include "report/run_report.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
 #include "sequencer/run_folder.hpp"
+#include "session/lab_session.hpp"
 
 namespace helmcal::app {
 
@@ -45,33 +36,6 @@ struct RunArgs {
   std::optional<std::string> resume;
   bool yes = false;
   std::optional<std::string> live;   // HOST:PORT; "" = the default
-};
-
-// The live view of this run (--live): the server, the operator that answers from the terminal
-// or the page, and the engine's observer. The token goes to the terminal only.
-struct LiveView {
-  std::unique_ptr<live::LiveOperator> op;
-  std::unique_ptr<live::LiveServer> server;
-  std::unique_ptr<live::LiveObserver> observer;
-
-  LiveView(const std::string& address_text, bool yes, sequencer::Interrupts& interrupts) {
-    const live::LiveAddress address =
-        live::parse_live_address(address_text.empty() ? live::kDefaultLiveAddress : address_text);
-    op = std::make_unique<live::LiveOperator>(std::cin, std::cerr, yes, interrupts);
-    live::ServerOptions so;
-    so.host = address.host;
-    so.port = address.port;
-    so.token = live::make_token();
-    so.control = [o = op.get()](const std::string& action) { return o->control(action); };
-    so.derive = live::preview_after_sweep;
-    server = std::make_unique<live::LiveServer>(so);
-    observer = std::make_unique<live::LiveObserver>(*server);
-    if (!address.loopback) {
-      std::cerr << fmt::format("helmcal: warning: the live view listens on {}:{}, not on loopback: anyone who can "
-                               "reach this machine can watch the run (control still needs the token)\n",
-                               address.host, server->port());
-    }
-  }
 };
 
 void print_results(const sequencer::RunSummary& s) {
@@ -114,25 +78,10 @@ int run_campaign(const RunArgs& a) {
     sequencer::copy_inputs(run_dir, in.procedure.text, in.config_text);
   }
 
-  // 2. The lab (started here when simulated), its instruments, and the engine.
-  LabSession session(in.config_path);
-  // One campaign per lab: a second command refuses here, before it opens any instrument.
-  const hardware::LabLock lab_lock = lock_lab(session.config(), "run", run_dir);
-  hardware::Lab lab = sim::make_lab_with_operator(session.config());
-  // A lab simulated in this process dies with it: only a lab that outlives us needs a guardian.
-  if (!session.simulated_here() && hardware::needs_guardian(session.config().supply)) {
-    lab.supply = std::make_unique<GuardedSupply>(
-        std::move(lab.supply), GuardianLaunch{in.config_path, run_dir,
-                                              (std::filesystem::path(run_dir) / "guardian.log").string(),
-                                              lab_lock.descriptors()});
-  }
-  sequencer::EngineLab engine_lab;
-  engine_lab.supply = lab.supply.get();
-  engine_lab.sensor = lab.sensor.get();
-  engine_lab.reference = lab.reference.get();
-  engine_lab.fixture = lab.fixture.get();
-  engine_lab.configured_matrix_ut_per_a = in.config.coils.matrix_ut_per_a;
-  engine_lab.earth_field_max_ut = in.config.coils.earth_field_max_ut;
+  // 2. The lab (started here when simulated), locked for this campaign (a second command on it
+  // is refused before it opens any instrument), with its guardian, and the engine.
+  session::CoilSession lab(in.config_path, {"run", run_dir});
+  sequencer::EngineLab engine_lab = lab.engine_lab();
 
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
@@ -145,7 +94,7 @@ int run_campaign(const RunArgs& a) {
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
   options.campaign_figures = campaign_figures(in.config);
-  std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << session.describe() << " -> " << run_dir
+  std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << lab.describe() << " -> " << run_dir
             << "\n";
   if (view) {
     options.operator_io = view->op.get();
@@ -179,10 +128,8 @@ int run_campaign(const RunArgs& a) {
     }
   }
   if (view) {
-    view->server->publish(live::done_event(std::string(sequencer::to_string(summary.outcome)), summary.reason,
-                                           std::filesystem::exists(std::filesystem::path(run_dir) / "report.html")));
-    // The page should see the end before the process goes; a stalled browser waits no longer.
-    view->server->flush(std::chrono::milliseconds(1000));
+    view->publish_done(std::string(sequencer::to_string(summary.outcome)), summary.reason,
+                       std::filesystem::exists(std::filesystem::path(run_dir) / "report.html"));
   }
   print_results(summary);
   std::printf("  campaign time %s, %s\n", sequencer::duration_text(took_s).c_str(), predicted.c_str());

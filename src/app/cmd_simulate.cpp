@@ -7,7 +7,7 @@
 #include <string>
 
 #include "app/commands.hpp"
-#include "app/lab_session.hpp"
+#include "session/lab_source.hpp"
 #include "app/stop_signal.hpp"
 #include "common/error.hpp"
 #include "hardware/sim/simulated_lab.hpp"
@@ -27,7 +27,7 @@ struct SimulateOptions {
 };
 
 int run_simulate(const SimulateOptions& o) {
-  const std::string path = o.config.empty() ? default_lab_config_path() : o.config;
+  const std::string path = o.config.empty() ? session::default_lab_config_path() : o.config;
   hardware::LabConfig config = hardware::load_lab_config(path);
   if (!config.simulation || !config.simulation.IsMap()) {
     throw InputError(path + ": no 'simulation:' section, so there is nothing to simulate; "

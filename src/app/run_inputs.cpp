@@ -6,7 +6,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
-#include "app/lab_session.hpp"
+#include "session/lab_source.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/run_folder.hpp"
 
@@ -83,10 +83,10 @@ std::string predicted_text(const sequencer::Procedure& procedure, const hardware
 RunInputs load_and_validate(const std::string& procedure_path, const std::optional<std::string>& config_path) {
   RunInputs in;
   in.procedure = sequencer::load_procedure(procedure_path);
-  in.config_path = config_path ? *config_path : default_lab_config_path();
+  in.config_path = config_path ? *config_path : session::default_lab_config_path();
   in.config_text = sequencer::read_text_file(in.config_path, "lab config");
   in.config = hardware::load_lab_config(in.config_path);
-  // The simulated lab this process would start (LabSession) is input too, checked before the
+  // The simulated lab this process would start (session::LabSource) is input too, checked before the
   // run folder exists.
   if (in.config.simulation && in.config.simulation.IsMap() && !in.config.simulation_control) {
     sim::check_simulated_lab(in.config);

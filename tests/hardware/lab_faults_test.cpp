@@ -5,8 +5,8 @@
 #include <thread>
 
 #include "hardware/hardware_error.hpp"
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "hardware/sim/sim_control_client.hpp"
 

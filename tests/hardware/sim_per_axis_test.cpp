@@ -19,7 +19,7 @@
 #include "hardware/lab_config.hpp"
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "hardware/hardware_error.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/sim/sim_control_client.hpp"
 #include "hardware/sim/sim_relay_board.hpp"
 #include "hardware/sim/sim_riden_unit.hpp"

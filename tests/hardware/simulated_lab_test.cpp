@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "hardware/sim/sim_control_client.hpp"
 #include "support/eventually.hpp"

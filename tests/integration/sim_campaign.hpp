@@ -6,8 +6,8 @@
 #include <string>
 #include <unistd.h>
 
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/lab_config.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"

@@ -4,18 +4,21 @@
 # reason fails the test too). The probes are not part of `all`; ctest builds each one.
 set(HELMCAL_LAYERING_PROBES
   "common_sees_no_calibration|helmcal_common|calibration/constants.hpp"
-  "calibration_sees_no_hardware|helmcal_calibration|hardware/lab.hpp"
+  "calibration_sees_no_hardware|helmcal_calibration|hardware/coil_supply.hpp"
   "runfolder_sees_no_report|helmcal_runfolder|report/run_report.hpp"
   "drivers_see_no_simulator|helmcal_hardware|hardware/sim/world.hpp"
   "drivers_see_no_avr_emulation|helmcal_hardware|hardware/sim_avr/emulated_bridge.hpp"
   "report_sees_no_sequencer|helmcal_report|sequencer/engine.hpp"
-  "report_sees_no_hardware|helmcal_report|hardware/lab.hpp"
+  "report_sees_no_hardware|helmcal_report|hardware/coil_supply.hpp"
   "sequencer_sees_no_simulator|helmcal_sequencer|hardware/sim/simulated_lab.hpp"
-  "orbit_sees_no_hardware|helmcal_orbit|hardware/lab.hpp"
-  "playback_sees_no_hardware|helmcal_playback|hardware/lab.hpp"
-  "sequencer_sees_no_app|helmcal_sequencer|app/lab_session.hpp"
+  "orbit_sees_no_hardware|helmcal_orbit|hardware/coil_supply.hpp"
+  "playback_sees_no_hardware|helmcal_playback|hardware/coil_supply.hpp"
+  "sequencer_sees_no_app|helmcal_sequencer|app/commands.hpp"
+  "sequencer_sees_no_lab_session|helmcal_sequencer|session/lab_session.hpp"
   "sequencer_sees_no_live_view|helmcal_sequencer|live/live_server.hpp"
-  "live_view_sees_no_simulator|helmcal_live|hardware/sim/simulated_lab.hpp")
+  "live_view_sees_no_simulator|helmcal_live|hardware/sim/simulated_lab.hpp"
+  "commands_see_no_lab_assembly|helmcal_commands|hardware/assembly/lab.hpp"
+  "commands_see_no_simulated_operator|helmcal_commands|hardware/assembly/lab_with_operator.hpp")
 foreach(probe IN LISTS HELMCAL_LAYERING_PROBES)
   string(REPLACE "|" ";" fields "${probe}")
   list(GET fields 0 name)

@@ -13,8 +13,8 @@
 #include <sstream>
 #include <thread>
 
-#include "hardware/lab.hpp"
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/engine.hpp"

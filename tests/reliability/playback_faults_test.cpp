@@ -11,7 +11,7 @@
 #include <fstream>
 #include <mutex>
 
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 #include "sequencer/interrupts.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/probes.hpp"

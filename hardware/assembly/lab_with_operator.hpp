@@ -3,7 +3,7 @@
 // operator that turns the fixture through it. The drivers (hardware::make_lab) know nothing of
 // the simulator; whoever runs a campaign calls this instead, so that a simulated campaign turns
 // by itself and a real one asks the person (lab.fixture null).
-#include "hardware/lab.hpp"
+#include "hardware/assembly/lab.hpp"
 #include "hardware/lab_config.hpp"
 
 namespace helmcal::sim {

@@ -1,4 +1,4 @@
-#include "hardware/sim/lab_with_operator.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
 
 #include <memory>
 

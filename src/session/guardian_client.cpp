@@ -1,4 +1,4 @@
-#include "app/guardian_client.hpp"
+#include "session/guardian_client.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -19,7 +19,7 @@
 
 #include "hardware/hardware_error.hpp"
 
-namespace helmcal::app {
+namespace helmcal::session {
 
 namespace {
 
@@ -204,4 +204,4 @@ void GuardedSupply::set_currents(const hardware::Vec3& current_a) {
   inner_->set_currents(current_a);
 }
 
-}  // namespace helmcal::app
+}  // namespace helmcal::session

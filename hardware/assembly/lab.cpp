@@ -1,4 +1,4 @@
-#include "hardware/lab.hpp"
+#include "hardware/assembly/lab.hpp"
 
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "hardware/serial/hmc5883l_bridge.hpp"

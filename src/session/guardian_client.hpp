@@ -16,7 +16,7 @@
 
 #include "hardware/coil_supply.hpp"
 
-namespace helmcal::app {
+namespace helmcal::session {
 
 struct GuardianLaunch {
   std::string config_path;        // the lab config it reconnects with (the same file `run` read)
@@ -69,4 +69,4 @@ class GuardedSupply final : public hardware::CoilSupply {
   std::unique_ptr<Guardian> guardian_;
 };
 
-}  // namespace helmcal::app
+}  // namespace helmcal::session

@@ -1,4 +1,4 @@
-#include "app/lab_session.hpp"
+#include "session/lab_source.hpp"
 
 #include <filesystem>
 
@@ -7,7 +7,7 @@
 #include "common/error.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 
-namespace helmcal::app {
+namespace helmcal::session {
 
 namespace fs = std::filesystem;
 
@@ -31,7 +31,7 @@ std::string default_lab_config_path() {
                    "); give --config FILE");
 }
 
-LabSession::LabSession(const std::optional<std::string>& config_path) {
+LabSource::LabSource(const std::optional<std::string>& config_path) {
   source_ = config_path ? *config_path : default_lab_config_path();
   hardware::LabConfig loaded = hardware::load_lab_config(source_);
   const bool has_simulation = loaded.simulation && loaded.simulation.IsMap();
@@ -44,10 +44,10 @@ LabSession::LabSession(const std::optional<std::string>& config_path) {
   }
 }
 
-LabSession::~LabSession() = default;
+LabSource::~LabSource() = default;
 
-std::string LabSession::describe() const {
+std::string LabSource::describe() const {
   return source_ + (sim_ ? " (simulated in this process)" : "");
 }
 
-}  // namespace helmcal::app
+}  // namespace helmcal::session

@@ -1,8 +1,9 @@
 #pragma once
-// The lab a bring-up command drives: the operator's --config, or (without one) the built-in
+// Where a command's lab comes from: the operator's --config, or (without one) the built-in
 // simulated lab started in this process. A config that still has a `simulation:` section and no
 // `simulation_control` (config/simulated.yaml itself) also starts its simulated lab here: its
-// endpoints are only placeholders until a simulator fills them in.
+// endpoints are only placeholders until a simulator fills them in. It opens no instrument: the
+// lab sessions (session/lab_session.hpp) do that, under the lab's lock.
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,20 +14,22 @@ namespace helmcal::sim {
 class SimulatedLab;
 }
 
-namespace helmcal::app {
+namespace helmcal::session {
 
 // config/simulated.yaml, found relative to the executable: config/ next to it, else
 // ../share/helmcal/config/ (installed, or staged in the build tree). Throws InputError if none is found.
 std::string default_lab_config_path();
 
-class LabSession {
+class LabSource {
  public:
-  explicit LabSession(const std::optional<std::string>& config_path);
-  ~LabSession();
-  LabSession(const LabSession&) = delete;
-  LabSession& operator=(const LabSession&) = delete;
+  explicit LabSource(const std::optional<std::string>& config_path);
+  ~LabSource();
+  LabSource(const LabSource&) = delete;
+  LabSource& operator=(const LabSource&) = delete;
 
   const hardware::LabConfig& config() const { return config_; }
+  const std::string& path() const { return source_; }
+  // A lab simulated in this process dies with it: it needs no guardian.
   bool simulated_here() const { return sim_ != nullptr; }
   std::string describe() const;  // "config/simulated.yaml (simulated in this process)"
 
@@ -36,4 +39,4 @@ class LabSession {
   std::string source_;
 };
 
-}  // namespace helmcal::app
+}  // namespace helmcal::session

@@ -1,0 +1,68 @@
+#include "session/lab_session.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "hardware/assembly/lab.hpp"
+#include "hardware/assembly/lab_with_operator.hpp"
+#include "hardware/modbus/supply_config.hpp"
+#include "session/guardian_client.hpp"
+
+namespace helmcal::session {
+
+namespace {
+
+hardware::LabLock lock_lab(const hardware::LabConfig& config, const LabUser& user) {
+  hardware::LockHolder me;
+  me.pid = static_cast<long>(::getpid());
+  me.command = user.command;
+  me.run_folder = user.run_dir;
+  return hardware::LabLock(hardware::lab_endpoints(config), me, hardware::lock_runtime_dir());
+}
+
+}  // namespace
+
+// The lock before any instrument is built: a refused command has opened nothing.
+LabSession::LabSession(const std::optional<std::string>& config_path, const LabUser& user)
+    : source_(config_path),
+      lock_(lock_lab(source_.config(), user)),
+      lab_(std::make_unique<hardware::Lab>(sim::make_lab_with_operator(source_.config()))) {}
+
+LabSession::~LabSession() = default;
+
+hardware::Magnetometer& LabSession::sensor() { return *lab_->sensor; }
+hardware::Magnetometer& LabSession::reference() { return *lab_->reference; }
+hardware::FixtureControl* LabSession::fixture() { return lab_->fixture.get(); }
+
+InstrumentSession::InstrumentSession(const std::optional<std::string>& config_path, const LabUser& user)
+    : LabSession(config_path, user), probe_(std::make_unique<SupplyProbe>(*lab_->supply)) {}
+
+CoilSession::CoilSession(const std::optional<std::string>& config_path, const LabUser& user)
+    : LabSession(config_path, user) {
+  // A lab simulated in this process dies with it: only a lab that outlives us needs a guardian.
+  guarded_ = !source_.simulated_here() && hardware::needs_guardian(config().supply);
+  if (!guarded_) return;
+  // Without a run folder (field) the guardian's log goes beside the locks, where the next
+  // command's refusal and the operator can find it.
+  const std::string log_dir = user.run_dir.empty() ? hardware::lock_runtime_dir() : user.run_dir;
+  lab_->supply = std::make_unique<GuardedSupply>(
+      std::move(lab_->supply), GuardianLaunch{source_.path(), user.run_dir,
+                                              (std::filesystem::path(log_dir) / "guardian.log").string(),
+                                              lock_.descriptors()});
+}
+
+hardware::CoilSupply& CoilSession::supply() { return *lab_->supply; }
+
+sequencer::EngineLab CoilSession::engine_lab() {
+  sequencer::EngineLab lab;
+  lab.supply = lab_->supply.get();
+  lab.sensor = lab_->sensor.get();
+  lab.reference = lab_->reference.get();
+  lab.fixture = lab_->fixture.get();
+  lab.configured_matrix_ut_per_a = config().coils.matrix_ut_per_a;
+  lab.earth_field_max_ut = config().coils.earth_field_max_ut;
+  return lab;
+}
+
+}  // namespace helmcal::session
