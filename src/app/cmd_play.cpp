@@ -17,6 +17,7 @@
 #include "app/commands.hpp"
 #include "app/live_view.hpp"
 #include "app/run_inputs.hpp"
+#include "app/run_lab.hpp"
 #include "common/error.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
@@ -26,7 +27,6 @@
 #include "sequencer/journal.hpp"
 #include "sequencer/run_folder.hpp"
 #include "session/lab_source.hpp"
-#include "session/lab_session.hpp"
 
 namespace helmcal::app {
 namespace {
@@ -123,8 +123,8 @@ int run_play(const PlayArgs& a) {
 
   // The lab, locked for this playback (a campaign or a second playback on it is refused before it
   // opens any instrument), with its guardian when the supply has no watchdog: as `run` has it.
-  session::CoilSession lab(in.config_path, {"play", run_dir});
-  sequencer::EngineLab engine_lab = lab.engine_lab();
+  const auto lab = open_run_lab(in.config_path, "play", run_dir, !a.resume);
+  sequencer::EngineLab engine_lab = lab->engine_lab();
 
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
@@ -139,7 +139,7 @@ int run_play(const PlayArgs& a) {
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
-  std::cerr << "helmcal play: " << a.profile << " on " << lab.describe() << " -> " << run_dir << "\n";
+  std::cerr << "helmcal play: " << a.profile << " on " << lab->describe() << " -> " << run_dir << "\n";
   if (view) {
     options.operator_io = view->op.get();
     options.observer = view->observer.get();

@@ -16,6 +16,7 @@
 #include "app/commands.hpp"
 #include "app/live_view.hpp"
 #include "app/run_inputs.hpp"
+#include "app/run_lab.hpp"
 #include "common/error.hpp"
 #include "live/resumed_coverage.hpp"
 #include "report/run_report.hpp"
@@ -23,7 +24,6 @@
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
 #include "sequencer/run_folder.hpp"
-#include "session/lab_session.hpp"
 
 namespace helmcal::app {
 
@@ -80,8 +80,8 @@ int run_campaign(const RunArgs& a) {
 
   // 2. The lab (started here when simulated), locked for this campaign (a second command on it
   // is refused before it opens any instrument), with its guardian, and the engine.
-  session::CoilSession lab(in.config_path, {"run", run_dir});
-  sequencer::EngineLab engine_lab = lab.engine_lab();
+  const auto lab = open_run_lab(in.config_path, "run", run_dir, !a.resume);
+  sequencer::EngineLab engine_lab = lab->engine_lab();
 
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
@@ -94,7 +94,7 @@ int run_campaign(const RunArgs& a) {
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
   options.campaign_figures = campaign_figures(in.config);
-  std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << lab.describe() << " -> " << run_dir
+  std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << lab->describe() << " -> " << run_dir
             << "\n";
   if (view) {
     options.operator_io = view->op.get();

@@ -42,6 +42,20 @@ void LiveObserver::on_sweep_end(const sequencer::SweepEndEvent& e) {
                    {"sweep_end", {{"name", e.sweep}, {"points", e.points}, {"measurements", e.measurements_path}}}});
 }
 
+void LiveObserver::on_playback_update(const sequencer::PlaybackEvent& e) {
+  server_.publish({{"type", "playback"},
+                   {"playback",
+                    {{"updates_done", e.update + 1},
+                     {"updates_total", e.updates_total},
+                     {"t_s", e.t_s},
+                     {"tracking_ut", e.tracking_ut},
+                     {"tracking_rms_ut", e.tracking_rms_ut}}},
+                   {"supply", {{"set_a", vec(e.set_a)}, {"readback_a", vec(e.readback_a)}}},
+                   {"sensor", {{"field_ut", vec(e.sensor_ut)}, {"rate_hz", 0.0}}},
+                   {"reference", {{"field_ut", vec(e.reference_ut)}, {"rate_hz", 0.0}}},
+                   {"trace", {{"update", e.update}, {"target_ut", vec(e.target_ut)}, {"reference_ut", vec(e.reference_ut)}}}});
+}
+
 void LiveObserver::on_earth_field(const hardware::Vec3& earth_field_ut, const hardware::Vec3& sigma_ut) {
   server_.publish({{"type", "earth_field"},
                    {"earth_field", {{"field_ut", vec(earth_field_ut)}, {"sigma_ut", vec(sigma_ut)}, {"magnitude_ut", earth_field_ut.norm()}}}});

@@ -14,6 +14,7 @@ class LiveObserver : public sequencer::RunObserver {
   void on_point(const sequencer::PointEvent& e) override;
   void on_reading(const sequencer::ReadingEvent& e) override;
   void on_sweep_end(const sequencer::SweepEndEvent& e) override;
+  void on_playback_update(const sequencer::PlaybackEvent& e) override;
   void on_earth_field(const hardware::Vec3& earth_field_ut, const hardware::Vec3& sigma_ut) override;
   void on_prompt(const std::string& kind, const std::string& text) override;
   void on_prompt_answered() override;

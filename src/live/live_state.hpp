@@ -1,7 +1,8 @@
 #pragma once
 // The live view's model: one JSON snapshot of the run (what GET /state returns) that each event
 // updates. An event is a JSON object with a "type" and the /state fields that changed; apply()
-// merges them, keeps the coverage list (one entry per point) and the log tail, and numbers the
+// merges them, keeps the coverage list (one entry per point), the playback's trace (the last
+// kTraceTail updates: target and reference) and the log tail, and numbers the
 // event ("seq") so a client can tell it lost some. Used on the server's thread only.
 #include <nlohmann/json.hpp>
 
@@ -11,13 +12,16 @@ class LiveState {
  public:
   LiveState();
 
-  // Merges `event` and returns it numbered. Points also go to "coverage", log lines to "log".
+  // Merges `event` and returns it numbered. Points also go to "coverage", playback updates to
+  // "playback_trace", log lines to "log".
   nlohmann::json apply(nlohmann::json event);
 
   // The snapshot, with the whole coverage list and log tail (the page's first paint).
   const nlohmann::json& snapshot() const { return state_; }
 
   static constexpr std::size_t kLogTail = 200;
+  // 10 minutes of a 1 Hz orbit: what the page's trace shows; the whole playback is in playback.csv.
+  static constexpr std::size_t kTraceTail = 600;
 
  private:
   nlohmann::json state_;

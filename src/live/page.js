@@ -70,6 +70,34 @@ function drawResiduals() {
     ctx.beginPath(); ctx.arc(x, y, 3.5, 0, 2 * Math.PI); ctx.fill();
   }
 }
+// The playback: the field commanded and the reference's reading after each update, per axis.
+const axisColours = ['#2558a8', '#2c7a3f', '#b7791f'];
+const kTargetColour = '#9aa3ad';
+function drawPlayback() {
+  const pb = model.playback;
+  $('playback-section').hidden = !pb;
+  if (!pb) return;
+  $('playback-text').textContent = `update ${pb.updates_done}/${pb.updates_total} (profile t ${pb.t_s.toFixed(1)} s), ` +
+    `tracking ${pb.tracking_ut.toFixed(3)} uT now, ${pb.tracking_rms_ut.toFixed(3)} uT rms`;
+  const c = $('playback-trace'), ctx = c.getContext('2d');
+  ctx.clearRect(0, 0, c.width, c.height);
+  const trace = model.playback_trace || [];
+  if (!trace.length) return;
+  let lo = Infinity, hi = -Infinity;
+  for (const p of trace) for (const v of p.target_ut.concat(p.reference_ut)) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  if (hi - lo < 1e-6) { hi += 1; lo -= 1; }
+  const pad = 8, w = c.width, h = c.height;
+  const first = trace[0].update, last = trace[trace.length - 1].update;
+  const x = (u) => pad + (w - 2 * pad) * (last > first ? (u - first) / (last - first) : 0.5);
+  const y = (v) => h - pad - (h - 2 * pad) * (v - lo) / (hi - lo);
+  for (let axis = 0; axis < 3; ++axis) {
+    for (const [key, colour, width] of [['target_ut', kTargetColour, 4], ['reference_ut', axisColours[axis], 2]]) {
+      ctx.strokeStyle = colour; ctx.lineWidth = width; ctx.beginPath();
+      trace.forEach((p, i) => { const px = x(p.update), py = y(p[key][axis]); if (i) ctx.lineTo(px, py); else ctx.moveTo(px, py); });
+      ctx.stroke();
+    }
+  }
+}
 function draw() {
   drawQueued = false;
   const m = model;
@@ -114,6 +142,7 @@ function draw() {
   if (atBottom) log.scrollTop = log.scrollHeight;
   drawCoverage();
   drawResiduals();
+  drawPlayback();
 }
 function queueDraw() {
   if (!drawQueued) { drawQueued = true; requestAnimationFrame(draw); }
@@ -123,7 +152,11 @@ function apply(e) {
   if (e.type === 'snapshot') { model = e; return; }
   if (!model) return;
   for (const [k, v] of Object.entries(e)) {
-    if (k !== 'type' && k !== 'log') model[k] = v;
+    if (k !== 'type' && k !== 'log' && k !== 'trace') model[k] = v;
+  }
+  if (e.type === 'playback' && e.trace) {
+    model.playback_trace.push(e.trace);
+    if (model.playback_trace.length > 600) model.playback_trace.shift();
   }
   if (e.type === 'point' && e.last_point) {
     model.coverage.push({ sweep: e.last_point.sweep, target_ut: e.last_point.target_ut, measured_ut: e.last_point.measured_ut });

@@ -50,6 +50,20 @@ struct SweepEndEvent {
   std::string measurements_path;   // the csv, whole and synced when this is called
 };
 
+// One update of a playback, once its row is on disk (playback.csv).
+struct PlaybackEvent {
+  long update = 0;             // 0-based, over every loop
+  long updates_total = 0;      // of the whole playback, every loop
+  double t_s = 0.0;            // the update's time in the profile as scheduled
+  hardware::Vec3 target_ut = hardware::Vec3::Zero();     // the field commanded, coil frame
+  hardware::Vec3 reference_ut = hardware::Vec3::Zero();  // the reference's reading after it
+  hardware::Vec3 sensor_ut = hardware::Vec3::Zero();
+  hardware::Vec3 set_a = hardware::Vec3::Zero();
+  hardware::Vec3 readback_a = hardware::Vec3::Zero();
+  double tracking_ut = 0.0;      // |reference - target| at this update
+  double tracking_rms_ut = 0.0;  // over this invocation's updates so far
+};
+
 class RunObserver {
  public:
   virtual ~RunObserver() = default;
@@ -58,6 +72,7 @@ class RunObserver {
   virtual void on_point(const PointEvent&) {}
   virtual void on_reading(const ReadingEvent&) {}
   virtual void on_sweep_end(const SweepEndEvent&) {}
+  virtual void on_playback_update(const PlaybackEvent&) {}
   virtual void on_earth_field(const hardware::Vec3& /*earth_field_ut*/, const hardware::Vec3& /*sigma_ut*/) {}
   // The operator is asked something; `kind` is "confirm" (a prompt) or "resume" (after a pause).
   // The text is the one the terminal shows.

@@ -273,6 +273,20 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     lateness_s.push_back(t_actual_s - scheduled_s(u));
     tracking_sq.push_back((ref.field_ut - target_coil).squaredNorm());
     ++summary_.points_measured;
+    PlaybackEvent event;
+    event.update = u;
+    event.updates_total = total;
+    event.t_s = scheduled_s(u);
+    event.target_ut = target_coil;
+    event.reference_ut = ref.field_ut;
+    event.sensor_ut = sensor.field_ut;
+    event.set_a = current;
+    event.readback_a = readback;
+    event.tracking_ut = std::sqrt(tracking_sq.back());
+    double sum_sq_so_far = 0.0;
+    for (double v : tracking_sq) sum_sq_so_far += v;
+    event.tracking_rms_ut = std::sqrt(sum_sq_so_far / static_cast<double>(tracking_sq.size()));
+    notify([&](RunObserver& o) { o.on_playback_update(event); });
     if (options_.after_point) options_.after_point(index, u);
   }
   samples_file.sync();
