@@ -111,8 +111,14 @@ function draw() {
   $('sweep-name').textContent = s ? s.name : '';
   $('sweep-bar').style.width = s && s.total ? (100 * s.done / s.total) + '%' : '0';
   $('sweep-text').textContent = s ? `${s.done}/${s.total} points, ETA ${clock(s.eta_s)}` : '';
-  $('campaign-bar').style.width = m.points_total ? (100 * m.points_done / m.points_total) + '%' : '0';
-  $('campaign-text').textContent = `${m.points_done}/${m.points_total} points, ETA ${clock(m.eta_s)}`;
+  const pb = m.playback;
+  if (pb && !m.points_total) {  // a playback has updates, not points
+    $('campaign-bar').style.width = pb.updates_total ? (100 * pb.updates_done / pb.updates_total) + '%' : '0';
+    $('campaign-text').textContent = `${pb.updates_done}/${pb.updates_total} updates`;
+  } else {
+    $('campaign-bar').style.width = m.points_total ? (100 * m.points_done / m.points_total) + '%' : '0';
+    $('campaign-text').textContent = `${m.points_done}/${m.points_total} points, ETA ${clock(m.eta_s)}`;
+  }
   const lp = m.last_point;
   $('last-point').textContent = lp ? `${lp.sweep} #${lp.point}` : '-';
   $('target').textContent = lp ? vec(lp.target_ut, 2) + ' uT' : '-';

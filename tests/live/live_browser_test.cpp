@@ -1,11 +1,14 @@
 // The live page as an operator sees it: Debian's headless Chromium renders it from the real
 // `helmcal run --live` paused half-way through a quick-check dry run, then from `helmcal serve`
-// of the finished run folder, and the screenshots' pixels are checked (decoded with libpng).
+// of the finished run folder, and from `helmcal play --live` paused mid-playback; the
+// screenshots' pixels are checked (decoded with libpng).
 // Colours are page.css's and page.js's: a change there must change this test.
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <optional>
 
 #include "tests/live/http_client.hpp"
@@ -193,6 +196,55 @@ TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfte
     fs::create_directories(keep);
     for (const char* f : {"mid.png", "end.png"})
       fs::copy_file(dir.path() / f, fs::path(keep) / f, fs::copy_options::overwrite_existing);
+  }
+}
+
+// The playback panel of `helmcal play --live`, paused 30 updates into an 80-update profile: the
+// panel's canvas (the first canvas on the page while a playback runs) holds the three axes'
+// traces in page.js's axis colours, and the progress bar counts updates, part-way.
+TEST(LiveBrowser, ChromiumShowsThePlaybackPanelWithEachAxisTraceMidPlayback) {
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh)";
+  TempDir dir("live-browser-play");
+  {
+    std::ofstream profile(dir.path() / "orbit.csv");
+    profile << "t_s,bx_ut,by_ut,bz_ut\n";
+    for (int i = 0; i < 80; ++i) {
+      const double t = 0.1 * i;
+      profile << t << "," << 20 * std::sin(t / 2) << "," << 15 * std::cos(t / 3) << "," << 10 * std::sin(t / 1.5) << "\n";
+    }
+  }
+  Child play({HELMCAL_BINARY, "play", (dir.path() / "orbit.csv").string(), "--yes", "--live", "--out",
+              (dir.path() / "run").string()},
+             dir.path(), dir.path() / "play.log");
+  const auto url = test::wait_for_url(play);
+  ASSERT_TRUE(url) << play.output();
+  test::EventStream stream(url->port);
+  long updates = 0;
+  for (auto e = stream.next(30s); e && updates < 30; e = stream.next(30s)) {
+    if ((*e)["type"] == "playback") updates = (*e)["playback"]["updates_done"].get<long>();
+  }
+  ASSERT_EQ(updates, 30) << play.output();
+  ASSERT_EQ(test::control(url->port, "pause", url->token).status, 200);
+  bool paused = false;
+  for (auto e = stream.next(30s); e && !paused; e = stream.next(30s)) paused = e->value("state", "") == "paused";
+  ASSERT_TRUE(paused) << play.output();
+
+  const auto shot = screenshot(url->port, dir.path(), "playback");
+  ASSERT_TRUE(shot) << "no screenshot: " << reliability::read_text(dir.path() / "playback.log");
+  EXPECT_GT(count(*shot, kBadgePaused, 0, kHeaderRows), 100) << "no paused badge";
+  EXPECT_GE(part_filled_bar_rows(*shot), 8) << "the updates' progress bar is not part-filled";
+  const auto [y0, y1] = coverage_rows(*shot);  // the first canvas: the playback's
+  ASSERT_GT(y1, y0) << "no canvas found";
+  // page.js's axisColours: x #2558a8, y #2c7a3f, z #b7791f; each trace is a 2 px line.
+  EXPECT_GT(count(*shot, kInitial, y0, y0 + 200), 150) << "no x trace";
+  EXPECT_GT(count(*shot, kZ180, y0, y0 + 200), 150) << "no y trace";
+  EXPECT_GT(count(*shot, kY180, y0, y0 + 200), 150) << "no z trace";
+
+  ASSERT_EQ(test::control(url->port, "resume", url->token).status, 200);
+  EXPECT_EQ(play.wait(60s).code, 0) << play.output();
+  if (const char* keep = std::getenv("HELMCAL_KEEP_SCREENSHOTS")) {
+    fs::create_directories(keep);
+    fs::copy_file(dir.path() / "playback.png", fs::path(keep) / "playback.png", fs::copy_options::overwrite_existing);
   }
 }
 
