@@ -29,6 +29,30 @@ double smallest_spread(const std::vector<Vec3>& points) {
   return std::sqrt(std::max(0.0, eig.eigenvalues()(0)));
 }
 
+std::string collapse_problem(const FitResult& fit, const std::vector<Vec3>& corrected,
+                             const AcceptanceBounds& b) {
+  Vec3 mean_direction = Vec3::Zero();
+  std::size_t n = 0;
+  for (const Vec3& v : corrected) {
+    const double norm = v.norm();
+    if (!(norm > 0.0) || !std::isfinite(norm)) continue;
+    mean_direction += v / norm;
+    ++n;
+  }
+  const double resultant = n > 0 ? mean_direction.norm() / static_cast<double>(n) : 1.0;
+  const double start_scale = fit.start_method.empty() ? 0.0 : fit.start.B.minCoeff();
+  const double scale_ratio = start_scale > 0.0 ? fit.constants.B.minCoeff() / start_scale : 1.0;
+  if (resultant <= b.collapse_resultant_max && scale_ratio >= b.collapse_scale_ratio_min) return {};
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "the fit reached the trivial solution, refused: the corrected directions have a "
+                "mean resultant of %.3f (a sphere gives 0, one repeated vector 1; limit %.2f) and "
+                "the smallest scale is %.3f of the closed-form start's (limit %.2f). Check "
+                "--field-ut and that the data cover the sphere",
+                resultant, b.collapse_resultant_max, scale_ratio, b.collapse_scale_ratio_min);
+  return buf;
+}
+
 Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double residual_to_floor,
               const AcceptanceBounds& b) {
   Verdict v;
@@ -43,6 +67,8 @@ Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double r
     r.push_back("the constants' uncertainty is not finite: the data do not determine all 12 "
                 "constants (cover the whole sphere)");
   // Reasons by cause: a collapsed fit (the cause) before the bounds its constants then break.
+  if (const std::string collapse = collapse_problem(fit, corrected, b); !collapse.empty())
+    r.push_back(collapse);
   const double spread = smallest_spread(corrected);
   if (spread < b.spread_min)
     r.push_back(fmt("corrected points span only %.3f (need %.2f) in their narrowest direction: "
@@ -63,8 +89,8 @@ Verdict judge(const FitResult& fit, const std::vector<Vec3>& corrected, double r
                       fit.constants.C(i), b.cubic_abs_max));
     if (std::abs(fit.constants.A(i)) > b.offset_abs_max)
       r.push_back(std::string("offset A") + axes[i] +
-                  fmt(" = %.4f exceeds +-%.2f of the field: the data sphere does not enclose zero; "
-                      "remove the magnetised part or null the Earth field first",
+                  fmt(" = %.4f exceeds +-%.2f of the field: the sensor spends most of its range on its "
+                      "own offset, or --field-ut is wrong; remove the magnetised part",
                       fit.constants.A(i), b.offset_abs_max));
   }
   const std::pair<const char*, double> orth[] = {

@@ -8,10 +8,12 @@
 //                   (Table I: 0.008 at most).
 //   |O| <= 0.2      0.2 is 11 deg of axis misalignment, beyond any fixture and sensor die
 //                   (Table I: 0.099, 5.7 deg).
-//   |A| <= 1        an offset larger than the field puts the origin outside the data sphere:
-//                   the fit is no longer constrained on all sides (Table I: 0.45).
 //   residual/floor <= 3   a calibrated std three times what noise explains is unmodelled
 //                   error: a drifting field, outliers, wrong coil constants.
+//   |A| <= 10       an offset ten times the field: the sensor spends most of its range on its own
+//                   offset, or --field-ut is wrong. (It was 1 while the fit started at the
+//                   identity, which collapses near that offset; the closed-form start fits
+//                   offsets of several fields, tested up to 3.)
 //   spread >= 0.25  the corrected points must span the sphere: if the smallest principal std of
 //                   the corrected cloud (1/sqrt(3) = 0.58 for a full sphere) is below 0.25, the
 //                   scale constants have shrunk the data to a patch where |T| = 1 is trivially
@@ -31,10 +33,20 @@ struct AcceptanceBounds {
   double scale_max = 2.0;
   double cubic_abs_max = 0.05;
   double orthogonality_abs_max = 0.2;
-  double offset_abs_max = 1.0;
+  double offset_abs_max = 10.0;
   double residual_to_floor_max = 3.0;
   double spread_min = 0.25;
+  // The trivial solution (B -> 0, |A| -> 1: every corrected point the same unit vector). Its
+  // signature is in the directions, not the residual (which it makes perfect): the mean of the
+  // corrected unit vectors has length near 1 (0 for a full sphere, 0.75 for a 60 deg cap), or a
+  // scale has shrunk to a fraction of the closed-form start's.
+  double collapse_resultant_max = 0.9;
+  double collapse_scale_ratio_min = 0.25;
 };
+
+// Empty when the fit is not the trivial solution, else the refusal with what it saw.
+std::string collapse_problem(const FitResult& fit, const std::vector<Vec3>& corrected,
+                             const AcceptanceBounds& bounds = {});
 
 // The smallest principal standard deviation of a point cloud (normalised units).
 double smallest_spread(const std::vector<Vec3>& points);

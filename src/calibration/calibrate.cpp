@@ -37,12 +37,18 @@ void add_heading(CalibrationReport& report, const PreparedData& data, const Cons
 }
 
 // The applied field's directions when every point has one (what the coils covered), else the
-// readings' (the sensor's offsets shift them a little: good enough to see a missing hemisphere).
-std::vector<Vec3> directions(const PreparedData& data) {
+// readings' seen from the hard-iron centre of the closed-form start. Not the raw readings: with
+// an offset comparable with the field they all point roughly the offset's way, and a recording
+// turned through every octant looked like a cap.
+std::vector<Vec3> directions(const PreparedData& data, const Vec3& centre) {
   std::vector<Vec3> out;
   out.reserve(data.raw.size());
   for (const auto& a : data.applied) {
-    if (!a) return data.raw;
+    if (!a) {
+      out.clear();
+      for (const Vec3& x : data.raw) out.push_back(x - centre);
+      return out;
+    }
     out.push_back(*a);
   }
   return out;
@@ -93,7 +99,7 @@ CalibrationReport calibrate(const std::vector<Sample>& samples, const Calibratio
   bounds.scale_max = options.scale_max;
   report.verdict = judge(report.fit, corrected, report.residual_to_floor, bounds);
   // Coverage is the first cause: a fit on part of the sphere breaks the other bounds as a result.
-  report.coverage = coverage(directions(data));
+  report.coverage = coverage(directions(data, report.fit.start_centre));
   if (const std::string problem = coverage_problem(report.coverage); !problem.empty()) {
     report.verdict.reasons.insert(report.verdict.reasons.begin(), problem);
     report.verdict.accepted = false;

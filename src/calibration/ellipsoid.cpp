@@ -36,14 +36,26 @@ EllipsoidFit fit_ellipsoid(const std::vector<Vec3>& raw) {
   c.topLeftCorner<3, 3>() << -1, 1, 1, 1, -1, 1, 1, 1, -1;
   c.bottomRightCorner<3, 3>() = -4.0 * Eigen::Matrix3d::Identity();
   const Eigen::Matrix4d s22_inv = s22.inverse();
-  const Eigen::Matrix<double, 6, 6> reduced = c.inverse() * (s11 - s12 * s22_inv * s12.transpose());
+  const Eigen::Matrix<double, 6, 6> schur = s11 - s12 * s22_inv * s12.transpose();
+  const Eigen::Matrix<double, 6, 6> reduced = c.inverse() * schur;
   const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> eig(reduced);
+  // Li & Griffiths: the solution is the eigenvector with v^T C v > 0 (the constraint can be met)
+  // and the least algebraic error v^T S v / v^T C v. With noise that is the one positive
+  // eigenvalue; on exact data it is the eigenvalue 0, whose sign rounding decides, so the test is
+  // on the ratio rather than on the eigenvalue's sign.
   int best = -1;
+  double best_ratio = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 6; ++i) {
     const auto l = eig.eigenvalues()(i);
-    if (std::abs(l.imag()) < 1e-12 * (1.0 + std::abs(l.real())) && l.real() > 0.0 &&
-        (best < 0 || l.real() > eig.eigenvalues()(best).real()))
+    if (!(std::abs(l.imag()) < 1e-12 * (1.0 + std::abs(l.real())))) continue;
+    const Eigen::Matrix<double, 6, 1> v = eig.eigenvectors().col(i).real();
+    const double constraint = v.dot(c * v);
+    if (!(constraint > 0.0)) continue;
+    const double ratio = v.dot(schur * v) / constraint;
+    if (ratio < best_ratio) {
+      best_ratio = ratio;
       best = i;
+    }
   }
   if (best < 0) return out;
   const Eigen::Matrix<double, 6, 1> v1 = eig.eigenvectors().col(best).real();

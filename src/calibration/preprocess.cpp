@@ -1,5 +1,7 @@
 #include "calibration/preprocess.hpp"
 
+#include "calibration/stream_noise.hpp"
+
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -111,6 +113,14 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
   if (scatter_dof > 0) {
     out.repeat_noise_ut = std::sqrt(scatter_sum / scatter_dof);
     out.repeat_noise_dof = scatter_dof;
+  }
+  // Only when the repeats cannot give the noise (noise_choice.hpp's rule): the stream's
+  // estimate needs the rows in recorded order, and costs a few medians over them.
+  if (scatter_dof < kMinRepeatNoiseDof) {
+    std::vector<Vec3> readings;
+    readings.reserve(used.size());
+    for (const Used& u : used) readings.push_back(samples[u.sample].reading_ut);
+    out.stream_noise_ut = stream_noise_ut(readings, field_ut);
   }
   return out;
 }

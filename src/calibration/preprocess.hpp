@@ -20,7 +20,14 @@ struct PreparedData {
   // points, and its degrees of freedom; empty when no point has repeats.
   std::optional<double> repeat_noise_ut;
   int repeat_noise_dof = 0;
+  // Per-axis noise (uT, one sample) of a stream: the rows in their recorded order, when the
+  // reading moves little from row to row (stream_noise.hpp). Empty otherwise.
+  std::optional<Vec3> stream_noise_ut;
 };
+
+// The repeats give the noise when they have at least this many degrees of freedom (then good to
+// about 13 %).
+inline constexpr int kMinRepeatNoiseDof = 30;
 
 // field_ut must be > 0. Points keep their first-appearance order, then are shuffled with a
 // Fisher-Yates on mt19937_64(seed) (portable: no std::shuffle, whose order is unspecified).

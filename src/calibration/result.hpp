@@ -38,6 +38,11 @@ struct FitResult {
   ParameterMatrix correlation = ParameterMatrix::Zero();
   double residual_sigma = 0.0; // sqrt(SSR / (n - p)), normalised
   std::vector<HistoryEntry> history;
+  // Where the solver started (calibration/closed_form_start.hpp): the closed-form constants, the
+  // hard-iron centre they imply (raw, normalised) and which closed form gave them.
+  Constants start;
+  Vec3 start_centre = Vec3::Zero();
+  std::string start_method;
 };
 
 // 5-fold cross-validation of one method: calibration/cross_validation.hpp has the rule.
@@ -117,7 +122,7 @@ struct CalibrationReport {
   double noise_floor_ut = 0.0;
   double residual_to_floor = 0.0;  // after.std_ut / noise_floor_ut
   double noise_sigma_ut = 0.0;     // per-axis sensor noise of one sample used for the floor
-  std::string noise_source;        // 'repeats' (scatter within points), 'option' or 'datasheet'
+  std::string noise_source;        // 'repeats' (scatter within points), 'stream', 'option' or 'datasheet'
   std::optional<HeadingStats> heading_before;
   std::optional<HeadingStats> heading_offsets_only;
   std::optional<HeadingStats> heading_after;

@@ -1,5 +1,6 @@
 #include <cmath>
 
+#include "calibration/closed_form_start.hpp"
 #include "calibration/scalar_residual.hpp"
 #include "calibration/solvers.hpp"
 
@@ -23,8 +24,14 @@ FitResult solve_lm(const std::vector<Vec3>& raw, const CalibrationOptions& optio
   LmSettings settings;
   settings.max_iterations = options.max_iterations;
   const ScalarResidual residual{&raw};
+  // From the closed-form estimate, not the identity: the identity start reaches the trivial
+  // minimum (B -> 0) once the offset is near the field (closed_form_start.hpp).
+  const StartEstimate start = closed_form_start(raw);
+  fit.start = start.constants;
+  fit.start_centre = start.centre;
+  fit.start_method = start.method;
   LmOutcome<kParameterCount> outcome = levenberg_marquardt<kParameterCount>(
-      residual, raw.size(), Constants::identity().to_vector(), nullptr, settings);
+      residual, raw.size(), start.constants.to_vector(), nullptr, settings);
   std::vector<double> weights;
   int iterations = outcome.iterations;
   if (options.huber) {

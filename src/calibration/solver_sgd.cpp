@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "calibration/closed_form_start.hpp"
 #include "calibration/scalar_residual.hpp"
 #include "calibration/solvers.hpp"
 
@@ -15,7 +16,17 @@ FitResult solve_sgd(const std::vector<Vec3>& raw, const CalibrationOptions& opti
   fit.solver = "sgd";
   // Plain doubles in parameter order (Cx Cy Cz Bx By Bz Ax Ay Az Oyx Ozy Ozx): the update below
   // is the inner loop and must stay free of temporaries.
-  std::array<double, kParameterCount> k{0, 0, 0, 1, 1, 1, 0, 0, 0, 0, 0, 0};
+  // From the closed-form estimate (closed_form_start.hpp), as lm: the identity start falls into
+  // the trivial minimum when the offset is near the field.
+  const StartEstimate start = closed_form_start(raw);
+  fit.start = start.constants;
+  fit.start_centre = start.centre;
+  fit.start_method = start.method;
+  std::array<double, kParameterCount> k{};
+  {
+    const ParameterVector s = start.constants.to_vector();
+    for (int j = 0; j < kParameterCount; ++j) k[j] = s(j);
+  }
   const double alpha = options.learning_rate;
   std::vector<double> weights(raw.size(), 1.0);
   std::vector<double> epoch_residuals(options.huber ? raw.size() : 0);

@@ -38,7 +38,7 @@ TEST(Acceptance, EachBoundGivesItsReason) {
   f.constants.C.z() = -0.2;
   EXPECT_TRUE(mentions(judge(f, sphere, 1.0), "cubic Cz"));
   f = good_fit();
-  f.constants.A.x() = 1.4;
+  f.constants.A.x() = 12.0;
   EXPECT_TRUE(mentions(judge(f, sphere, 1.0), "offset Ax"));
   f = good_fit();
   f.constants.O_zx = 0.3;

@@ -21,9 +21,12 @@ TEST(Solvers, SgdReachesTheLmOptimumWhenRunLongEnough) {
                         s = lm.fit.sigma.to_vector();
   for (int i = 0; i < kParameterCount; ++i)
     EXPECT_LT(std::abs(a(i) - b(i)), 0.2 * s(i)) << parameter_name(i);
-  // The learning curve of Fig. 2: the spread of delta falls from the raw ~0.26 to the noise.
+  // The learning curve of Fig. 2 no longer starts at the raw spread (~0.26): SGD starts from the
+  // closed-form ellipsoid (closed_form_start.hpp), whose only error on this sensor is the cubic
+  // it lacks, and refines that to the noise.
   ASSERT_GE(sgd.fit.history.size(), 2u);
-  EXPECT_GT(sgd.fit.history.front().delta_std, 0.1);
+  EXPECT_LT(sgd.fit.history.front().delta_std, 0.01);
+  EXPECT_LE(sgd.fit.history.back().delta_std, sgd.fit.history.front().delta_std);
   EXPECT_LT(sgd.fit.history.back().delta_std, 0.002);
   EXPECT_NEAR(sgd.after.std_ut, lm.after.std_ut, 0.01 * lm.after.std_ut);
 }
