@@ -253,6 +253,88 @@ void BM_VectorSigmaHonesty(benchmark::State& state) {
   }
 }
 
+// calibrate() on a 2e4-row stream (one sample a row, no repeats: the stream noise floor) of the
+// Table I sensor with 2 % of the rows pushed 3 uT along the field, with and without --huber
+// (range(0) = 1). The figure: Huber within 3x the plain fit's time.
+std::vector<Sample> stream_with_outliers(int n) {
+  const Constants truth = Constants::paper_table1();
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  std::vector<Sample> out;
+  for (int i = 0; i < n; ++i) {
+    const double t = static_cast<double>(i) / n, s = 3.0 * t - std::floor(3.0 * t);
+    const double z = s < 0.5 ? 1.0 - 4.0 * s : -3.0 + 4.0 * s, phi = 2.0 * std::numbers::pi * 60.0 * t;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Vec3 d(r * std::cos(phi), r * std::sin(phi), z);
+    Sample sample;
+    sample.reading_ut = distort(truth, d) * kFieldUt + Vec3(noise(rng), noise(rng), noise(rng));
+    if (i % 50 == 0) sample.reading_ut += 3.0 * d;
+    out.push_back(sample);
+  }
+  return out;
+}
+
+void BM_CalibrateStreamHuber(benchmark::State& state) {
+  static const std::vector<Sample> samples = stream_with_outliers(20000);
+  CalibrationOptions options;
+  options.huber = state.range(0) != 0;
+  CalibrationReport r;
+  for (auto _ : state) {
+    r = calibrate(samples, options);
+    benchmark::DoNotOptimize(r.fit.constants);
+  }
+  state.counters["iterations"] = r.fit.iterations;
+  state.counters["std_over_floor"] = r.residual_to_floor;
+}
+
+// The hard cases of tests/calibration/hard_cases_test.cpp as figures: sensors with offsets of
+// range(0)/10 fields, scales 0.6-1.6, non-orthogonality up to 10 deg, 400 random directions,
+// seeds 1..20: the worst |fit - truth| / sigma over the 12 constants and the seeds, and the
+// smallest scale found (a collapse shows as B near 0).
+void BM_HardCaseOffsets(benchmark::State& state) {
+  const double offset = static_cast<double>(state.range(0)) / 10.0;
+  double worst = 0.0, smallest_scale = 1e9;
+  int accepted = 0, seeds = 0;
+  for (auto _ : state) {
+    worst = 0.0;
+    accepted = seeds = 0;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed, ++seeds) {
+      std::mt19937_64 rng(100 + seed);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      std::normal_distribution<double> gauss(0.0, 1.0);
+      Constants truth;
+      for (int i = 0; i < 3; ++i) {
+        truth.B(i) = 0.6 + 1.0 * unit(rng);
+        truth.C(i) = 0.008 * unit(rng);
+      }
+      const double o = std::tan(10.0 * std::numbers::pi / 180.0);
+      truth.O_yx = o * (2.0 * unit(rng) - 1.0);
+      truth.O_zy = o * (2.0 * unit(rng) - 1.0);
+      truth.O_zx = o * (2.0 * unit(rng) - 1.0);
+      truth.A = offset * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      std::normal_distribution<double> noise(0.0, 0.15);
+      std::vector<Sample> samples;
+      for (const Vec3& d : uniform_random_points(400, seed)) {
+        Sample s;
+        s.reading_ut = distort(truth, d) * kFieldUt + Vec3(noise(rng), noise(rng), noise(rng));
+        samples.push_back(s);
+      }
+      CalibrationOptions options;
+      options.noise_ut = 0.15;
+      const CalibrationReport r = calibrate(samples, options);
+      const ParameterVector z = (r.fit.constants.to_vector() - truth.to_vector()).cwiseQuotient(r.fit.sigma.to_vector());
+      worst = std::max(worst, z.cwiseAbs().maxCoeff());
+      smallest_scale = std::min(smallest_scale, r.fit.constants.B.minCoeff());
+      accepted += r.verdict.accepted ? 1 : 0;
+    }
+  }
+  state.counters["worst_z"] = worst;
+  state.counters["smallest_B"] = smallest_scale;
+  state.counters["accepted_of_20"] = accepted;
+}
+
+BENCHMARK(BM_CalibrateStreamHuber)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HardCaseOffsets)->Arg(0)->Arg(8)->Arg(15)->Arg(30)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Vector)->Arg(200)->Arg(1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VectorSigmaHonesty)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Lm)->Arg(200)->Arg(10000)->Arg(1000000)->Unit(benchmark::kMillisecond);

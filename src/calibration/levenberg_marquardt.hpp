@@ -122,6 +122,13 @@ LmOutcome<N> levenberg_marquardt_on(const AccumulateFn& accumulate, Eigen::Matri
         accepted = true;
         break;
       }
+      // The quadratic model's decrease for this step: 2 s.(-J^T W r) - s^T J^T W J s. Below the
+      // tolerance, larger damping only shrinks it further, so every remaining trial (up to 15
+      // full passes over the data, the bulk of a refit that starts at its optimum: each Huber
+      // reweighting did) would end as this one: at the minimum to rounding.
+      const double predicted = -2.0 * step.dot(current.jtr) - step.dot(current.jtj * step);
+      if (step.allFinite() && !(predicted > settings.relative_ssr_tolerance * current.weighted_ssr))
+        break;
       lambda *= 10.0;
     }
     out.history.push_back(history_entry(it, current));
