@@ -18,6 +18,14 @@ struct ScalarResidual {
   }
 };
 
+// The normal equations of the scalar residual at p, as accumulate_normal_equations() with
+// ScalarResidual gives them, but with the constants unpacked once per pass and the Jacobian rows
+// gathered in blocks whose J^T W J is one matrix product (the per-row rank-1 updates and the
+// per-row unpacking were most of the time of lm on 10^6 samples).
+NormalEquations<kParameterCount> scalar_normal_equations(const std::vector<Vec3>& raw,
+                                                         const ParameterVector& p,
+                                                         const std::vector<double>* weights);
+
 // Fills constants, sigma, covariance, correlation and residual_sigma of `fit` from the normal
 // equations at p (weights as in the fit, or null).
 void attach_solution(FitResult& fit, const ParameterVector& p, const std::vector<Vec3>& raw,

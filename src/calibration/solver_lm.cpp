@@ -30,7 +30,9 @@ FitResult solve_lm(const std::vector<Vec3>& raw, const CalibrationOptions& optio
   fit.solver = "lm";
   LmSettings settings;
   settings.max_iterations = options.max_iterations;
-  const ScalarResidual residual{&raw};
+  const auto normal_equations = [&raw](const std::vector<double>* w) {
+    return [&raw, w](const ParameterVector& p) { return scalar_normal_equations(raw, p, w); };
+  };
   // From the closed-form estimate, not the identity: the identity start reaches the trivial
   // minimum (B -> 0) once the offset is near the field (closed_form_start.hpp).
   const StartEstimate start = closed_form_start(raw);
@@ -40,8 +42,8 @@ FitResult solve_lm(const std::vector<Vec3>& raw, const CalibrationOptions& optio
   // With --huber this unweighted fit is only the first of the reweighting rounds (below).
   LmSettings first = settings;
   if (options.huber) first.relative_ssr_tolerance = 1e-8;
-  LmOutcome<kParameterCount> outcome = levenberg_marquardt<kParameterCount>(
-      residual, raw.size(), start.constants.to_vector(), nullptr, first);
+  LmOutcome<kParameterCount> outcome =
+      levenberg_marquardt_on<kParameterCount>(normal_equations(nullptr), start.constants.to_vector(), first);
   std::vector<double> weights;
   int iterations = outcome.iterations;
   if (options.huber) {
@@ -63,8 +65,8 @@ FitResult solve_lm(const std::vector<Vec3>& raw, const CalibrationOptions& optio
       weights = std::move(next);
       if (settled) break;
       settled = change <= kHuberWeightTolerance;
-      auto again = levenberg_marquardt<kParameterCount>(residual, raw.size(), outcome.params,
-                                                         &weights, settled ? settings : rough);
+      auto again = levenberg_marquardt_on<kParameterCount>(normal_equations(&weights), outcome.params,
+                                                           settled ? settings : rough);
       iterations += again.iterations;
       again.history.insert(again.history.begin(), outcome.history.begin(), outcome.history.end());
       outcome = std::move(again);
