@@ -1,4 +1,6 @@
 // `helmcal calibrate DATA.csv`: the offline scalar calibration of one data set.
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +16,8 @@
 #include "calibration/ellipsoid.hpp"
 #include "calibration/vector_calibration.hpp"
 #include "common/error.hpp"
+#include "orbit/igrf.hpp"
+#include "orbit/utc_time.hpp"
 #include "report/calibration_json.hpp"
 #include "report/dataset_csv.hpp"
 
@@ -28,7 +32,63 @@ struct CalibrateArgs {
   std::string method = "scalar";  // scalar | vector | ellipsoid | all
   double noise_ut = 0.0;
   CLI::Option* noise_option = nullptr;  // given or not: without it the noise is estimated
+  CLI::Option* field_ut_option = nullptr;
+  std::string field_igrf;  // LAT,LON,ALT_KM,DATE
 };
+
+// The field magnitude IGRF-14 gives at a place and date, for a recording made in the Earth's
+// field: "LAT,LON,ALT_KM,DATE", degrees (geodetic, WGS-84), km above the ellipsoid, and the date
+// as YYYY-MM-DD, a UTC time (YYYY-MM-DDTHH:MM:SSZ) or a decimal year (2025.5).
+struct IgrfPlace {
+  double latitude_deg = 0.0, longitude_deg = 0.0, altitude_km = 0.0, decimal_year = 0.0;
+  double magnitude_ut = 0.0;
+};
+
+IgrfPlace field_from_igrf(const std::string& text) {
+  const auto bad = [&](const std::string& what) {
+    return InputError("--field-igrf '" + text + "': " + what +
+                      "; write LAT,LON,ALT_KM,DATE, e.g. --field-igrf 48.15,17.11,0.14,2025-06-01 "
+                      "(degrees, km above the WGS-84 ellipsoid, date YYYY-MM-DD or a decimal year)");
+  };
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', from);
+    parts.push_back(text.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (parts.size() != 4) throw bad(fmt::format("{} fields, not 4", parts.size()));
+  const auto number = [&](const std::string& s, const char* name) {
+    double v = 0.0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || r.ec != std::errc{} || r.ptr != s.data() + s.size() || !std::isfinite(v))
+      throw bad(fmt::format("{} '{}' is not a number", name, s));
+    return v;
+  };
+  IgrfPlace p;
+  p.latitude_deg = number(parts[0], "latitude");
+  p.longitude_deg = number(parts[1], "longitude");
+  p.altitude_km = number(parts[2], "altitude");
+  if (std::abs(p.latitude_deg) > 90.0) throw bad("latitude outside [-90, 90] deg");
+  if (p.longitude_deg < -180.0 || p.longitude_deg > 360.0) throw bad("longitude outside [-180, 360] deg");
+  if (p.altitude_km < -1.0 || p.altitude_km > 10000.0)
+    throw bad("altitude outside [-1, 10000] km (it is in km, not m)");
+  const std::string& date = parts[3];
+  if (date.size() == 10 && date[4] == '-' && date[7] == '-') {
+    p.decimal_year = orbit::decimal_year(orbit::parse_iso_utc(date + "T00:00:00Z", "--field-igrf date"));
+  } else if (date.size() >= 19) {
+    p.decimal_year = orbit::decimal_year(orbit::parse_iso_utc(date, "--field-igrf date"));
+  } else {
+    p.decimal_year = number(date, "date");
+  }
+  const orbit::Igrf& model = orbit::Igrf::igrf14();
+  if (!(p.decimal_year >= model.first_year() && p.decimal_year <= model.last_year()))
+    throw bad(fmt::format("date {:.3f} is outside IGRF-14's {:.0f} to {:.0f}", p.decimal_year,
+                          model.first_year(), model.last_year()));
+  p.magnitude_ut = model.field_ned_nt(p.decimal_year, p.latitude_deg, p.longitude_deg, p.altitude_km).norm() / 1000.0;
+  return p;
+}
 
 // One line per method; a flagged fit is a warning, not a rejection (docs/calibration.md).
 void print_cross_validation(const std::string& indent, const std::string& method,
@@ -47,6 +107,10 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
   std::printf("solver %s: %d %s, %s (%s)\n", r.fit.solver.c_str(), r.fit.iterations,
               r.fit.solver == "sgd" ? "epochs" : "iterations",
               r.fit.converged ? "converged" : "NOT converged", r.fit.stop_reason.c_str());
+  if (!r.fit.start_method.empty())
+    std::printf("start: closed-form %s fit, hard-iron centre [%.3f, %.3f, %.3f] uT\n",
+                r.fit.start_method.c_str(), r.fit.start_centre.x() * r.field_ut,
+                r.fit.start_centre.y() * r.field_ut, r.fit.start_centre.z() * r.field_ut);
   std::printf("%d points from %d rows (%d non-finite, %d overflow rejected)\n", r.points,
               r.samples_used, r.rejected_non_finite, r.rejected_overflow);
   std::printf("\n  constant      value       sigma\n");
@@ -110,6 +174,14 @@ std::vector<std::string> rejections(const calibration::CalibrationReport& r) {
 int run_calibrate(const CalibrateArgs& args) {
   calibration::CalibrationOptions options = args.options;
   if (args.noise_option && args.noise_option->count() > 0) options.noise_ut = args.noise_ut;
+  std::optional<IgrfPlace> igrf;
+  if (!args.field_igrf.empty()) {
+    if (args.field_ut_option && args.field_ut_option->count() > 0)
+      throw InputError("--field-ut and --field-igrf both give the field magnitude; give one: "
+                       "--field-ut for a cage's field, --field-igrf for a recording in the Earth's field");
+    igrf = field_from_igrf(args.field_igrf);
+    options.field_ut = igrf->magnitude_ut;
+  }
   calibration::validate(options);  // option errors name the option, not the file
 
   const std::filesystem::path out_dir(args.out_dir);
@@ -117,6 +189,10 @@ int run_calibrate(const CalibrateArgs& args) {
   if (std::filesystem::exists(out_dir, ec) && !std::filesystem::is_directory(out_dir, ec))
     throw InputError("--out " + args.out_dir + " is a file, not a folder; give a folder");
 
+  if (igrf)
+    fmt::print("field magnitude {:.3f} uT from IGRF-14 at {:.4f} deg N, {:.4f} deg E, {:.3f} km, {:.3f}\n",
+               igrf->magnitude_ut, igrf->latitude_deg, igrf->longitude_deg, igrf->altitude_km,
+               igrf->decimal_year);
   const auto samples = report::read_dataset_csv(args.data_path);
   calibration::CalibrationReport result;
   try {
@@ -159,9 +235,13 @@ void add_calibrate_command(CLI::App& app, Runner& runner) {
                   "point are averaged), bx,by,bz (applied field, uT, fixture frame: the sensor frame unless the sensor is mounted rotated), overflow "
                   "(0/1) optional; '#' lines are comments")
       ->required();
-  cmd->add_option("--field-ut", args->options.field_ut,
+  args->field_ut_option = cmd->add_option("--field-ut", args->options.field_ut,
                   "magnitude of the applied field in uT; data are divided by it (default 60)")
       ->capture_default_str();
+  cmd->add_option("--field-igrf", args->field_igrf,
+                  "LAT,LON,ALT_KM,DATE: the field magnitude from IGRF-14 at that place (geodetic "
+                  "deg, km above WGS-84) and date (YYYY-MM-DD or decimal year), for a recording "
+                  "in the Earth's field; instead of --field-ut");
   cmd->add_option("--solver", args->options.solver,
                   "lm: Levenberg-Marquardt (default; the least-squares optimum in a few iterations); sgd: the paper's "
                   "per-sample gradient descent")

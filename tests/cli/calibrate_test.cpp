@@ -37,9 +37,10 @@ class CalibrateCli : public ::testing::Test {
     std::ofstream(p) << text;
     return p.string();
   }
-  std::string good_csv(const std::string& name, int points = 200) {
+  std::string good_csv(const std::string& name, int points = 200, double field_ut = 60.0) {
     testing::SimulationSpec spec;
     spec.points = points;
+    spec.field_ut = field_ut;
     std::string text = "# simulated Table I sensor, 60 uT\nz,point,y,x,bx,by,bz,comment\n";
     char line[256];
     for (const Sample& s : testing::simulate(spec)) {
@@ -88,6 +89,38 @@ TEST_F(CalibrateCli, SgdSolverRuns) {
   const Outcome o = run(good_csv("d.csv") + " --solver sgd --epochs 20000 --out " + out());
   EXPECT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(json().find("\"name\": \"sgd\""), std::string::npos);
+}
+
+// A recording in the Earth's field: the magnitude from IGRF-14 at the place and date (Bratislava,
+// mid-2025: about 49 uT), printed with the value used.
+TEST_F(CalibrateCli, TheFieldMagnitudeFromIgrf) {
+  const Outcome o = run(good_csv("d.csv", 200, 49.0) + " --field-igrf 48.15,17.11,0.14,2025-06-01 --out " + out());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  const std::size_t at = o.output.find("field magnitude ");
+  ASSERT_NE(at, std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("uT from IGRF-14"), std::string::npos) << o.output;
+  const double used = std::stod(o.output.substr(at + 16));
+  EXPECT_GT(used, 47.0);
+  EXPECT_LT(used, 51.0);
+  EXPECT_NE(json().find("\"field_ut\": " + o.output.substr(at + 16, 4)), std::string::npos);
+  // A decimal year gives the same place's field.
+  EXPECT_EQ(run(good_csv("d.csv", 200, 49.0) + " --field-igrf 48.15,17.11,0.14,2025.4 --out " + out()).exit_code, 0);
+}
+
+TEST_F(CalibrateCli, TheFieldTwiceOrABadPlaceIsBadInput) {
+  const std::string d = good_csv("d.csv");
+  auto bad = [&](const std::string& args, const std::string& message) {
+    const Outcome o = run(d + " " + args + " --out " + out());
+    EXPECT_EQ(o.exit_code, 2) << args << "\n" << o.output;
+    EXPECT_NE(o.output.find(message), std::string::npos) << "wanted: " << message << "\ngot: " << o.output;
+    EXPECT_FALSE(json_written());
+  };
+  bad("--field-ut 60 --field-igrf 48,17,0,2025-06-01", "give one");
+  bad("--field-igrf 91,17,0,2025-06-01", "latitude outside");
+  bad("--field-igrf 48,17,0", "3 fields, not 4");
+  bad("--field-igrf 48,east,0,2025-06-01", "longitude 'east' is not a number");
+  bad("--field-igrf 48,17,140,1850", "outside IGRF-14");
+  bad("--field-igrf 48,17,0,2025-13-45", "not a UTC time");
 }
 
 void expect_bad_input(const Outcome& o, const std::string& message, bool written) {
