@@ -38,7 +38,7 @@ helmcal_tests(test_runfolder ${CMAKE_CURRENT_SOURCE_DIR}/runfolder helmcal_runfo
 helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_lab_assembly helmcal_report)
 helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_lab_assembly
   helmcal_fuzz_root)
-helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_sim helmcal_report)
+helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_lab_assembly helmcal_report)
 # The bridge firmware in simavr (hardware/sim_avr): where the AVR packages are installed.
 if(TARGET helmcal_sim_avr)
   helmcal_tests(test_firmware ${CMAKE_CURRENT_SOURCE_DIR}/firmware helmcal_sim_avr nlohmann_json::nlohmann_json)

@@ -24,9 +24,6 @@
 
 namespace {
 
-using helmcal::testing::mbpoll_rtu;
-using helmcal::testing::shell_output;
-
 using namespace helmcal;
 using namespace helmcal::reliability;
 namespace fs = std::filesystem;
@@ -60,16 +57,7 @@ class CoilCommands : public ::testing::Test {
  protected:
   void SetUp() override {
     ::setenv("HELMCAL_RUNTIME_DIR", (dir.path() / "locks").c_str(), 1);  // this test's own locks
-    YAML::Node doc = YAML::LoadFile(std::string(HELMCAL_SOURCE_DIR) + "/config/simulated-riden.yaml");
-    doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/riden-rd6006.yaml";
-    doc["sensor"]["rate_hz"] = 500;
-    doc["sensor"]["open_timeout_ms"] = 3000;
-    doc["reference"]["open_timeout_ms"] = 3000;
-    doc["simulation"]["sensor"]["rate_hz"] = 500;
-    doc["simulation"]["reference"]["rate_hz"] = 50;
-    YAML::Emitter out;
-    out << doc;
-    std::ofstream(dir.path() / "sim.yaml") << out.c_str() << "\n";
+    write_yaml(dir.path() / "sim.yaml", fast_sim_config("simulated-riden.yaml", "riden-rd6006.yaml"));
     // One update a second, every field on the same side of the Earth field's cancellation, so
     // that no update reverses a coil: the test is about the kill, not the relays.
     std::ofstream profile(dir.path() / "profile.csv");
@@ -112,18 +100,6 @@ class CoilCommands : public ::testing::Test {
                  "field-" + std::to_string(++commands) + ".log");
   }
 
-  // Holding 9 (I-SET) and 18 (output enable) of the unit on `link`, read by mbpoll in RTU mode.
-  std::pair<int, int> unit_iset_and_output(const std::string& link) {
-    int status = 0;
-    const std::string out = shell_output(mbpoll_rtu(links.at(link), "-t 4 -r 9 -c 10"), status);
-    EXPECT_EQ(status, 0) << out;
-    std::smatch m9, m18;
-    const bool ok = std::regex_search(out, m9, std::regex(R"(\[9\]:\s*(\d+))")) &&
-                    std::regex_search(out, m18, std::regex(R"(\[18\]:\s*(\d+))"));
-    EXPECT_TRUE(ok) << out;
-    return ok ? std::pair<int, int>{std::stoi(m9[1]), std::stoi(m18[1])} : std::pair<int, int>{-1, -1};
-  }
-
   // Within kSafeWithin of `since` (a bounded wait for the promise, not a benchmark): every unit
   // drives nothing with its output off, by the simulator; then, once the guardian that did it
   // has ended and holds no port, by mbpoll on each unit's own link.
@@ -151,7 +127,7 @@ class CoilCommands : public ::testing::Test {
     ASSERT_TRUE(helmcal::testing::eventually([&] { return ::kill(guard, 0) != 0; }, 10s)) << "the guardian did not end";
     EXPECT_NE(log.find("ended without a clean exit"), std::string::npos) << log;
     for (const char* link : {"x", "y", "z"}) {
-      EXPECT_EQ(unit_iset_and_output(link), (std::pair<int, int>{0, 0})) << "unit " << link << ": I-SET, output";
+      EXPECT_EQ(riden_iset_and_output(links.at(link)), (std::pair<int, int>{0, 0})) << "unit " << link << ": I-SET, output";
     }
     EXPECT_EQ(control->relay_state().under_current, 0) << "a relay was switched under current";
   }
@@ -270,7 +246,7 @@ TEST_F(CoilCommands, ASecondCommandIsRefusedWhileAFieldIsHeldAndTheFieldGoesOn) 
   EXPECT_EQ(field->wait(120s).code, 0) << field->output();
   EXPECT_NE(field->output().find("ramped to zero, outputs off"), std::string::npos) << field->output();
   for (const char* link : {"x", "y", "z"}) {
-    EXPECT_EQ(unit_iset_and_output(link), (std::pair<int, int>{0, 0})) << "unit " << link << ": I-SET, output";
+    EXPECT_EQ(riden_iset_and_output(links.at(link)), (std::pair<int, int>{0, 0})) << "unit " << link << ": I-SET, output";
   }
 }
 

@@ -41,25 +41,16 @@ enum class Lab { bipolar, relays };
 // The shipped simulated lab, made fast, with the supply's device watchdog off.
 void write_unwatched_sim_config(const fs::path& path, double slew_a_per_s, Lab lab) {
   const bool relays = lab == Lab::relays;
-  YAML::Node doc = YAML::LoadFile(std::string(HELMCAL_SOURCE_DIR) +
-                                  (relays ? "/config/simulated-relays.yaml" : "/config/simulated.yaml"));
-  doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + (relays ? "/config/presets/simulated-supply-relays.yaml"
-                                                                             : "/config/presets/simulated-supply.yaml");
+  YAML::Node doc = relays ? fast_sim_config("simulated-relays.yaml", "simulated-supply-relays.yaml")
+                          : fast_sim_config("simulated.yaml", "simulated-supply.yaml");
   doc["supply"]["watchdog"]["table"] = "holding";
   doc["supply"]["watchdog"]["address"] = 4;
   doc["supply"]["watchdog"]["timeout_ms"] = 0;  // the device would keep its current forever
   doc["supply"]["watchdog"]["ms_per_count"] = 1;
   doc["supply"]["limits"]["max_slew_a_per_s"] = slew_a_per_s;
   doc["supply"]["link"]["response_timeout_ms"] = 500;
-  doc["sensor"]["open_timeout_ms"] = 3000;
-  doc["reference"]["open_timeout_ms"] = 3000;
-  doc["sensor"]["rate_hz"] = 500;
-  doc["simulation"]["sensor"]["rate_hz"] = 500;
-  doc["simulation"]["reference"]["rate_hz"] = 50;
   doc["simulation"]["supply"]["slew_a_per_s"] = 2000;
-  YAML::Emitter out;
-  out << doc;
-  std::ofstream(path) << out.c_str() << "\n";
+  write_yaml(path, doc);
 }
 
 long data_rows(const fs::path& csv) {

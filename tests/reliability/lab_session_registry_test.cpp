@@ -84,17 +84,9 @@ class LabCommands : public ::testing::Test {
  protected:
   void SetUp() override {
     ::setenv("HELMCAL_RUNTIME_DIR", (dir.path() / "locks").c_str(), 1);  // this test's own locks
-    YAML::Node doc = YAML::LoadFile(std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml");
-    doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/simulated-supply.yaml";
+    YAML::Node doc = fast_sim_config("simulated.yaml", "simulated-supply.yaml");
     doc["supply"]["guardian"] = "always";  // as a supply without a device watchdog gets it
-    doc["sensor"]["rate_hz"] = 500;
-    doc["sensor"]["open_timeout_ms"] = 3000;
-    doc["reference"]["open_timeout_ms"] = 3000;
-    doc["simulation"]["sensor"]["rate_hz"] = 500;
-    doc["simulation"]["reference"]["rate_hz"] = 50;
-    YAML::Emitter out;
-    out << doc;
-    std::ofstream(dir.path() / "sim.yaml") << out.c_str() << "\n";
+    write_yaml(dir.path() / "sim.yaml", doc);
     std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"registry", 2, 0.01, 2.0});
     std::ofstream(dir.path() / "profile.csv") << "t_s,bx_ut,by_ut,bz_ut\n0,0,0,0\n0.3,10,0,0\n0.6,0,-10,5\n";
     nlohmann::json endpoints;

@@ -22,8 +22,6 @@
 
 namespace {
 
-using helmcal::testing::shell_output;
-using helmcal::testing::mbpoll_rtu;
 
 using namespace helmcal;
 using namespace helmcal::reliability;
@@ -43,16 +41,7 @@ class PerAxisDryRun : public ::testing::Test {
  protected:
   void SetUp() override {
     ::setenv("HELMCAL_RUNTIME_DIR", (dir.path() / "locks").c_str(), 1);  // this test's own locks
-    YAML::Node doc = YAML::LoadFile(std::string(HELMCAL_SOURCE_DIR) + "/config/simulated-riden.yaml");
-    doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/riden-rd6006.yaml";
-    doc["sensor"]["rate_hz"] = 500;
-    doc["sensor"]["open_timeout_ms"] = 3000;
-    doc["reference"]["open_timeout_ms"] = 3000;
-    doc["simulation"]["sensor"]["rate_hz"] = 500;
-    doc["simulation"]["reference"]["rate_hz"] = 50;
-    YAML::Emitter out;
-    out << doc;
-    std::ofstream(dir.path() / "sim.yaml") << out.c_str() << "\n";
+    write_yaml(dir.path() / "sim.yaml", fast_sim_config("simulated-riden.yaml", "riden-rd6006.yaml"));
     std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"per-axis", kPoints, 0.02, 2.0});
     nlohmann::json endpoints;
     ASSERT_NO_FATAL_FAILURE(start_simulate_process(dir.path(), dir.path() / "sim.yaml", simulator, endpoints));
@@ -80,22 +69,9 @@ class PerAxisDryRun : public ::testing::Test {
     return std::make_unique<Child>(argv, dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"));
   }
 
-  // Holding 9 (I-SET) and 18 (output enable) of the unit on `link`, read by mbpoll in RTU mode.
-  std::pair<int, int> unit_iset_and_output(const std::string& link) {
-    int status = 0;
-    const std::string out =
-        shell_output(mbpoll_rtu(links.at(link), "-t 4 -r 9 -c 10"), status);
-    EXPECT_EQ(status, 0) << out;
-    std::smatch m9, m18;
-    const bool ok = std::regex_search(out, m9, std::regex(R"(\[9\]:\s*(\d+))")) &&
-                    std::regex_search(out, m18, std::regex(R"(\[18\]:\s*(\d+))"));
-    EXPECT_TRUE(ok) << out;
-    return ok ? std::pair<int, int>{std::stoi(m9[1]), std::stoi(m18[1])} : std::pair<int, int>{-1, -1};
-  }
-
   void expect_every_unit_at_zero_by_mbpoll() {
     for (const char* link : {"x", "y", "z"}) {
-      EXPECT_EQ(unit_iset_and_output(link), (std::pair<int, int>{0, 0})) << "unit " << link << ": I-SET, output";
+      EXPECT_EQ(riden_iset_and_output(links.at(link)), (std::pair<int, int>{0, 0})) << "unit " << link << ": I-SET, output";
     }
   }
 

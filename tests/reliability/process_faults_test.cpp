@@ -25,24 +25,15 @@ constexpr int kWatchdogMs = 300;
 
 // The shipped simulated lab, made fast, with the supply's watchdog at kWatchdogMs.
 void write_fast_sim_config(const fs::path& path) {
-  const std::string source = std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml";
-  YAML::Node doc = YAML::LoadFile(source);
-  doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/simulated-supply.yaml";
+  YAML::Node doc = fast_sim_config("simulated.yaml", "simulated-supply.yaml");
   doc["supply"]["watchdog"]["table"] = "holding";
   doc["supply"]["watchdog"]["address"] = 4;
   doc["supply"]["watchdog"]["timeout_ms"] = kWatchdogMs;
   doc["supply"]["watchdog"]["ms_per_count"] = 1;
   doc["supply"]["limits"]["max_slew_a_per_s"] = 500;
   doc["supply"]["link"]["response_timeout_ms"] = 500;
-  doc["sensor"]["open_timeout_ms"] = 3000;
-  doc["reference"]["open_timeout_ms"] = 3000;
-  doc["sensor"]["rate_hz"] = 500;
-  doc["simulation"]["sensor"]["rate_hz"] = 500;
-  doc["simulation"]["reference"]["rate_hz"] = 50;
   doc["simulation"]["supply"]["slew_a_per_s"] = 2000;
-  YAML::Emitter out;
-  out << doc;
-  std::ofstream(path) << out.c_str() << "\n";
+  write_yaml(path, doc);
 }
 
 std::string procedure_text(int points) {

@@ -3,11 +3,18 @@
 // would a real lab: the guardian, process faults, the per-axis Riden lab.
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <utility>
 
 #include "support/eventually.hpp"
+#include "support/shell.hpp"
 #include "tests/reliability/subprocess.hpp"
 
 namespace helmcal::reliability {
@@ -26,6 +33,39 @@ inline void start_simulate_process(const std::filesystem::path& dir, const std::
       std::chrono::seconds(20)))
       << process->output();
   endpoints = nlohmann::json::parse(read_text(dir / "endpoints.json"));
+}
+
+// A shipped simulated lab config (config/NAME), its register map made an absolute path (the test
+// writes the config elsewhere) and its instruments made fast: the sensor at 500 Hz, the reference
+// at 50 Hz, and 3 s to open each (a loaded machine starts the simulator slowly).
+inline YAML::Node fast_sim_config(const std::string& name, const std::string& preset) {
+  YAML::Node doc = YAML::LoadFile(std::string(HELMCAL_SOURCE_DIR) + "/config/" + name);
+  doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/" + preset;
+  doc["sensor"]["open_timeout_ms"] = 3000;
+  doc["reference"]["open_timeout_ms"] = 3000;
+  doc["sensor"]["rate_hz"] = 500;
+  doc["simulation"]["sensor"]["rate_hz"] = 500;
+  doc["simulation"]["reference"]["rate_hz"] = 50;
+  return doc;
+}
+
+inline void write_yaml(const std::filesystem::path& path, const YAML::Node& doc) {
+  YAML::Emitter out;
+  out << doc;
+  std::ofstream(path) << out.c_str() << "\n";
+}
+
+// Holding 9 (I-SET) and 18 (output enable) of the simulated RD6006 on `device`, read by Debian's
+// mbpoll in RTU mode, so that nothing of helmcal stands between the unit and the assertion.
+inline std::pair<int, int> riden_iset_and_output(const std::string& device) {
+  int status = 0;
+  const std::string out = helmcal::testing::shell_output(helmcal::testing::mbpoll_rtu(device, "-t 4 -r 9 -c 10"), status);
+  EXPECT_EQ(status, 0) << out;
+  std::smatch m9, m18;
+  const bool ok = std::regex_search(out, m9, std::regex(R"(\[9\]:\s*(\d+))")) &&
+                  std::regex_search(out, m18, std::regex(R"(\[18\]:\s*(\d+))"));
+  EXPECT_TRUE(ok) << out;
+  return ok ? std::pair<int, int>{std::stoi(m9[1]), std::stoi(m18[1])} : std::pair<int, int>{-1, -1};
 }
 
 }  // namespace helmcal::reliability
