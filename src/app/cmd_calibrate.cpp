@@ -41,6 +41,7 @@ struct CalibrateArgs {
 // as YYYY-MM-DD, a UTC time (YYYY-MM-DDTHH:MM:SSZ) or a decimal year (2025.5).
 struct IgrfPlace {
   double latitude_deg = 0.0, longitude_deg = 0.0, altitude_km = 0.0, decimal_year = 0.0;
+  std::string date;  // as written, for calibration.json's field_igrf
   double magnitude_ut = 0.0;
 };
 
@@ -75,6 +76,7 @@ IgrfPlace field_from_igrf(const std::string& text) {
   if (p.altitude_km < -1.0 || p.altitude_km > 10000.0)
     throw bad("altitude outside [-1, 10000] km (it is in km, not m)");
   const std::string& date = parts[3];
+  p.date = date;
   if (date.size() == 10 && date[4] == '-' && date[7] == '-') {
     p.decimal_year = orbit::decimal_year(orbit::parse_iso_utc(date + "T00:00:00Z", "--field-igrf date"));
   } else if (date.size() >= 19) {
@@ -107,10 +109,20 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
   std::printf("solver %s: %d %s, %s (%s)\n", r.fit.solver.c_str(), r.fit.iterations,
               r.fit.solver == "sgd" ? "epochs" : "iterations",
               r.fit.converged ? "converged" : "NOT converged", r.fit.stop_reason.c_str());
-  if (!r.fit.start_method.empty())
-    std::printf("start: closed-form %s fit, hard-iron centre [%.3f, %.3f, %.3f] uT\n",
-                r.fit.start_method.c_str(), r.fit.start_centre.x() * r.field_ut,
-                r.fit.start_centre.y() * r.field_ut, r.fit.start_centre.z() * r.field_ut);
+  // Where the figures came from, as calibration.json's field_source and start_method say it.
+  if (r.field_place)
+    std::printf("field: %.3f uT, field_source %s (IGRF-14 at %.4f deg N, %.4f deg E, %.3f km, %s)\n",
+                r.field_ut, r.field_source.c_str(), r.field_place->latitude_deg,
+                r.field_place->longitude_deg, r.field_place->altitude_km, r.field_place->date.c_str());
+  else
+    std::printf("field: %.3f uT, field_source %s (--field-ut)\n", r.field_ut, r.field_source.c_str());
+  if (r.fit.start_method == "identity")
+    std::printf("start: start_method identity (neither closed form fits these points)\n");
+  else if (!r.fit.start_method.empty())
+    std::printf("start: closed-form %s fit (start_method %s), hard-iron centre [%.3f, %.3f, %.3f] uT\n",
+                r.fit.start_method.c_str(), r.fit.start_method.c_str(),
+                r.fit.start_centre.x() * r.field_ut, r.fit.start_centre.y() * r.field_ut,
+                r.fit.start_centre.z() * r.field_ut);
   std::printf("%d points from %d rows (%d non-finite, %d overflow rejected)\n", r.points,
               r.samples_used, r.rejected_non_finite, r.rejected_overflow);
   std::printf("\n  constant      value       sigma\n");
@@ -204,6 +216,10 @@ int run_calibrate(const CalibrateArgs& args) {
   } catch (const InputError& e) {
     throw InputError(args.data_path + ": " + e.what());
   }
+  result.field_source = igrf ? "igrf" : "option";
+  if (igrf)
+    result.field_place = calibration::FieldPlace{igrf->latitude_deg, igrf->longitude_deg,
+                                                 igrf->altitude_km, igrf->date, igrf->decimal_year};
 
   std::filesystem::create_directories(out_dir, ec);
   if (ec)

@@ -110,8 +110,23 @@ struct EllipsoidReport {
   std::optional<CrossValidation> cross_validation;
 };
 
+// The place and date --field-igrf took the field magnitude from (IGRF-14's main field there).
+struct FieldPlace {
+  double latitude_deg = 0.0;   // geodetic, WGS-84
+  double longitude_deg = 0.0;
+  double altitude_km = 0.0;    // above the WGS-84 ellipsoid
+  std::string date;            // as the operator wrote it (YYYY-MM-DD, a UTC time or a decimal year)
+  double decimal_year = 0.0;   // the date IGRF-14 was evaluated at
+};
+
 struct CalibrationReport {
   double field_ut = 0.0;
+  // Where field_ut came from: "option" (helmcal calibrate --field-ut), "igrf" (--field-igrf, the
+  // place in field_place) or "campaign" (the procedure's sweep field, the sequencer's calibrate
+  // step, which sets nothing: hence the default). Empty when read from a calibration.json written
+  // before the key existed: unknown, not guessed.
+  std::string field_source = "campaign";
+  std::optional<FieldPlace> field_place;  // when field_source is "igrf"
   int samples_used = 0;        // rows after rejection
   int points = 0;              // after averaging repeated samples of a point
   int rejected_non_finite = 0;

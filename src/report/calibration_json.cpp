@@ -268,6 +268,17 @@ std::string calibration_json_text(const CalibrationReport& r) {
   j["schema_version"] = runfolder::kSchemaVersion;
   j["helmcal_version"] = helmcal::version();
   j["field_ut"] = num(r.field_ut);
+  j["field_source"] = r.field_source;
+  if (r.field_place)
+    j["field_igrf"] = {{"latitude_deg", num(r.field_place->latitude_deg)},
+                       {"longitude_deg", num(r.field_place->longitude_deg)},
+                       {"altitude_km", num(r.field_place->altitude_km)},
+                       {"date", r.field_place->date},
+                       {"decimal_year", num(r.field_place->decimal_year)}};
+  // Where the solver started (calibration/closed_form_start.hpp): "ellipsoid", "sphere" or
+  // "identity", and the hard-iron centre that start implies, in uT.
+  j["start_method"] = r.fit.start_method;
+  j["start_centre_ut"] = vec3(r.fit.start_centre * r.field_ut);
   j["solver"] = {{"name", r.fit.solver},
                  {"iterations", r.fit.iterations},
                  {"converged", r.fit.converged},
@@ -357,6 +368,30 @@ CalibrationReport read_calibration_json(const std::string& path) {
     r.verdict.reasons.push_back(s.get<std::string>());
   }
   // The rest is optional, so a hand-written file with the issue's keys still applies.
+  // Added by issue 20; a file written before has neither, and its sources stay unknown (empty).
+  r.field_source.clear();
+  if (j.contains("field_source")) {
+    if (!j["field_source"].is_string()) rd.fail("field_source", "must be a string");
+    r.field_source = j["field_source"].get<std::string>();
+  }
+  if (j.contains("field_igrf")) {
+    const json& g = j["field_igrf"];
+    FieldPlace place;
+    place.latitude_deg = rd.number(g, "latitude_deg", "field_igrf.");
+    place.longitude_deg = rd.number(g, "longitude_deg", "field_igrf.");
+    place.altitude_km = rd.number(g, "altitude_km", "field_igrf.");
+    const json& date = rd.at(g, "date", "field_igrf.");
+    if (!date.is_string()) rd.fail("field_igrf.date", "must be a string");
+    place.date = date.get<std::string>();
+    place.decimal_year = rd.number(g, "decimal_year", "field_igrf.");
+    r.field_place = place;
+  }
+  if (j.contains("start_method")) {
+    if (!j["start_method"].is_string()) rd.fail("start_method", "must be a string");
+    r.fit.start_method = j["start_method"].get<std::string>();
+  }
+  if (j.contains("start_centre_ut") && r.field_ut > 0.0)
+    r.fit.start_centre = rd.vec(j, "start_centre_ut", "") / r.field_ut;
   if (j.contains("noise_sigma_ut")) r.noise_sigma_ut = rd.number(j, "noise_sigma_ut");
   if (j.contains("noise_source") && j["noise_source"].is_string())
     r.noise_source = j["noise_source"].get<std::string>();

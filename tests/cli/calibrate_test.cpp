@@ -74,6 +74,13 @@ TEST_F(CalibrateCli, GoodDataIsAcceptedAndWritten) {
     EXPECT_NE(j.find(key), std::string::npos) << key;
   for (const fs::directory_entry& e : fs::directory_iterator(dir_ / "out"))
     EXPECT_EQ(e.path().filename(), "calibration.json");  // no temp file left behind
+  // Where the field and the start came from, in the file and in the output.
+  EXPECT_NE(j.find("\"field_source\": \"option\""), std::string::npos) << j.substr(0, 400);
+  EXPECT_EQ(j.find("\"field_igrf\""), std::string::npos);
+  EXPECT_NE(j.find("\"start_method\": \"ellipsoid\""), std::string::npos) << j.substr(0, 400);
+  EXPECT_NE(o.output.find("field: 60.000 uT, field_source option (--field-ut)"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("start: closed-form ellipsoid fit (start_method ellipsoid)"), std::string::npos)
+      << o.output;
 }
 
 TEST_F(CalibrateCli, RejectedFitStillWritesTheFileAndExitsOne) {
@@ -103,6 +110,13 @@ TEST_F(CalibrateCli, TheFieldMagnitudeFromIgrf) {
   EXPECT_GT(used, 47.0);
   EXPECT_LT(used, 51.0);
   EXPECT_NE(json().find("\"field_ut\": " + o.output.substr(at + 16, 4)), std::string::npos);
+  const std::string j = json();
+  EXPECT_NE(j.find("\"field_source\": \"igrf\""), std::string::npos) << j.substr(0, 600);
+  EXPECT_NE(j.find("\"date\": \"2025-06-01\""), std::string::npos) << j.substr(0, 600);
+  EXPECT_NE(j.find("\"latitude_deg\": 48.15"), std::string::npos) << j.substr(0, 600);
+  EXPECT_NE(j.find("\"altitude_km\": 0.14"), std::string::npos) << j.substr(0, 600);
+  EXPECT_NE(o.output.find("field_source igrf (IGRF-14 at 48.1500 deg N, 17.1100 deg E, 0.140 km, 2025-06-01)"),
+            std::string::npos) << o.output;
   // A decimal year gives the same place's field.
   EXPECT_EQ(run(good_csv("d.csv", 200, 49.0) + " --field-igrf 48.15,17.11,0.14,2025.4 --out " + out()).exit_code, 0);
 }

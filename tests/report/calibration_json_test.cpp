@@ -106,6 +106,52 @@ TEST_F(CalibrationJson, WriteThenReadRoundTrips) {
   EXPECT_EQ(files, 1);  // the temp file was renamed, not left behind
 }
 
+// Issue 20: where the field magnitude and the solver's start came from.
+TEST_F(CalibrationJson, TheSourcesOfTheFieldAndTheStartRoundTrip) {
+  CalibrationReport a = sample_report();
+  a.fit.start_method = "sphere";
+  a.fit.start_centre = Vec3(0.5, -0.25, 1.0);
+  a.field_source = "igrf";
+  a.field_place = FieldPlace{48.15, 17.11, 0.14, "2025-06-01", 2025.413};
+  const nlohmann::json j = nlohmann::json::parse(calibration_json_text(a));
+  EXPECT_EQ(j["start_method"], "sphere");
+  EXPECT_EQ(j["start_centre_ut"][2], 60.0);  // normalised 1.0 at 60 uT
+  EXPECT_EQ(j["field_source"], "igrf");
+  EXPECT_EQ(j["field_igrf"]["latitude_deg"], 48.15);
+  EXPECT_EQ(j["field_igrf"]["date"], "2025-06-01");
+  const std::string p = (dir_ / "calibration.json").string();
+  write_calibration_json(p, a);
+  const CalibrationReport b = read_calibration_json(p);
+  EXPECT_EQ(b.fit.start_method, "sphere");
+  EXPECT_NEAR((b.fit.start_centre - a.fit.start_centre).norm(), 0.0, 1e-15);
+  EXPECT_EQ(b.field_source, "igrf");
+  ASSERT_TRUE(b.field_place);
+  EXPECT_EQ(b.field_place->longitude_deg, 17.11);
+  EXPECT_EQ(b.field_place->altitude_km, 0.14);
+  EXPECT_EQ(b.field_place->date, "2025-06-01");
+  EXPECT_EQ(b.field_place->decimal_year, 2025.413);
+
+  // The campaign's calibrate step sets nothing: its field is the procedure's.
+  EXPECT_EQ(nlohmann::json::parse(calibration_json_text(CalibrationReport{}))["field_source"], "campaign");
+  EXPECT_FALSE(nlohmann::json::parse(calibration_json_text(sample_report())).contains("field_igrf"));
+}
+
+// A file written before issue 20 has neither key: it still reads, with the sources unknown
+// (empty), not guessed as the campaign's.
+TEST_F(CalibrationJson, AnOlderFileWithoutTheSourcesStillReads) {
+  nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
+  j.erase("field_source");
+  j.erase("start_method");
+  j.erase("start_centre_ut");
+  const std::string p = (dir_ / "old.json").string();
+  std::ofstream(p) << j.dump(2);
+  const CalibrationReport b = read_calibration_json(p);
+  EXPECT_EQ(b.field_source, "");
+  EXPECT_EQ(b.fit.start_method, "");
+  EXPECT_FALSE(b.field_place);
+  EXPECT_EQ(b.fit.constants.to_vector(), Constants::paper_table1().to_vector());
+}
+
 TEST_F(CalibrationJson, BadFilesAreInputErrorsNamingTheKey) {
   const std::string p = (dir_ / "bad.json").string();
   std::ofstream(p) << "{ not json";

@@ -58,7 +58,7 @@ TEST(GoldenKeys, CalibrationJson) {
   r.heading_after = calibration::HeadingStats{0.3, 0.08};
   r.cross_validation = calibration::CrossValidation{};
   Keys expected = {"accepted", "constants", "correlation", "covariance", "coverage", "coverage.grid_fraction",
-                   "coverage.largest_empty_cap_deg", "field_ut", "heading", "heading.after",
+                   "coverage.largest_empty_cap_deg", "field_source", "field_ut", "heading", "heading.after",
                    "heading.after.max_deg", "heading.after.rms_deg", "heading.before", "heading.before.max_deg",
                    "heading.before.rms_deg", "heading.offsets_only", "heading.offsets_only.max_deg",
                    "heading.offsets_only.rms_deg", "helmcal_version", "history", "history[].delta_max",
@@ -66,6 +66,7 @@ TEST(GoldenKeys, CalibrationJson) {
                    "metrics.after", "metrics.before", "noise_floor_ut", "noise_sigma_ut", "noise_source",
                    "parameter_order", "points", "reasons", "rejected", "rejected.non_finite", "rejected.overflow",
                    "residual_sigma", "residual_to_floor", "samples_used", "schema_version", "sigma", "solver",
+                   "start_centre_ut", "start_method",
                    "solver.converged", "solver.iterations", "solver.name", "solver.stop_reason"};
   for (const std::string& k : kCrossValidationKeys) expected.push_back("cross_validation" + k);
   for (const char* set : {"constants", "sigma"}) {
@@ -78,6 +79,18 @@ TEST(GoldenKeys, CalibrationJson) {
   }
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(test::key_paths(json::parse(report::calibration_json_text(r))), expected);
+}
+
+// --field-igrf's place and date, only when the field came from IGRF-14.
+TEST(GoldenKeys, CalibrationJsonFieldIgrf) {
+  calibration::CalibrationReport r;
+  const Keys without = test::key_paths(json::parse(report::calibration_json_text(r)));
+  EXPECT_TRUE(under(without, "field_igrf").empty());
+  r.field_source = "igrf";
+  r.field_place = calibration::FieldPlace{48.15, 17.11, 0.14, "2025-06-01", 2025.41};
+  const Keys keys = test::key_paths(json::parse(report::calibration_json_text(r)));
+  EXPECT_EQ(under(keys, "field_igrf"),
+            (Keys{"", ".altitude_km", ".date", ".decimal_year", ".latitude_deg", ".longitude_deg"}));
 }
 
 TEST(GoldenKeys, CalibrationJsonMethodsCrossValidation) {
