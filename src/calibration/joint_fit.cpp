@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "calibration/closed_form_start.hpp"
 #include "calibration/levenberg_marquardt.hpp"
 #include "calibration/model_gradient.hpp"
 #include "calibration/solvers.hpp"
@@ -63,8 +64,17 @@ JointFitResult fit_joint(const std::vector<OrientedSample>& samples,
     throw InputError("the joint fit needs samples from at least two fixture orientations: in one, "
                      "the residual field and the offsets A cannot be told apart");
 
+  // The constants start from the closed-form estimate, as the scalar solvers do: from the
+  // identity a hard-iron offset near the field or larger drives this fit, too, to the trivial
+  // minimum B -> 0, |A| -> 1 (closed_form_start.hpp), since |b_i + R_i eps| is about 1. The
+  // residual field starts at 0: it is the reversed-current estimate's small error, and a scalar
+  // closed form on the readings cannot tell it from A anyway.
+  std::vector<Vec3> raw;
+  raw.reserve(rows.size());
+  for (const Row& row : rows) raw.push_back(row.raw);
+  const StartEstimate closed_form = closed_form_start(raw);
   JointVector start = JointVector::Zero();
-  start.head<kParameterCount>() = Constants::identity().to_vector();
+  start.head<kParameterCount>() = closed_form.constants.to_vector();
   LmSettings settings;
   settings.max_iterations = options.max_iterations;
   const JointResidual residual{&rows};
@@ -94,6 +104,9 @@ JointFitResult fit_joint(const std::vector<OrientedSample>& samples,
 
   FitResult& fit = out.fit;
   fit.solver = "lm-joint";
+  fit.start = closed_form.constants;
+  fit.start_centre = closed_form.centre;
+  fit.start_method = closed_form.method;
   fit.iterations = iterations;
   fit.converged = outcome.converged && outcome.params.allFinite();
   fit.stop_reason = outcome.stop_reason;

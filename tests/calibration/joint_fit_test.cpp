@@ -16,8 +16,8 @@ const Vec3 kResidualFieldUt(0.9, -0.6, 0.5);  // what the reference's offset lef
 
 // The paper's campaign: 200 points in each of the orientations, 4 samples each, un-averaged.
 std::vector<OrientedSample> campaign(const std::vector<Eigen::Matrix3d>& rotations,
-                                     std::uint64_t seed) {
-  const Constants truth = Constants::paper_table1();
+                                     std::uint64_t seed,
+                                     const Constants& truth = Constants::paper_table1()) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.15);
   std::vector<OrientedSample> out;
@@ -67,6 +67,27 @@ TEST(JointFit, AveragingThePositionsLeavesATermInTheOffsetsTheJointFitDoesNot) {
   const double joint_error = std::abs(joint.fit.constants.A.x() - true_ax);
   EXPECT_GT(paper_error, 5.0 * paper.fit.sigma.A.x());
   EXPECT_LT(joint_error, 3.0 * joint.fit.sigma.A.x());
+}
+
+// A hard-iron offset of twice the field (a sensor beside the battery): from the identity start
+// the joint fit fell to the trivial minimum (every B near 0); from the closed-form start it
+// recovers the constants and e as with the paper's small offsets.
+TEST(JointFit, ALargeHardIronOffsetDoesNotCollapseIt) {
+  Constants truth = Constants::paper_table1();
+  truth.A = 2.0 * Vec3(0.6, -0.48, 0.64);  // |A| = 2 fields
+  const JointFitResult j = fit_joint(campaign({kInitial, kZ180, kY180}, 8, truth), CalibrationOptions{});
+  ASSERT_TRUE(j.fit.converged) << j.fit.stop_reason;
+  EXPECT_NE(j.fit.start_method, "identity");
+  EXPECT_NEAR((j.fit.start_centre - distort(truth, Vec3::Zero())).norm(), 0.0, 0.05)
+      << "the start's centre is the raw reading of a zero field";
+  const ParameterVector want = truth.to_vector();
+  const ParameterVector found = j.fit.constants.to_vector(), sigma = j.fit.sigma.to_vector();
+  for (int a = 0; a < 3; ++a) EXPECT_GT(j.fit.constants.B(a), 0.5) << "collapsed: B" << a;
+  for (int i = 0; i < kParameterCount; ++i)
+    EXPECT_LT(std::abs(found(i) - want(i)), 4.0 * sigma(i)) << parameter_name(i);
+  for (int a = 0; a < 3; ++a)
+    EXPECT_LT(std::abs(j.residual_field_ut(a) - kResidualFieldUt(a)), 4.0 * j.residual_sigma_ut(a))
+        << "axis " << a << ": " << j.residual_field_ut(a);
 }
 
 TEST(JointFit, OneOrientationCannotSeparateTheResidualField) {
