@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <malloc.h>
 #include <optional>
 #include <string>
 #include <vector>
@@ -184,6 +185,14 @@ std::vector<std::string> rejections(const calibration::CalibrationReport& r) {
 }
 
 int run_calibrate(const CalibrateArgs& args) {
+  // A short process that allocates and frees a few MB per step (the rows, the points, the
+  // directions): by default glibc hands each freed block above 128 kB back to the kernel, and the
+  // next step faults fresh zeroed pages in again. Keeping freed memory in the heap for reuse cut
+  // about a quarter of the page faults on 10^5 rows (docs/calibration.md, Performance). Numbers
+  // are unaffected: only where the memory comes from changes.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
   calibration::CalibrationOptions options = args.options;
   if (args.noise_option && args.noise_option->count() > 0) options.noise_ut = args.noise_ut;
   std::optional<IgrfPlace> igrf;

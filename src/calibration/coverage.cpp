@@ -11,6 +11,47 @@
 
 namespace helmcal::calibration {
 
+namespace {
+
+// The unit directions sorted into the cells of a cube map: the face of the largest component,
+// then a kSide x kSide grid of the other two divided by it (no trigonometry per direction).
+class DirectionCells {
+ public:
+  static constexpr int kSide = 16;
+  explicit DirectionCells(const std::vector<Vec3>& unit) : first_(6 * kSide * kSide + 1, 0) {
+    std::vector<int> cell(unit.size());
+    for (std::size_t i = 0; i < unit.size(); ++i) {
+      cell[i] = cell_of(unit[i]);
+      ++first_[static_cast<std::size_t>(cell[i]) + 1];
+    }
+    for (std::size_t c = 1; c < first_.size(); ++c) first_[c] += first_[c - 1];
+    sorted_.resize(unit.size());
+    std::vector<std::size_t> next(first_.begin(), first_.end() - 1);
+    for (std::size_t i = 0; i < unit.size(); ++i) sorted_[next[static_cast<std::size_t>(cell[i])]++] = unit[i];
+  }
+  // Whether a direction in `centre`'s own cell has a dot product with it of at least `dot`.
+  bool has_one_within(const Vec3& centre, double dot) const {
+    const auto c = static_cast<std::size_t>(cell_of(centre));
+    for (std::size_t i = first_[c]; i < first_[c + 1]; ++i)
+      if (centre.dot(sorted_[i]) >= dot) return true;
+    return false;
+  }
+
+ private:
+  static int cell_of(const Vec3& u) {
+    int axis = 0;
+    u.cwiseAbs().maxCoeff(&axis);
+    const int face = 2 * axis + (u(axis) < 0.0 ? 1 : 0);
+    const double a = u((axis + 1) % 3) / std::abs(u(axis)), b = u((axis + 2) % 3) / std::abs(u(axis));
+    const auto index = [](double t) { return std::clamp(static_cast<int>((t + 1.0) * 0.5 * kSide), 0, kSide - 1); };
+    return (face * kSide + index(a)) * kSide + index(b);
+  }
+  std::vector<std::size_t> first_;  // cell c holds sorted_[first_[c] .. first_[c + 1])
+  std::vector<Vec3> sorted_;
+};
+
+}  // namespace
+
 Coverage coverage(const std::vector<Vec3>& directions) {
   std::vector<Vec3> unit;
   unit.reserve(directions.size());
@@ -23,9 +64,16 @@ Coverage coverage(const std::vector<Vec3>& directions) {
   static const std::vector<Vec3> cells = equal_area_points(kCoverageCells);
   // The largest empty cap: the candidate centre farthest from its nearest direction. A centre
   // with a direction nearer than the worst so far cannot be the answer, so its scan stops there
-  // (the points come shuffled, so that is soon): about 9 % of calibrate()'s time on 10^5 samples.
+  // (the points come shuffled, so that is soon). Sooner still: the directions in the centre's own
+  // cube-map cell are looked at first, and one of them within the worst so far settles it. On
+  // 10^5 directions the shuffled scan alone still took a few thousand dot products per centre
+  // (12 % of `helmcal calibrate` on 10^5 one-sample points, perf). Only a centre that the cell
+  // does not settle is scanned as before, so the answer is the same to the bit (a maximum of the
+  // same dot products).
+  const DirectionCells by_cell(unit);
   double worst_nearest_dot = 2.0;
   for (const Vec3& centre : candidates) {
+    if (by_cell.has_one_within(centre, worst_nearest_dot)) continue;
     double nearest = -1.0;
     for (const Vec3& u : unit) {
       nearest = std::max(nearest, centre.dot(u));

@@ -2,7 +2,9 @@
 
 #include "calibration/stream_noise.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <unordered_map>
@@ -37,6 +39,22 @@ bool finite(const Vec3& v) { return v.allFinite(); }
 PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::uint64_t seed) {
   PreparedData out;
   std::vector<Group> groups;
+  // Untouched capacity costs no page: a recording without repeats has a group per row, and
+  // growing the vector row by row was 5 % of `helmcal calibrate` on 10^5 such rows (perf).
+  groups.reserve(samples.size());
+  // Point ids to groups: a table indexed by id when the ids are dense (a campaign's 0..n-1, a
+  // recording's row numbers), else a hash map. 10^5 distinct ids through the hash map were about
+  // 15 % of `helmcal calibrate` on 10^5 one-sample points (perf). Same groups either way.
+  long min_id = std::numeric_limits<long>::max(), max_id = -1;
+  for (const Sample& s : samples)
+    if (s.point >= 0) {
+      min_id = std::min(min_id, s.point);
+      max_id = std::max(max_id, s.point);
+    }
+  constexpr std::size_t kNoGroup = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> group_of_id;
+  if (max_id >= 0 && static_cast<std::size_t>(max_id - min_id) < 4 * samples.size() + 1024)
+    group_of_id.assign(static_cast<std::size_t>(max_id - min_id) + 1, kNoGroup);
   std::unordered_map<long, std::size_t> index_of_point;
   // The used readings and their group, for the within-point scatter: one array for all groups
   // rather than a vector per point (1e5 small allocations cost more than the fit, profiled).
@@ -61,6 +79,13 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
     if (s.point < 0) {
       g = groups.size();
       groups.emplace_back();
+    } else if (!group_of_id.empty()) {
+      std::size_t& slot = group_of_id[static_cast<std::size_t>(s.point - min_id)];
+      if (slot == kNoGroup) {
+        slot = groups.size();
+        groups.emplace_back();
+      }
+      g = slot;
     } else {
       auto [it, inserted] = index_of_point.try_emplace(s.point, groups.size());
       if (inserted) groups.emplace_back();
@@ -81,8 +106,11 @@ PreparedData prepare(const std::vector<Sample>& samples, double field_ut, std::u
     g.first_member = next_member;
     next_member += static_cast<std::size_t>(g.count);
   }
-  std::vector<Vec3> members(next_member);
-  {
+  // The members are read only for points with repeats: a recording of one sample per point
+  // needs none of them (3 MB and their page faults on 10^5 rows).
+  const bool any_repeats = groups.size() < next_member;
+  std::vector<Vec3> members(any_repeats ? next_member : 0);
+  if (any_repeats) {
     std::vector<std::size_t> filled(groups.size(), 0);
     for (const Used& u : used) members[groups[u.group].first_member + filled[u.group]++] = samples[u.sample].reading_ut;
   }

@@ -59,8 +59,12 @@ NormalEquations<kParameterCount> scalar_normal_equations(const std::vector<Vec3>
 
 void attach_solution(FitResult& fit, const ParameterVector& p, const std::vector<Vec3>& raw,
                      const std::vector<double>* weights) {
-  const NormalEquations<kParameterCount> ne = scalar_normal_equations(raw, p, weights);
-  const Uncertainty<kParameterCount> u = uncertainty<kParameterCount>(ne.jtj, ne.weighted_ssr, raw.size());
+  attach_solution(fit, p, scalar_normal_equations(raw, p, weights));
+}
+
+void attach_solution(FitResult& fit, const ParameterVector& p,
+                     const NormalEquations<kParameterCount>& ne) {
+  const Uncertainty<kParameterCount> u = uncertainty<kParameterCount>(ne.jtj, ne.weighted_ssr, ne.n);
   fit.constants = Constants::from_vector(p);
   fit.sigma = Constants::from_vector(u.sigma);
   fit.covariance = u.covariance;

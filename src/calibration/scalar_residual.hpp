@@ -31,4 +31,9 @@ NormalEquations<kParameterCount> scalar_normal_equations(const std::vector<Vec3>
 void attach_solution(FitResult& fit, const ParameterVector& p, const std::vector<Vec3>& raw,
                      const std::vector<double>* weights);
 
+// The same from normal equations already accumulated at p (LM's at_solution, when the weights
+// are the fit's own): one pass over the data fewer, the same numbers to the bit.
+void attach_solution(FitResult& fit, const ParameterVector& p,
+                     const NormalEquations<kParameterCount>& at_p);
+
 }  // namespace helmcal::calibration

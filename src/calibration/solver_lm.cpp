@@ -78,7 +78,12 @@ FitResult solve_lm(const std::vector<Vec3>& raw, const CalibrationOptions& optio
   fit.converged = outcome.converged && outcome.params.allFinite();
   fit.stop_reason = outcome.stop_reason;
   fit.history = std::move(outcome.history);
-  attach_solution(fit, outcome.params, raw, weights.empty() ? nullptr : &weights);
+  // Unweighted, LM's last normal equations are those at the solution. With --huber the weights
+  // were recomputed after the last round, so the covariance takes them: one more pass.
+  if (weights.empty())
+    attach_solution(fit, outcome.params, outcome.at_solution);
+  else
+    attach_solution(fit, outcome.params, raw, &weights);
   return fit;
 }
 
