@@ -1,10 +1,14 @@
 // `helmcal calibrate DATA.csv`: the offline scalar calibration of one data set.
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <optional>
 #include <string>
 #include <vector>
@@ -184,15 +188,33 @@ std::vector<std::string> rejections(const calibration::CalibrationReport& r) {
   return out;
 }
 
-int run_calibrate(const CalibrateArgs& args) {
-  // A short process that allocates and frees a few MB per step (the rows, the points, the
-  // directions): by default glibc hands each freed block above 128 kB back to the kernel, and the
-  // next step faults fresh zeroed pages in again. Keeping freed memory in the heap for reuse cut
-  // about a quarter of the page faults on 10^5 rows (docs/calibration.md, Performance). Numbers
-  // are unaffected: only where the memory comes from changes.
+// Page faults were the largest single cost of `helmcal calibrate` on 10^5 rows: about 6000 of
+// them (26 MB of rows, points and directions touched for the first time), at a few us each on
+// this kind of virtual machine, a quarter of the process's CPU time (docs/calibration.md,
+// Performance). So the process keeps one heap: freed blocks stay in it for the next step
+// instead of going back to the kernel (by default glibc unmaps every freed block above 128 kB,
+// and the next step faults fresh zeroed pages in again), the heap grows once by 64 MB, and that
+// region is advised to transparent huge pages (Debian's default THP mode is madvise): one fault
+// per 2 MB instead of per 4 kB. Numbers are unaffected: only where the memory comes from changes.
+// Where THP is off the advice is refused and the heap behaves as before.
+void use_one_heap_of_huge_pages() {
+  constexpr int kPadBytes = 64 << 20;
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_TOP_PAD, kPadBytes);
+  // One allocation that cannot fit the heap as it is makes glibc grow it by the pad; freed, it
+  // stays there (above the trim threshold it is never given back).
+  // (volatile: a malloc/free pair whose block is never used may be elided by the compiler.)
+  void* volatile grow = std::malloc(1 << 20);
+  std::free(grow);
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const auto top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
+  const std::uintptr_t from = (top - kPadBytes + page - 1) / page * page;
+  ::madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);  // best effort
+}
+
+int run_calibrate(const CalibrateArgs& args) {
+  use_one_heap_of_huge_pages();
   calibration::CalibrationOptions options = args.options;
   if (args.noise_option && args.noise_option->count() > 0) options.noise_ut = args.noise_ut;
   std::optional<IgrfPlace> igrf;
