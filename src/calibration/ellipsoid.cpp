@@ -26,8 +26,11 @@ EllipsoidFit fit_ellipsoid(const std::vector<Vec3>& raw) {
     const double x = v.x(), y = v.y(), z = v.z();
     Vec10 d;
     d << x * x, y * y, z * z, 2 * y * z, 2 * x * z, 2 * x * y, 2 * x, 2 * y, 2 * z, 1.0;
-    s.noalias() += d * d.transpose();
+    // The lower triangle only, mirrored below: the same products summed in the same order (so
+    // the same bits), 55 of the 100 per row. On 10^6 rows this scatter was about a tenth of lm.
+    s.selfadjointView<Eigen::Lower>().rankUpdate(d);
   }
+  s = s.selfadjointView<Eigen::Lower>();
   const Eigen::Matrix<double, 6, 6> s11 = s.topLeftCorner<6, 6>();
   const Eigen::Matrix<double, 6, 4> s12 = s.topRightCorner<6, 4>();
   const Eigen::Matrix4d s22 = s.bottomRightCorner<4, 4>();
