@@ -27,8 +27,10 @@ EllipsoidFit fit_ellipsoid(const std::vector<Vec3>& raw) {
     Vec10 d;
     d << x * x, y * y, z * z, 2 * y * z, 2 * x * z, 2 * x * y, 2 * x, 2 * y, 2 * z, 1.0;
     // The lower triangle only, mirrored below: the same products summed in the same order (so
-    // the same bits), 55 of the 100 per row. On 10^6 rows this scatter was about a tenth of lm.
-    s.selfadjointView<Eigen::Lower>().rankUpdate(d);
+    // the same bits), 55 of the 100 per row. On 10^6 rows this scatter was about a tenth of lm
+    // (Eigen's rankUpdate for it was slower still: 10 %, not inlined).
+    for (int c = 0; c < 10; ++c)
+      for (int r = c; r < 10; ++r) s(r, c) += d(r) * d(c);
   }
   s = s.selfadjointView<Eigen::Lower>();
   const Eigen::Matrix<double, 6, 6> s11 = s.topLeftCorner<6, 6>();
