@@ -205,12 +205,14 @@ void use_one_heap_of_huge_pages() {
   // One allocation that cannot fit the heap as it is makes glibc grow it by the pad; freed, it
   // stays there (above the trim threshold it is never given back).
   // (volatile: a malloc/free pair whose block is never used may be elided by the compiler.)
+  // Only what this growth added is advised, never a mapping below the heap.
+  const auto old_top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
   void* volatile grow = std::malloc(1 << 20);
   std::free(grow);
-  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
   const auto top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
-  const std::uintptr_t from = (top - kPadBytes + page - 1) / page * page;
-  ::madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);  // best effort
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const std::uintptr_t from = (old_top + page - 1) / page * page;
+  if (top > from) ::madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);  // best effort
 }
 
 int run_calibrate(const CalibrateArgs& args) {
