@@ -1,9 +1,14 @@
 // `helmcal calibrate DATA.csv`: the offline scalar calibration of one data set.
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,6 +46,7 @@ struct CalibrateArgs {
 // as YYYY-MM-DD, a UTC time (YYYY-MM-DDTHH:MM:SSZ) or a decimal year (2025.5).
 struct IgrfPlace {
   double latitude_deg = 0.0, longitude_deg = 0.0, altitude_km = 0.0, decimal_year = 0.0;
+  std::string date;  // as written, for calibration.json's field_igrf
   double magnitude_ut = 0.0;
 };
 
@@ -75,6 +81,7 @@ IgrfPlace field_from_igrf(const std::string& text) {
   if (p.altitude_km < -1.0 || p.altitude_km > 10000.0)
     throw bad("altitude outside [-1, 10000] km (it is in km, not m)");
   const std::string& date = parts[3];
+  p.date = date;
   if (date.size() == 10 && date[4] == '-' && date[7] == '-') {
     p.decimal_year = orbit::decimal_year(orbit::parse_iso_utc(date + "T00:00:00Z", "--field-igrf date"));
   } else if (date.size() >= 19) {
@@ -107,10 +114,20 @@ void print_summary(const calibration::CalibrationReport& r, const std::string& j
   std::printf("solver %s: %d %s, %s (%s)\n", r.fit.solver.c_str(), r.fit.iterations,
               r.fit.solver == "sgd" ? "epochs" : "iterations",
               r.fit.converged ? "converged" : "NOT converged", r.fit.stop_reason.c_str());
-  if (!r.fit.start_method.empty())
-    std::printf("start: closed-form %s fit, hard-iron centre [%.3f, %.3f, %.3f] uT\n",
-                r.fit.start_method.c_str(), r.fit.start_centre.x() * r.field_ut,
-                r.fit.start_centre.y() * r.field_ut, r.fit.start_centre.z() * r.field_ut);
+  // Where the figures came from, as calibration.json's field_source and start_method say it.
+  if (r.field_place)
+    std::printf("field: %.3f uT, field_source %s (IGRF-14 at %.4f deg N, %.4f deg E, %.3f km, %s)\n",
+                r.field_ut, r.field_source.c_str(), r.field_place->latitude_deg,
+                r.field_place->longitude_deg, r.field_place->altitude_km, r.field_place->date.c_str());
+  else
+    std::printf("field: %.3f uT, field_source %s (--field-ut)\n", r.field_ut, r.field_source.c_str());
+  if (r.fit.start_method == "identity")
+    std::printf("start: start_method identity (neither closed form fits these points)\n");
+  else if (!r.fit.start_method.empty())
+    std::printf("start: closed-form %s fit (start_method %s), hard-iron centre [%.3f, %.3f, %.3f] uT\n",
+                r.fit.start_method.c_str(), r.fit.start_method.c_str(),
+                r.fit.start_centre.x() * r.field_ut, r.fit.start_centre.y() * r.field_ut,
+                r.fit.start_centre.z() * r.field_ut);
   std::printf("%d points from %d rows (%d non-finite, %d overflow rejected)\n", r.points,
               r.samples_used, r.rejected_non_finite, r.rejected_overflow);
   std::printf("\n  constant      value       sigma\n");
@@ -171,7 +188,35 @@ std::vector<std::string> rejections(const calibration::CalibrationReport& r) {
   return out;
 }
 
+// Page faults were the largest single cost of `helmcal calibrate` on 10^5 rows: about 6000 of
+// them (26 MB of rows, points and directions touched for the first time), at a few us each on
+// this kind of virtual machine, a quarter of the process's CPU time (docs/calibration.md,
+// Performance). So the process keeps one heap: freed blocks stay in it for the next step
+// instead of going back to the kernel (by default glibc unmaps every freed block above 128 kB,
+// and the next step faults fresh zeroed pages in again), the heap grows once by 64 MB, and that
+// region is advised to transparent huge pages (Debian's default THP mode is madvise): one fault
+// per 2 MB instead of per 4 kB. Numbers are unaffected: only where the memory comes from changes.
+// Where THP is off the advice is refused and the heap behaves as before.
+void use_one_heap_of_huge_pages() {
+  constexpr int kPadBytes = 64 << 20;
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, kPadBytes);
+  // One allocation that cannot fit the heap as it is makes glibc grow it by the pad; freed, it
+  // stays there (above the trim threshold it is never given back).
+  // (volatile: a malloc/free pair whose block is never used may be elided by the compiler.)
+  // Only what this growth added is advised, never a mapping below the heap.
+  const auto old_top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
+  void* volatile grow = std::malloc(1 << 20);
+  std::free(grow);
+  const auto top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
+  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+  const std::uintptr_t from = (old_top + page - 1) / page * page;
+  if (top > from) ::madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);  // best effort
+}
+
 int run_calibrate(const CalibrateArgs& args) {
+  use_one_heap_of_huge_pages();
   calibration::CalibrationOptions options = args.options;
   if (args.noise_option && args.noise_option->count() > 0) options.noise_ut = args.noise_ut;
   std::optional<IgrfPlace> igrf;
@@ -204,6 +249,10 @@ int run_calibrate(const CalibrateArgs& args) {
   } catch (const InputError& e) {
     throw InputError(args.data_path + ": " + e.what());
   }
+  result.field_source = igrf ? "igrf" : "option";
+  if (igrf)
+    result.field_place = calibration::FieldPlace{igrf->latitude_deg, igrf->longitude_deg,
+                                                 igrf->altitude_km, igrf->date, igrf->decimal_year};
 
   std::filesystem::create_directories(out_dir, ec);
   if (ec)
