@@ -1,14 +1,10 @@
 // `helmcal calibrate DATA.csv`: the offline scalar calibration of one data set.
 #include <charconv>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <malloc.h>
-#include <sys/mman.h>
-#include <unistd.h>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
+#include "app/process_heap.hpp"
 #include "calibration/calibrate.hpp"
 #include "calibration/cross_validation.hpp"
 #include "calibration/ellipsoid.hpp"
@@ -186,33 +183,6 @@ std::vector<std::string> rejections(const calibration::CalibrationReport& r) {
   if (r.vector && !r.vector->verdict.accepted)
     for (const std::string& reason : r.vector->verdict.reasons) out.push_back("vector: " + reason);
   return out;
-}
-
-// Page faults were the largest single cost of `helmcal calibrate` on 10^5 rows: about 6000 of
-// them (26 MB of rows, points and directions touched for the first time), at a few us each on
-// this kind of virtual machine, a quarter of the process's CPU time (docs/calibration.md,
-// Performance). So the process keeps one heap: freed blocks stay in it for the next step
-// instead of going back to the kernel (by default glibc unmaps every freed block above 128 kB,
-// and the next step faults fresh zeroed pages in again), the heap grows once by 64 MB, and that
-// region is advised to transparent huge pages (Debian's default THP mode is madvise): one fault
-// per 2 MB instead of per 4 kB. Numbers are unaffected: only where the memory comes from changes.
-// Where THP is off the advice is refused and the heap behaves as before.
-void use_one_heap_of_huge_pages() {
-  constexpr int kPadBytes = 64 << 20;
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  mallopt(M_TOP_PAD, kPadBytes);
-  // One allocation that cannot fit the heap as it is makes glibc grow it by the pad; freed, it
-  // stays there (above the trim threshold it is never given back).
-  // (volatile: a malloc/free pair whose block is never used may be elided by the compiler.)
-  // Only what this growth added is advised, never a mapping below the heap.
-  const auto old_top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
-  void* volatile grow = std::malloc(1 << 20);
-  std::free(grow);
-  const auto top = reinterpret_cast<std::uintptr_t>(::sbrk(0));
-  const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
-  const std::uintptr_t from = (old_top + page - 1) / page * page;
-  if (top > from) ::madvise(reinterpret_cast<void*>(from), top - from, MADV_HUGEPAGE);  // best effort
 }
 
 int run_calibrate(const CalibrateArgs& args) {
