@@ -14,7 +14,15 @@ function(helmcal_tests name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${ARGN} helmcal_tests_root GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE HELMCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  if(DEFINED ${name}_SERIAL)
+    # Tests whose figures CPU load biases (${name}_SERIAL, a gtest filter) run alone, after the
+    # others: ctest's RUN_SERIAL.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${${name}_SERIAL}" PROPERTIES TIMEOUT 300)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${${name}_SERIAL}"
+      PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endfunction()
 
 # Only the tests that run the helmcal executable need it built: they get its path as
@@ -35,6 +43,11 @@ helmcal_tests(test_hardware ${CMAKE_CURRENT_SOURCE_DIR}/hardware helmcal_lab_ass
 helmcal_tests(test_sequencer ${CMAKE_CURRENT_SOURCE_DIR}/sequencer helmcal_sequencer helmcal_sim)
 helmcal_tests(test_report ${CMAKE_CURRENT_SOURCE_DIR}/report helmcal_report)
 helmcal_tests(test_runfolder ${CMAKE_CURRENT_SOURCE_DIR}/runfolder helmcal_runfolder helmcal_report helmcal_sequencer)
+# The paper's campaign judges the e/3 bias that four orientations leave to 4 of its own sigma (0.3 %
+# of the bias): under the load of the process tests running beside it (CI, ctest -j6) the samples
+# taken right after each ramp shift it by 4-5 sigma (seen once in CI: -0.013 +- 0.0027; -0.003 to
+# -0.005 alone), the systematic docs/reliability.md names under known gaps. It runs alone.
+set(test_integration_SERIAL "Campaign.PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual")
 helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_lab_assembly helmcal_report)
 helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_lab_assembly
   helmcal_fuzz_root)

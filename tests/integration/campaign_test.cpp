@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 #include <thread>
@@ -119,9 +120,12 @@ TEST(Campaign, PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual) {
   EXPECT_TRUE(((a4 - a_true_ut).cwiseAbs().array() < s4.array()).all()) << a4.transpose();
   const Fraction kept4 = fraction_of(a4 - a_true_ut, bias3_ut, s4 / 4.0);
   EXPECT_NEAR(kept4.value, 0.0, 4.0 * kept4.sigma) << "fraction of the e/3 bias left by four orientations";
+  std::cout << "[ figure   ] e/3 fraction kept: three " << kept3.value << " +- " << kept3.sigma << ", four "
+            << kept4.value << " +- " << kept4.sigma << "\n";
   EXPECT_TRUE(((aj - a_true_ut).cwiseAbs().array() < sj.array()).all()) << aj.transpose();
   const Fraction keptj = fraction_of(aj - a_true_ut, bias3_ut, sj / 4.0);
   EXPECT_NEAR(keptj.value, 0.0, 4.0 * keptj.sigma) << "fraction of the e/3 bias left by the joint fit";
+  std::cout << "[ figure   ] e/3 fraction kept: joint " << keptj.value << " +- " << keptj.sigma << "\n";
   ASSERT_LT(4.0 * keptj.sigma, 0.75) << "the joint fit must tell a removed bias from a kept one";
   // Known: under CPU load the joint e comes out up to ~0.25 uT off on one axis (a systematic the
   // sampling right after the ramp seems to cause; see the report), hence the extra allowance.
