@@ -52,7 +52,18 @@ FitResult solve_sgd(const std::vector<Vec3>& raw, const CalibrationOptions& opti
       r_sq += delta * delta;
       if (options.huber) epoch_residuals[i] = delta;
       // dE/dk = (T - 1) dT/dk, dT/dk = (v / T) . dv/dk.
-      const double c = t > 0.0 ? alpha * weights[i] * delta / t : 0.0;
+      double c = t > 0.0 ? alpha * weights[i] * delta / t : 0.0;
+      // A per-sample step is stable only while alpha |dT/dk|^2 stays below 2; the cubic features
+      // grow as |x|^6, so a reading three fields from zero (a large hard-iron offset) makes the
+      // paper's alpha diverge. The step is then shortened to keep alpha |dT/dk|^2 at kSgdStableGain
+      // (normalised LMS). On data near the unit sphere (the paper's: about 0.15) it never acts,
+      // and the epochs are those of the plain rule to the bit.
+      if (t > 0.0) {
+        const double ux = vx / t, uy = vy / t, uz = vz / t;
+        const double grad_sq = ux * ux * (x3 * x3 + x * x + 1.0) + uy * uy * (y3 * y3 + y * y + 1.0 + x * x) +
+                               uz * uz * (z3 * z3 + z * z + 1.0 + y * y + x * x);
+        if (alpha * grad_sq > kSgdStableGain) c *= kSgdStableGain / (alpha * grad_sq);
+      }
       const double gx = c * vx, gy = c * vy, gz = c * vz;
       k[0] -= gx * x3;
       k[3] -= gx * x;

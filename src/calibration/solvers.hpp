@@ -25,5 +25,8 @@ FitResult solve_sgd(const std::vector<Vec3>& raw_normalised, const CalibrationOp
 std::vector<double> huber_weights(const std::vector<double>& residuals, double k);
 
 inline constexpr double kSgdStepTolerance = 1e-9;
+// The largest alpha |dT/dk|^2 a per-sample step may have (below 2, the stability bound of the
+// plain rule, with margin): solver_sgd.cpp shortens a step that would exceed it.
+inline constexpr double kSgdStableGain = 1.0;
 
 }  // namespace helmcal::calibration

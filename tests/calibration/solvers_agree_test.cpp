@@ -47,11 +47,23 @@ TEST(Solvers, SgdThatCannotConvergeSaysSo) {
   EXPECT_EQ(r.fit.iterations, 3);
   EXPECT_FALSE(r.verdict.accepted);
 
+}
+
+// A learning rate far past the plain rule's stability (alpha |dT/dk|^2 < 2) used to diverge; each
+// step is now shortened to a stable one (solver_sgd.cpp, kSgdStableGain), so it settles, though
+// with steps this long only near the least-squares optimum (within a few of its sigma), not on it.
+TEST(Solvers, SgdShortensAStepThatWouldDiverge) {
+  CalibrationOptions o;
+  o.solver = "sgd";
   o.max_epochs = 100;
-  o.learning_rate = 50.0;  // far past stability
+  o.learning_rate = 50.0;
   const CalibrationReport wild = calibrate(testing::simulate({}), o);
-  EXPECT_FALSE(wild.fit.converged);
-  EXPECT_FALSE(wild.verdict.accepted);
+  EXPECT_TRUE(wild.fit.converged) << wild.fit.stop_reason;
+  EXPECT_TRUE(wild.verdict.accepted);
+  o.solver = "lm";
+  const CalibrationReport lm = calibrate(testing::simulate({}), o);
+  for (int j = 0; j < kParameterCount; ++j)
+    EXPECT_NEAR(wild.fit.constants.to_vector()(j), lm.fit.constants.to_vector()(j), 4.0 * lm.fit.sigma.to_vector()(j)) << j;
 }
 
 TEST(Solvers, HuberResistsOutliers) {
