@@ -1,5 +1,5 @@
 #pragma once
-// Combining the sweeps of several fixture orientations point by point (DESIGN.md).
+// Combining the sweeps of several fixture orientations point by point (docs/calibration.md, "Joint fit over orientations").
 //
 // With the satellite turned by R_k and the coils commanding R_k b, the sensor sees b + R_k e,
 // e = E - E_hat the residual field the reference's offset leaves. Averaging a point over the

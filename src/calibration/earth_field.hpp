@@ -1,6 +1,6 @@
 #pragma once
 // The reversed-current estimate of the ambient (Earth) field E and the coil matrix K, with the
-// reference magnetometer at the coil centre (DESIGN.md, "The physics in one page"), its checks,
+// reference magnetometer at the coil centre (`earth_field` in docs/procedures.md), its checks,
 // and the compensation currents that put a target field at the centre.
 //
 // For axis j, +I_j then -I_j: B+ = E + K[:,j] I_j + o, B- = E - K[:,j] I_j + o (o = reference

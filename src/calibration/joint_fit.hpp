@@ -1,5 +1,5 @@
 #pragma once
-// The joint fit of DESIGN.md "Three orientations": over un-averaged samples taken in several
+// The joint fit (docs/calibration.md, "Joint fit over orientations"): over un-averaged samples taken in several
 // fixture orientations, fit the 12 constants together with the residual field e that the
 // reversed-current Earth-field estimate left behind. Sample i with applied target b_i (sensor
 // frame) and fixture rotation R_i saw b_i + R_i e, so its residual is

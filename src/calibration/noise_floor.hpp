@@ -7,9 +7,10 @@
 // and a least-squares fit of p constants to n points absorbs p degrees of freedom, so the expected
 // population std of the calibrated deltas is
 //   floor = sigma_N * sqrt( mean_i(g_i^2 / k_i) * (n - p) / n ).
-// This is DESIGN.md's (sigma_N / sqrt(k)) g sqrt((n - p) / n), with g evaluated per point rather
-// than guessed. (The paper's 0.130 uT uses sqrt(3) sigma_N: the noise of the vector, not of its
-// magnitude, and so overstates the floor of a scalar residual.)
+// This is the uniform-gain floor (sigma_N / sqrt(k)) g sqrt((n - p) / n) (docs/calibration.md,
+// Metrics) with g evaluated per point rather than guessed. (The paper's 0.130 uT uses sqrt(3)
+// sigma_N: the noise of the vector, not of its magnitude, and so overstates the floor of a scalar
+// residual.)
 #include <vector>
 
 #include "calibration/constants.hpp"

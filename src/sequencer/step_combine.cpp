@@ -1,6 +1,6 @@
 // combine and calibrate: pure computation on the recorded sweeps, so on resume they simply run
 // again. combine.json shows, per method, the offsets A and the residual field left in the data,
-// so a user sees which method is better (DESIGN.md "Three orientations").
+// so a user sees which method is better (docs/calibration.md, "Joint fit over orientations").
 #include <filesystem>
 
 #include "calibration/calibrate.hpp"

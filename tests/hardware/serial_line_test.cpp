@@ -207,7 +207,7 @@ TEST(AsioSerialLine, MissingDeviceNamesThePath) {
 }
 
 TEST(SerialportLine, CannotOpenAPseudoTerminalAndSaysSo) {
-  // The fact DESIGN.md records: libserialport 0.1.1 cannot open /dev/pts/N. If a newer version
+  // The fact docs/serial.md records: libserialport 0.1.1 cannot open /dev/pts/N. If a newer version
   // can, this test shows it and the auto choice may be revisited.
   Pty pty;
   auto line = helmcal::hardware::make_serial_line({.path = pty.path, .backend = "serialport"});

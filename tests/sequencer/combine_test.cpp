@@ -12,7 +12,7 @@ OrientationSweep sweep(Orientation o, const Vec3& e, int points) {
   OrientationSweep s{std::string(hardware::to_string(o)), hardware::rotation(o), {}};
   for (long p = 0; p < points; ++p) {
     const Vec3 b(10.0 * p, -3.0, 5.0 + p);
-    // The sensor sees b + R e (DESIGN.md), two samples a point.
+    // The sensor sees b + R e (docs/calibration.md, "Joint fit over orientations"), two samples a point.
     s.points.push_back({p, b, {b + s.rotation * e, b + s.rotation * e + Vec3(0.2, 0, 0)}});
   }
   return s;

@@ -1,6 +1,7 @@
 # The paper's campaign plus a fourth position, 180 deg about x (y,z flipped): the four rotations
 # sum to zero, so their average cancels the residual field the reference's offset leaves, where
-# the paper's three leave a third of it (DESIGN.md). combine.json compares both and the joint fit.
+# the paper's three leave a third of it (docs/calibration.md, "Joint fit over orientations").
+# combine.json compares both and the joint fit.
 metadata:
   name: four-orientation
   satellite: skCUBE
