@@ -64,7 +64,7 @@ SafeOutcome make_coils_safe(const std::string& config_path, const std::function<
     log(fmt::format("status before: {}", e.what()));
   }
   log(fmt::format("connected to {}: outputs {}, readback {}", supply.describe(), before.outputs_on ? "on" : "off",
-                       amps(before.readback_a)));
+                  amps(before.readback_a)));
   supply.deactivate();  // a fresh driver: ramps down from what the device measures, setpoints 0, outputs off
   const auto verify_until = std::chrono::steady_clock::now() + kVerifyFor;
   hardware::SupplyStatus after;
@@ -77,12 +77,12 @@ SafeOutcome make_coils_safe(const std::string& config_path, const std::function<
     }
     if (std::chrono::steady_clock::now() >= verify_until) {
       return {false, fmt::format("after the ramp the device still reads outputs {}, {}: turn the supply off by hand",
-                           after.outputs_on ? "on" : "off", amps(after.readback_a))};
+                                 after.outputs_on ? "on" : "off", amps(after.readback_a))};
     }
     std::this_thread::sleep_for(20ms);
   }
   return {true, fmt::format("{}: before outputs {} readback {}; after outputs off readback {}", supply.describe(),
-                       before.outputs_on ? "on" : "off", amps(before.readback_a), amps(after.readback_a))};
+                            before.outputs_on ? "on" : "off", amps(before.readback_a), amps(after.readback_a))};
 }
 
 }  // namespace helmcal::session
