@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
+  ccache          # optional: -DCMAKE_CXX_COMPILER_LAUNCHER=ccache shares objects between work trees
   libeigen3-dev
   libmodbus-dev
   libserialport-dev
