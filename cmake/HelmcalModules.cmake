@@ -1,4 +1,4 @@
-# Module isolation. Sources keep their include strings ("calibration/x.hpp", "hardware/lab.hpp",
+# Module isolation. Sources keep their include strings ("calibration/x.hpp", "hardware/lab_config.hpp",
 # "hardware/sim/world.hpp"), but no target sees the source tree as an include root: each module's
 # PUBLIC include folder is a generated folder in the build tree holding only a link named after
 # that module, pointing at its source folder. A module therefore sees the headers of the modules it

@@ -8,7 +8,7 @@
 // program that locks the node the usual way also sees it taken; the serial drivers add TIOCEXCL
 // on the line they open (hardware/serial/exclusive_tty.hpp). flock locks die with the last
 // descriptor of their open file, so the lock of a dead process is free again at once, unless its
-// guardian (which inherits the descriptors, src/app/guardian_client.cpp) still makes the coils safe.
+// guardian (which inherits the descriptors, src/session/guardian_client.cpp) still makes the coils safe.
 #include <string>
 #include <vector>
 

@@ -120,7 +120,7 @@ struct SupplyWatchdog {
   double ms_per_count = 1.0;
 };
 
-// Whether helmcal starts its guardian process (src/app/guardian_client.hpp) when the outputs go
+// Whether helmcal starts its guardian process (src/session/guardian_client.hpp) when the outputs go
 // on: `automatic` when the device has no watchdog of its own (none configured, or timeout 0).
 enum class GuardianPolicy { automatic, always, never };
 

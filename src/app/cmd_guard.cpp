@@ -1,4 +1,4 @@
-// `helmcal guard` (hidden from --help): the guardian process that src/app/guardian_client.cpp
+// `helmcal guard` (hidden from --help): the guardian process that src/session/guardian_client.cpp
 // starts. It listens on stdin (a socket pair with its parent) and logs what the parent reports.
 // "bye" ends it. End of file without "bye" means the parent died: it makes the coils safe
 // (session/coils_made_safe.hpp) and records it in guardian.log and on the run's journal. SIGINT and SIGHUP are ignored; SIGTERM makes the coils safe, then ends.

@@ -11,7 +11,7 @@
 // The commands cannot build instruments any other way: the lab assembly (hardware/assembly) is
 // not visible to them (tests/layering, commands_see_no_lab_assembly), and the registry of which
 // subcommand drives coils is checked against the binary's own list (tests/reliability/
-// lab_session_test.cpp), so a new command cannot forget the lock or the guardian.
+// lab_session_registry_test.cpp), so a new command cannot forget the lock or the guardian.
 #include <memory>
 #include <optional>
 #include <string>

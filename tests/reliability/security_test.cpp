@@ -5,7 +5,7 @@
 //    driver refuses it even when validation is bypassed (the simulated supply never sees it).
 // The Riden register-map test lives with the driver: tests/hardware/modbus_supply_test.cpp
 // (ModbusSupply.RidenMapWritesOnlyItsRegistersAndFlipsSafely). Run-folder clobbering is tested
-// through `helmcal run` in run_folder_test.cpp.
+// through `helmcal run` in tests/cli/run_test.cpp.
 #include <gtest/gtest.h>
 
 #include <atomic>
