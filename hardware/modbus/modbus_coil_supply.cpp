@@ -245,6 +245,37 @@ struct ModbusCoilSupply::Impl {
                         "supply.settle_timeout_ms against the coils' L/R time");
   }
 
+  // A polarity relay is switched only once its coil carries no current. "Within the readback
+  // tolerance of zero" is not enough: the tolerance is what a settled setpoint may differ by, and
+  // the reading has an error of its own, so a channel that reads 9.9 mA against a 10 mA tolerance
+  // may still carry 10.2 mA (the simulated relay board, which logs every switch above its 10 mA
+  // threshold, caught exactly that). With the output off the coil's current decays to zero, so
+  // wait for a reading under half the tolerance: the other half is the reading's own error.
+  void wait_for_zero_current(const std::set<int>& channels, const std::string& when) {
+    const double zero_a = 0.5 * config.limits.readback_tolerance_a;
+    const auto deadline = clock.now() + config.settle_timeout;
+    Vec3 rb = Vec3::Zero();
+    while (true) {
+      bool ok = true;
+      for (int i : channels) {
+        rb(i) = read_readback(i);
+        ok = ok && std::abs(rb(i)) <= zero_a;
+      }
+      if (ok) return;
+      if (clock.now() >= deadline) break;
+      clock.sleep_for(config.poll_interval);
+    }
+    throw_if_faulted(when);
+    std::string detail;
+    for (int i : channels) {
+      if (std::abs(rb(i)) > zero_a) detail += (detail.empty() ? "" : "; ") + channel_name(i) + " reads " + amps(rb(i));
+    }
+    throw HardwareError(config.name + " (" + links_text() + "): current not under " + amps(zero_a) +
+                        " with the output off " + when + " after " + std::to_string(config.settle_timeout.count()) +
+                        " ms: " + detail + ": the polarity relays were not switched; check that the output really "
+                        "turns off (front panel) and supply.settle_timeout_ms against the coils' L/R time");
+  }
+
   void check_request(const Vec3& target_a) const {
     for (int i = 0; i < 3; ++i) {
       const double t = target_a(i);
@@ -296,6 +327,7 @@ struct ModbusCoilSupply::Impl {
       ramp(intermediate);
       settle(zeroed, "before switching polarity");
       write_outputs(zeroed, false);
+      wait_for_zero_current(flip, "before switching polarity");
       for (int i : flip) {
         const int sign = target_a(i) > 0 ? 1 : -1;
         write_switch(*config.channels[i].polarity, sign < 0, channel_name(i) + " polarity");
@@ -336,6 +368,11 @@ struct ModbusCoilSupply::Impl {
       const std::uint16_t v[1] = {static_cast<std::uint16_t>(std::lround(w.timeout.count() / w.ms_per_count))};
       link(w.ref).write_registers(w.ref.unit_id, w.ref.address, v, false, "watchdog timeout");
     }
+    std::set<int> with_relay;
+    for (int i = 0; i < 3; ++i) {
+      if (config.channels[i].polarity) with_relay.insert(i);
+    }
+    if (!with_relay.empty()) wait_for_zero_current(with_relay, "before resetting the polarity relays");
     for (int i = 0; i < 3; ++i) {
       if (config.channels[i].polarity) {
         write_switch(*config.channels[i].polarity, false, channel_name(i) + " polarity");
