@@ -121,6 +121,30 @@ TEST(SimRelays, TheDriverFlipsPolarityOnlyAtRest) {
   EXPECT_EQ(c.under_current, 0);
 }
 
+// The coils take time to discharge: a reading within the readback tolerance of zero is not yet
+// zero. Here the relay board counts anything over 4 mA as a switch under current, under the
+// driver's 5 mA tolerance, so a driver that switched as soon as its reading was "within
+// tolerance" would be caught on most flips.
+TEST(SimRelays, TheDriverWaitsForTheCoilToDischargeBeforeSwitching) {
+  SimSupplyConfig slow = relay_supply();
+  slow.relay_threshold_a = 0.004;
+  testing::SimSupplyRig rig(slow, /*tau_s=*/0.02);  // L/R 20 ms: the last milliamps drain while the driver polls
+  const auto config = testing::sim_supply_config(
+      rig.server.port(), "register_map: " + testing::preset_path("simulated-supply-relays.yaml"));
+  ASSERT_DOUBLE_EQ(config.limits.readback_tolerance_a, 0.005);
+  hardware::ModbusCoilSupply supply(config);
+  supply.configure();
+  supply.activate();
+  for (int k = 0; k < 6; ++k) {
+    const double sign = k % 2 == 0 ? -1.0 : 1.0;
+    supply.set_currents(Vec3(0.2 * sign, -0.2 * sign, 0.2 * sign));
+  }
+  supply.deactivate();
+  const auto c = rig.supply.relay_counts();
+  EXPECT_EQ(c.switches, 17) << "x and z at the first change (y stays normal), then all three at each of five";
+  EXPECT_EQ(c.under_current, 0);
+}
+
 // A client that switches a relay under current (what the driver must never do) is caught.
 TEST(SimRelays, ARawCoilWriteUnderCurrentIsCaught) {
   testing::SimSupplyRig rig(relay_supply());
