@@ -12,6 +12,18 @@ endif()
 option(HELMCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HELMCAL_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(HELMCAL_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# Unity builds: each target's sources compiled as one translation unit, so Eigen, nlohmann/json,
+# spdlog, Boost.Asio and GoogleTest are parsed and instantiated once per target instead of once per
+# file (docs/architecture.md has the measurement). A name that two files of a target both define
+# at file scope is then a compile error: that is what keeps this safe, so give such names a
+# shared header or a name of their own. -DHELMCAL_UNITY_BUILD=OFF for one file at a time.
+option(HELMCAL_UNITY_BUILD "Compile each target as one translation unit" ON)
+if(HELMCAL_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
+endif()
+# A static library's objects need not wait for the libraries it links (only its users' link does).
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(HELMCAL_SANITIZE)

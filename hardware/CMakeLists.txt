@@ -55,3 +55,8 @@ if(SIMAVR_FOUND AND TARGET firmware)
   add_executable(helmcal-avr-bridge ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr/tool/avr_bridge_main.cpp)
   target_link_libraries(helmcal-avr-bridge PRIVATE helmcal_sim_avr)
 endif()
+
+# Compiled on their own until their file-scope helpers (remaining_until, a steady-clock alias)
+# move to a shared header.
+set_source_files_properties(serial/reference_magnetometer.cpp serial/hmc5883l_bridge.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

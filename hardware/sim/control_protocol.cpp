@@ -32,7 +32,7 @@ std::vector<std::string> split(std::string_view line) {
   return words;
 }
 
-std::string number(double v) {
+std::string reply_number(double v) {
   std::ostringstream out;
   out.precision(6);
   out << v;
@@ -212,12 +212,12 @@ std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
 }  // namespace
 
 std::string describe(const SimModbusFaults& f) {
-  return "drop=" + number(f.drop_probability) + " late=" + number(f.late_probability) +
-         " late_ms=" + std::to_string(f.late_ms) + " exception=" + number(f.exception_probability);
+  return "drop=" + reply_number(f.drop_probability) + " late=" + reply_number(f.late_probability) +
+         " late_ms=" + std::to_string(f.late_ms) + " exception=" + reply_number(f.exception_probability);
 }
 
 std::string describe(const SerialFaultState& f) {
-  return "garbage=" + number(f.garbage_probability) + " partial=" + number(f.partial_probability) +
+  return "garbage=" + reply_number(f.garbage_probability) + " partial=" + reply_number(f.partial_probability) +
          " stall=" + (f.stalled ? "on" : "off") + " unplugged=" + (f.unplugged ? "yes" : "no") +
          " overflow=" + (f.overflow ? "on" : "off");
 }

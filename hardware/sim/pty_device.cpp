@@ -21,7 +21,7 @@
 namespace helmcal::sim {
 
 namespace asio = boost::asio;
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 struct PtyDevice::Impl {
   Impl(std::string n, std::uint64_t seed, std::string link) : name(std::move(n)), link_path(std::move(link)), rng(seed) {}
@@ -41,7 +41,7 @@ struct PtyDevice::Impl {
   hardware::LineAssembler assembler;
   LineHandler on_line;
   TickHandler on_tick;
-  Clock::time_point next_tick;
+  SteadyClock::time_point next_tick;
   bool plugged = false;  // io thread only
 
   mutable std::mutex mutex;  // guards the fields below, shared with other threads
@@ -149,7 +149,7 @@ struct PtyDevice::Impl {
       p = period;
     }
     next_tick += p;
-    const auto now = Clock::now();
+    const auto now = SteadyClock::now();
     if (next_tick < now - p * 4) next_tick = now;  // fell far behind: do not burst to catch up
     tick_timer.expires_at(next_tick);
     tick_timer.async_wait([this](const boost::system::error_code& ec) {
@@ -218,7 +218,7 @@ void PtyDevice::start(LineHandler on_line, TickHandler on_tick, std::chrono::nan
     d.open_pty();
     d.start_read();
   }
-  d.next_tick = Clock::now();
+  d.next_tick = SteadyClock::now();
   d.schedule_tick();
   d.thread = std::thread([&d] { d.io.run(); });
 }

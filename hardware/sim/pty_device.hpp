@@ -15,6 +15,11 @@
 
 namespace helmcal::sim {
 
+// The tick period of a device that samples at rate_hz.
+inline std::chrono::nanoseconds tick_period_of(double rate_hz) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(1.0 / rate_hz));
+}
+
 class PtyDevice {
  public:
   using LineHandler = std::function<void(const std::string& line)>;

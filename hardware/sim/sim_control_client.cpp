@@ -27,10 +27,10 @@ using hardware::parse_tcp_endpoint;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
-int remaining_ms(Clock::time_point deadline) {
-  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+int remaining_ms(SteadyClock::time_point deadline) {
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SteadyClock::now()).count();
   return left > 0 ? static_cast<int>(left) : 0;
 }
 
@@ -54,7 +54,7 @@ Vec3 parse_vec(const std::string& text, const std::string& what) {
   return v;
 }
 
-std::string number(double v) {
+std::string exact_number(double v) {
   std::ostringstream out;
   out.precision(17);
   out << v;
@@ -118,7 +118,7 @@ void SimControlClient::connect_locked() {
 }
 
 std::string SimControlClient::exchange_locked(const std::string& line) {
-  const auto deadline = Clock::now() + timeout_;
+  const auto deadline = SteadyClock::now() + timeout_;
   const std::string request = line + "\n";
   std::size_t sent = 0;
   while (sent < request.size()) {
@@ -229,8 +229,8 @@ std::pair<Vec3, Vec3> SimControlClient::field_ut() {
 }
 
 void SimControlClient::set_modbus_faults(const SimModbusFaults& f) {
-  command("fault modbus drop=" + number(f.drop_probability) + " late=" + number(f.late_probability) +
-          " late_ms=" + std::to_string(f.late_ms) + " exception=" + number(f.exception_probability));
+  command("fault modbus drop=" + exact_number(f.drop_probability) + " late=" + exact_number(f.late_probability) +
+          " late_ms=" + std::to_string(f.late_ms) + " exception=" + exact_number(f.exception_probability));
 }
 
 void SimControlClient::close_modbus_connections() { command("fault modbus close"); }
@@ -239,8 +239,8 @@ void SimControlClient::trip_supply(int fault_bit) { command("fault supply trip="
 
 void SimControlClient::set_serial_faults(const std::string& device, const SimSerialFaults& f) {
   std::string line = "fault " + device;
-  if (f.garbage_probability) line += " garbage=" + number(*f.garbage_probability);
-  if (f.partial_probability) line += " partial=" + number(*f.partial_probability);
+  if (f.garbage_probability) line += " garbage=" + exact_number(*f.garbage_probability);
+  if (f.partial_probability) line += " partial=" + exact_number(*f.partial_probability);
   if (f.stalled) line += std::string(" stall=") + (*f.stalled ? "on" : "off");
   if (f.unplugged) line += *f.unplugged ? " unplug" : " replug";
   if (f.overflow) line += std::string(" overflow=") + (*f.overflow ? "on" : "off");

@@ -14,7 +14,6 @@ namespace {
 
 using namespace std::chrono;
 
-nanoseconds period_of(double rate_hz) { return duration_cast<nanoseconds>(duration<double>(1.0 / rate_hz)); }
 
 }  // namespace
 
@@ -82,7 +81,7 @@ struct SimReferenceDevice::Impl {
         pty.send_line("#ERR RATE " + arg + ": use 0.1 to 1000 Hz");
         return;
       }
-      pty.set_tick_period(period_of(r));
+      pty.set_tick_period(tick_period_of(r));
       pty.send_line("#OK RATE " + arg);
     } else if (!cmd.empty()) {
       pty.send_line("#ERR UNKNOWN " + line.substr(0, 40));
@@ -101,7 +100,7 @@ SimReferenceDevice::~SimReferenceDevice() { stop(); }
 
 void SimReferenceDevice::start() {
   Impl* d = impl_.get();
-  d->pty.start([d](const std::string& line) { d->on_line(line); }, [d] { d->on_tick(); }, period_of(d->config.rate_hz));
+  d->pty.start([d](const std::string& line) { d->on_line(line); }, [d] { d->on_tick(); }, tick_period_of(d->config.rate_hz));
 }
 
 void SimReferenceDevice::stop() { impl_->pty.stop(); }

@@ -24,7 +24,6 @@ using hardware::kUtPerGauss;
 
 constexpr double kMaxSimRateHz = 1000.0;
 
-nanoseconds period_of(double rate_hz) { return duration_cast<nanoseconds>(duration<double>(1.0 / rate_hz)); }
 
 std::vector<std::string> tokens(const std::string& line) {
   std::istringstream in(line);
@@ -195,7 +194,7 @@ struct SimSensorDevice::Impl {
         if (hardware::kHmcRatesHz[i] == r) set_config_a(0x1C, static_cast<std::uint8_t>(i << 2));
       }
       rate_hz = r;
-      pty.set_tick_period(period_of(r));
+      pty.set_tick_period(tick_period_of(r));
       reply("#OK RATE " + arg);
     } else if (cmd == "AVG" && t.size() == 2) {
       const int bits = arg == "1" ? 0 : arg == "2" ? 1 : arg == "4" ? 2 : arg == "8" ? 3 : -1;
@@ -258,7 +257,7 @@ SimSensorDevice::~SimSensorDevice() { stop(); }
 
 void SimSensorDevice::start() {
   Impl* d = impl_.get();
-  d->pty.start([d](const std::string& line) { d->on_line(line); }, [d] { d->on_tick(); }, period_of(d->rate_hz));
+  d->pty.start([d](const std::string& line) { d->on_line(line); }, [d] { d->on_tick(); }, tick_period_of(d->rate_hz));
 }
 
 void SimSensorDevice::stop() { impl_->pty.stop(); }

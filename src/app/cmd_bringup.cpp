@@ -25,7 +25,7 @@ namespace helmcal::app {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 using hardware::Vec3;
 
 std::optional<std::string> optional_path(const std::string& s) {
@@ -90,7 +90,7 @@ struct CheckOptions {
 std::string stream_detail(hardware::Magnetometer& m, int n, std::chrono::milliseconds timeout) {
   m.flush();
   m.read(timeout);
-  const auto start = Clock::now();
+  const auto start = SteadyClock::now();
   Vec3 sum = Vec3::Zero();
   int overflow = 0;
   for (int i = 0; i < n; ++i) {
@@ -98,7 +98,7 @@ std::string stream_detail(hardware::Magnetometer& m, int n, std::chrono::millise
     sum += s.field_ut;
     overflow += s.overflow ? 1 : 0;
   }
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double seconds = std::chrono::duration<double>(SteadyClock::now() - start).count();
   const double rate = seconds > 0 ? n / seconds : 0.0;
   const Vec3 mean = sum / n;
   std::string d = std::to_string(n) + " samples at " + fixed(rate, 1) + " Hz (nominal " + fixed(m.rate_hz(), 1) +

@@ -1,4 +1,5 @@
 #include "live/preview.hpp"
+#include "live/json_vec.hpp"
 
 #include <map>
 
@@ -11,7 +12,6 @@ namespace helmcal::live {
 using nlohmann::json;
 
 namespace {
-json vec(const Eigen::Vector3d& v) { return json::array({v(0), v(1), v(2)}); }
 }  // namespace
 
 json preview_of(const std::string& measurements_csv, const std::string& after_sweep) {
@@ -72,7 +72,7 @@ json preview_of(const std::string& measurements_csv, const std::string& after_sw
       if (it == sums.end()) continue;
       const Eigen::Vector3d raw = it->second.first / it->second.second / options.field_ut;
       const double residual_ut = (calibration::correct(r.fit.constants, raw).norm() - 1.0) * options.field_ut;
-      residuals.push_back({{"sweep", key.first}, {"target_ut", vec(targets_ut[id])}, {"residual_ut", residual_ut}});
+      residuals.push_back({{"sweep", key.first}, {"target_ut", json_vec(targets_ut[id])}, {"residual_ut", residual_ut}});
     }
     p["residuals"] = std::move(residuals);
   } catch (const std::exception& e) {

@@ -1,4 +1,5 @@
 #include "orbit/earth_frames.hpp"
+#include "orbit/angles.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,7 +7,6 @@
 namespace helmcal::orbit {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kE2 = kWgs84Flattening * (2.0 - kWgs84Flattening);  // first eccentricity squared
 
 }  // namespace

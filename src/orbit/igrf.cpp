@@ -1,4 +1,5 @@
 #include "orbit/igrf.hpp"
+#include "orbit/angles.hpp"
 
 #include <fmt/format.h>
 
@@ -16,7 +17,6 @@
 namespace helmcal::orbit {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kReferenceRadiusKm = 6371.2;  // IGRF's geomagnetic reference radius
 constexpr int kMaxDegree = 13;
 

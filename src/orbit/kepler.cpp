@@ -1,4 +1,5 @@
 #include "orbit/kepler.hpp"
+#include "orbit/angles.hpp"
 
 #include <fmt/format.h>
 
@@ -12,8 +13,7 @@
 namespace helmcal::orbit {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
-constexpr double kMuKm3PerS2 = 398600.4418;  // WGS-84 / EGM96 GM of the Earth
+constexpr double kMuWgs84Km3PerS2 = 398600.4418;  // WGS-84 / EGM96 GM of the Earth
 
 }  // namespace
 
@@ -30,7 +30,7 @@ KeplerOrbit::KeplerOrbit(const KeplerElements& e) : elements_(e) {
   if (!(e.inclination_deg >= 0.0 && e.inclination_deg <= 180.0)) {
     throw InputError(fmt::format("--kepler: the inclination {} deg must be within 0-180", e.inclination_deg));
   }
-  mean_motion_rad_s_ = std::sqrt(kMuKm3PerS2 / std::pow(e.semi_major_axis_km, 3));
+  mean_motion_rad_s_ = std::sqrt(kMuWgs84Km3PerS2 / std::pow(e.semi_major_axis_km, 3));
 }
 
 TemeState KeplerOrbit::propagate_seconds(double t) const {

@@ -1,4 +1,5 @@
 #include "orbit/sgp4.hpp"
+#include "orbit/angles.hpp"
 
 #include <fmt/format.h>
 
@@ -12,17 +13,16 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * kPi;
-constexpr double kDegToRad = kPi / 180.0;
 
 // WGS-72 constants, as the report and every published SGP4 ephemeris use them
 // (Vallado et al. 2006, getgravconst "wgs72").
-constexpr double kMuKm3PerS2 = 398600.8;
+constexpr double kMuWgs72Km3PerS2 = 398600.8;
 constexpr double kEarthRadiusKm = 6378.135;
 constexpr double kJ2 = 0.001082616;
 constexpr double kJ3 = -0.00000253881;
 constexpr double kJ4 = -0.00000165597;
 constexpr double kJ3OverJ2 = kJ3 / kJ2;
-const double kXke = 60.0 / std::sqrt(kEarthRadiusKm * kEarthRadiusKm * kEarthRadiusKm / kMuKm3PerS2);
+const double kXke = 60.0 / std::sqrt(kEarthRadiusKm * kEarthRadiusKm * kEarthRadiusKm / kMuWgs72Km3PerS2);
 const double kVelocityKmS = kEarthRadiusKm * kXke / 60.0;  // Earth radii per minute, in km/s
 constexpr double kTwoThirds = 2.0 / 3.0;
 

@@ -17,28 +17,28 @@ using namespace calibration;
 
 namespace {
 
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json vec3(const Vec3& v) { return json::array({num(v.x()), num(v.y()), num(v.z())}); }
+json vec3(const Vec3& v) { return json::array({finite_or_null(v.x()), finite_or_null(v.y()), finite_or_null(v.z())}); }
 
 json constants_json(const Constants& k) {
   return {{"C", vec3(k.C)},
           {"B", vec3(k.B)},
           {"A", vec3(k.A)},
-          {"O", {{"yx", num(k.O_yx)}, {"zy", num(k.O_zy)}, {"zx", num(k.O_zx)}}}};
+          {"O", {{"yx", finite_or_null(k.O_yx)}, {"zy", finite_or_null(k.O_zy)}, {"zx", finite_or_null(k.O_zx)}}}};
 }
 
 json stats_json(const ErrorStats& s) {
-  return {{"delta_min", num(s.delta_min)}, {"delta_max", num(s.delta_max)},
-          {"pp_ut", num(s.pp_ut)},         {"std_ut", num(s.std_ut)},
-          {"mean_ut", num(s.mean_ut)}};
+  return {{"delta_min", finite_or_null(s.delta_min)}, {"delta_max", finite_or_null(s.delta_max)},
+          {"pp_ut", finite_or_null(s.pp_ut)},         {"std_ut", finite_or_null(s.std_ut)},
+          {"mean_ut", finite_or_null(s.mean_ut)}};
 }
 
 json matrix_json(const ParameterMatrix& m) {
   json rows = json::array();
   for (int i = 0; i < kParameterCount; ++i) {
     json row = json::array();
-    for (int j = 0; j < kParameterCount; ++j) row.push_back(num(m(i, j)));
+    for (int j = 0; j < kParameterCount; ++j) row.push_back(finite_or_null(m(i, j)));
     rows.push_back(row);
   }
   return rows;
@@ -52,11 +52,11 @@ json matrix3_json(const Eigen::Matrix3d& m) {
 
 // The 5-fold cross-validation of one method (calibration/cross_validation.hpp).
 json cross_validation_json(const CrossValidation& cv) {
-  return {{"in_sample_rms_ut", num(cv.in_sample_rms_ut)},
-          {"held_out_rms_ut", num(cv.held_out_rms_ut)},
-          {"ratio", num(cv.ratio)},
-          {"expected_ratio", num(cv.expected_ratio)},
-          {"limit_ratio", num(cv.limit_ratio)},
+  return {{"in_sample_rms_ut", finite_or_null(cv.in_sample_rms_ut)},
+          {"held_out_rms_ut", finite_or_null(cv.held_out_rms_ut)},
+          {"ratio", finite_or_null(cv.ratio)},
+          {"expected_ratio", finite_or_null(cv.expected_ratio)},
+          {"limit_ratio", finite_or_null(cv.limit_ratio)},
           {"residuals", cv.residuals},
           {"parameters", cv.parameters},
           {"folds_used", cv.folds_used},
@@ -73,15 +73,15 @@ json vector_json(const VectorReport& v) {
   j["sigma"] = constants_json(v.fit.sigma);
   j["rotation"] = {{"matrix", matrix3_json(v.rotation)},
                    {"axis", vec3(v.rotation_axis)},
-                   {"angle_deg", num(v.rotation_angle_deg)},
+                   {"angle_deg", finite_or_null(v.rotation_angle_deg)},
                    {"sigma_deg", vec3(v.rotation_sigma_deg)}};
   if (v.residual_field_ut) j["residual_field_ut"] = vec3(*v.residual_field_ut);
   if (v.residual_field_sigma_ut) j["residual_field_sigma_ut"] = vec3(*v.residual_field_sigma_ut);
-  j["metrics"] = {{"rms_ut", num(v.metrics.rms_ut)},
-                  {"max_ut", num(v.metrics.max_ut)},
-                  {"heading_rms_deg", num(v.metrics.heading_rms_deg)},
-                  {"heading_max_deg", num(v.metrics.heading_max_deg)}};
-  j["noise_floor_ut"] = num(v.noise_floor_ut);
+  j["metrics"] = {{"rms_ut", finite_or_null(v.metrics.rms_ut)},
+                  {"max_ut", finite_or_null(v.metrics.max_ut)},
+                  {"heading_rms_deg", finite_or_null(v.metrics.heading_rms_deg)},
+                  {"heading_max_deg", finite_or_null(v.metrics.heading_max_deg)}};
+  j["noise_floor_ut"] = finite_or_null(v.noise_floor_ut);
   j["accepted"] = v.verdict.accepted;
   j["reasons"] = v.verdict.reasons;
   if (v.cross_validation) j["cross_validation"] = cross_validation_json(*v.cross_validation);
@@ -92,16 +92,16 @@ json ellipsoid_json(const EllipsoidReport& e) {
   json j = {{"offset_ut", vec3(e.offset_ut)},
           {"matrix", matrix3_json(e.matrix)},
           {"metrics",
-           {{"std_ut", num(e.metrics.std_ut)},
-            {"pp_ut", num(e.metrics.pp_ut)},
-            {"rms_ut", num(e.metrics.rms_ut)},
-            {"heading_max_deg", num(e.metrics.heading_max_deg)}}}};
+           {{"std_ut", finite_or_null(e.metrics.std_ut)},
+            {"pp_ut", finite_or_null(e.metrics.pp_ut)},
+            {"rms_ut", finite_or_null(e.metrics.rms_ut)},
+            {"heading_max_deg", finite_or_null(e.metrics.heading_max_deg)}}}};
   if (e.cross_validation) j["cross_validation"] = cross_validation_json(*e.cross_validation);
   return j;
 }
 
 json heading_json(const HeadingStats& h) {
-  return {{"max_deg", num(h.max_deg)}, {"rms_deg", num(h.rms_deg)}};
+  return {{"max_deg", finite_or_null(h.max_deg)}, {"rms_deg", finite_or_null(h.rms_deg)}};
 }
 
 // Reading: every access names the key path in the error.
@@ -267,14 +267,14 @@ std::string calibration_json_text(const CalibrationReport& r) {
   json j;
   j["schema_version"] = runfolder::kSchemaVersion;
   j["helmcal_version"] = helmcal::version();
-  j["field_ut"] = num(r.field_ut);
+  j["field_ut"] = finite_or_null(r.field_ut);
   j["field_source"] = r.field_source;
   if (r.field_place)
-    j["field_igrf"] = {{"latitude_deg", num(r.field_place->latitude_deg)},
-                       {"longitude_deg", num(r.field_place->longitude_deg)},
-                       {"altitude_km", num(r.field_place->altitude_km)},
+    j["field_igrf"] = {{"latitude_deg", finite_or_null(r.field_place->latitude_deg)},
+                       {"longitude_deg", finite_or_null(r.field_place->longitude_deg)},
+                       {"altitude_km", finite_or_null(r.field_place->altitude_km)},
                        {"date", r.field_place->date},
-                       {"decimal_year", num(r.field_place->decimal_year)}};
+                       {"decimal_year", finite_or_null(r.field_place->decimal_year)}};
   // Where the solver started (calibration/closed_form_start.hpp): "ellipsoid", "sphere" or
   // "identity", and the hard-iron centre that start implies, in uT.
   j["start_method"] = r.fit.start_method;
@@ -286,11 +286,11 @@ std::string calibration_json_text(const CalibrationReport& r) {
   j["constants"] = constants_json(r.fit.constants);
   j["sigma"] = constants_json(r.fit.sigma);
   j["metrics"] = {{"before", stats_json(r.before)}, {"after", stats_json(r.after)}};
-  j["noise_floor_ut"] = num(r.noise_floor_ut);
-  j["noise_sigma_ut"] = num(r.noise_sigma_ut);
+  j["noise_floor_ut"] = finite_or_null(r.noise_floor_ut);
+  j["noise_sigma_ut"] = finite_or_null(r.noise_sigma_ut);
   j["noise_source"] = r.noise_source;
-  j["residual_to_floor"] = num(r.residual_to_floor);
-  j["residual_sigma"] = num(r.fit.residual_sigma);
+  j["residual_to_floor"] = finite_or_null(r.residual_to_floor);
+  j["residual_sigma"] = finite_or_null(r.fit.residual_sigma);
   j["accepted"] = r.verdict.accepted;
   j["reasons"] = r.verdict.reasons;
   j["points"] = r.points;
@@ -304,10 +304,10 @@ std::string calibration_json_text(const CalibrationReport& r) {
   json history = json::array();
   for (const HistoryEntry& h : r.fit.history)
     history.push_back({{"iteration", h.iteration},
-                       {"delta_min", num(h.delta_min)},
-                       {"delta_max", num(h.delta_max)},
-                       {"delta_std", num(h.delta_std)},
-                       {"loss", num(h.loss)}});
+                       {"delta_min", finite_or_null(h.delta_min)},
+                       {"delta_max", finite_or_null(h.delta_max)},
+                       {"delta_std", finite_or_null(h.delta_std)},
+                       {"loss", finite_or_null(h.loss)}});
   j["history"] = history;
   if (r.heading_before || r.heading_offsets_only || r.heading_after) {
     json h = json::object();
@@ -316,8 +316,8 @@ std::string calibration_json_text(const CalibrationReport& r) {
     if (r.heading_after) h["after"] = heading_json(*r.heading_after);
     j["heading"] = h;
   }
-  j["coverage"] = {{"largest_empty_cap_deg", num(r.coverage.largest_empty_cap_deg)},
-                   {"grid_fraction", num(r.coverage.grid_fraction)}};
+  j["coverage"] = {{"largest_empty_cap_deg", finite_or_null(r.coverage.largest_empty_cap_deg)},
+                   {"grid_fraction", finite_or_null(r.coverage.grid_fraction)}};
   if (r.cross_validation) j["cross_validation"] = cross_validation_json(*r.cross_validation);
   if (r.vector) j["vector"] = vector_json(*r.vector);
   if (r.ellipsoid) j["ellipsoid"] = ellipsoid_json(*r.ellipsoid);

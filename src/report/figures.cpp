@@ -17,8 +17,6 @@ const std::string kOffsetsColour = "#e08214";
 const std::string kCalibratedColour = "#2166ac";
 const std::string kFloorColour = "#1b7837";
 
-constexpr int kWidthPx = 760;
-constexpr int kHeightPx = 380;
 
 std::string solver_note(const std::string& solver) {
   return solver.empty() ? std::string() : " (solver " + solver + ")";
@@ -41,7 +39,7 @@ std::pair<double, double> x_range(const std::vector<double>& x) {
 std::string figure_learning(const std::vector<calibration::HistoryEntry>& history,
                             const calibration::ErrorStats& before, double field_ut,
                             const std::string& solver) {
-  SvgPlot plot("fig-learning", kWidthPx, kHeightPx,
+  SvgPlot plot("fig-learning", kFigureWidthPx, kFigureHeightPx,
                "Normalised error during learning" + solver_note(solver));
   const std::vector<double> x = iterations_of(history);
   const auto [x0, x1] = x_range(x);
@@ -87,7 +85,7 @@ std::string figure_learning(const std::vector<calibration::HistoryEntry>& histor
 std::string figure_learning_std(const std::vector<calibration::HistoryEntry>& history,
                                 const calibration::ErrorStats& before, double field_ut,
                                 double noise_floor_ut, const std::string& solver) {
-  SvgPlot plot("fig-learning-std", kWidthPx, kHeightPx,
+  SvgPlot plot("fig-learning-std", kFigureWidthPx, kFigureHeightPx,
                "Spread of the error during learning, log scale" + solver_note(solver));
   const std::vector<double> x = iterations_of(history);
   const auto [x0, x1] = x_range(x);
@@ -120,7 +118,7 @@ std::string figure_learning_std(const std::vector<calibration::HistoryEntry>& hi
 
 std::string figure_error_map(const std::vector<PointError>& points, bool after,
                              const std::string& id, const std::string& title) {
-  SvgPlot plot(id, kWidthPx, 420, title);
+  SvgPlot plot(id, kFigureWidthPx, 420, title);
   plot.reserve_right_px(96);
   plot.set_axes({"azimuth atan2(y, x) (deg)", -180.0, 180.0},
                 {"elevation asin(z / |B|) (deg)", -90.0, 90.0});
@@ -168,7 +166,7 @@ std::string figure_error_map(const std::vector<PointError>& points, bool after,
 }
 
 std::string figure_residual_histogram(const std::vector<PointError>& points, double noise_floor_ut) {
-  SvgPlot plot("fig-residual", kWidthPx, kHeightPx,
+  SvgPlot plot("fig-residual", kFigureWidthPx, kFigureHeightPx,
                "Calibrated residual against the expected noise floor");
   double extent = 4.0 * noise_floor_ut;
   for (const auto& p : points) extent = std::max(extent, std::abs(p.after_ut));
@@ -217,7 +215,7 @@ std::string figure_residual_histogram(const std::vector<PointError>& points, dou
 }
 
 std::string figure_heading_error(const std::vector<PointError>& points) {
-  SvgPlot plot("fig-heading", kWidthPx, kHeightPx, "Heading error against heading");
+  SvgPlot plot("fig-heading", kFigureWidthPx, kFigureHeightPx, "Heading error against heading");
   double lo = 1.0, hi = 1.0;
   for (const auto& p : points) {
     if (!p.heading) continue;
@@ -252,7 +250,7 @@ std::string figure_heading_error(const std::vector<PointError>& points) {
 }
 
 std::string figure_heading_worst_case(const HeadingWorstCase& worst) {
-  SvgPlot plot("fig-heading-worst", kWidthPx, kHeightPx,
+  SvgPlot plot("fig-heading-worst", kFigureWidthPx, kFigureHeightPx,
                "Worst-case heading error: this run against the paper");
   using namespace calibration::paper;
   const double top = std::max({worst.raw_deg, worst.offsets_deg, worst.all_deg, kHeadingRawDeg});

@@ -8,8 +8,6 @@
 namespace helmcal::report {
 namespace {
 
-constexpr int kWidthPx = 760;
-constexpr int kHeightPx = 380;
 // One colour per axis in every playback figure.
 const std::string kAxisColour[3] = {"#d62728", "#2ca02c", "#1f77b4"};
 const char* kAxisName[3] = {"x", "y", "z"};
@@ -48,7 +46,7 @@ std::vector<double> axis_of(const std::vector<Vec3>& v, int i) {
 }  // namespace
 
 std::string figure_playback_field(const PlaybackView& v) {
-  SvgPlot plot("fig-play-field", kWidthPx, kHeightPx, "Commanded and measured field, coil frame");
+  SvgPlot plot("fig-play-field", kFigureWidthPx, kFigureHeightPx, "Commanded and measured field, coil frame");
   const auto [t0, t1] = range_of(v.t_s);
   const auto [y0, y1] = y_range({&v.commanded_ut, &v.reference_ut});
   plot.set_axes({"time since the playback started (s)", t0, t1}, {"field (µT)", y0, y1});
@@ -64,7 +62,7 @@ std::string figure_playback_field(const PlaybackView& v) {
 }
 
 std::string figure_playback_tracking(const PlaybackView& v) {
-  SvgPlot plot("fig-play-tracking", kWidthPx, kHeightPx,
+  SvgPlot plot("fig-play-tracking", kFigureWidthPx, kFigureHeightPx,
                "Tracking error, reference − commanded: rms " + format_fixed(v.tracking_rms_norm_ut, 4) + " µT");
   std::vector<Vec3> error;
   for (std::size_t i = 0; i < v.t_s.size(); ++i) error.push_back(v.reference_ut[i] - v.commanded_ut[i]);
@@ -83,7 +81,7 @@ std::string figure_playback_tracking(const PlaybackView& v) {
 }
 
 std::string figure_playback_jitter(const PlaybackView& v) {
-  SvgPlot plot("fig-play-jitter", kWidthPx, kHeightPx,
+  SvgPlot plot("fig-play-jitter", kFigureWidthPx, kFigureHeightPx,
                "Update timing error |t_actual − t_scheduled|: p99 " + format_fixed(v.timing_p99_ms, 2) + " ms, max " +
                    format_fixed(v.timing_max_ms, 2) + " ms");
   const double extent = std::max(v.timing_max_ms * 1.05, 1.0);
@@ -106,7 +104,7 @@ std::string figure_playback_jitter(const PlaybackView& v) {
 }
 
 std::string figure_playback_sensor(const PlaybackView& v) {
-  SvgPlot plot("fig-play-sensor", kWidthPx, kHeightPx, "The sensor's raw reading against the applied field");
+  SvgPlot plot("fig-play-sensor", kFigureWidthPx, kFigureHeightPx, "The sensor's raw reading against the applied field");
   const auto [t0, t1] = range_of(v.t_s);
   const auto [y0, y1] = y_range({&v.sensor_ut, &v.target_ut});
   plot.set_axes({"time since the playback started (s)", t0, t1}, {"field (µT)", y0, y1});
@@ -125,7 +123,7 @@ std::string figure_playback_check(const PlaybackCheckSeries& c) {
   std::string title = "Calibrated sensor (" + c.method + " model) − applied field: rms " +
                       format_fixed(c.rms_norm_ut, 3) + " µT";
   if (c.heading) title += ", worst heading " + format_fixed(c.heading->max_deg, 2) + "°";
-  SvgPlot plot("fig-play-check-" + c.method, kWidthPx, kHeightPx, title);
+  SvgPlot plot("fig-play-check-" + c.method, kFigureWidthPx, kFigureHeightPx, title);
   const auto [t0, t1] = range_of(c.t_s);
   const auto [y0, y1] = y_range({&c.error_ut});
   plot.set_axes({"time since the playback started (s)", t0, t1}, {"corrected − target (µT)", y0, y1});
@@ -140,7 +138,7 @@ std::string figure_playback_check(const PlaybackCheckSeries& c) {
 }
 
 std::string figure_ground_track(const PlaybackView& v) {
-  SvgPlot plot("fig-play-track", kWidthPx, 420, "Ground track of the profile's orbit (geodetic, WGS-84)");
+  SvgPlot plot("fig-play-track", kFigureWidthPx, 420, "Ground track of the profile's orbit (geodetic, WGS-84)");
   plot.set_axes({"longitude (°)", -180.0, 180.0}, {"latitude (°)", -90.0, 90.0});
   plot.hline(0.0, "#bbbbbb", "2,2");
   plot.vline(0.0, "#bbbbbb", "2,2");

@@ -13,7 +13,7 @@ namespace helmcal::report {
 namespace {
 
 using calibration::Vec3;
-constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
 
 double heading_error_deg(const Vec3& corrected, const Vec3& applied) {
   return calibration::heading_difference_deg(calibration::heading_deg(corrected),
@@ -40,8 +40,8 @@ std::vector<MethodPoint> compute_method_points(const calibration::CalibrationRep
     const Vec3& b = *s.applied_ut;
     const Vec3 raw = s.raw_ut / f;
     MethodPoint p;
-    p.lon_deg = std::atan2(b.y(), b.x()) * kDegPerRad;
-    p.lat_deg = std::asin(std::clamp(b.z() / b.norm(), -1.0, 1.0)) * kDegPerRad;
+    p.lon_deg = std::atan2(b.y(), b.x()) * kDegreesPerRadian;
+    p.lat_deg = std::asin(std::clamp(b.z() / b.norm(), -1.0, 1.0)) * kDegreesPerRadian;
     const bool heading = calibration::has_heading(b);
     if (heading) {
       const double h = calibration::heading_deg(b);

@@ -10,6 +10,10 @@
 
 namespace helmcal::report {
 
+// Every figure of the report has the same size, so they line up in the page.
+inline constexpr int kFigureWidthPx = 760;
+inline constexpr int kFigureHeightPx = 380;
+
 struct Rgb {
   int r = 0;
   int g = 0;

@@ -25,7 +25,7 @@ json method_json(const CombineMethodRecord& m) {
   return j;
 }
 
-CombineMethodRecord method_from(const json& j) {
+CombineMethodRecord combine_method_from(const json& j) {
   CombineMethodRecord m;
   m.method = j.at("method").get<std::string>();
   m.samples = j.at("samples").get<long>();
@@ -65,7 +65,7 @@ void from_json(const json& j, CombineFile& f) {
   f.field_ut = number_from(j.at("field_ut"));
   f.used_for_dataset = j.at("used_for_dataset").get<std::string>();
   f.methods.clear();
-  for (const json& m : array_at(j, "methods")) f.methods.push_back(method_from(m));
+  for (const json& m : array_at(j, "methods")) f.methods.push_back(combine_method_from(m));
   f.residual_field_ut = get_optional<Vec3>(j, "residual_field_ut", vec3_from);
   f.residual_field_source =
       get_optional<std::string>(j, "residual_field_source", [](const json& v) { return v.get<std::string>(); });

@@ -18,7 +18,7 @@ json method_json(const PlaybackCalibrationMethod& m) {
   };
 }
 
-PlaybackCalibrationMethod method_from(const json& j) {
+PlaybackCalibrationMethod playback_method_from(const json& j) {
   PlaybackCalibrationMethod m;
   m.method = j.at("method").get<std::string>();
   m.updates = j.at("updates").get<long>();
@@ -94,7 +94,7 @@ void from_json(const json& j, PlaybackFile& f) {
     const json& c = j.at("calibration_check");
     PlaybackCalibrationCheck check;
     check.file = c.at("file").get<std::string>();
-    for (const json& m : array_at(c, "methods")) check.methods.push_back(method_from(m));
+    for (const json& m : array_at(c, "methods")) check.methods.push_back(playback_method_from(m));
     f.calibration_check = check;
   }
 }

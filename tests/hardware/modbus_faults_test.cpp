@@ -23,7 +23,7 @@ namespace {
 using namespace std::chrono_literals;
 using testing::SimSupplyRig;
 using testing::sim_supply_config;
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
 // Guards against a hang, not a performance figure: far above the configured worst case.
 constexpr auto kHangGuard = 20s;
@@ -98,7 +98,7 @@ TEST(ModbusFaults, PersistentDropsEndInAClearError) {
   ModbusCoilSupply supply(config_for(rig));
   supply.activate();
   rig.server.set_faults({.drop_probability = 1.0});
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   try {
     supply.set_currents({0.5, 0.0, 0.0});
     FAIL() << "no error";
@@ -110,7 +110,7 @@ TEST(ModbusFaults, PersistentDropsEndInAClearError) {
     EXPECT_NE(m.find("no valid reply after 7 attempt(s)"), std::string::npos) << m;
     EXPECT_NE(m.find("check"), std::string::npos) << m;
   }
-  EXPECT_LT(Clock::now() - t0, kHangGuard);
+  EXPECT_LT(SteadyClock::now() - t0, kHangGuard);
   supply.deactivate();  // must not throw, whatever the link does
   rig.server.set_faults({});
 }
@@ -150,16 +150,16 @@ TEST(ModbusFaults, VanishedServerEndsInAClearError) {
   supply.activate();
   supply.set_currents({0.2, 0.0, 0.0});
   rig.reset();  // server and supply gone: connection refused from now on
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   try {
     supply.set_currents({0.3, 0.0, 0.0});
     FAIL() << "no error";
   } catch (const HardwareError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot connect"), std::string::npos) << e.what();
   }
-  EXPECT_LT(Clock::now() - t0, kHangGuard);
+  EXPECT_LT(SteadyClock::now() - t0, kHangGuard);
   supply.deactivate();
-  EXPECT_LT(Clock::now() - t0, kHangGuard);
+  EXPECT_LT(SteadyClock::now() - t0, kHangGuard);
 }
 
 // The client is a separate process (tests/hardware/helpers/modbus_watchdog_child.cpp): it
@@ -179,8 +179,8 @@ TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
     }
   } reaper{pid};
 
-  auto deadline = Clock::now() + 15s;
-  while (Clock::now() < deadline && !(rig.supply.outputs_on() && rig.supply.setpoint_a()(0) > 0.69)) {
+  auto deadline = SteadyClock::now() + 15s;
+  while (SteadyClock::now() < deadline && !(rig.supply.outputs_on() && rig.supply.setpoint_a()(0) > 0.69)) {
     std::this_thread::sleep_for(5ms);
   }
   ASSERT_TRUE(rig.supply.outputs_on()) << "the child never turned the outputs on";
@@ -194,8 +194,8 @@ TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
   reaper.pid = 0;
   EXPECT_TRUE(WIFSIGNALED(status));
 
-  deadline = Clock::now() + 5s;
-  while (Clock::now() < deadline && rig.supply.outputs_on()) std::this_thread::sleep_for(5ms);
+  deadline = SteadyClock::now() + 5s;
+  while (SteadyClock::now() < deadline && rig.supply.outputs_on()) std::this_thread::sleep_for(5ms);
   EXPECT_FALSE(rig.supply.outputs_on()) << "watchdog did not turn the outputs off";
   EXPECT_EQ(rig.supply.setpoint_a(), Vec3::Zero());
   EXPECT_NE(rig.supply.status_bits() & (1u << sim::SimSupply::kWatchdogExpired), 0u);
