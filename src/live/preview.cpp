@@ -5,7 +5,7 @@
 
 #include "calibration/calibrate.hpp"
 #include "calibration/inverse_model.hpp"
-#include "sequencer/measurements.hpp"
+#include "runfolder/measurements_file.hpp"
 
 namespace helmcal::live {
 
@@ -16,9 +16,9 @@ namespace {
 
 json preview_of(const std::string& measurements_csv, const std::string& after_sweep) {
   json p{{"after_sweep", after_sweep}, {"points", 0}};
-  std::vector<sequencer::MeasurementRow> rows;
+  std::vector<runfolder::MeasurementRow> rows;
   try {
-    rows = sequencer::read_measurements(measurements_csv);
+    rows = runfolder::read_measurements(measurements_csv);
   } catch (const std::exception& e) {
     p["note"] = std::string("measurements.csv could not be read: ") + e.what();
     return {{"type", "preview"}, {"preview", p}};

@@ -8,8 +8,10 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
+#include "live/json_vec.hpp"
 #include "live/live_observer.hpp"
 #include "live/preview.hpp"
+#include "runfolder/measurements_file.hpp"
 #include "sequencer/run_folder.hpp"
 
 namespace helmcal::live {
@@ -34,9 +36,6 @@ std::vector<std::string> new_lines(const fs::path& path, std::uint64_t& offset) 
   return lines;
 }
 
-json vec_from(const std::vector<std::string>& cols, std::size_t first) {
-  return json::array({std::stod(cols.at(first)), std::stod(cols.at(first + 1)), std::stod(cols.at(first + 2))});
-}
 }  // namespace
 
 RunFollower::RunFollower(const std::string& run_dir, LiveServer& server) : run_dir_(run_dir), server_(server) {
@@ -119,7 +118,7 @@ void RunFollower::on_record(const json& r) {
     }
     if (r.value("kind", "") == "sweep") {
       const auto& s = std::get<sequencer::SweepStep>(procedure_.steps.at(static_cast<std::size_t>(index)).body);
-      server_.publish(preview_of((fs::path(run_dir_) / "measurements.csv").string(), std::string(hardware::to_string(s.orientation))));
+      server_.publish(preview_of((fs::path(run_dir_) / runfolder::MeasurementsFile::kFileName).string(), std::string(hardware::to_string(s.orientation))));
     }
     publish_step(index + 1);
   } else if (event == "end") {
@@ -144,21 +143,17 @@ void RunFollower::on_point(const json& r) {
          {"points_total", points_total_},
          {"eta_s", nullptr},
          {"sweep", {{"name", r.value("orientation", "")}, {"done", done_[index].size()}, {"total", sweep_total}, {"eta_s", nullptr}}}};
-  // The point's rows, as measurements.csv has them (src/sequencer/measurements.cpp's columns).
+  // The point's rows, as the journal record carries them (runfolder/measurements_file.hpp).
   std::istringstream rows(r.value("csv_rows", ""));
-  std::string row, last_row;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
-  for (; std::getline(rows, row); last_row = row) {
-    std::vector<std::string> cols;
-    std::stringstream cs(row);
-    for (std::string c; std::getline(cs, c, ',');) cols.push_back(c);
-    if (cols.size() < 24 || cols[22] == "1") continue;
-    sum += Eigen::Vector3d(std::stod(cols[18]), std::stod(cols[19]), std::stod(cols[20]));
+  for (std::string line; std::getline(rows, line);) {
+    const auto row = runfolder::parse_measurement_row(line);
+    if (!row || row->invalid) continue;
+    sum += row->field_ut;
     ++n;
-    std::vector<std::string> keep = cols;
-    e["supply"] = {{"set_a", vec_from(keep, 9)}, {"readback_a", vec_from(keep, 12)}};
-    e["last_point"] = {{"sweep", cols[0]}, {"point", std::stol(cols[1])}, {"target_ut", vec_from(keep, 6)}};
+    e["supply"] = {{"set_a", json_vec(row->set_a)}, {"readback_a", json_vec(row->readback_a)}};
+    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", json_vec(row->target_sensor_ut)}};
   }
   if (n > 0) {
     const Eigen::Vector3d mean = sum / n;

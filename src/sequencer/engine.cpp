@@ -97,7 +97,7 @@ Engine::~Engine() {
   make_safe("engine destroyed");
 }
 
-std::string Engine::measurements_path() const { return (fs::path(options_.run_dir) / "measurements.csv").string(); }
+std::string Engine::measurements_path() const { return (fs::path(options_.run_dir) / runfolder::MeasurementsFile::kFileName).string(); }
 
 void Engine::drop_observer(const char* why) noexcept {
   observer_ = nullptr;
@@ -186,12 +186,12 @@ void Engine::open_instruments() {
 void Engine::restore_from_journal() {
   const fs::path dir(options_.run_dir);
   resumed_ = read_journal((dir / "journal.jsonl").string());
-  const std::string csv = (dir / "measurements.csv").string();
+  const std::string csv = (dir / runfolder::MeasurementsFile::kFileName).string();
   // Rows of a point the journal never confirmed go, so that point is measured again exactly
   // once; confirmed rows the csv lost come back from the journal.
   repair_measurements(csv, resumed_);
   if (fs::exists(csv) && resumed_.csv_bytes > 0) {
-    for (const MeasurementRow& row : read_measurements(csv)) {
+    for (const runfolder::MeasurementRow& row : runfolder::read_measurements(csv)) {
       const auto o = hardware::parse_orientation(row.orientation);
       if (!o) throw InputError(csv + ": unknown orientation '" + row.orientation + "'");
       auto& sweep = sweeps_[*o];
@@ -241,7 +241,8 @@ RunSummary Engine::run() {
         {"procedure", procedure_.metadata.name}, {"satellite", procedure_.metadata.satellite},
         {"sensor", procedure_.metadata.sensor},  {"operator", procedure_.metadata.operator_name},
         {"software", std::string("helmcal ") + helmcal::version()}, {"started", started_}};
-    measurements_ = std::make_unique<MeasurementsFile>((dir / "measurements.csv").string(), measurements_header(meta));
+    measurements_ = std::make_unique<runfolder::MeasurementsFile>((dir / runfolder::MeasurementsFile::kFileName).string(),
+                                                                 runfolder::measurements_header(meta));
     journal_->append(runfolder::StartRecord{text_hash(procedure_.text), text_hash(options_.config_text),
                                             options_.resume, started_, measurements_->size()});
     state_.to(RunState::running, options_.resume ? "resuming" : "");

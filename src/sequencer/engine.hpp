@@ -29,7 +29,7 @@
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/journal.hpp"
-#include "sequencer/measurements.hpp"
+#include "runfolder/measurements_file.hpp"
 #include "sequencer/operator_io.hpp"
 #include "sequencer/procedure.hpp"
 #include "sequencer/observer_log_sink.hpp"
@@ -170,7 +170,7 @@ class Engine {
   std::shared_ptr<ObserverLogSink> observer_sink_;
   std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<Journal> journal_;
-  std::unique_ptr<MeasurementsFile> measurements_;
+  std::unique_ptr<runfolder::MeasurementsFile> measurements_;
   std::unique_ptr<Progress> progress_;
   StateMachine state_;
   JournalSummary resumed_;              // empty unless resuming

@@ -82,7 +82,7 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     const auto sampling_start = clock.now();
     lab_.sensor->flush();
 
-    std::vector<MeasurementRow> rows;
+    std::vector<runfolder::MeasurementRow> rows;
     calibration::PointSamples point{p, target_sensor, {}};
     Vec3 last = Vec3::Zero();
     std::chrono::system_clock::time_point first_time{}, last_time{};
@@ -90,7 +90,7 @@ void Engine::step_sweep(int index, const SweepStep& s) {
       const hardware::MagSample m = lab_.sensor->read(s.sample_timeout);
       if (k == 0) first_time = m.time;
       last_time = m.time;
-      MeasurementRow row;
+      runfolder::MeasurementRow row;
       row.orientation = name;
       row.point = p;
       row.sample = k;
@@ -117,7 +117,7 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     // enough (resume restores the csv from the journal).
     const double span_s = std::chrono::duration<double>(last_time - first_time).count();
     const double rate_hz = s.samples > 1 && span_s > 0 ? (s.samples - 1) / span_s : 0.0;
-    const std::string rows_csv = to_csv(rows);
+    const std::string rows_csv = runfolder::to_csv(rows);
     const auto storage_start = clock.now();
     const std::uint64_t bytes = measurements_->append_point(rows_csv);
     journal_->append(runfolder::PointRecord{index, name, p, bytes, rows_csv});

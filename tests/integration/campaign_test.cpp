@@ -11,7 +11,7 @@
 
 #include "calibration/constants.hpp"
 #include "tests/integration/sim_campaign.hpp"
-#include "sequencer/measurements.hpp"
+#include "runfolder/measurements_file.hpp"
 
 namespace helmcal::sequencer {
 namespace {
@@ -177,7 +177,7 @@ TEST(Campaign, ResumedRunEndsWithEveryPointExactlyOnce) {
   ASSERT_EQ(second.outcome, RunState::done) << second.reason;
   EXPECT_EQ(first.points_measured + second.points_measured, 48);
   std::map<std::string, std::multiset<long>> seen_points;
-  for (const auto& r : read_measurements(dir + "/measurements.csv")) seen_points[r.orientation].insert(r.point);
+  for (const auto& r : runfolder::read_measurements(dir + "/measurements.csv")) seen_points[r.orientation].insert(r.point);
   ASSERT_EQ(seen_points.size(), 3u);
   for (const auto& [o, pts] : seen_points) {
     EXPECT_EQ(pts.size(), 16u) << o;

@@ -18,7 +18,7 @@
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/engine.hpp"
-#include "sequencer/measurements.hpp"
+#include "runfolder/measurements_file.hpp"
 #include "sequencer/procedure.hpp"
 #include "tests/reliability/subprocess.hpp"
 
@@ -166,14 +166,14 @@ inline void expect_complete_rows(const std::filesystem::path& csv) {
     }
     EXPECT_EQ(commas, header_commas) << csv << ":" << row << " is not a complete row: " << line;
   }
-  EXPECT_NO_THROW(sequencer::read_measurements(csv.string()));
+  EXPECT_NO_THROW(runfolder::read_measurements(csv.string()));
 }
 
 // After a completed (possibly resumed) run: each point of each sweep exactly once, with all its
 // samples.
 inline void expect_every_point_once(const std::filesystem::path& csv, int orientations) {
-  std::vector<sequencer::MeasurementRow> rows;
-  ASSERT_NO_THROW(rows = sequencer::read_measurements(csv.string()));
+  std::vector<runfolder::MeasurementRow> rows;
+  ASSERT_NO_THROW(rows = runfolder::read_measurements(csv.string()));
   std::map<std::pair<std::string, long>, std::set<int>> seen;
   for (const auto& r : rows) {
     const bool fresh = seen[{r.orientation, r.point}].insert(r.sample).second;

@@ -316,7 +316,7 @@ TEST_P(FaultMatrix, EndsSafeCompleteAndResumable) {
     expect_every_point_once(csv, 2);
     if (c.fault == Fault::sensor_overflow) {
       int flagged = 0;
-      for (const auto& row : sequencer::read_measurements(csv.string())) flagged += row.overflow ? 1 : 0;
+      for (const auto& row : runfolder::read_measurements(csv.string())) flagged += row.overflow ? 1 : 0;
       EXPECT_GT(flagged, 0) << "overflow samples were not flagged";
     }
   }

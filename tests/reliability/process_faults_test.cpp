@@ -108,8 +108,8 @@ class ProcessFaults : public ::testing::Test {
         << resumed->output();
     expect_supply_safe(2s);
     expect_complete_rows(run_dir / "measurements.csv");
-    std::vector<sequencer::MeasurementRow> rows;
-    ASSERT_NO_THROW(rows = sequencer::read_measurements((run_dir / "measurements.csv").string()));
+    std::vector<runfolder::MeasurementRow> rows;
+    ASSERT_NO_THROW(rows = runfolder::read_measurements((run_dir / "measurements.csv").string()));
     std::map<std::pair<std::string, long>, std::set<int>> seen;
     for (const auto& r : rows)
       EXPECT_TRUE((seen[{r.orientation, r.point}].insert(r.sample).second)) << r.orientation << " " << r.point;

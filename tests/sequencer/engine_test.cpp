@@ -8,7 +8,7 @@
 #include <set>
 
 #include "sequencer/engine.hpp"
-#include "sequencer/measurements.hpp"
+#include "runfolder/measurements_file.hpp"
 #include "sequencer/fake_campaign.hpp"
 
 namespace helmcal::sequencer {

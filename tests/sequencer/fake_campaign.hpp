@@ -12,7 +12,7 @@
 #include "common/clock.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/fake_lab.hpp"
-#include "sequencer/measurements.hpp"
+#include "runfolder/measurements_file.hpp"
 
 namespace helmcal::test {
 
@@ -87,7 +87,7 @@ struct FakeCampaign {
 
   std::map<std::string, std::multiset<long>> points_on_disk() const {
     std::map<std::string, std::multiset<long>> out;
-    for (const auto& r : sequencer::read_measurements(dir + "/measurements.csv")) {
+    for (const auto& r : runfolder::read_measurements(dir + "/measurements.csv")) {
       if (r.sample == 0) out[r.orientation].insert(r.point);
     }
     return out;

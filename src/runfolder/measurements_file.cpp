@@ -1,0 +1,158 @@
+#include "runfolder/measurements_file.hpp"
+
+#include <charconv>
+#include <fstream>
+
+#include "common/csv_reader.hpp"
+#include "common/error.hpp"
+
+namespace helmcal::runfolder {
+
+namespace {
+using Vec3 = Eigen::Vector3d;
+
+// The one list of columns, in file order.
+constexpr std::array<const char*, 24> kColumns{
+    "orientation",        "point",        "sample",       "target_coil_x_ut",   "target_coil_y_ut",
+    "target_coil_z_ut",   "target_sensor_x_ut", "target_sensor_y_ut", "target_sensor_z_ut", "set_x_a",
+    "set_y_a",            "set_z_a",      "readback_x_a", "readback_y_a",       "readback_z_a",
+    "raw_0",              "raw_1",        "raw_2",        "x_ut",               "y_ut",
+    "z_ut",               "overflow",     "invalid",      "time"};
+
+std::string column_line() {
+  std::string line;
+  for (const char* c : kColumns) line += (line.empty() ? "" : ",") + std::string(c);
+  return line;
+}
+
+// The shortest text that reads back as the same double (std::to_chars without a precision).
+void put(std::string& out, double v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  out += ',';
+  out.append(buf, end);
+}
+void put(std::string& out, const Vec3& v) {
+  for (int k = 0; k < 3; ++k) put(out, v(k));
+}
+
+template <typename T>
+bool parse_number(std::string_view s, T& out) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+}  // namespace
+
+std::string measurements_header(const std::vector<std::pair<std::string, std::string>>& metadata) {
+  std::string h = "# helmcal measurements\n";
+  for (const auto& [k, v] : metadata) h += "# " + k + ": " + v + "\n";
+  h +=
+      "# units: target_* uT (coil frame = commanded R b, sensor frame = b); set_*/readback_* A (coil frame);\n"
+      "#   raw_0..2 counts in the order the device sent them; x_ut..z_ut sensor frame uT; time ISO-8601 UTC\n"
+      "# flags: overflow = an axis at the device's overflow mark; invalid = unusable sample\n";
+  h += column_line();
+  h += "\n";
+  return h;
+}
+
+std::string to_csv(const MeasurementRow& r) {
+  std::string out = r.orientation + "," + std::to_string(r.point) + "," + std::to_string(r.sample);
+  put(out, r.target_coil_ut);
+  put(out, r.target_sensor_ut);
+  put(out, r.set_a);
+  put(out, r.readback_a);
+  out += "," + std::to_string(r.raw[0]) + "," + std::to_string(r.raw[1]) + "," + std::to_string(r.raw[2]);
+  put(out, r.field_ut);
+  out += r.overflow ? ",1" : ",0";
+  out += r.invalid ? ",1" : ",0";
+  out += "," + r.time + "\n";
+  return out;
+}
+
+std::string to_csv(const std::vector<MeasurementRow>& rows) {
+  std::string text;
+  for (const auto& r : rows) text += to_csv(r);
+  return text;
+}
+
+std::optional<MeasurementRow> parse_measurement_row(std::string_view line) {
+  std::vector<std::string_view> f;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = line.find(',', start);
+    f.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  if (f.size() != kColumns.size() || f.back().empty()) return std::nullopt;
+  MeasurementRow r;
+  r.orientation = std::string(f[0]);
+  bool ok = parse_number(f[1], r.point) && parse_number(f[2], r.sample);
+  auto vec = [&](std::size_t first, Vec3& v) {
+    for (int k = 0; k < 3; ++k) ok = ok && parse_number(f[first + static_cast<std::size_t>(k)], v(k));
+  };
+  vec(3, r.target_coil_ut);
+  vec(6, r.target_sensor_ut);
+  vec(9, r.set_a);
+  vec(12, r.readback_a);
+  for (int k = 0; k < 3; ++k) ok = ok && parse_number(f[15 + static_cast<std::size_t>(k)], r.raw[k]);
+  vec(18, r.field_ut);
+  ok = ok && (f[21] == "0" || f[21] == "1") && (f[22] == "0" || f[22] == "1");
+  if (!ok) return std::nullopt;
+  r.overflow = f[21] == "1";
+  r.invalid = f[22] == "1";
+  r.time = std::string(f[23]);
+  return r;
+}
+
+MeasurementsFile::MeasurementsFile(const std::string& path, const std::string& header) : file_(path) {
+  // Synced: the journal's rows can restore lost rows, not a lost header.
+  if (file_.size() == 0) file_.append_synced(header);
+}
+
+std::vector<MeasurementRow> read_measurements(const std::string& path) {
+  CsvReader csv = CsvReader::open(path);
+  csv.read_header("(a helmcal measurements.csv): the file is damaged");
+  constexpr const char* kDamaged = "this is not a helmcal measurements.csv, or it is damaged";
+  std::array<std::size_t, kColumns.size()> at{};
+  for (std::size_t i = 0; i < kColumns.size(); ++i) at[i] = csv.column(kColumns[i], kDamaged);
+
+  std::vector<MeasurementRow> rows;
+  while (csv.next_row()) {
+    auto vec = [&](std::size_t first) {
+      return Vec3(csv.number(at[first]), csv.number(at[first + 1]), csv.number(at[first + 2]));
+    };
+    MeasurementRow r;
+    r.orientation = std::string(csv.field(at[0]));
+    r.point = csv.integer(at[1]);
+    r.sample = static_cast<int>(csv.integer(at[2]));
+    r.target_coil_ut = vec(3);
+    r.target_sensor_ut = vec(6);
+    r.set_a = vec(9);
+    r.readback_a = vec(12);
+    for (std::size_t k = 0; k < 3; ++k) r.raw[k] = static_cast<std::int32_t>(csv.integer(at[15 + k]));
+    r.field_ut = vec(18);
+    r.overflow = csv.field(at[21]) == "1";
+    r.invalid = csv.field(at[22]) == "1";
+    r.time = std::string(csv.field(at[23]));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::vector<MeasurementRow> read_measurements_so_far(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<MeasurementRow> rows;
+  bool columns_seen = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!columns_seen) {
+      if (line != column_line()) return {};
+      columns_seen = true;
+      continue;
+    }
+    if (auto r = parse_measurement_row(line)) rows.push_back(std::move(*r));
+  }
+  return rows;
+}
+
+}  // namespace helmcal::runfolder

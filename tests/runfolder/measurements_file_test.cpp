@@ -1,0 +1,115 @@
+// measurements.csv through its one owner: every number reads back as the double that was written,
+// the strict reader and the live reader agree on a whole file, and the live reader leaves out a
+// torn last row instead of failing.
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "runfolder/measurements_file.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace helmcal::runfolder {
+namespace {
+
+// Values that a fixed number of significant digits would not keep: a resumed run must compute
+// with exactly what an unbroken run had in memory.
+MeasurementRow awkward_row(long point, int sample) {
+  MeasurementRow r;
+  r.orientation = "z180";
+  r.point = point;
+  r.sample = sample;
+  r.target_coil_ut = Eigen::Vector3d(0.1 + 0.2, -1.0 / 3.0, 48.123456789012345);
+  r.target_sensor_ut = Eigen::Vector3d(std::nextafter(1.0, 2.0), -0.0, 1e-300);
+  r.set_a = Eigen::Vector3d(2.0 / 3.0, -2.5e-305, 1.0000001);
+  r.readback_a = Eigen::Vector3d(0.333333333333333, 1e17, -7.25);
+  r.raw = {-2048, 0, 2047};
+  r.field_ut = Eigen::Vector3d(std::sqrt(2.0), -std::acos(-1.0), 65.4321);
+  r.overflow = sample == 1;
+  r.invalid = sample == 2;
+  r.time = "2026-12-21T22:00:00.125Z";
+  return r;
+}
+
+void expect_same(const MeasurementRow& a, const MeasurementRow& b) {
+  EXPECT_EQ(a.orientation, b.orientation);
+  EXPECT_EQ(a.point, b.point);
+  EXPECT_EQ(a.sample, b.sample);
+  // Bit for bit, not within a tolerance.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(a.target_coil_ut(k), b.target_coil_ut(k)) << k;
+    EXPECT_EQ(a.target_sensor_ut(k), b.target_sensor_ut(k)) << k;
+    EXPECT_EQ(a.set_a(k), b.set_a(k)) << k;
+    EXPECT_EQ(a.readback_a(k), b.readback_a(k)) << k;
+    EXPECT_EQ(a.field_ut(k), b.field_ut(k)) << k;
+    EXPECT_EQ(a.raw[static_cast<std::size_t>(k)], b.raw[static_cast<std::size_t>(k)]) << k;
+  }
+  EXPECT_EQ(std::signbit(a.target_sensor_ut(1)), std::signbit(b.target_sensor_ut(1))) << "-0 stays -0";
+  EXPECT_EQ(a.overflow, b.overflow);
+  EXPECT_EQ(a.invalid, b.invalid);
+  EXPECT_EQ(a.time, b.time);
+}
+
+std::string write_file(const test_support::TempDir& dir, const std::vector<MeasurementRow>& rows,
+                       const std::string& tail = "") {
+  const std::string path = (dir.path() / MeasurementsFile::kFileName).string();
+  {
+    MeasurementsFile file(path, measurements_header({{"procedure", "test"}}));
+    file.append_point(to_csv(rows) + tail);
+    file.sync();
+  }
+  return path;
+}
+
+TEST(MeasurementsFile, EveryNumberReadsBackAsTheSameDouble) {
+  const test_support::TempDir dir("measurements");
+  const std::vector<MeasurementRow> rows{awkward_row(0, 0), awkward_row(0, 1), awkward_row(7, 2)};
+  const auto back = read_measurements(write_file(dir, rows));
+  ASSERT_EQ(back.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) expect_same(rows[i], back[i]);
+}
+
+TEST(MeasurementsFile, AJournalRecordsRowsParseBackOneByOne) {
+  const MeasurementRow row = awkward_row(3, 2);
+  std::string line = to_csv(row);
+  ASSERT_EQ(line.back(), '\n');
+  line.pop_back();
+  const auto back = parse_measurement_row(line);
+  ASSERT_TRUE(back.has_value());
+  expect_same(row, *back);
+  EXPECT_FALSE(back->usable()) << "invalid";
+}
+
+TEST(MeasurementsFile, ATornRowIsNoRow) {
+  std::string line = to_csv(awkward_row(1, 0));
+  line.pop_back();
+  // Cut anywhere before the time column's first character: too few columns, or a number cut short.
+  for (std::size_t cut = 0; cut < line.rfind(',') + 1; ++cut) {
+    EXPECT_FALSE(parse_measurement_row(std::string_view(line).substr(0, cut)).has_value()) << "cut at " << cut;
+  }
+  EXPECT_FALSE(parse_measurement_row(line + ",extra").has_value()) << "a column too many";
+  EXPECT_FALSE(parse_measurement_row("z180,1,0,a,b,c,1,2,3,4,5,6,7,8,9,1,2,3,4,5,6,0,0,t").has_value());
+}
+
+TEST(MeasurementsFile, TheLiveReaderLeavesOutATornLastRowAndAgreesOtherwise) {
+  const test_support::TempDir dir("measurements-live");
+  const std::vector<MeasurementRow> rows{awkward_row(0, 0), awkward_row(1, 0)};
+  std::string torn = to_csv(awkward_row(2, 0));
+  torn.resize(torn.size() / 2);
+  const std::string path = write_file(dir, rows, torn);
+  const auto so_far = read_measurements_so_far(path);
+  ASSERT_EQ(so_far.size(), 2u);
+  for (std::size_t i = 0; i < rows.size(); ++i) expect_same(rows[i], so_far[i]);
+  EXPECT_THROW(read_measurements(path), std::exception) << "the strict reader names the torn row";
+}
+
+TEST(MeasurementsFile, TheLiveReaderGivesNoRowsForAFileWithOtherColumns) {
+  const test_support::TempDir dir("measurements-foreign");
+  const std::string path = (dir.path() / "other.csv").string();
+  std::ofstream(path) << "# not ours\norientation,point,sample\nz180,1,0\n";
+  EXPECT_TRUE(read_measurements_so_far(path).empty());
+}
+
+}  // namespace
+}  // namespace helmcal::runfolder
