@@ -3,6 +3,11 @@
 install(TARGETS helmcal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/procedures
   DESTINATION ${CMAKE_INSTALL_DATADIR}/helmcal)
+# The bridge firmware image, where the build has it (gcc-avr installed: hardware/CMakeLists.txt),
+# so that a lab can flash its Arduino from the package: docs/bring-up.md.
+if(TARGET firmware)
+  install(FILES ${CMAKE_BINARY_DIR}/firmware/hmc5883l_bridge.hex DESTINATION ${CMAKE_INSTALL_DATADIR}/helmcal/firmware)
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES ${PROJECT_BINARY_DIR}/src/app/helmcal.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

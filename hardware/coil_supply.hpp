@@ -25,6 +25,23 @@ struct SupplyStatus {
   std::vector<std::string> faults;    // named fault bits that are set, e.g. "over-current trip"
 };
 
+// What answers where one supply channel's unit should be (`helmcal identify`): read from the
+// registers the map documents (model id; serial number and firmware where documented), nothing
+// written.
+struct UnitIdentity {
+  std::string channel;           // "x"
+  std::string link;              // "Modbus RTU /dev/serial/by-path/... 115200 8N1"
+  int unit_id = 0;
+  std::string model_name;        // what the register means: "model id"
+  long model_id = -1;            // -1: not read
+  bool model_accepted = false;
+  std::string model_expected;    // "60060-60064"
+  std::string serial_number;     // empty: not documented by the map, or not read
+  std::string firmware;          // "1.28"; empty: not documented, or not read
+  std::string expect_serial;     // the lab config's identify.<channel>.serial_number, if any
+  std::string error;             // why the unit could not be read; empty when it answered
+};
+
 class CoilSupply {
  public:
   CoilSupply() = default;
@@ -46,6 +63,9 @@ class CoilSupply {
   virtual void set_currents(const Vec3& current_a) = 0;
   virtual Vec3 read_currents() = 0;
   virtual SupplyStatus status() = 0;
+  // Per channel with an identify register, what answers on its link (connects if need be; writes
+  // nothing). A supply with no identify registers has nothing to say.
+  virtual std::vector<UnitIdentity> identify_units() { return {}; }
 };
 
 }  // namespace helmcal::hardware

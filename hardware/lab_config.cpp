@@ -1,10 +1,14 @@
 #include "hardware/lab_config.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <string>
 #include <fmt/format.h>
 
 #include "common/yaml_reader.hpp"
+#include "hardware/bench_checks.hpp"
 #include "hardware/tcp_endpoint.hpp"
 
 namespace helmcal::hardware {
@@ -26,6 +30,39 @@ CoilConfig parse_coils(const YAML::Node& node, const std::string& file) {
   return coils;
 }
 
+// `identify: {x: {serial_number: "00012345"}, ...}`: the unit each supply channel must find on
+// its link, by the serial number `helmcal identify` read there. A lab whose units came up on each
+// other's ports is then refused before anything is written (modbus_coil_supply.cpp).
+void parse_identify_section(const YAML::Node& node, const std::string& file, SupplyConfig& supply) {
+  const yaml::Section f(file, node, "identify", {"x", "y", "z"});
+  std::map<std::string, std::string> axis_of_serial;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!f.has(kAxisNames[i])) continue;
+    const yaml::Section axis = f.child(kAxisNames[i], {"serial_number"});
+    if (!axis.has("serial_number")) {
+      axis.fail("serial_number", "is missing: give the serial number `helmcal identify` shows for this axis's unit");
+    }
+    const std::string text = yaml::as_text(file, axis.get("serial_number"), axis.name("serial_number"));
+    const bool digits = !text.empty() && text.size() <= 10 &&
+                        std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || std::stoull(text) > 0xFFFFFFFFull) {
+      axis.fail("serial_number", "must be the unit's serial number in decimal digits, as `helmcal identify` shows it "
+                                 "(e.g. \"00012345\")");
+    }
+    auto& id = supply.channels[i].identify;
+    if (!id || id->serial_number_address < 0) {
+      axis.fail("serial_number", fmt::format("cannot be checked: the register map of channel {} ({}) documents no serial "
+                                             "number register (identify.serial_number in the preset)",
+                                             kAxisNames[i], supply.source));
+    }
+    const std::string serial = fmt::format("{:08d}", std::stoull(text));
+    if (const auto [it, fresh] = axis_of_serial.emplace(serial, kAxisNames[i]); !fresh) {
+      axis.fail("serial_number", "is identify." + it->second + ".serial_number too: each axis has its own unit");
+    }
+    id->expect_serial = serial;
+  }
+}
+
 YAML::Node required(const yaml::Section& root, const char* key, const std::string& file, const char* what) {
   const YAML::Node n = root.get(key);
   if (!n || n.IsNull()) {
@@ -39,8 +76,8 @@ YAML::Node required(const yaml::Section& root, const char* key, const std::strin
 LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path) {
   const std::string& file = source_path;
   const yaml::Section top(file, root, "",
-                          {"name", "description", "coils", "supply", "sensor", "reference", "simulation_control",
-                           "simulation"});
+                          {"name", "description", "coils", "supply", "identify", "sensor", "reference",
+                           "simulation_control", "simulation"});
   LabConfig config;
   config.source_path = source_path;
   config.document = root;
@@ -48,6 +85,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   if (config.name.empty()) config.name = source_path;
   if (top.has("coils")) config.coils = parse_coils(top.get("coils"), file);
   config.supply = parse_supply_config(required(top, "supply", file, "the Modbus coil supply, docs/modbus.md"), file);
+  if (const auto n = top.get("identify"); n && !n.IsNull()) parse_identify_section(n, file, config.supply);
   config.sensor = parse_sensor_config(required(top, "sensor", file, "the HMC5883L bridge, docs/serial.md"), file);
   config.reference =
       parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
@@ -64,6 +102,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
     (void)yaml::Section(file, n, "simulation");  // a map; its keys are read when the lab starts
     config.simulation = n;
   }
+  check_bench(config, root, file);
   return config;
 }
 

@@ -12,7 +12,7 @@
 # registers are never touched.
 # Each unit keeps its factory Modbus address 1 (menu); the relay board too, on its own port. Relay
 # k (coil k-1) drives the reversing relay of axis x, y, z; energised = reversed.
-# Pacing: stock Riden firmware answers fewer than about 10 requests per second (issue 10; slow,
+# Pacing: stock Riden firmware answers fewer than about 10 requests per second (slow,
 # retried replies in Baldanos/rd6006 issue #19), so each unit's link is paced at 8 per second.
 description: three Riden RD6012 (10 mA per count, model id 60120-60129) on links x, y, z and a relay board on link relay
 links:
@@ -26,7 +26,11 @@ links:
   relay: {type: rtu, device: /dev/ttyUSB3, baud: 9600, parity: N, data_bits: 8, stop_bits: 1, response_timeout_ms: 300}
 channel_defaults:
   unit_id: 1
-  identify: {table: holding, address: 0, name: model id, expect: [{min: 60120, max: 60129}]}
+  # Registers 1-2 hold the serial number (high word first) and 3 the firmware version, x 0.01
+  # (Baldanos/rd6006 registers.md and rd6006/rd6006.py status(): "%08d" and /100): `helmcal
+  # identify` reads them, and the lab config's identify: section checks the serial number.
+  identify: {table: holding, address: 0, name: model id, expect: [{min: 60120, max: 60129}],
+             serial_number: {address: 1}, firmware: {address: 3, scale: 0.01}}
   setpoint: {table: holding, address: 9, type: uint16, scale_a_per_count: 0.01}
   readback: {table: holding, address: 11, type: uint16, scale_a_per_count: 0.01}
   output_enable: {table: holding, address: 18, on: 1, off: 0}

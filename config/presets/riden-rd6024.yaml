@@ -6,13 +6,13 @@
 #   Baldanos/rd6006 registers.md and rd6006/rd6006.py; ShayBox/Riden README.md (register list) and
 #   riden/riden.py (model ids and scales).
 # Holding registers used: 0 model id, 9 I-SET, 11 I-OUT, 16 protection (1 = OVP, 2 = OCP), 18 output
-# enable (Baldanos/rd6006 registers.md; ShayBox/Riden README.md). RD6024: 10 mA per count as for the RD6012/RD6018 (issue 10). The model ids 60240-60249 follow the family's pattern (model number x 10 + variant) and are NOT confirmed by the sources above: read register 0 of your unit (mbpoll -m rtu -a 1 -0 -1 -t 4 -r 0 -b 115200 -P none /dev/ttyUSB0) and correct the range if it differs.
+# enable (Baldanos/rd6006 registers.md; ShayBox/Riden README.md). RD6024: 10 mA per count as for the RD6012/RD6018 (ShayBox/Riden riden/riden.py). The model ids 60240-60249 follow the family's pattern (model number x 10 + variant) and are NOT confirmed by the sources above: read register 0 of your unit (mbpoll -m rtu -a 1 -0 -1 -t 4 -r 0 -b 115200 -P none /dev/ttyUSB0) and correct the range if it differs.
 # Nothing else is ever written: V-SET (8) is left to the operator (set it on the front panel high
 # enough for the coil current, so the unit runs in constant-current mode), and the calibration
 # registers are never touched.
 # Each unit keeps its factory Modbus address 1 (menu); the relay board too, on its own port. Relay
 # k (coil k-1) drives the reversing relay of axis x, y, z; energised = reversed.
-# Pacing: stock Riden firmware answers fewer than about 10 requests per second (issue 10; slow,
+# Pacing: stock Riden firmware answers fewer than about 10 requests per second (slow,
 # retried replies in Baldanos/rd6006 issue #19), so each unit's link is paced at 8 per second.
 description: three Riden RD6024 (10 mA per count, model id 60240-60249) on links x, y, z and a relay board on link relay
 links:
@@ -26,7 +26,11 @@ links:
   relay: {type: rtu, device: /dev/ttyUSB3, baud: 9600, parity: N, data_bits: 8, stop_bits: 1, response_timeout_ms: 300}
 channel_defaults:
   unit_id: 1
-  identify: {table: holding, address: 0, name: model id, expect: [{min: 60240, max: 60249}]}
+  # Registers 1-2 hold the serial number (high word first) and 3 the firmware version, x 0.01
+  # (Baldanos/rd6006 registers.md and rd6006/rd6006.py status(): "%08d" and /100): `helmcal
+  # identify` reads them, and the lab config's identify: section checks the serial number.
+  identify: {table: holding, address: 0, name: model id, expect: [{min: 60240, max: 60249}],
+             serial_number: {address: 1}, firmware: {address: 3, scale: 0.01}}
   setpoint: {table: holding, address: 9, type: uint16, scale_a_per_count: 0.01}
   readback: {table: holding, address: 11, type: uint16, scale_a_per_count: 0.01}
   output_enable: {table: holding, address: 18, on: 1, off: 0}

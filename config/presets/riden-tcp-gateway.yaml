@@ -12,7 +12,11 @@ links:
   relay: {type: tcp, host: 192.168.10.20, port: 5024, response_timeout_ms: 400}
 channel_defaults:
   unit_id: 1
-  identify: {table: holding, address: 0, name: model id, expect: [{min: 60060, max: 60064}]}
+  # Registers 1-2 hold the serial number (high word first) and 3 the firmware version, x 0.01
+  # (Baldanos/rd6006 registers.md and rd6006/rd6006.py status(): "%08d" and /100): `helmcal
+  # identify` reads them, and the lab config's identify: section checks the serial number.
+  identify: {table: holding, address: 0, name: model id, expect: [{min: 60060, max: 60064}],
+             serial_number: {address: 1}, firmware: {address: 3, scale: 0.01}}
   setpoint: {table: holding, address: 9, type: uint16, scale_a_per_count: 0.001}
   readback: {table: holding, address: 11, type: uint16, scale_a_per_count: 0.001}
   output_enable: {table: holding, address: 18, on: 1, off: 0}

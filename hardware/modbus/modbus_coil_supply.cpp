@@ -370,7 +370,10 @@ struct ModbusCoilSupply::Impl {
       if (!id || !done.insert(key_of(id->ref)).second) continue;
       const auto& r = id->ref;
       const long found = link(r).read_registers(r.unit_id, r.table, r.address, 1, channel_name(i) + " " + id->name)[0];
-      if (id->accepts(found)) continue;
+      if (id->accepts(found)) {
+        check_serial(i);
+        continue;
+      }
       const auto fits = presets_accepting(config.preset_dir, r.table, r.address, found);
       std::string hint = "no preset in " + (config.preset_dir.empty() ? std::string("config/presets") : config.preset_dir) +
                          " accepts it: check the device, or write a register map for it (docs/modbus.md)";
@@ -383,6 +386,67 @@ struct ModbusCoilSupply::Impl {
                                    link(r).name(), link(r).describe(), r.unit_id, to_string(r.table), r.address,
                                    id->name, found, config.source, id->expected_text(), hint));
     }
+  }
+
+  std::string read_serial(int i) {
+    const auto& id = *config.channels[i].identify;
+    const auto& r = id.ref;
+    const auto words = link(r).read_registers(r.unit_id, r.table, id.serial_number_address, 2,
+                                              channel_name(i) + " serial number");
+    return serial_number_text(words[0], words[1]);
+  }
+
+  // The unit on this channel's link must be the one the lab config's identify: section names: with
+  // three units of one model, a swapped cable passes the model check and drives the wrong coil.
+  void check_serial(int i) {
+    const auto& id = *config.channels[i].identify;
+    if (id.expect_serial.empty() || id.serial_number_address < 0) return;
+    const std::string found = read_serial(i);
+    if (found == id.expect_serial) return;
+    std::string whose;
+    for (int j = 0; j < 3; ++j) {
+      const auto& other = config.channels[j].identify;
+      if (j != i && other && other->expect_serial == found) whose = channel_name(j);
+    }
+    const auto& r = id.ref;
+    throw LimitError(fmt::format(
+        "{}: {} unit {} reports serial number {}, but identify.{}.serial_number in the lab config is {}{}: nothing "
+        "was written. Put each unit's cable back in its own USB socket, or correct the link devices (`helmcal "
+        "identify --config ...` shows which unit answers on which link)",
+        link(r).name(), link(r).describe(), r.unit_id, found, channel_name(i), id.expect_serial,
+        whose.empty() ? std::string(" (a unit the config does not name)")
+                      : " (identify." + whose + "'s unit: the units of " + channel_name(i) + " and " + whose +
+                            " are on each other's ports)"));
+  }
+
+  std::vector<UnitIdentity> identify_units() {
+    std::vector<UnitIdentity> out;
+    for (int i = 0; i < 3; ++i) {
+      const auto& id = config.channels[i].identify;
+      if (!id) continue;
+      const auto& r = id->ref;
+      UnitIdentity u;
+      u.channel = channel_name(i);
+      u.link = link(r).describe();
+      u.unit_id = r.unit_id;
+      u.model_name = id->name;
+      u.model_expected = id->expected_text();
+      u.expect_serial = id->expect_serial;
+      try {
+        if (!link(r).connected()) link(r).connect();
+        u.model_id = link(r).read_registers(r.unit_id, r.table, r.address, 1, u.channel + " " + id->name)[0];
+        u.model_accepted = id->accepts(u.model_id);
+        if (id->serial_number_address >= 0) u.serial_number = read_serial(i);
+        if (id->firmware_address >= 0) {
+          const auto fw = link(r).read_registers(r.unit_id, r.table, id->firmware_address, 1, u.channel + " firmware");
+          u.firmware = fmt::format("{:g}", fw[0] * id->firmware_scale);
+        }
+      } catch (const HardwareError& e) {
+        u.error = e.what();  // one unit that does not answer must not hide the others
+      }
+      out.push_back(std::move(u));
+    }
+    return out;
   }
 
   // Best effort, never throws: every channel that can be reached ramps down at the slew limit
@@ -538,6 +602,11 @@ SupplyStatus ModbusCoilSupply::status() {
   s.readback_a = impl_->read_all();
   s.faults = impl_->read_faults();
   return s;
+}
+
+std::vector<UnitIdentity> ModbusCoilSupply::identify_units() {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->identify_units();
 }
 
 ModbusCoilSupply::LinkStats ModbusCoilSupply::link_stats() const {

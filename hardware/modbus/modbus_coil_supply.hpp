@@ -30,6 +30,7 @@ class ModbusCoilSupply final : public CoilSupply {
   void set_currents(const Vec3& current_a) override;
   Vec3 read_currents() override;
   SupplyStatus status() override;
+  std::vector<UnitIdentity> identify_units() override;
 
   // Link statistics, for the report and for fault tests.
   struct LinkStats {

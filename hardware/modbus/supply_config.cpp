@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "common/data_files.hpp"
 #include "common/yaml_reader.hpp"
 #include "hardware/modbus/register_codec.hpp"
 
@@ -66,9 +67,20 @@ void parse_status(const yaml::Section& f, StatusRegister& reg) {
 
 // `expect: [60060, {min: 60061, max: 60064}]`: single values and inclusive ranges.
 void parse_identify(const yaml::Section& f, IdentifyRegister& reg) {
-  f.allow_only({"link", "unit_id", "table", "address", "expect", "name"});
+  f.allow_only({"link", "unit_id", "table", "address", "expect", "name", "serial_number", "firmware"});
   parse_ref(f, reg.ref);
   f.read("name", reg.name);
+  // `serial_number: {address: 1}` and `firmware: {address: 3, scale: 0.01}`: on the unit and
+  // table of the model id.
+  if (f.has("serial_number")) {
+    const yaml::Section sn = f.child("serial_number", {"address"});
+    if (auto a = sn.integer("address", 0, 0xFFFE)) reg.serial_number_address = static_cast<int>(*a);
+  }
+  if (f.has("firmware")) {
+    const yaml::Section fw = f.child("firmware", {"address", "scale"});
+    if (auto a = fw.integer("address", 0, 0xFFFF)) reg.firmware_address = static_cast<int>(*a);
+    if (auto v = fw.positive("scale")) reg.firmware_scale = *v;
+  }
   if (!f.has("expect")) return;
   const YAML::Node list = f.get("expect");
   const std::string where = f.name("expect");
@@ -212,15 +224,15 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
 }
 
 YAML::Node load_preset(const YAML::Node& ref_node, const std::string& file, std::string& preset_path) {
-  const std::string rel = yaml::as_text(file, ref_node, "supply.register_map");
-  std::filesystem::path p(rel);
-  if (p.is_relative()) p = std::filesystem::path(file).parent_path() / p;
-  preset_path = p.lexically_normal().string();
-  if (!std::filesystem::is_regular_file(p)) {
+  const std::string named = yaml::as_text(file, ref_node, "supply.register_map");
+  const ResolvedFile found = resolve_config_file(file, named);
+  if (found.path.empty()) {
     throw yaml::error(file, ref_node,
-                     "register map preset '" + rel + "' not found (looked for " + preset_path +
-                         "); paths are relative to this file's folder; presets ship in config/presets/");
+                      "supply.register_map: preset '" + named + "' not found; looked for " + tried_text(found.tried) +
+                          ". A relative path is taken from this file's folder, then from the installed share folder "
+                          "(the presets ship in config/presets/): fix the name, or give an absolute path");
   }
+  preset_path = found.path;
   return yaml::parse_file(preset_path, "the register map preset", "check that it is readable");
 }
 
@@ -374,6 +386,22 @@ std::optional<std::string> find_problem(const SupplyConfig& c) {
       if (!(r->scale_a_per_count > 0) || !std::isfinite(r->scale_a_per_count))
         return p + (r == &ch.setpoint ? ".setpoint" : ".readback") + ".scale_a_per_count must be > 0";
     }
+    // The driver compares the readback with the current it asked for (modbus_coil_supply.cpp,
+    // settle): the setpoint register rounds that to the nearest count, the readback register
+    // rounds the current flowing to its own, so even a perfect supply reads back up to half a
+    // count of each away. A tolerance below that can never be met.
+    const auto half_count_a = [](const ScaledRegister& r) {
+      return r.type == ValueType::float32 ? 0.0 : 0.5 * r.scale_a_per_count;
+    };
+    const double floor_a = half_count_a(ch.setpoint) + half_count_a(ch.readback);
+    if (l.readback_tolerance_a < floor_a * (1 - 1e-9)) {
+      return fmt::format("supply.limits.readback_tolerance_a {:g} A is finer than supply.channels.{} can resolve: "
+                         "its setpoint counts in {:g} A and its readback in {:g} A, so a perfect supply reads back up "
+                         "to {:g} A off the current asked for; set at least {:g} A (plus the supply's own accuracy, "
+                         "from its datasheet)",
+                         l.readback_tolerance_a, kAxisNames[i], ch.setpoint.scale_a_per_count,
+                         ch.readback.scale_a_per_count, floor_a, floor_a);
+    }
     // The limit must be representable, or the driver could never command it.
     const double counts = l.max_current_a / ch.setpoint.scale_a_per_count;
     const bool bipolar_register = !ch.polarity && is_signed(ch.setpoint.type);
@@ -418,11 +446,16 @@ SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file
     (void)yaml::Section(preset_path, preset, "the register map preset");
     parse_layer(preset, config, preset_path, false);
     config.source = file + " with " + preset_path;
+    config.register_map_path = preset_path;
     config.preset_dir = std::filesystem::path(preset_path).parent_path().string();
   }
   parse_layer(node, config, file, true);
   if (auto problem = find_problem(config)) throw yaml::error(file, node_of_problem(node, *problem), *problem);
   return config;
+}
+
+std::string serial_number_text(std::uint16_t high, std::uint16_t low) {
+  return fmt::format("{:08d}", (static_cast<std::uint32_t>(high) << 16) | low);
 }
 
 bool IdentifyRegister::accepts(long value) const {

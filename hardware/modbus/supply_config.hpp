@@ -99,9 +99,23 @@ struct IdentifyRegister {
   RegisterRef ref;                     // holding or input
   std::vector<IdentifyRange> expect;   // accepted values (a single value is min == max)
   std::string name = "identity";       // what the value means: "model id"
+  // Where the register map documents them, on the same unit and table as the model id: the
+  // unit's serial number (two registers, high word first, shown as 8 decimal digits) and its
+  // firmware version (one register, times firmware_scale). The RD60xx: registers 1-2 and 3
+  // (Baldanos/rd6006 registers.md). -1: not documented.
+  int serial_number_address = -1;
+  int firmware_address = -1;
+  double firmware_scale = 1.0;
+  // The serial number the unit of this channel must report (the lab config's identify: section,
+  // as `helmcal identify` read it); empty: not checked.
+  std::string expect_serial;
   bool accepts(long value) const;
   std::string expected_text() const;   // "60060-60064"
 };
+
+// "00012345": a serial number as the RD60xx's own tools show it (ShayBox/Riden riden/riden.py
+// get_sn: "%08d" of high << 16 | low; Baldanos/rd6006 rd6006.py status()).
+std::string serial_number_text(std::uint16_t high, std::uint16_t low);
 
 struct ChannelMap {
   std::string link;  // empty: the default link (supply.link)
@@ -130,6 +144,7 @@ struct SupplyConfig {
   ModbusLinkConfig link;                          // the link named "default"
   std::map<std::string, ModbusLinkConfig> links;  // supply.links, by name
   std::string preset_dir;                         // the register_map preset's folder, if any
+  std::string register_map_path;                  // the preset as found (absolute), if any
   SupplyLimits limits{2.0, 5.0, 0.01};
   std::chrono::milliseconds ramp_step{20};        // one setpoint write per step while ramping
   std::chrono::milliseconds settle_timeout{1000}; // readback must come within tolerance by then
@@ -168,7 +183,8 @@ std::vector<std::string> presets_accepting(const std::string& dir, RegisterTable
 bool needs_guardian(const SupplyConfig& config);
 
 // Parses the `supply:` section. `file` is the config file's path, for messages and to resolve
-// `register_map: presets/x.yaml` (relative to the config file's folder); keys given inline
+// `register_map: presets/x.yaml` (the config file's folder, then the installed share folder:
+// common/data_files.hpp); keys given inline
 // override the preset's. Throws InputError naming file:line:column for unknown keys, wrong types,
 // missing registers and limits the register types cannot hold.
 SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "hardware/hardware_error.hpp"
 
@@ -21,6 +22,22 @@ const char* transport_name(sp_transport t) {
 }
 
 }  // namespace
+
+std::vector<std::string> names_leading_to(const std::string& dir, const std::string& device) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> out;
+  std::error_code ec;
+  const fs::path target = fs::canonical(device, ec);
+  if (ec || !fs::is_directory(dir, ec)) return out;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    std::error_code link_ec;
+    if (!entry.is_symlink(link_ec)) continue;
+    const fs::path leads_to = fs::canonical(entry.path(), link_ec);
+    if (!link_ec && leads_to == target) out.push_back(entry.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 std::vector<PortInfo> list_serial_ports() {
   sp_port** ports = nullptr;
@@ -47,6 +64,8 @@ std::vector<PortInfo> list_serial_ports() {
       }
       info.serial_number = text_or_empty(sp_get_port_usb_serial(*p));
     }
+    info.by_path = names_leading_to("/dev/serial/by-path", info.path);
+    info.by_id = names_leading_to("/dev/serial/by-id", info.path);
     result.push_back(std::move(info));
   }
   sp_free_port_list(ports);

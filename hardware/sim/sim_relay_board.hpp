@@ -1,6 +1,6 @@
 #pragma once
 // A simulated Modbus relay board on its own link: the reversing relays of a lab whose coil
-// supplies are unipolar units, one per axis (the Riden lab of issue 10). Relays 1..3 (coils 0..2)
+// supplies are unipolar units, one per axis (a lab of Riden units). Relays 1..3 (coils 0..2)
 // reverse the x, y and z coils through CoilWiring; the others are there but wired to nothing.
 // Modelled from the boards' public documentation (as polarity_relays.hpp cites): 8 relays on coils
 // 0..7 (Waveshare "Modbus RTU Relay" wiki), function 01 reads them, 05 sets one (0xFF00 on,

@@ -36,6 +36,10 @@ RidenModel riden_model(long id) {
 SimRidenUnit::SimRidenUnit(CoilWiring& wiring, SimRidenConfig config)
     : wiring_(wiring), config_(std::move(config)), model_(riden_model(config_.model_id)), regs_(kRegisterCount, 0) {
   rng_.seed(config_.seed + static_cast<std::uint64_t>(config_.axis));
+  // Registers 1-2: the serial number, high word first, which the Riden tools show as 8 decimal
+  // digits (Baldanos/rd6006 registers.md; rd6006/rd6006.py status(): regs[1] << 16 | regs[2],
+  // "%08d"; ShayBox/Riden riden/riden.py get_sn). One per unit here, so that a swapped link shows:
+  // 00010000 on x, 00010001 on y, 00010002 on z.
   const long serial = 10000 + config_.axis;
   regs_[kModelId] = static_cast<std::uint16_t>(config_.model_id);
   regs_[kSerialHigh] = static_cast<std::uint16_t>(serial >> 16);

@@ -1,6 +1,6 @@
 #pragma once
 // One simulated Riden RD60xx bench supply (one channel, unipolar, no communication watchdog), as
-// the lab of issue 10 has one per coil axis, each on its own link. Modelled from the public
+// a lab of Riden units has one per coil axis, each on its own link. Modelled from the public
 // register documentation, not from helmcal's preset:
 //   - holding registers 0..119 as listed in Baldanos/rd6006 registers.md: 0 model id, 1-2 serial
 //     number, 3 firmware, 4-5 temperature, 8 V-SET, 9 I-SET, 10 V-OUT, 11 I-OUT, 12-13 power,

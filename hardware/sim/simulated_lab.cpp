@@ -467,13 +467,10 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
     YAML::Node link = supply["links"][name];
     supply["links"][name] = point_link_node(link && link.IsMap() ? link : YAML::Node(YAML::NodeType::Map), target);
   }
-  // A preset path is relative to the file it is written in: make it absolute for the new file.
+  // A preset path is relative to the file it is written in: write the one that was found (beside
+  // that file or in the share folder), absolute, for the new file.
   if (const auto preset = supply["register_map"]; preset && preset.IsScalar()) {
-    fs::path p(preset.Scalar());
-    if (p.is_relative()) {
-      p = fs::absolute(fs::path(m.config.source_path).parent_path() / p).lexically_normal();
-      supply["register_map"] = p.string();
-    }
+    if (!m.config.supply.register_map_path.empty()) supply["register_map"] = m.config.supply.register_map_path;
   }
   for (const auto& [key, device_path] : {std::pair<const char*, std::string>{"sensor", e.sensor}, {"reference", e.reference}}) {
     YAML::Node section = doc[key];

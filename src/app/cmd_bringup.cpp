@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <iomanip>
+#include <algorithm>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -75,6 +76,22 @@ int run_ports() {
                     p.serial_number.empty() ? "-" : p.serial_number});
   }
   print_table(rows);
+  // The names a config should use: /dev/ttyUSBn follows the order of plugging, by-path follows
+  // the USB socket, by-id the adapter (and is the same for every adapter without a serial number).
+  for (const auto& p : ports) {
+    if (p.by_path.empty() && p.by_id.empty()) continue;
+    std::cout << "\n" << p.path << "\n";
+    for (const auto& n : p.by_path) std::cout << "  by-path  " << n << "\n";
+    for (const auto& n : p.by_id) std::cout << "  by-id    " << n << "\n";
+  }
+  if (std::any_of(ports.begin(), ports.end(), [](const hardware::PortInfo& p) {
+        return p.serial_number.empty() && p.usb_vid_pid.size() == 9;
+      })) {
+    std::cout << "\nA USB adapter without a serial number (a CH340: the Riden, a Nano clone) has by-id names that "
+                 "cannot tell two of its kind apart: give such ports by their by-path name, which follows the USB "
+                 "socket (docs/bring-up.md).\n";
+  }
+  std::cout.flush();
   return kExitDone;
 }
 

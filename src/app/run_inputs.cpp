@@ -19,9 +19,9 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.max_current_a = config.supply.limits.max_current_a;
   l.max_slew_a_per_s = config.supply.limits.max_slew_a_per_s;
   l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
-  const sequencer::UpdateBudget budget = sequencer::update_budget(campaign_figures(config).supply);
-  l.max_requests_per_s = budget.max_requests_per_s;
-  l.requests_per_update = budget.requests_per_update;
+  const sequencer::CampaignFigures figures = campaign_figures(config);
+  l.supply = figures.supply;
+  l.reference_rate_hz = figures.reference_rate_hz;
   return l;
 }
 
@@ -39,12 +39,17 @@ sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
   s.poll_interval_s = std::chrono::duration<double>(supply.poll_interval).count();
   s.readback_settle_s = std::chrono::duration<double>(supply.readback_settle).count();
   s.link_min_interval_s.clear();
+  s.link_keys.clear();
   std::map<std::string, int> index;
   auto link_index = [&](const std::string& named) {
     const std::string name = named.empty() ? kDefaultLink : named;
     if (auto it = index.find(name); it != index.end()) return it->second;
     const double rate = hardware::link_config(supply, name).max_requests_per_s;
     s.link_min_interval_s.push_back(rate > 0 ? 1.0 / rate : 0.0);
+    // The key as the config has it: supply.link, or supply.links.<name> (a preset's links are
+    // overridden there too).
+    s.link_keys.push_back((name == kDefaultLink ? std::string("supply.link") : "supply.links." + name) +
+                          ".max_requests_per_s");
     return index[name] = static_cast<int>(s.link_min_interval_s.size()) - 1;
   };
   std::set<std::tuple<std::string, int, int, int>> statuses;

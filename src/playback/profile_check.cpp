@@ -42,7 +42,8 @@ ProfileNeeds check_profile(const Profile& profile, const SupplyEnvelope& supply,
       if (need(j) > supply.max_current_a) {
         throw InputError(fmt::format(
             "{}: t_s = {} s: the field ({:.3f}, {:.3f}, {:.3f}) uT needs {:.4f} A on axis {} {} {}, but the supply "
-            "allows {} A ({}); scale the profile down (helmcal orbit --scale) or raise supply.max_current_a",
+            "allows {} A (supply.limits.max_current_a in {}); scale the profile down (helmcal orbit --scale) or "
+            "raise supply.limits.max_current_a if the coils and the supply are rated for more",
             profile.where(i), s.t_s, s.field_ut.x(), s.field_ut.y(), s.field_ut.z(), need(j), kAxes[j],
             ambient_text,
             ambient.earth_field_ut ? fmt::format("({:.2f}, {:.2f}, {:.2f}) uT", ambient.earth_field_ut->x(),
@@ -62,21 +63,13 @@ ProfileNeeds check_profile(const Profile& profile, const SupplyEnvelope& supply,
       if (slew > supply.max_slew_a_per_s) {
         throw InputError(fmt::format(
             "{}: t_s = {} s: axis {} must change by {:.4f} A in {:.4g} s ({:.3f} A/s), but the supply slews at most "
-            "{} A/s ({}); slow the profile down (--speed below {:.3g}) or smooth it",
+            "{} A/s (supply.limits.max_slew_a_per_s in {}); slow the profile down (--speed below {:.3g}) or smooth it",
             profile.where(i), s.t_s, kAxes[j], step_a(j), wall_dt_s, slew, supply.max_slew_a_per_s,
             supply.config_path, timing.speed * supply.max_slew_a_per_s / slew));
       }
     }
     const double rate_hz = 1.0 / wall_dt_s;
     needs.max_update_rate_hz = std::max(needs.max_update_rate_hz, rate_hz);
-    const double requests = rate_hz * supply.requests_per_update;
-    needs.requests_per_s = std::max(needs.requests_per_s, requests);
-    if (supply.max_requests_per_s && requests > *supply.max_requests_per_s) {
-      throw InputError(fmt::format(
-          "{}: t_s = {} s: {:.4g} updates per second need {:.4g} Modbus requests per second, but the link allows {} "
-          "({} link.max_requests_per_s); space the samples further apart or lower --speed",
-          profile.where(i), s.t_s, rate_hz, requests, *supply.max_requests_per_s, supply.config_path));
-    }
   }
   return needs;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The whole profile against the supply, before anything moves (and by `helmcal validate`): every
-// current within max_current_a, every current step within the slew limit, the update rate within
-// the link's request budget. First with the configured K and any ambient field up to
+// current within supply.limits.max_current_a, every current step within the slew limit. (Whether
+// the links keep the schedule is sequencer/playback_pace.hpp: it needs the driver's requests.) First with the configured K and any ambient field up to
 // coils.earth_field_max_ut (as sweeps are checked), then again with the measured E_hat and K.
 #include <optional>
 #include <string>
@@ -17,11 +17,6 @@ struct SupplyEnvelope {
   Mat3 coil_matrix_ut_per_a = Mat3::Identity();
   double max_current_a = 0.0;
   double max_slew_a_per_s = 0.0;
-  // Modbus requests the tightest link may carry per second (its link.max_requests_per_s; none:
-  // unlimited, only reported) and the requests one update costs on it: a setpoint write and a
-  // readback read per channel on that link (sequencer::update_budget).
-  std::optional<double> max_requests_per_s;
-  int requests_per_update = 6;
   std::string config_path;  // for messages
 };
 
@@ -41,7 +36,6 @@ struct ProfileNeeds {
   Vec3 max_current_a = Vec3::Zero();        // largest |I| per axis over the profile
   Vec3 max_slew_a_per_s = Vec3::Zero();     // largest |dI/dt| per axis
   double max_update_rate_hz = 0.0;          // 1 / the shortest wall-clock interval
-  double requests_per_s = 0.0;              // at that rate
 };
 
 // The currents a target needs: I = K^-1 (R b - E_hat) when E_hat is known; else the worst case

@@ -13,6 +13,8 @@
 
 #include "calibration/sphere_points.hpp"
 #include "hardware/orientation.hpp"
+#include "sequencer/playback_pace.hpp"
+#include "sequencer/supply_model.hpp"
 #include "sequencer/sweep_order.hpp"
 
 namespace helmcal::sequencer {
@@ -20,112 +22,6 @@ namespace helmcal::sequencer {
 namespace {
 
 double seconds(Millis d) { return std::chrono::duration<double>(d).count(); }
-
-// The driver's requests on a clock of the model's own: each link waits its interval after its
-// previous request began (ModbusLink::pace), then takes one round trip.
-class SupplyModel {
- public:
-  explicit SupplyModel(const SupplyFigures& f) : f_(f), last_start_s_(f.link_min_interval_s.size(), -1e9) {}
-
-  double now_s() const { return t_s_; }
-  void wait(double s) { t_s_ += s; }
-
-  void request(int link) {
-    const std::size_t l = static_cast<std::size_t>(link) < last_start_s_.size() ? static_cast<std::size_t>(link) : 0;
-    const double start = std::max(t_s_, last_start_s_[l] + f_.link_min_interval_s[l]);
-    last_start_s_[l] = start;
-    t_s_ = start + f_.request_s;
-  }
-
-  // CoilSupply::set_currents: faults; for a channel whose polarity relay must change, the ramp
-  // to zero of it and of the channels sharing its output enable, the readback polled down, the
-  // outputs off, the relay, the outputs on; the ramp, readback polled until within tolerance (for
-  // supply.readback_settle_ms after the last write: the lab config's figure for the supply's own
-  // slew and the coils' L/R), faults again.
-  void set_currents(const Vec3& to_a) {
-    read_status();
-    std::set<int> flip;
-    for (int i = 0; i < 3; ++i) {
-      const std::size_t c = static_cast<std::size_t>(i);
-      if (f_.polarity_link[c] >= 0 && to_a(i) != 0 && (to_a(i) > 0 ? 1 : -1) != sign_[c]) flip.insert(i);
-    }
-    if (!flip.empty()) {
-      std::set<int> zeroed;
-      for (int i = 0; i < 3; ++i)
-        for (int f : flip)
-          if (f_.enable_group[static_cast<std::size_t>(i)] == f_.enable_group[static_cast<std::size_t>(f)]) zeroed.insert(i);
-      Vec3 mid = to_a;
-      for (int i : zeroed) mid(i) = 0;
-      settle(zeroed, ramp(mid));
-      switch_outputs(zeroed);
-      for (int i : flip) {
-        request(f_.polarity_link[static_cast<std::size_t>(i)]);
-        sign_[static_cast<std::size_t>(i)] = to_a(i) > 0 ? 1 : -1;
-      }
-      switch_outputs(zeroed);
-    }
-    settle({0, 1, 2}, ramp(to_a));
-    read_status();
-  }
-
-  void read_currents() { read_currents({0, 1, 2}); }
-
- private:
-  void read_currents(const std::set<int>& channels) {
-    for (int i : channels) request(f_.channel_link[static_cast<std::size_t>(i)]);
-  }
-
-  void settle(const std::set<int>& channels, bool moved) {
-    const double last_write_s = t_s_;
-    read_currents(channels);
-    while (moved && t_s_ - last_write_s < f_.readback_settle_s) {
-      wait(f_.poll_interval_s);
-      read_currents(channels);
-    }
-  }
-
-  // One write per output enable among `channels` (off or on: the same cost).
-  void switch_outputs(const std::set<int>& channels) {
-    std::set<int> done;
-    for (int i : channels) {
-      const std::size_t c = static_cast<std::size_t>(i);
-      if (done.insert(f_.enable_group[c]).second) request(f_.enable_link[c]);
-    }
-  }
-
-  void read_status() {
-    for (int link : f_.status_links) request(link);
-  }
-
-  // The same stepping as the driver's ramp(): each step goes as far as the elapsed time allows.
-  bool ramp(const Vec3& to_a) {
-    const Vec3 from = setpoint_a_;
-    const double span_a = (to_a - from).cwiseAbs().maxCoeff();
-    if (span_a == 0) return false;
-    const double step_s = f_.ramp_step_s;
-    const int steps = std::max(1, static_cast<int>(std::ceil(span_a / (f_.max_slew_a_per_s * step_s) - 1e-9)));
-    const double start = t_s_;
-    int k = 0;
-    while (k < steps) {
-      k = std::clamp(static_cast<int>(std::floor((t_s_ - start) / step_s + 1e-9)) + 1, k + 1, steps);
-      const Vec3 s = k == steps ? to_a : Vec3(from + (to_a - from) * (static_cast<double>(k) / steps));
-      for (int i = 0; i < 3; ++i) {
-        if (s(i) != setpoint_a_(i)) {
-          request(f_.channel_link[static_cast<std::size_t>(i)]);
-          setpoint_a_(i) = s(i);
-        }
-      }
-      if (k < steps) wait(step_s);
-    }
-    return true;
-  }
-
-  const SupplyFigures& f_;
-  std::vector<double> last_start_s_;
-  double t_s_ = 0;
-  Vec3 setpoint_a_ = Vec3::Zero();
-  std::array<int, 3> sign_{1, 1, 1};  // each polarity relay's direction; at rest after activation
-};
 
 // A flush drops the sample being received, so the first one read comes on average one and a half
 // periods later, then one per period (measured: 24 one-sample points at 75 Hz sample in 0.5 s,
@@ -172,6 +68,22 @@ void model_earth_field(SupplyModel& supply, const EarthFieldStep& s, const Campa
   }
 }
 
+// The engine's playback (step_playback.cpp): coils off and the ambient field read, the updates
+// on the profile's schedule (or later, where the supply cannot keep it), the ambient again. The
+// Earth field is not known before the run: the currents are those of the profile alone, which
+// is what the relays' flips follow (playback_pace.hpp).
+void model_playback_step(SupplyModel& supply, const PlaybackStep& s, const CampaignFigures& f) {
+  const double ambient_s = sampling_s(s.ambient_samples, f.reference_rate_hz);
+  supply.set_currents(Vec3::Zero());
+  supply.wait(ambient_s);
+  const playback::Profile profile = playback::read_profile_csv(s.profile);
+  const PlaybackPlan plan = playback_plan(profile, s.loop, s.speed, f.matrix_ut_per_a, hardware::rotation(s.orientation),
+                                          Vec3::Zero());
+  supply.wait(pace_playback(plan, f.supply, f.reference_rate_hz).seconds);
+  supply.set_currents(Vec3::Zero());
+  supply.wait(ambient_s);
+}
+
 }  // namespace
 
 CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFigures& figures) {
@@ -198,6 +110,8 @@ CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFig
             supply.set_currents(Vec3::Zero());
           } else if constexpr (std::is_same_v<T, WaitStep>) {
             supply.wait(seconds(body.duration));
+          } else if constexpr (std::is_same_v<T, PlaybackStep>) {
+            model_playback_step(supply, body, figures);
           } else if constexpr (std::is_same_v<T, PromptStep>) {
             ++out.prompts;  // the outputs go off for the operator: the next change ramps from zero
             supply.set_currents(Vec3::Zero());
@@ -224,24 +138,6 @@ std::string duration_text(double s) {
   const long total = std::lround(s);
   if (total < 3600) return fmt::format("{} min {:02d} s", total / 60, total % 60);
   return fmt::format("{} h {:02d} min", total / 3600, (total % 3600) / 60);
-}
-
-UpdateBudget update_budget(const SupplyFigures& supply) {
-  UpdateBudget tightest;
-  double least_updates_per_s = std::numeric_limits<double>::infinity();
-  for (std::size_t link = 0; link < supply.link_min_interval_s.size(); ++link) {
-    const double interval_s = supply.link_min_interval_s[link];
-    if (interval_s <= 0) continue;  // unlimited
-    int requests = 0;
-    for (int channel_link : supply.channel_link) requests += channel_link == static_cast<int>(link) ? 2 : 0;
-    if (requests == 0) continue;
-    const double rate = 1.0 / interval_s;
-    if (rate / requests < least_updates_per_s) {
-      least_updates_per_s = rate / requests;
-      tightest = {rate, requests};
-    }
-  }
-  return tightest;
 }
 
 }  // namespace helmcal::sequencer

@@ -5,6 +5,7 @@
 #include "playback/profile.hpp"
 #include "playback/profile_check.hpp"
 #include "sequencer/playback_calibration.hpp"
+#include "sequencer/playback_pace.hpp"
 
 #include <Eigen/LU>
 #include <fmt/format.h>
@@ -186,8 +187,9 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
         msg.precision(4);
         msg << step.location << ": " << step.kind() << ": " << what << " needs up to " << need_a(j) << " A on axis "
             << hardware::kAxisNames[j] << " with an ambient field up to " << limits.earth_field_max_ut
-            << " uT, but the supply allows " << limits.max_current_a << " A (" << limits.config_path
-            << "): lower the field or the current";
+            << " uT, but the supply allows " << limits.max_current_a << " A (supply.limits.max_current_a in "
+            << limits.config_path << "): lower the field or the current, or raise the limit if the coils and "
+            << "the supply are rated for more";
         throw InputError(msg.str());
       }
     }
@@ -213,12 +215,18 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
       supply.max_current_a = limits.max_current_a;
       supply.max_slew_a_per_s =
           limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
-      supply.max_requests_per_s = limits.max_requests_per_s;
-      supply.requests_per_update = limits.requests_per_update;
       supply.config_path = limits.config_path;
-      playback::check_profile(playback::read_profile_csv(play->profile), supply,
+      const playback::Profile profile = playback::read_profile_csv(play->profile);
+      playback::check_profile(profile, supply,
                               {.earth_field_ut = std::nullopt, .earth_field_max_ut = limits.earth_field_max_ut},
                               {.speed = play->speed, .fixture_to_coil = hardware::rotation(play->orientation)});
+      // The schedule against what the lab's driver needs per update: the Earth field is not known
+      // yet, so the relays' flips are those of the profile's own sign changes.
+      if (limits.supply) {
+        check_playback_pace(playback_plan(profile, play->loop, play->speed, k, hardware::rotation(play->orientation),
+                                          Vec3::Zero()),
+                            *limits.supply, limits.reference_rate_hz, limits.config_path);
+      }
       // The calibration to check in the loop: refused here, before anything moves, when it is
       // missing, unreadable or rejected.
       if (!play->calibration.empty()) read_playback_calibration(play->calibration);

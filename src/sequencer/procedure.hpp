@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/lab_defaults.hpp"
+#include "sequencer/supply_figures.hpp"
 #include "hardware/orientation.hpp"
 #include "hardware/units.hpp"
 
@@ -169,10 +170,10 @@ struct LabLimits {
   double earth_field_max_ut = kDefaultEarthFieldMaxUt;
   double max_current_a = 0.0;
   double max_slew_a_per_s = 0.0;                    // 0: not checked
-  // A playback update's budget on its tightest link (update_budget in campaign_estimate.hpp):
-  // that link's link.max_requests_per_s (none: unlimited) and the requests one update costs there.
-  std::optional<double> max_requests_per_s;
-  int requests_per_update = 6;
+  // Where the driver's requests go and at what pace, for a playback's schedule
+  // (playback_pace.hpp); none: not checked.
+  std::optional<SupplyFigures> supply;
+  double reference_rate_hz = 20.0;                  // the engine waits for a reading per update
   std::string config_path;                          // for messages
 };
 

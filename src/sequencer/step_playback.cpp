@@ -26,6 +26,7 @@
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/playback_calibration.hpp"
+#include "sequencer/playback_pace.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
@@ -126,15 +127,17 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   envelope.max_current_a = limits.max_current_a;
   envelope.max_slew_a_per_s =
       limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
-  if (options_.campaign_figures) {
-    const UpdateBudget budget = update_budget(options_.campaign_figures->supply);
-    envelope.max_requests_per_s = budget.max_requests_per_s;
-    envelope.requests_per_update = budget.requests_per_update;
-  }
   envelope.config_path = options_.config_path;
   try {
     playback::check_profile(profile, envelope, {.earth_field_ut = earth_field_ut_, .earth_field_max_ut = 0.0},
                             {.speed = s.speed, .fixture_to_coil = r});
+    // The schedule against the driver's requests, with the relays' flips where these currents
+    // (with E_hat, not the profile alone) change sign.
+    if (options_.campaign_figures) {
+      check_playback_pace(playback_plan(profile, s.loop, s.speed, matrix_used_ut_per_a_, r, earth_field_ut_),
+                          options_.campaign_figures->supply, options_.campaign_figures->reference_rate_hz,
+                          options_.config_path);
+    }
   } catch (const InputError& e) {
     throw JobError(fmt::format("playback with the measured Earth field and coil matrix: {}", e.what()));
   }

@@ -62,6 +62,7 @@ class GuardedSupply final : public hardware::CoilSupply {
   void set_currents(const hardware::Vec3& current_a) override;
   hardware::Vec3 read_currents() override { return inner_->read_currents(); }
   hardware::SupplyStatus status() override { return inner_->status(); }
+  std::vector<hardware::UnitIdentity> identify_units() override { return inner_->identify_units(); }
 
  private:
   std::unique_ptr<hardware::CoilSupply> inner_;

@@ -72,8 +72,9 @@ void write_paced_lab(const fs::path& path) {
   std::ofstream(path) << text;
 }
 
-// Five updates a second cost 30 requests a second on the one link; paced at 8 that is refused
-// at the first fast sample, before anything moves.
+// Five updates a second, each costing the status, setpoint and readback requests of three
+// channels on the one link: paced at 8 per second that is refused at the first fast sample,
+// before anything moves, naming the speed the lab keeps and the key that paces it.
 TEST(PlayCli, AProfileFasterThanTheLinksRequestBudgetExitsTwo) {
   test_support::TempDir dir("play-cli");
   write_paced_lab(dir.path() / "paced.yaml");
@@ -83,7 +84,8 @@ TEST(PlayCli, AProfileFasterThanTheLinksRequestBudgetExitsTwo) {
                              " --out " + run.string() + " --yes");
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find("p.csv:3"), std::string::npos) << o.output;
-  EXPECT_NE(o.output.find("30 Modbus requests per second, but the link allows 8"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("the lab keeps this profile up to speed"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("raise supply.link.max_requests_per_s"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(run));
 }
 

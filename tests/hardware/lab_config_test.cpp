@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "common/error.hpp"
 #include "hardware/lab_config.hpp"
@@ -10,6 +11,7 @@
 namespace {
 
 using namespace helmcal;
+namespace fs = std::filesystem;
 
 const std::string kSource = HELMCAL_SOURCE_DIR;
 
@@ -57,12 +59,13 @@ TEST(LabConfig, TheShippedSimulatedLabParses) {
 
 TEST(LabConfig, TheRidenExampleParses) {
   const auto c = hardware::load_lab_config(kSource + "/config/example-riden-lab.yaml");
-  // Three units on three by-id ports, the relay board on a fourth: one link each.
+  // Three units on three by-path ports (a Riden's CH340 has no serial number, so its by-id names
+  // cannot tell the units apart), the relay board on a fourth: one link each.
   const auto links = hardware::supply_links(c.supply);
   ASSERT_EQ(links.size(), 4u);
   for (const auto& l : links) {
     EXPECT_EQ(l.config.kind, hardware::ModbusLinkConfig::Kind::rtu) << l.name;
-    EXPECT_EQ(l.endpoint.rfind("/dev/serial/by-id/", 0), 0u) << l.endpoint;
+    EXPECT_EQ(l.endpoint.rfind("/dev/serial/by-path/", 0), 0u) << l.endpoint;
     EXPECT_EQ(l.unit_ids, std::vector<int>{1}) << l.name;
   }
   EXPECT_EQ(c.supply.channels[2].link, "z");
@@ -71,6 +74,8 @@ TEST(LabConfig, TheRidenExampleParses) {
   ASSERT_TRUE(c.supply.channels[1].identify.has_value());
   EXPECT_TRUE(c.supply.channels[1].identify->accepts(60062));
   EXPECT_FALSE(c.supply.channels[1].identify->accepts(60121)) << "an RD6012 is not an RD6006";
+  EXPECT_EQ(c.supply.channels[1].identify->serial_number_address, 1) << "Baldanos/rd6006 registers.md";
+  EXPECT_EQ(c.supply.channels[1].identify->firmware_address, 3);
   EXPECT_EQ(c.sensor.axes.order, (std::array<int, 3>{0, 2, 1}));
   EXPECT_EQ(c.reference.format, "regex");
   EXPECT_DOUBLE_EQ(c.coils.matrix_ut_per_a(2, 2), 41.2);
@@ -95,7 +100,7 @@ TEST(LabConfig, FullCoilMatrixAndSimulationControl) {
 
 TEST(LabConfig, UnknownTopLevelKeyListsTheAllowedOnes) {
   EXPECT_EQ(error_of(minimal_lab("coil:\n  matrix_ut_per_a: [40, 40, 40]\n")),
-            "test.yaml:9:1: unknown key 'coil' in the top level; allowed: name, description, coils, supply, "
+            "test.yaml:9:1: unknown key 'coil' in the top level; allowed: name, description, coils, supply, identify, "
             "sensor, reference, simulation_control, simulation");
 }
 
@@ -133,6 +138,88 @@ TEST(LabConfig, FileProblems) {
   EXPECT_THROW(hardware::load_lab_config((dir / "empty.yaml").string()), InputError);
   EXPECT_THROW(hardware::load_lab_config((dir / "missing.yaml").string()), InputError);
   std::filesystem::remove_all(dir);
+}
+
+// A real lab's bench mistakes, refused where the config names them.
+std::string riden_lab(const std::string& sensor_rate, const std::string& y_device, const std::string& extra = "") {
+  return "name: bench\n"
+         "supply:\n"
+         "  register_map: presets/riden-rd6012.yaml\n"
+         "  links:\n"
+         "    x: {device: /dev/serial/by-path/socket-1}\n"
+         "    y: {device: " + y_device + "}\n"
+         "    z: {device: /dev/serial/by-path/socket-3}\n"
+         "    relay: {device: /dev/serial/by-path/socket-4}\n"
+         "  limits: {max_current_a: 3.0, max_slew_a_per_s: 2.0, readback_tolerance_a: 0.01}\n"
+         "sensor:\n"
+         "  serial: /dev/serial/by-path/socket-5\n"
+         "  rate_hz: " + sensor_rate + "\n"
+         "reference:\n"
+         "  serial: {path: /dev/serial/by-path/socket-6, baud: 9600}\n" + extra;
+}
+
+TEST(LabConfig, ARealBridgeTakesOnlyTheChipsRates) {
+  EXPECT_EQ(error_of(riden_lab("75", "/dev/serial/by-path/socket-2")), "no error");
+  EXPECT_EQ(error_of(riden_lab("7.5", "/dev/serial/by-path/socket-2")), "no error");
+  const std::string e = error_of(riden_lab("10", "/dev/serial/by-path/socket-2"));
+  EXPECT_EQ(e.rfind("test.yaml:12:12: sensor.rate_hz 10 Hz is not a rate the HMC5883L bridge accepts", 0), 0u) << e;
+  // The simulated lab's bridge takes others (up to 1000 Hz): the shipped sim-fast config runs at 500.
+  EXPECT_NO_THROW(hardware::load_lab_config(kSource + "/tests/integration/sim-fast.yaml"));
+}
+
+TEST(LabConfig, OnePortNamedByTwoInstrumentsIsRefusedAtTheSecond) {
+  const std::string e = error_of(riden_lab("75", "/dev/serial/by-path/socket-5"));
+  EXPECT_EQ(e.rfind("test.yaml:11:11: sensor.serial.path is /dev/serial/by-path/socket-5, the port "
+                    "supply.links.y.device already names",
+                    0),
+            0u)
+      << e;
+  // Two names of one port (a by-id and a by-path link to the same device) are one port.
+  const fs::path dir = fs::temp_directory_path() / ("helmcal-two-names-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "ttyUSB7").put('x');
+  fs::create_symlink(dir / "ttyUSB7", dir / "by-path-name");
+  fs::create_symlink(dir / "ttyUSB7", dir / "by-id-name");
+  std::string text = riden_lab("75", (dir / "by-path-name").string());
+  text.replace(text.find("serial: /dev/serial/by-path/socket-6"), std::string("serial: /dev/serial/by-path/socket-6").size(),
+               "serial: " + (dir / "by-id-name").string());
+  const std::string two = error_of(text);
+  EXPECT_NE(two.find("reference.serial.path is " + (dir / "by-id-name").string()), std::string::npos) << two;
+  EXPECT_NE(two.find("both lead to " + (dir / "ttyUSB7").string()), std::string::npos) << two;
+  fs::remove_all(dir);
+}
+
+TEST(LabConfig, AToleranceFinerThanTheRegistersCountIsRefused) {
+  std::string text = riden_lab("75", "/dev/serial/by-path/socket-2");
+  text.replace(text.find("readback_tolerance_a: 0.01"), std::string("readback_tolerance_a: 0.01").size(),
+               "readback_tolerance_a: 0.001");
+  const std::string e = error_of(text);
+  EXPECT_EQ(e.rfind("test.yaml:9:", 0), 0u) << e;
+  EXPECT_NE(e.find("supply.limits.readback_tolerance_a 0.001 A is finer than supply.channels.x can resolve: its "
+                   "setpoint counts in 0.01 A and its readback in 0.01 A"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("set at least 0.01 A"), std::string::npos) << e;
+}
+
+TEST(LabConfig, TheIdentifySectionNamesEachAxissUnitBySerialNumber) {
+  const auto c = parse(riden_lab("75", "/dev/serial/by-path/socket-2",
+                                 "identify:\n  x: {serial_number: \"00012345\"}\n  z: {serial_number: 12347}\n"));
+  EXPECT_EQ(c.supply.channels[0].identify->expect_serial, "00012345");
+  EXPECT_EQ(c.supply.channels[1].identify->expect_serial, "") << "y not named: not checked";
+  EXPECT_EQ(c.supply.channels[2].identify->expect_serial, "00012347") << "written as the Riden tools show it";
+  const std::string twice = error_of(riden_lab("75", "/dev/serial/by-path/socket-2",
+                                               "identify:\n  x: {serial_number: \"1\"}\n  y: {serial_number: \"01\"}\n"));
+  EXPECT_NE(twice.find("identify.y.serial_number is identify.x.serial_number too"), std::string::npos) << twice;
+  const std::string letters =
+      error_of(riden_lab("75", "/dev/serial/by-path/socket-2", "identify:\n  x: {serial_number: A12}\n"));
+  EXPECT_NE(letters.find("identify.x.serial_number must be the unit's serial number in decimal digits"),
+            std::string::npos)
+      << letters;
+  // The simulated supply's map documents no serial number: nothing to check it against.
+  const std::string undocumented = error_of(minimal_lab("identify:\n  x: {serial_number: \"1\"}\n"));
+  EXPECT_NE(undocumented.find("identify.x.serial_number cannot be checked"), std::string::npos) << undocumented;
 }
 
 }  // namespace

@@ -41,6 +41,12 @@ for f in usr/bin/helmcal \
          usr/share/doc/helmcal/README.md; do
   [ -e "$root/$f" ] || fail "the package has no /$f"
 done
+# The bridge firmware ships where the build made it (gcc-avr installed).
+if [ -e "$build/firmware/hmc5883l_bridge.hex" ]; then
+  hex="$root/usr/share/helmcal/firmware/hmc5883l_bridge.hex"
+  [ -s "$hex" ] || fail "the package has no /usr/share/helmcal/firmware/hmc5883l_bridge.hex"
+  head -c1 "$hex" | grep -q ':' || fail "$hex is not an Intel HEX file"
+fi
 grep -q '^\.TH HELMCAL' "$root/usr/share/man/man1/helmcal.1" || fail "helmcal.1 is not a man page"
 
 mkdir "$scratch/elsewhere"

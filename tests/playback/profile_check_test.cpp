@@ -39,7 +39,8 @@ TEST(ProfileCheck, CurrentsWithTheBoundThenWithTheMeasuredField) {
   const std::string e = error_of(p, supply(), AmbientField{});
   EXPECT_NE(e.find("p.csv:6: t_s = 4 s"), std::string::npos) << e;  // 20 uT: 2.125 A
   EXPECT_NE(e.find("2.1250 A on axis x"), std::string::npos) << e;
-  EXPECT_NE(e.find("allows 2 A (lab.yaml)"), std::string::npos) << e;
+  EXPECT_NE(e.find("allows 2 A (supply.limits.max_current_a in lab.yaml)"), std::string::npos) << e;
+  EXPECT_NE(e.find("raise supply.limits.max_current_a"), std::string::npos) << e;
   // Measured E = (-30, 0, 0) uT: I_x = (b + 30) / 40, 20 uT needs 1.25 A.
   const ProfileNeeds needs = check_profile(p, supply(), {.earth_field_ut = Vec3(-30, 0, 0)}, {});
   EXPECT_NEAR(needs.max_current_a.x(), 1.25, 1e-12);
@@ -52,7 +53,6 @@ TEST(ProfileCheck, SlewIsTheCurrentStepOverTheWallClockInterval) {
   const ProfileNeeds needs = check_profile(p, supply(), {.earth_field_ut = Vec3::Zero()}, {});
   EXPECT_NEAR(needs.max_slew_a_per_s.x(), 0.5, 1e-9);
   EXPECT_NEAR(needs.max_update_rate_hz, 10.0, 1e-9);
-  EXPECT_NEAR(needs.requests_per_s, 60.0, 1e-9);  // unlimited budget: reported only
   // At 20x the same profile needs 10 A/s.
   const std::string e = error_of(p, supply(), {.earth_field_ut = Vec3::Zero()}, {.speed = 20.0});
   EXPECT_NE(e.find("p.csv:3: t_s = 0.1 s: axis x must change by 0.0500 A"), std::string::npos) << e;
@@ -67,14 +67,6 @@ TEST(ProfileCheck, TheFixtureOrientationTurnsTheField) {
   const ProfileNeeds needs = check_profile(p, supply(), {.earth_field_ut = Vec3::Zero()}, turned);
   EXPECT_NEAR(needs.max_current_a.x(), 0.0, 1e-12);
   EXPECT_NEAR(needs.max_current_a.y(), 0.25, 1e-12);
-}
-
-TEST(ProfileCheck, TheRequestBudgetWhenTheLinkHasOne) {
-  SupplyEnvelope limited = supply();
-  limited.max_requests_per_s = 50.0;
-  const std::string e = error_of(ramp(0.1, 0.0, 3), limited, {.earth_field_ut = Vec3::Zero()});
-  EXPECT_NE(e.find("p.csv:3: t_s = 0.1 s: 10 updates per second need 60 Modbus requests"), std::string::npos) << e;
-  EXPECT_EQ(error_of(ramp(0.2, 0.0, 3), limited, {.earth_field_ut = Vec3::Zero()}), "");
 }
 
 }  // namespace

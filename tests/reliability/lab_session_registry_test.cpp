@@ -42,6 +42,7 @@ const std::map<std::string, LabUse>& registry() {
   static const std::map<std::string, LabUse> r{
       {"run", LabUse::drives_coils},      {"play", LabUse::drives_coils},   {"field", LabUse::drives_coils},
       {"check", LabUse::reads_instruments}, {"read", LabUse::reads_instruments},
+      {"identify", LabUse::reads_instruments},
       {"validate", LabUse::none},         {"calibrate", LabUse::none},      {"apply", LabUse::none},
       {"report", LabUse::none},           {"simulate", LabUse::none},       {"serve", LabUse::none},
       {"ports", LabUse::none},            {"orbit", LabUse::none},
@@ -112,6 +113,7 @@ class LabCommands : public ::testing::Test {
     if (command == "field") return {"field", "1", "2", "3", "--config", lab, "--hold-s", "0"};
     if (command == "check") return {"check", "--config", lab, "--samples", "2"};
     if (command == "read") return {"read", "sensor", "--config", lab, "--count", "2"};
+    if (command == "identify") return {"identify", "--config", lab};
     ADD_FAILURE() << "no invocation for `helmcal " << command << "`: add one to invocation()";
     return {};
   }

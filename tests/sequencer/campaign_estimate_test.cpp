@@ -58,25 +58,6 @@ TEST(CampaignEstimate, APacedLinkCostsItsIntervalPerRequest) {
   EXPECT_LT(per_axis, paced * 0.6);
 }
 
-// A playback update costs a write and a read per channel on its link: the link with the least
-// budget per update decides what rate a profile may have.
-TEST(CampaignEstimate, APlaybackUpdateIsBudgetedOnItsTightestLink) {
-  SupplyFigures s;
-  EXPECT_FALSE(update_budget(s).max_requests_per_s) << "unlimited link";
-  s.link_min_interval_s = {1.0 / 8};
-  auto b = update_budget(s);
-  ASSERT_TRUE(b.max_requests_per_s);
-  EXPECT_DOUBLE_EQ(*b.max_requests_per_s, 8.0);
-  EXPECT_EQ(b.requests_per_update, 6) << "three channels on one link";
-  // One unit per link (the Riden presets): 2 requests on each; the slowest link decides.
-  s.link_min_interval_s = {1.0 / 8, 1.0 / 4, 0.0};
-  s.channel_link = {0, 1, 2};
-  b = update_budget(s);
-  ASSERT_TRUE(b.max_requests_per_s);
-  EXPECT_DOUBLE_EQ(*b.max_requests_per_s, 4.0);
-  EXPECT_EQ(b.requests_per_update, 2);
-}
-
 TEST(CampaignEstimate, StatusRegistersAreReadBeforeAndAfterEachChange) {
   CampaignFigures f;
   f.supply.link_min_interval_s = {0.1};
