@@ -42,6 +42,13 @@ struct UnitIdentity {
   std::string error;             // why the unit could not be read; empty when it answered
 };
 
+// A polarity relay, for the click test at rest (`helmcal relays`).
+struct RelayAtRest {
+  int index = 0;          // the channel: 0 x, 1 y, 2 z
+  std::string channel;    // "x"
+  std::string where;      // "coil 0 of unit 1 on Modbus RTU /dev/... 9600 8N1"
+};
+
 class CoilSupply {
  public:
   CoilSupply() = default;
@@ -66,6 +73,13 @@ class CoilSupply {
   // Per channel with an identify register, what answers on its link (connects if need be; writes
   // nothing). A supply with no identify registers has nothing to say.
   virtual std::vector<UnitIdentity> identify_units() { return {}; }
+  // The channels with a polarity relay, and one of them set while the supply is not active and
+  // that channel carries no current with its output off (after configure()). Throws LimitError,
+  // before writing, when the channel is not at rest. A supply without relays has none.
+  virtual std::vector<RelayAtRest> polarity_relays() { return {}; }
+  virtual void set_relay_at_rest(int channel, bool reversed);
 };
+
+inline void CoilSupply::set_relay_at_rest(int, bool) {}
 
 }  // namespace helmcal::hardware

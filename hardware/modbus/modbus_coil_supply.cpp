@@ -449,6 +449,44 @@ struct ModbusCoilSupply::Impl {
     return out;
   }
 
+  std::vector<RelayAtRest> polarity_relays() const {
+    std::vector<RelayAtRest> out;
+    for (int i = 0; i < 3; ++i) {
+      const auto& p = config.channels[i].polarity;
+      if (!p) continue;
+      out.push_back({i, channel_name(i),
+                     fmt::format("{} {} of unit {} on {}", to_string(p->ref.table), p->ref.address, p->ref.unit_id,
+                                 link(p->ref).describe())});
+    }
+    return out;
+  }
+
+  // A relay switches only at rest, as the driver's own flips do (ramp to zero, output off): the
+  // click test must not be the one place that switches a relay under current.
+  void set_relay_at_rest(int i, bool reversed) {
+    const auto& p = config.channels[i].polarity;
+    if (!p) throw LimitError(config.name + ": channel " + channel_name(i) + " has no polarity relay in the register map");
+    if (!configured) throw LimitError(config.name + ": configure the supply before clicking a relay");
+    if (active) {
+      throw LimitError(config.name + ": the outputs are on: a polarity relay is switched only at rest (zero current, "
+                                     "outputs off); nothing was written");
+    }
+    const auto& ch = config.channels[i];
+    if (read_switch(ch.output_enable, channel_name(i) + " output enable")) {
+      throw LimitError(fmt::format("{}: the {} output is on: turn it off (front panel) before the relay test; nothing "
+                                   "was written",
+                                   config.name, channel_name(i)));
+    }
+    const double rb = std::abs(read_readback(i));
+    if (rb > config.limits.readback_tolerance_a) {
+      throw LimitError(fmt::format("{}: {} reads {} A, not at rest: a relay is never switched under current; nothing "
+                                   "was written",
+                                   config.name, channel_name(i), rb));
+    }
+    write_switch(*p, reversed, channel_name(i) + " polarity");
+    polarity_sign[i] = reversed ? -1 : 1;
+  }
+
   // Best effort, never throws: every channel that can be reached ramps down at the slew limit
   // (one unit of several gone does not cut or strand the others), then every output enable that
   // answers goes off. What could not be reached is named, for the operator to switch off by hand.
@@ -607,6 +645,16 @@ SupplyStatus ModbusCoilSupply::status() {
 std::vector<UnitIdentity> ModbusCoilSupply::identify_units() {
   std::lock_guard lock(impl_->mutex);
   return impl_->identify_units();
+}
+
+std::vector<RelayAtRest> ModbusCoilSupply::polarity_relays() {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->polarity_relays();
+}
+
+void ModbusCoilSupply::set_relay_at_rest(int channel, bool reversed) {
+  std::lock_guard lock(impl_->mutex);
+  impl_->set_relay_at_rest(channel, reversed);
 }
 
 ModbusCoilSupply::LinkStats ModbusCoilSupply::link_stats() const {

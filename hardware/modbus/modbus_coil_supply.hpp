@@ -31,6 +31,8 @@ class ModbusCoilSupply final : public CoilSupply {
   Vec3 read_currents() override;
   SupplyStatus status() override;
   std::vector<UnitIdentity> identify_units() override;
+  std::vector<RelayAtRest> polarity_relays() override;
+  void set_relay_at_rest(int channel, bool reversed) override;
 
   // Link statistics, for the report and for fault tests.
   struct LinkStats {

@@ -267,7 +267,8 @@ const char* kConfigHelp = "Lab config (default: the built-in simulated lab, conf
 }  // namespace
 
 void add_bringup_commands(CLI::App& app, Runner& runner) {
-  auto* ports = app.add_subcommand("ports", "List this machine's serial ports with their USB descriptions.");
+  auto* ports = app.add_subcommand("ports", "List this machine's serial ports with their USB descriptions and their\n"
+                                              "/dev/serial/by-path and by-id names.");
   ports->callback([&runner] { runner.run = [] { return run_ports(); }; });
 
   auto check_opts = std::make_shared<CheckOptions>();

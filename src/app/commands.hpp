@@ -20,6 +20,7 @@ void add_validate_command(CLI::App& app, Runner& runner);   // cmd_validate.cpp
 void add_simulate_command(CLI::App& app, Runner& runner);   // cmd_simulate.cpp
 void add_bringup_commands(CLI::App& app, Runner& runner);   // cmd_bringup.cpp: ports, check, field, read
 void add_identify_command(CLI::App& app, Runner& runner);  // cmd_identify.cpp
+void add_relays_command(CLI::App& app, Runner& runner);    // cmd_relays.cpp
 void add_guard_command(CLI::App& app, Runner& runner);      // cmd_guard.cpp: the guardian (hidden)
 void add_serve_command(CLI::App& app, Runner& runner);      // cmd_serve.cpp
 void add_orbit_command(CLI::App& app, Runner& runner);      // cmd_orbit.cpp

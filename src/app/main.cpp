@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app::add_serve_command(app, runner);
   app::add_bringup_commands(app, runner);
   app::add_identify_command(app, runner);
+  app::add_relays_command(app, runner);
   app::add_guard_command(app, runner);
   app::add_orbit_command(app, runner);
   app::add_play_command(app, runner);

@@ -63,6 +63,8 @@ class GuardedSupply final : public hardware::CoilSupply {
   hardware::Vec3 read_currents() override { return inner_->read_currents(); }
   hardware::SupplyStatus status() override { return inner_->status(); }
   std::vector<hardware::UnitIdentity> identify_units() override { return inner_->identify_units(); }
+  std::vector<hardware::RelayAtRest> polarity_relays() override { return inner_->polarity_relays(); }
+  void set_relay_at_rest(int channel, bool reversed) override { inner_->set_relay_at_rest(channel, reversed); }
 
  private:
   std::unique_ptr<hardware::CoilSupply> inner_;

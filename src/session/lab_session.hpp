@@ -3,7 +3,7 @@
 // lab lock for the whole of its life (a second command on the lab is refused, exit 1, naming
 // this one: hardware/lab_lock.hpp), and builds the instruments. Two kinds, by what the command
 // may do with the coils:
-// - InstrumentSession (check, read, identify): the supply only as a SupplyProbe, which has no way to write
+// - InstrumentSession (check, read, identify, relays): the supply only as a SupplyProbe, which has no way to write
 //   a setpoint or turn an output on, so it needs no guardian;
 // - CoilSession (run, play, field): the supply as the sequencer drives it, wrapped so that the
 //   guardian (session/guardian_client.hpp) starts before the outputs first go on whenever the lab
@@ -47,6 +47,10 @@ class SupplyProbe {
   hardware::Vec3 read_currents() { return supply_.read_currents(); }
   // What answers on each channel's link; reads only.
   std::vector<hardware::UnitIdentity> identify_units() { return supply_.identify_units(); }
+  // The relay board's click test: a polarity relay, only while its channel is at rest (zero
+  // current, output off). Never a setpoint or an output.
+  std::vector<hardware::RelayAtRest> polarity_relays() { return supply_.polarity_relays(); }
+  void set_relay_at_rest(int channel, bool reversed) { supply_.set_relay_at_rest(channel, reversed); }
 
  private:
   hardware::CoilSupply& supply_;

@@ -182,8 +182,8 @@ TEST(LabConfig, OnePortNamedByTwoInstrumentsIsRefusedAtTheSecond) {
   fs::create_symlink(dir / "ttyUSB7", dir / "by-path-name");
   fs::create_symlink(dir / "ttyUSB7", dir / "by-id-name");
   std::string text = riden_lab("75", (dir / "by-path-name").string());
-  text.replace(text.find("serial: /dev/serial/by-path/socket-6"), std::string("serial: /dev/serial/by-path/socket-6").size(),
-               "serial: " + (dir / "by-id-name").string());
+  text.replace(text.find("path: /dev/serial/by-path/socket-6"), std::string("path: /dev/serial/by-path/socket-6").size(),
+               "path: " + (dir / "by-id-name").string());
   const std::string two = error_of(text);
   EXPECT_NE(two.find("reference.serial.path is " + (dir / "by-id-name").string()), std::string::npos) << two;
   EXPECT_NE(two.find("both lead to " + (dir / "ttyUSB7").string()), std::string::npos) << two;

@@ -7,6 +7,7 @@
 
 #include "common/clock.hpp"
 #include "common/error.hpp"
+#include "hardware/hardware_error.hpp"
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "hardware/sim/sim_supply.hpp"
 #include "modbus_sim_fixture.hpp"
@@ -140,6 +141,29 @@ TEST(SimRelays, ARawCoilWriteUnderCurrentIsCaught) {
   modbus_free(ctx);
   EXPECT_EQ(rig.supply.relay_counts().under_current, 1);
   EXPECT_NEAR(rig.world.drive_current_a()(1), -0.8, 1e-9);
+}
+
+// The relay click test's one write: a polarity relay at rest (zero current, output off), through
+// the driver; with the outputs on it is refused before anything is written.
+TEST(SimRelays, ARelayIsClickedOnlyAtRest) {
+  testing::SimSupplyRig rig(relay_supply());
+  const auto config = testing::sim_supply_config(
+      rig.server.port(), "register_map: " + testing::preset_path("simulated-supply-relays.yaml"));
+  hardware::ModbusCoilSupply supply(config);
+  supply.configure();
+  const auto relays = supply.polarity_relays();
+  ASSERT_EQ(relays.size(), 3u);
+  EXPECT_EQ(relays[1].channel, "y");
+  EXPECT_NE(relays[1].where.find("coil 1"), std::string::npos) << relays[1].where;
+  supply.set_relay_at_rest(1, true);
+  supply.set_relay_at_rest(1, false);
+  EXPECT_EQ(rig.supply.relay_counts().switches, 2);
+  supply.activate();
+  supply.set_currents(Vec3(0.0, 0.5, 0.0));
+  EXPECT_THROW(supply.set_relay_at_rest(1, true), hardware::LimitError);
+  supply.deactivate();
+  EXPECT_EQ(rig.supply.relay_counts().switches, 2) << "refused under current: nothing written";
+  EXPECT_EQ(rig.supply.relay_counts().under_current, 0);
 }
 
 }  // namespace

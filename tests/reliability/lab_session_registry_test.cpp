@@ -42,7 +42,7 @@ const std::map<std::string, LabUse>& registry() {
   static const std::map<std::string, LabUse> r{
       {"run", LabUse::drives_coils},      {"play", LabUse::drives_coils},   {"field", LabUse::drives_coils},
       {"check", LabUse::reads_instruments}, {"read", LabUse::reads_instruments},
-      {"identify", LabUse::reads_instruments},
+      {"identify", LabUse::reads_instruments}, {"relays", LabUse::reads_instruments},
       {"validate", LabUse::none},         {"calibrate", LabUse::none},      {"apply", LabUse::none},
       {"report", LabUse::none},           {"simulate", LabUse::none},       {"serve", LabUse::none},
       {"ports", LabUse::none},            {"orbit", LabUse::none},
@@ -114,6 +114,7 @@ class LabCommands : public ::testing::Test {
     if (command == "check") return {"check", "--config", lab, "--samples", "2"};
     if (command == "read") return {"read", "sensor", "--config", lab, "--count", "2"};
     if (command == "identify") return {"identify", "--config", lab};
+    if (command == "relays") return {"relays", "--config", lab};
     ADD_FAILURE() << "no invocation for `helmcal " << command << "`: add one to invocation()";
     return {};
   }
@@ -154,7 +155,7 @@ TEST_F(LabCommands, EveryCommandThatOpensTheLabIsRefusedWhileAnotherHoldsIt) {
     EXPECT_EQ(r.output.find("guardian started"), std::string::npos) << command << ":\n" << r.output;
     EXPECT_FALSE(fs::exists(dir.path() / (command + "-1"))) << command << " left a run folder behind";
   }
-  EXPECT_EQ(opened, 5);
+  EXPECT_EQ(opened, 7);
   EXPECT_FALSE(control->supply_state().outputs_on) << "a refused command turned the outputs on";
 }
 
