@@ -89,8 +89,10 @@ PlaybackPace check_playback_pace(const PlaybackPlan& plan, const SupplyFigures& 
     if (count == 0) continue;
     const double interval_s = l < supply.link_min_interval_s.size() ? supply.link_min_interval_s[l] : 0.0;
     const std::string key = supply.link_key(l);
-    requests_text += fmt::format("{}{} on the link of {}{}", requests_text.empty() ? "" : ", ", count, key,
-                                 interval_s > 0 ? fmt::format(" ({:g} per s)", 1.0 / interval_s) : std::string(" (unpaced)"));
+    // "supply.links.x.max_requests_per_s" names the link "supply.links.x".
+    const std::string link = key.substr(0, key.rfind('.'));
+    requests_text += fmt::format("{}{} on {}{}", requests_text.empty() ? "" : ", ", count, link,
+                                 interval_s > 0 ? fmt::format(" at {:g} per s", 1.0 / interval_s) : std::string(" (unpaced)"));
     if (count * interval_s > busiest_s) {
       busiest_s = count * interval_s;
       busiest = l;

@@ -209,7 +209,10 @@ TEST(LiveBrowser, ChromiumShowsThePlaybackPanelWithEachAxisTraceMidPlayback) {
     std::ofstream profile(dir.path() / "orbit.csv");
     profile << "t_s,bx_ut,by_ut,bz_ut\n";
     for (int i = 0; i < 80; ++i) {
-      const double t = 0.1 * i;
+      // 0.15 s apart: the default simulated lab needs about 0.115 s per update (the reference's
+      // reading at 20 Hz, the readback settle), so ten updates a second would be refused
+      // (sequencer/playback_pace.hpp).
+      const double t = 0.15 * i;
       profile << t << "," << 20 * std::sin(t / 2) << "," << 15 * std::cos(t / 3) << "," << 10 * std::sin(t / 1.5) << "\n";
     }
   }
