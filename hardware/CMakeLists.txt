@@ -54,4 +54,11 @@ if(SIMAVR_FOUND AND TARGET firmware)
   add_dependencies(helmcal_sim_avr firmware)
   add_executable(helmcal-avr-bridge ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr/tool/avr_bridge_main.cpp)
   target_link_libraries(helmcal-avr-bridge PRIVATE helmcal_sim_avr)
+  # The flush-and-read soak (scripts/flush-soak.sh, docs/reliability.md) on the simulated bridge
+  # and on the firmware. pty_shim.cpp lets libserialport open a pty: its lstat, readlink and ioctl
+  # must be in the program's dynamic symbol table to come before libc's (ENABLE_EXPORTS).
+  add_executable(helmcal-flush-soak ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr/tool/flush_soak_main.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/sim_avr/tool/pty_shim.cpp)
+  target_link_libraries(helmcal-flush-soak PRIVATE helmcal_sim_avr ${CMAKE_DL_LIBS})
+  set_target_properties(helmcal-flush-soak PROPERTIES ENABLE_EXPORTS ON)
 endif()

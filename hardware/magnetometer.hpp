@@ -5,12 +5,16 @@
 #include <cstdint>
 #include <string>
 
+#include "common/clock.hpp"
 #include "hardware/units.hpp"
 
 namespace helmcal::hardware {
 
 struct MagSample {
-  std::chrono::system_clock::time_point time;
+  std::chrono::system_clock::time_point time;  // wall time of the driver's clock when it was read, for files
+  // Its line began arriving after this (steady time of the driver's clock; SerialLine::ReceivedLine):
+  // the sample was measured after it, less one measurement and one line's transmission.
+  Clock::SteadyTime arrived_after{};
   std::array<std::int32_t, 3> raw{0, 0, 0};  // counts as the device sent them (sensor axis order)
   Vec3 field_ut = Vec3::Zero();              // sensor frame, uT
   bool overflow = false;                     // any axis at the device's overflow mark
@@ -48,6 +52,11 @@ class Magnetometer {
   // The next sample. Garbage lines are counted and skipped; throws HardwareError when the stream
   // stalls for `timeout` or too many bad lines come in a row.
   virtual MagSample read(std::chrono::milliseconds timeout) = 0;
+  // The first sample whose line began arriving at or after `t` (on the driver's clock: the one the
+  // engine waits on), the ones before it skipped: the first measured after a settle that ended at
+  // `t`, with nothing discarded that came later. Throws as read() when none comes within `timeout`.
+  // The default reads until arrived_after says so.
+  virtual MagSample read_after(Clock::SteadyTime t, std::chrono::milliseconds timeout);
   virtual StreamStats stats() const = 0;
   // Nominal output rate, for progress estimates.
   virtual double rate_hz() const = 0;

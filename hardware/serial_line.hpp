@@ -7,6 +7,8 @@
 #include <string>
 #include <string_view>
 
+#include "common/clock.hpp"
+
 namespace helmcal::hardware {
 
 struct SerialSettings {
@@ -31,13 +33,23 @@ class SerialLine {
   virtual bool is_open() const = 0;
   // One line without its terminator ("\n", "\r\n" or "\r"); nullopt when `timeout` passes first.
   virtual std::optional<std::string> read_line(std::chrono::milliseconds timeout) = 0;
+  // The same, with the time (on the clock the line was made with) after which the line's first
+  // byte arrived: the last moment the line had been found idle, nothing received and not read,
+  // before it. A line that began arriving after a time T was sent after T (a device's sample:
+  // measured at most one measurement and one line's transmission before it).
+  struct ReceivedLine {
+    std::string text;
+    Clock::SteadyTime began_after;
+  };
+  virtual std::optional<ReceivedLine> read_received_line(std::chrono::milliseconds timeout) = 0;
   virtual void write(std::string_view data) = 0;
   // Drops whatever has been received but not read, including the rest of a line that was in
   // progress: the next line read_line() returns was begun after this call.
   virtual void discard_input() = 0;
 };
 
-// Picks the backend from settings.backend, or from the path when it is "auto".
-std::unique_ptr<SerialLine> make_serial_line(const SerialSettings& settings);
+// Picks the backend from settings.backend, or from the path when it is "auto". `clock` stamps the
+// lines (read_received_line); the timeouts are real time.
+std::unique_ptr<SerialLine> make_serial_line(const SerialSettings& settings, Clock& clock = real_clock());
 
 }  // namespace helmcal::hardware

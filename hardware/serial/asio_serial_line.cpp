@@ -1,5 +1,6 @@
 // SerialLine over Boost.Asio's serial_port: the backend for pseudo-terminals (/dev/pts/N), which
 // libserialport 0.1.1 cannot open, and a fallback for any tty it does not know.
+#include <poll.h>
 #include <termios.h>
 
 #include <algorithm>
@@ -20,7 +21,8 @@ namespace asio = boost::asio;
 
 class AsioSerialLine final : public BufferedLine {
  public:
-  explicit AsioSerialLine(SerialSettings settings) : settings_(std::move(settings)), port_(io_) {}
+  AsioSerialLine(SerialSettings settings, Clock& clock)
+      : BufferedLine(clock), settings_(std::move(settings)), port_(io_) {}
   ~AsioSerialLine() override { close(); }
 
   std::string describe() const override { return "serial " + settings_.path + " (asio)"; }
@@ -53,6 +55,7 @@ class AsioSerialLine final : public BufferedLine {
     ::tcflush(port_.native_handle(), TCIFLUSH);
     claim_exclusive_tty(port_.native_handle());
     assembler_.clear();
+    reset_stamps();
   }
 
   void close() override {
@@ -80,12 +83,13 @@ class AsioSerialLine final : public BufferedLine {
     return r.bytes;
   }
 
-  bool drop_os_input() override {
-    return port_.is_open() && ::tcflush(port_.native_handle(), TCIFLUSH) == 0;
-  }
-
   std::size_t read_ready(char* buffer, std::size_t size) override {
     if (!port_.is_open()) throw HardwareError("serial " + settings_.path + ": read on a closed line");
+    // poll() first: FIONREAD counts only what the line discipline holds, while bytes the tty
+    // received may still wait in its flip buffers for the kernel's worker; a tty's poll waits for
+    // that worker before it says "nothing" (n_tty_poll), so "nothing" then means nothing.
+    pollfd p{port_.native_handle(), POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0 || (p.revents & POLLIN) == 0) return 0;
     const std::size_t ready = std::min(size, asio_bytes_ready(port_.native_handle()));
     if (ready == 0) return 0;
     boost::system::error_code ec;
@@ -109,8 +113,8 @@ class AsioSerialLine final : public BufferedLine {
 
 }  // namespace
 
-std::unique_ptr<SerialLine> make_asio_serial_line(const SerialSettings& settings) {
-  return std::make_unique<AsioSerialLine>(settings);
+std::unique_ptr<SerialLine> make_asio_serial_line(const SerialSettings& settings, Clock& clock) {
+  return std::make_unique<AsioSerialLine>(settings, clock);
 }
 
 }  // namespace helmcal::hardware

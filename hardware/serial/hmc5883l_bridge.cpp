@@ -15,7 +15,7 @@
 namespace helmcal::hardware {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Steady = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
 bool starts_with(const std::string& s, std::string_view prefix) { return s.rfind(prefix, 0) == 0; }
@@ -26,8 +26,8 @@ std::string rate_text(double hz) {
   return out.str();
 }
 
-milliseconds remaining_until(Clock::time_point deadline) {
-  return std::chrono::ceil<milliseconds>(deadline - Clock::now());
+milliseconds remaining_until(Steady::time_point deadline) {
+  return std::chrono::ceil<milliseconds>(deadline - Steady::now());
 }
 
 // "S,<a>,<b>,<c>": three signed integers.
@@ -58,15 +58,15 @@ int hmc_gain_index(int gain_lsb_per_gauss) {
   return -1;
 }
 
-Hmc5883lBridge::Hmc5883lBridge(SensorConfig config)
-    : config_(std::move(config)), active_gain_(config_.gain_lsb_per_gauss) {}
+Hmc5883lBridge::Hmc5883lBridge(SensorConfig config, Clock& clock)
+    : config_(std::move(config)), clock_(clock), active_gain_(config_.gain_lsb_per_gauss) {}
 
 Hmc5883lBridge::~Hmc5883lBridge() = default;
 
 std::string Hmc5883lBridge::describe() const { return "HMC5883L bridge on " + config_.serial.path; }
 
 std::string Hmc5883lBridge::open() {
-  if (!line_) line_ = make_serial_line(config_.serial);
+  if (!line_) line_ = make_serial_line(config_.serial, clock_);
   line_->open();
   configure_device();
   stats_ = {};
@@ -88,7 +88,7 @@ void Hmc5883lBridge::close() {
 void Hmc5883lBridge::configure_device() {
   line_->discard_input();
   // An Arduino resets when its port opens and boots for ~2 s: ask again until open_timeout.
-  const auto deadline = Clock::now() + config_.open_timeout;
+  const auto deadline = Steady::now() + config_.open_timeout;
   identification_.clear();
   while (identification_.empty()) {
     const milliseconds left = remaining_until(deadline);
@@ -99,8 +99,8 @@ void Hmc5883lBridge::configure_device() {
                           "baud rate (" + std::to_string(config_.serial.baud) + ") and the path");
     }
     line_->write("ID?\n");
-    const auto ask_until = Clock::now() + std::min(left, config_.command_timeout);
-    while (Clock::now() < ask_until) {
+    const auto ask_until = Steady::now() + std::min(left, config_.command_timeout);
+    while (Steady::now() < ask_until) {
       const auto got = line_->read_line(remaining_until(ask_until));
       if (!got) break;
       if (starts_with(*got, "#ERR I2C")) {
@@ -131,7 +131,7 @@ void Hmc5883lBridge::configure_device() {
 std::string Hmc5883lBridge::command(const std::string& text, const std::string& expect_prefix) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     line_->write(text + "\n");
-    const auto deadline = Clock::now() + config_.command_timeout;
+    const auto deadline = Steady::now() + config_.command_timeout;
     while (true) {
       const milliseconds left = remaining_until(deadline);
       if (left.count() <= 0) break;
@@ -164,7 +164,7 @@ std::optional<MagSample> Hmc5883lBridge::parse_sample(const std::string& line, i
   const auto counts = parse_counts(payload);
   if (!counts) return std::nullopt;
   MagSample s;
-  s.time = std::chrono::system_clock::now();
+  s.time = clock_.wall_now();
   for (std::size_t k = 0; k < 3; ++k) {
     const auto axis = static_cast<std::size_t>(config_.axes.order[k]);
     const std::int32_t c = (*counts)[k];
@@ -188,9 +188,15 @@ void Hmc5883lBridge::reopen_after_failure(const std::string& what) {
   consecutive_bad_ = 0;
 }
 
-MagSample Hmc5883lBridge::read(std::chrono::milliseconds timeout) {
+MagSample Hmc5883lBridge::read(std::chrono::milliseconds timeout) { return read_sample(timeout, std::nullopt); }
+
+MagSample Hmc5883lBridge::read_after(Clock::SteadyTime t, std::chrono::milliseconds timeout) {
+  return read_sample(timeout, t);
+}
+
+MagSample Hmc5883lBridge::read_sample(std::chrono::milliseconds timeout, std::optional<Clock::SteadyTime> not_before) {
   if (!line_) throw HardwareError(describe() + ": read before open()");
-  const auto deadline = Clock::now() + timeout;
+  const auto deadline = Steady::now() + timeout;
   while (true) {
     const milliseconds left = remaining_until(deadline);
     if (left.count() <= 0) {
@@ -199,21 +205,25 @@ MagSample Hmc5883lBridge::read(std::chrono::milliseconds timeout) {
                           " ms (stream stalled): check the bridge is powered and streaming, the baud rate (" +
                           std::to_string(config_.serial.baud) + ") and the cable");
     }
-    std::optional<std::string> got;
+    std::optional<SerialLine::ReceivedLine> received;
     try {
       if (!line_->is_open()) throw HardwareError(describe() + ": the line is closed");
-      got = line_->read_line(left);
+      received = line_->read_received_line(left);
     } catch (const HardwareError& e) {
       reopen_after_failure(e.what());
       continue;
     }
-    if (!got) continue;
+    if (!received) continue;
+    // Sent before the settle ended: passed over, as a flush would have dropped it.
+    if (not_before && received->began_after < *not_before) continue;
+    const std::string* got = &received->text;
     if (!got->empty() && got->front() == '#') {
       // Replies and notices are never samples; an unsolicited error counts as a bad line.
       if (!starts_with(*got, "#ERR")) continue;
     } else if (auto sample = parse_sample(*got, active_gain_)) {
       consecutive_bad_ = 0;
       ++stats_.samples;
+      sample->arrived_after = received->began_after;
       return *sample;
     }
     ++stats_.garbage_lines;

@@ -40,7 +40,8 @@ class SerialLine;
 
 class Hmc5883lBridge final : public Magnetometer {
  public:
-  explicit Hmc5883lBridge(SensorConfig config);
+  // `clock` stamps the samples (MagSample::time, arrived_after); the timeouts are real time.
+  explicit Hmc5883lBridge(SensorConfig config, Clock& clock = real_clock());
   ~Hmc5883lBridge() override;
 
   std::string describe() const override;
@@ -50,6 +51,8 @@ class Hmc5883lBridge final : public Magnetometer {
   void close() override;
   void flush() override;
   MagSample read(std::chrono::milliseconds timeout) override;
+  // Lines that began before `t` are skipped unparsed: they are not bad lines.
+  MagSample read_after(Clock::SteadyTime t, std::chrono::milliseconds timeout) override;
   StreamStats stats() const override { return stats_; }
   double rate_hz() const override { return config_.rate_hz; }
 
@@ -69,6 +72,7 @@ class Hmc5883lBridge final : public Magnetometer {
   std::string command(const std::string& text, const std::string& expect_prefix);
   void reopen_after_failure(const std::string& what);
   std::optional<MagSample> parse_sample(const std::string& line, int gain) const;
+  MagSample read_sample(std::chrono::milliseconds timeout, std::optional<Clock::SteadyTime> not_before);
   struct BiasReading {
     Vec3 counts = Vec3::Zero();  // sensor frame, averaged
     bool saturated = false;      // some sample read -4096
@@ -78,6 +82,7 @@ class Hmc5883lBridge final : public Magnetometer {
   void restore_after_self_test();
 
   SensorConfig config_;
+  Clock& clock_;
   std::unique_ptr<SerialLine> line_;
   StreamStats stats_;
   int active_gain_;

@@ -2,7 +2,7 @@
 
 namespace helmcal::hardware {
 
-void LineAssembler::feed(std::string_view bytes) {
+void LineAssembler::feed(std::string_view bytes, Stamp began_after) {
   for (const char c : bytes) {
     if (maybe_tail_) {
       maybe_tail_ = false;
@@ -21,22 +21,29 @@ void LineAssembler::feed(std::string_view bytes) {
         skip_to_end_ = false;
         continue;
       }
-      if (!partial_.empty()) lines_.push_back(std::move(partial_));
+      if (!partial_.empty()) lines_.push_back({std::move(partial_), partial_began_after_});
       partial_.clear();
       continue;
     }
     if (skip_to_end_) continue;
+    if (partial_.empty()) partial_began_after_ = began_after;
     partial_.push_back(c);
     if (partial_.size() >= kMaxLineBytes) {
-      lines_.push_back(std::move(partial_));
+      lines_.push_back({std::move(partial_), partial_began_after_});
       partial_.clear();
     }
   }
 }
 
 std::optional<std::string> LineAssembler::next_line() {
+  auto line = next_stamped_line();
+  if (!line) return std::nullopt;
+  return std::move(line->text);
+}
+
+std::optional<LineAssembler::Line> LineAssembler::next_stamped_line() {
   if (lines_.empty()) return std::nullopt;
-  std::string line = std::move(lines_.front());
+  Line line = std::move(lines_.front());
   lines_.pop_front();
   return line;
 }

@@ -13,11 +13,11 @@
 namespace helmcal::hardware {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Steady = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-milliseconds remaining_until(Clock::time_point deadline) {
-  return std::chrono::ceil<milliseconds>(deadline - Clock::now());
+milliseconds remaining_until(Steady::time_point deadline) {
+  return std::chrono::ceil<milliseconds>(deadline - Steady::now());
 }
 
 std::optional<double> parse_number(std::string_view text) {
@@ -89,7 +89,8 @@ std::optional<Vec3> parse_reference_line(const ReferenceConfig& config, const st
   return out;
 }
 
-ReferenceMagnetometer::ReferenceMagnetometer(ReferenceConfig config) : config_(std::move(config)) {
+ReferenceMagnetometer::ReferenceMagnetometer(ReferenceConfig config, Clock& clock)
+    : config_(std::move(config)), clock_(clock) {
   if (config_.format == "regex") regex_ = std::regex(config_.regex);
 }
 
@@ -98,12 +99,12 @@ ReferenceMagnetometer::~ReferenceMagnetometer() = default;
 std::string ReferenceMagnetometer::describe() const { return "reference magnetometer on " + config_.serial.path; }
 
 std::string ReferenceMagnetometer::open() {
-  if (!line_) line_ = make_serial_line(config_.serial);
+  if (!line_) line_ = make_serial_line(config_.serial, clock_);
   line_->open();
   start_device();
   std::string id = "no identification (identify_command is empty)";
   if (!config_.identify_command.empty()) {
-    const auto deadline = Clock::now() + config_.open_timeout;
+    const auto deadline = Steady::now() + config_.open_timeout;
     id.clear();
     while (id.empty()) {
       const milliseconds left = remaining_until(deadline);
@@ -114,8 +115,8 @@ std::string ReferenceMagnetometer::open() {
                             ") and reference.identify_command (empty if it has none)");
       }
       line_->write(config_.identify_command + "\n");
-      const auto ask_until = Clock::now() + std::min(left, milliseconds(300));
-      while (Clock::now() < ask_until) {
+      const auto ask_until = Steady::now() + std::min(left, milliseconds(300));
+      while (Steady::now() < ask_until) {
         const auto got = line_->read_line(remaining_until(ask_until));
         if (!got) break;
         if (got->rfind(config_.identify_reply, 0) == 0) {
@@ -154,13 +155,20 @@ void ReferenceMagnetometer::reopen_after_failure(const std::string& what) {
   consecutive_bad_ = 0;
 }
 
-MagSample ReferenceMagnetometer::read(std::chrono::milliseconds timeout) {
+MagSample ReferenceMagnetometer::read(std::chrono::milliseconds timeout) { return read_sample(timeout, std::nullopt); }
+
+MagSample ReferenceMagnetometer::read_after(Clock::SteadyTime t, std::chrono::milliseconds timeout) {
+  return read_sample(timeout, t);
+}
+
+MagSample ReferenceMagnetometer::read_sample(std::chrono::milliseconds timeout,
+                                             std::optional<Clock::SteadyTime> not_before) {
   if (!line_) throw HardwareError(describe() + ": read before open()");
-  const auto deadline = Clock::now() + timeout;
+  const auto deadline = Steady::now() + timeout;
   const bool polled = !config_.query.empty();
-  auto next_query = Clock::now();
+  auto next_query = Steady::now();
   while (true) {
-    const auto now = Clock::now();
+    const auto now = Steady::now();
     milliseconds left = remaining_until(deadline);
     if (left.count() <= 0) {
       ++stats_.timeouts;
@@ -169,7 +177,7 @@ MagSample ReferenceMagnetometer::read(std::chrono::milliseconds timeout) {
                           (polled ? " and answers '" + config_.query + "'" : std::string()) +
                           ", the baud rate and the cable");
     }
-    std::optional<std::string> got;
+    std::optional<SerialLine::ReceivedLine> received;
     try {
       if (!line_->is_open()) throw HardwareError(describe() + ": the line is closed");
       if (polled) {
@@ -179,18 +187,22 @@ MagSample ReferenceMagnetometer::read(std::chrono::milliseconds timeout) {
         }
         left = std::min(left, std::max(milliseconds(1), remaining_until(next_query)));
       }
-      got = line_->read_line(left);
+      received = line_->read_received_line(left);
     } catch (const HardwareError& e) {
       reopen_after_failure(e.what());
-      next_query = Clock::now();
+      next_query = Steady::now();
       continue;
     }
-    if (!got) continue;
+    if (!received) continue;
+    // Sent before the settle ended: passed over, as a flush would have dropped it.
+    if (not_before && received->began_after < *not_before) continue;
+    const std::string* got = &received->text;
     if (!config_.reply_prefix.empty() && got->rfind(config_.reply_prefix, 0) == 0) {
       if (got->rfind(config_.reply_prefix + "ERR", 0) != 0) continue;  // replies are never samples
     } else if (const auto values = parse_reference_line(config_, regex_, *got)) {
       MagSample s;
-      s.time = std::chrono::system_clock::now();
+      s.time = clock_.wall_now();
+      s.arrived_after = received->began_after;
       s.field_ut = *values * to_ut(config_.unit);
       for (int a = 0; a < 3; ++a) s.raw[static_cast<std::size_t>(a)] = static_cast<std::int32_t>(std::lround((*values)[a]));
       if (s.field_ut.norm() <= config_.max_field_ut) {

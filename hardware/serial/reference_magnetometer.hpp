@@ -14,7 +14,8 @@ class SerialLine;
 
 class ReferenceMagnetometer final : public Magnetometer {
  public:
-  explicit ReferenceMagnetometer(ReferenceConfig config);
+  // `clock` stamps the samples (MagSample::time, arrived_after); the timeouts are real time.
+  explicit ReferenceMagnetometer(ReferenceConfig config, Clock& clock = real_clock());
   ~ReferenceMagnetometer() override;
 
   std::string describe() const override;
@@ -23,6 +24,8 @@ class ReferenceMagnetometer final : public Magnetometer {
   void flush() override;
   // raw holds the values rounded in the device's unit (nT by default), in sensor axis order.
   MagSample read(std::chrono::milliseconds timeout) override;
+  // Lines that began before `t` are skipped unparsed: they are not bad lines.
+  MagSample read_after(Clock::SteadyTime t, std::chrono::milliseconds timeout) override;
   StreamStats stats() const override { return stats_; }
   double rate_hz() const override { return config_.rate_hz; }
 
@@ -31,8 +34,10 @@ class ReferenceMagnetometer final : public Magnetometer {
  private:
   void start_device();
   void reopen_after_failure(const std::string& what);
+  MagSample read_sample(std::chrono::milliseconds timeout, std::optional<Clock::SteadyTime> not_before);
 
   ReferenceConfig config_;
+  Clock& clock_;
   std::regex regex_;
   std::unique_ptr<SerialLine> line_;
   StreamStats stats_;

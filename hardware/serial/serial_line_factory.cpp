@@ -25,17 +25,17 @@ std::string choose_backend(const SerialSettings& settings) {
   return "asio";
 }
 
-std::unique_ptr<SerialLine> make_serial_line(const SerialSettings& settings) {
+std::unique_ptr<SerialLine> make_serial_line(const SerialSettings& settings, Clock& clock) {
   if (settings.path.empty()) throw InputError("serial path is empty: set serial.path, e.g. /dev/ttyUSB0");
   const std::string backend = choose_backend(settings);
   if (backend == "tcp") {
     if (settings.path.rfind("tcp://", 0) != 0) {
       throw InputError("serial backend tcp needs a path tcp://host:port, got '" + settings.path + "'");
     }
-    return make_tcp_serial_line(settings);
+    return make_tcp_serial_line(settings, clock);
   }
-  if (backend == "asio") return make_asio_serial_line(settings);
-  return make_serialport_line(settings);
+  if (backend == "asio") return make_asio_serial_line(settings, clock);
+  return make_serialport_line(settings, clock);
 }
 
 }  // namespace helmcal::hardware

@@ -17,7 +17,7 @@ constexpr unsigned kWriteTimeoutMs = 1000;
 
 class SerialportLine final : public BufferedLine {
  public:
-  explicit SerialportLine(SerialSettings settings) : settings_(std::move(settings)) {}
+  SerialportLine(SerialSettings settings, Clock& clock) : BufferedLine(clock), settings_(std::move(settings)) {}
   ~SerialportLine() override { close(); }
 
   std::string describe() const override { return "serial " + settings_.path; }
@@ -52,6 +52,7 @@ class SerialportLine final : public BufferedLine {
     sp_flush(port_, SP_BUF_INPUT);
     claim_exclusive_tty(native_fd());
     assembler_.clear();
+    reset_stamps();
     open_ = true;
   }
 
@@ -90,12 +91,10 @@ class SerialportLine final : public BufferedLine {
     return static_cast<std::size_t>(r);
   }
 
-  bool drop_os_input() override {
-    return open_ && sp_flush(port_, SP_BUF_INPUT) == SP_OK;
-  }
-
   std::size_t read_ready(char* buffer, std::size_t size) override {
     if (!open_) throw HardwareError("serial " + settings_.path + ": read on a closed line");
+    // A plain non-blocking read(): a tty's read waits for its flip buffers' worker before it says
+    // "nothing" (n_tty_read), so 0 here means nothing is on its way.
     const sp_return r = sp_nonblocking_read(port_, buffer, size);
     if (r < 0) fail("read");
     return static_cast<std::size_t>(r);
@@ -129,8 +128,8 @@ class SerialportLine final : public BufferedLine {
 
 }  // namespace
 
-std::unique_ptr<SerialLine> make_serialport_line(const SerialSettings& settings) {
-  return std::make_unique<SerialportLine>(settings);
+std::unique_ptr<SerialLine> make_serialport_line(const SerialSettings& settings, Clock& clock) {
+  return std::make_unique<SerialportLine>(settings, clock);
 }
 
 }  // namespace helmcal::hardware

@@ -20,7 +20,8 @@ constexpr std::chrono::milliseconds kConnectTimeout{2000};
 
 class TcpSerialLine final : public BufferedLine {
  public:
-  explicit TcpSerialLine(SerialSettings settings) : settings_(std::move(settings)), socket_(io_) {
+  TcpSerialLine(SerialSettings settings, Clock& clock)
+      : BufferedLine(clock), settings_(std::move(settings)), socket_(io_) {
     std::string_view rest(settings_.path);
     rest.remove_prefix(std::string_view("tcp://").size());
     const auto colon = rest.rfind(':');
@@ -71,6 +72,7 @@ class TcpSerialLine final : public BufferedLine {
     }
     socket_.set_option(tcp::no_delay(true), ec);
     assembler_.clear();
+    reset_stamps();
   }
 
   void close() override {
@@ -125,8 +127,8 @@ class TcpSerialLine final : public BufferedLine {
 
 }  // namespace
 
-std::unique_ptr<SerialLine> make_tcp_serial_line(const SerialSettings& settings) {
-  return std::make_unique<TcpSerialLine>(settings);
+std::unique_ptr<SerialLine> make_tcp_serial_line(const SerialSettings& settings, Clock& clock) {
+  return std::make_unique<TcpSerialLine>(settings, clock);
 }
 
 }  // namespace helmcal::hardware

@@ -127,11 +127,12 @@ class SupplyModel {
   std::array<int, 3> sign_{1, 1, 1};  // each polarity relay's direction; at rest after activation
 };
 
-// A flush drops the sample being received, so the first one read comes on average one and a half
-// periods later, then one per period (measured: 24 one-sample points at 75 Hz sample in 0.5 s,
-// `helmcal run procedures/quick-check.yaml --yes`).
+// The first sample taken is the first whose line began after the settle (Magnetometer::read_after):
+// the stream's phase against the settle's end is arbitrary, so it comes on average half a period
+// later, then one per period. (A flush cost one and a half: it cut the line on its way and the
+// next one was waited for.)
 double sampling_s(int samples, double rate_hz) {
-  return samples > 0 && rate_hz > 0 ? (samples + 0.5) / rate_hz : 0.0;
+  return samples > 0 && rate_hz > 0 ? (samples - 0.5) / rate_hz : 0.0;
 }
 
 void model_sweep(SupplyModel& supply, const SweepStep& s, const CampaignFigures& f) {

@@ -22,12 +22,15 @@ using nlohmann::json;
 
 Engine::Averaged Engine::read_reference(int samples, Millis settle) {
   sleep_interruptible(settle);
-  lab_.reference->flush();
+  // Samples from the first whose line began after the settle (the earlier ones are passed over).
+  const auto settled = options_.clock->now();
   Averaged out;
   Vec3 sum = Vec3::Zero(), sum_sq = Vec3::Zero();
   int attempts = 0;
+  bool first = true;
   while (out.used < samples) {
-    const hardware::MagSample s = lab_.reference->read(Millis(3000));
+    const hardware::MagSample s = first ? lab_.reference->read_after(settled, Millis(3000)) : lab_.reference->read(Millis(3000));
+    first = false;
     if (s.invalid || s.overflow || !s.field_ut.allFinite()) {
       if (++attempts > 3 * samples + 10) {
         throw hardware::HardwareError(lab_.reference->describe() + ": too many unusable samples: check the reference "

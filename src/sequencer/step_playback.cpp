@@ -233,22 +233,15 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     const Vec3 current = calibration::compensation_currents_a(matrix_used_ut_per_a_, earth_field_ut_, target_coil);
     lab_.supply->set_currents(current);
     const Vec3 readback = lab_.supply->read_currents();
-    const auto settled_wall = clock.wall_now();
-    // The latest readings taken after the update settled. The drivers stamp a sample when it is
-    // read, not when it was measured, so a sample waiting in the line's buffer looks new. Before
-    // the first update of an invocation the buffer holds the samples measured with the coils off
-    // for the ambient field (a 38 uT error in the calibration check), so it is dropped there.
-    // Later updates are not flushed: the reads between updates keep the buffer drained up to 5 ms
-    // before each update, and a flush at every update of a 10-minute playback on the simulated
-    // lab twice left the stream silent for the 2 s timeout (not understood; docs/playback.md).
-    lab_.reference->flush();
-    const hardware::MagSample ref = lab_.reference->read(s.sample_timeout);
-    if (u == first) lab_.sensor->flush();
-    hardware::MagSample sensor;
-    do {
-      sensor = lab_.sensor->read(s.sample_timeout);
-      log_sample(u, sensor);
-    } while (sensor.time < settled_wall);
+    // The readings of the update: of each instrument the first sample whose line began after the
+    // update settled, those before it passed over (MagSample::arrived_after, on this clock). So
+    // a sample that waited in the line's buffer, like those measured with the coils off for the
+    // ambient field before the first update (a 38 uT error in the calibration check when read
+    // as new), is never taken for this update's, and nothing is flushed at any update.
+    const auto settled = clock.now();
+    const hardware::MagSample ref = lab_.reference->read_after(settled, s.sample_timeout);
+    const hardware::MagSample sensor = lab_.sensor->read_after(settled, s.sample_timeout);
+    log_sample(u, sensor);
 
     // The calibration check: a reading the chip flagged (overflow, invalid) says nothing of the
     // calibration, so it is written as nan and left out of the figures.

@@ -80,14 +80,17 @@ void Engine::step_sweep(int index, const SweepStep& s) {
     const auto settle_start = clock.now();
     sleep_interruptible(s.settle);
     const auto sampling_start = clock.now();
-    lab_.sensor->flush();
 
     std::vector<MeasurementRow> rows;
     calibration::PointSamples point{p, target_sensor, {}};
     Vec3 last = Vec3::Zero();
     std::chrono::system_clock::time_point first_time{}, last_time{};
     for (int k = 0; k < s.samples; ++k) {
-      const hardware::MagSample m = lab_.sensor->read(s.sample_timeout);
+      // The first sample is the first whose line began after the settle ended (what came before
+      // is passed over, not flushed): on average half a period away, not the one and a half a
+      // flush cost (it cut the line on its way, then the next was waited for). The rest follow it.
+      const hardware::MagSample m = k == 0 ? lab_.sensor->read_after(sampling_start, s.sample_timeout)
+                                           : lab_.sensor->read(s.sample_timeout);
       if (k == 0) first_time = m.time;
       last_time = m.time;
       MeasurementRow row;

@@ -65,8 +65,7 @@ void Engine::step_check() {
              st.readback_a(0), st.readback_a(1), st.readback_a(2));
   for (hardware::Magnetometer* m : {lab_.sensor, lab_.reference}) {
     if (!m) continue;
-    m->flush();
-    const hardware::MagSample s = m->read(Millis(3000));
+    const hardware::MagSample s = m->read_after(options_.clock->now(), Millis(3000));
     log_->info("check: {} answers: ({:.2f}, {:.2f}, {:.2f}) uT at {:.1f} Hz nominal", m->describe(), s.field_ut(0),
                s.field_ut(1), s.field_ut(2), m->rate_hz());
   }

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/clock.hpp"
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/line_assembler.hpp"
@@ -180,6 +181,42 @@ TEST(AsioSerialLine, TimesOutWithinBoundsAndDiscardsInput) {
   line->discard_input();
   pty.send("le\nfresh\n");  // the rest of the line begun before the discard is stale too
   EXPECT_EQ(line->read_line(500ms).value_or("<timeout>"), "fresh");
+}
+
+// A line's stamp is the last moment the line was found idle before its first byte came: what
+// waited in the buffer (and the rest of a line begun then) carries a time before a mark taken
+// later, a line sent after the reader found the line idle again carries one at or after it.
+TEST(AsioSerialLine, StampsEachLineWithTheLastIdleMomentBeforeItsFirstByte) {
+  helmcal::ManualClock clock;
+  Pty pty;
+  auto line = helmcal::hardware::make_serial_line({.path = pty.path}, clock);
+  line->open();
+  const auto opened = clock.now();
+  pty.send("old1\nold2\nol");
+  std::this_thread::sleep_for(30ms);
+  clock.advance(1s);
+  const auto mark = clock.now();
+  const auto first = line->read_received_line(500ms);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(first->text, "old1");
+  EXPECT_EQ(first->began_after, opened) << "it waited in the buffer: all that is known is that it came after the open";
+  const auto second = line->read_received_line(500ms);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(second->text, "old2");
+  EXPECT_LT(second->began_after, mark);
+  std::thread writer([&] {
+    std::this_thread::sleep_for(50ms);
+    pty.send("d3\nnew\n");
+  });
+  const auto third = line->read_received_line(1000ms);
+  const auto fourth = line->read_received_line(1000ms);
+  writer.join();
+  ASSERT_TRUE(third.has_value());
+  ASSERT_TRUE(fourth.has_value());
+  EXPECT_EQ(third->text, "old3");
+  EXPECT_LT(third->began_after, mark) << "its first bytes waited in the buffer";
+  EXPECT_EQ(fourth->text, "new");
+  EXPECT_GE(fourth->began_after, mark) << "sent after the reader had found the line idle after the mark";
 }
 
 TEST(AsioSerialLine, ClosedPeerIsAHardwareErrorNotAHang) {

@@ -46,6 +46,10 @@ class ProbeMagnetometer final : public hardware::Magnetometer {
     on_read_();
     return inner_.read(timeout);
   }
+  hardware::MagSample read_after(Clock::SteadyTime t, std::chrono::milliseconds timeout) override {
+    on_read_();
+    return inner_.read_after(t, timeout);
+  }
   hardware::StreamStats stats() const override { return inner_.stats(); }
   double rate_hz() const override { return inner_.rate_hz(); }
   bool supports_self_test() const override { return inner_.supports_self_test(); }

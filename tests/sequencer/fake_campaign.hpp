@@ -73,6 +73,7 @@ struct FakeCampaign {
     o.console_log = false;
     o.after_point = std::move(hook);
     o.clock = clock;
+    world.clock = clock;
     o.observer = observer;
     sequencer::Engine engine(procedure, lab, o);
     return engine.run();

@@ -9,6 +9,7 @@
 
 #include "calibration/constants.hpp"
 #include "calibration/inverse_model.hpp"
+#include "common/clock.hpp"
 #include "hardware/coil_supply.hpp"
 #include "hardware/fixture_control.hpp"
 #include "hardware/hardware_error.hpp"
@@ -28,6 +29,7 @@ struct FakeWorld {
   bool outputs_on = false;
   Orientation orientation = Orientation::initial;
   long current_sets = 0;  // every accepted set_currents, so a sensor can tell one update from the next
+  Clock* clock = &real_clock();  // the engine's: the fake magnetometers stamp their samples with it
   Vec3 centre_ut() const { return earth_ut + (outputs_on ? Vec3(k * current_a) : Vec3::Zero()); }
 };
 
@@ -86,7 +88,9 @@ class FakeMagnetometer : public hardware::Magnetometer {
       sets_seen_ = w_.current_sets;
     }
     hardware::MagSample s;
-    s.time = std::chrono::system_clock::now();
+    // Measured as it is read: a fake has no buffer.
+    s.time = w_.clock->wall_now();
+    s.arrived_after = w_.clock->now();
     Vec3 f = w_.centre_ut();
     if (sensor_) {
       f = hardware::rotation(w_.orientation).transpose() * f;

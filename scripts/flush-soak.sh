@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The flush-and-read soak docs/reliability.md quotes: through the project's driver, again and
+# again, take the sensor's next sample after a moment at a random phase of its stream, on the
+# simulated bridge (SOAK_SIM_CYCLES, default 100000, at SOAK_SIM_RATE_HZ, default 200 Hz: the
+# simulator takes up to 1000 Hz, the chip 75 Hz) and on the bridge firmware in simavr
+# (SOAK_AVR_CYCLES, default 10000, at the chip's 75 Hz), through each serial backend (asio,
+# serialport). SOAK_SELECT: after (default: the first sample whose line began after that moment,
+# what sweeps and playback do) or flush (discard the input, then read). Prints one line per run:
+# the reads longer than two sample periods, the timeouts, and the latency (mean, median, p99,
+# max). Exit 1 if any run had a read over two periods or a timeout.
+#   scripts/flush-soak.sh [BUILD_DIR]     (default build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD="${1:-build}"
+SIM_CYCLES="${SOAK_SIM_CYCLES:-100000}"
+SIM_RATE="${SOAK_SIM_RATE_HZ:-200}"
+AVR_CYCLES="${SOAK_AVR_CYCLES:-10000}"
+SELECT="${SOAK_SELECT:-after}"
+cmake --build "$BUILD" -j1 --target helmcal-flush-soak > /dev/null
+SOAK="$BUILD/hardware/helmcal-flush-soak"
+status=0
+for backend in asio serialport; do
+  "$SOAK" --device sim --backend "$backend" --cycles "$SIM_CYCLES" --rate-hz "$SIM_RATE" --select "$SELECT" \
+    2> >(grep -v '^Loaded' >&2) || status=1
+done
+for backend in asio serialport; do
+  "$SOAK" --device avr --backend "$backend" --cycles "$AVR_CYCLES" --select "$SELECT" \
+    2> >(grep -v '^Loaded' >&2) || status=1
+done
+exit $status
