@@ -1,5 +1,6 @@
 // The HMC5883L bridge driver against the simulated bridge on a pseudo-terminal.
 #include <cmath>
+#include <thread>
 
 #include "hardware/hardware_error.hpp"
 #include "sim_serial_fixture.hpp"
@@ -87,6 +88,27 @@ TEST_F(BridgeTest, BeyondTheAdcIsFlaggedOverflowNotBeyondTheRecommendedRange) {
   EXPECT_TRUE(std::isnan(s.field_ut.x()));
   EXPECT_TRUE(std::isfinite(s.field_ut.y()));
   EXPECT_NE(s.raw[1], kHmcOverflow);
+}
+
+// read_after(t) returns the first sample whose line began after t: those that waited in the
+// line's buffer, measured before the field changed, are passed over (and are not bad lines),
+// where read() returns them as they come.
+TEST_F(BridgeTest, ReadAfterPassesOverSamplesThatWaitedInTheBuffer) {
+  start(quiet_config());  // 200 Hz, no noise: equal fields give equal counts
+  Hmc5883lBridge bridge(driver_config());
+  bridge.open();
+  const MagSample ambient = bridge.read(500ms);
+  std::this_thread::sleep_for(100ms);  // about 20 samples of the ambient field wait, unread
+  world.set_drive_current(Vec3(1.0, 0, 0));  // x: +40 uT
+  clock.advance(50ms);                       // ten L/R time constants on the world's clock
+  const auto settled = real_clock().now();
+  const MagSample stale = bridge.read(500ms);
+  EXPECT_LT(stale.arrived_after, settled);
+  EXPECT_EQ(stale.raw[0], ambient.raw[0]) << "read() gives what waited: measured before the change";
+  const MagSample fresh = bridge.read_after(settled, 500ms);
+  EXPECT_GE(fresh.arrived_after, settled);
+  EXPECT_GT(fresh.raw[0] - ambient.raw[0], 300) << "40 uT more on x at 1090 LSb/Ga";
+  EXPECT_EQ(bridge.stats().garbage_lines, 0u);
 }
 
 TEST_F(BridgeTest, SelfTestPassesOnAHealthyChip) {

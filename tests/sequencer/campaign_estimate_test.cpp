@@ -30,6 +30,16 @@ TEST(CampaignEstimate, SettleAndSamplesAddTheirTimePerPoint) {
   EXPECT_NEAR(estimate_sweep_s(sweep(50, 5, 0), f) - base, 50 * 4 / f.sensor_rate_hz, 1e-6);
 }
 
+// A point's first sample is the first whose line began after the settle (nothing is flushed):
+// half a period on average, where a flush cost one and a half.
+TEST(CampaignEstimate, TheFirstSampleOfAPointCostsHalfAPeriod) {
+  CampaignFigures f;
+  CampaignFigures instant = f;
+  instant.sensor_rate_hz = 1e9;
+  const double one_sample_s = estimate_sweep_s(sweep(50, 1, 0), f) - estimate_sweep_s(sweep(50, 1, 0), instant);
+  EXPECT_NEAR(one_sample_s, 50 * 0.5 / f.sensor_rate_hz, 1e-6);
+}
+
 TEST(CampaignEstimate, RampTimeFollowsTheSlewLimit) {
   CampaignFigures f;
   f.overhead_s_per_point = 0;
