@@ -7,7 +7,10 @@
 # serialport). SOAK_SELECT: after (default: the first sample whose line began after that moment,
 # what sweeps and playback do) or flush (discard the input, then read). Prints one line per run:
 # the reads longer than two sample periods, the timeouts, and the latency (mean, median, p99,
-# max). Exit 1 if any run had a read over two periods or a timeout.
+# max). Exit 1 if any run had a read over two periods or a timeout. SOAK_SIM_FIFO=N runs the
+# simulated-sensor runs at real-time priority N (`chrt -f N`, root), so that other work on the
+# machine weighs less in their figures (the emulator's runs stay at normal priority: it can take
+# a whole core).
 #   scripts/flush-soak.sh [BUILD_DIR]     (default build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,15 +19,16 @@ SIM_CYCLES="${SOAK_SIM_CYCLES:-100000}"
 SIM_RATE="${SOAK_SIM_RATE_HZ:-200}"
 AVR_CYCLES="${SOAK_AVR_CYCLES:-10000}"
 SELECT="${SOAK_SELECT:-after}"
+SIM_PREFIX=()
+if [[ -n "${SOAK_SIM_FIFO:-}" ]]; then SIM_PREFIX=(chrt -f "$SOAK_SIM_FIFO"); fi
 cmake --build "$BUILD" -j1 --target helmcal-flush-soak > /dev/null
 SOAK="$BUILD/hardware/helmcal-flush-soak"
 status=0
 for backend in asio serialport; do
-  "$SOAK" --device sim --backend "$backend" --cycles "$SIM_CYCLES" --rate-hz "$SIM_RATE" --select "$SELECT" \
-    2> >(grep -v '^Loaded' >&2) || status=1
+  "${SIM_PREFIX[@]}" "$SOAK" --device sim --backend "$backend" --cycles "$SIM_CYCLES" --rate-hz "$SIM_RATE" --select "$SELECT" || status=1
 done
 for backend in asio serialport; do
-  "$SOAK" --device avr --backend "$backend" --cycles "$AVR_CYCLES" --select "$SELECT" \
-    2> >(grep -v '^Loaded' >&2) || status=1
+  # simavr says what it loaded on stdout: not a figure.
+  "$SOAK" --device avr --backend "$backend" --cycles "$AVR_CYCLES" --select "$SELECT" | grep -v '^Loaded' || status=1
 done
 exit $status

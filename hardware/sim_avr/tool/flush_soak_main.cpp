@@ -166,8 +166,9 @@ int main(int argc, char** argv) {
   const auto stats = sensor.stats();
   fmt::print(
       "device {} backend {} select {} rate {:g} Hz (period {:.2f} ms): {} cycles in {:.0f} s, {} over 2 periods, {} timeouts; "
-      "flush-to-sample ms: mean {:.2f}, median {:.2f}, p99 {:.2f}, max {:.2f} ({:.2f} periods); garbage lines {}\n",
-      o.device, o.backend, o.select, o.rate_hz, period_ms, o.cycles, soak_s, silences, timeouts, sum / static_cast<double>(sorted.size()),
+      "{}-to-sample ms: mean {:.2f}, median {:.2f}, p99 {:.2f}, max {:.2f} ({:.2f} periods); garbage lines {}\n",
+      o.device, o.backend, o.select, o.rate_hz, period_ms, o.cycles, soak_s, silences, timeouts, o.select == "flush" ? "flush" : "moment",
+      sum / static_cast<double>(sorted.size()),
       at(0.5), at(0.99), sorted.back(), sorted.back() / period_ms, stats.garbage_lines);
   sensor.close();
   return silences == 0 && timeouts == 0 ? 0 : 1;
