@@ -38,9 +38,10 @@ PlaybackPlan playback_plan(const playback::Profile& profile, int loop, double sp
 PlaybackPace pace_playback(const PlaybackPlan& plan, const SupplyFigures& supply, double reference_rate_hz) {
   PlaybackPace pace;
   SupplyModel model(supply);
-  // The engine flushes the reference and waits for its next reading: on average one and a half
-  // periods (campaign_estimate.cpp, sampling_s).
-  const double reference_s = reference_rate_hz > 0 ? 1.5 / reference_rate_hz : 0.0;
+  // The engine takes the reference's first reading whose line began after the change
+  // (Magnetometer::read_after): on average half a period (campaign_estimate.cpp, sampling_s). The
+  // sensor's reading is taken from the same moment and waits in its buffer meanwhile.
+  const double reference_s = reference_rate_hz > 0 ? 0.5 / reference_rate_hz : 0.0;
   const std::size_t n = plan.wall_t_s.size();
   pace.updates = static_cast<long>(n);
   pace.holdable_speed = std::numeric_limits<double>::infinity();
