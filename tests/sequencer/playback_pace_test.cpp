@@ -44,9 +44,9 @@ PlaybackPlan plan_of(const playback::Profile& p, double speed) {
   return playback_plan(p, 1, speed, Mat3::Identity() * 40.0, Mat3::Identity(), Vec3::Zero());
 }
 
-std::string refusal(const PlaybackPlan& plan, const SupplyFigures& s) {
+std::string refusal(const PlaybackPlan& plan, const SupplyFigures& s, double reference_rate_hz = 10.0) {
   try {
-    check_playback_pace(plan, s, 10.0, "lab.yaml");
+    check_playback_pace(plan, s, reference_rate_hz, "lab.yaml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -96,13 +96,15 @@ TEST(PlaybackPace, EachSignChangeOfAChannelIsARelayFlip) {
 TEST(PlaybackPace, AnUnpacedLabIsLimitedByTheReferenceReading) {
   SupplyFigures fast;  // one link, unpaced (Modbus TCP on loopback)
   const auto p = profile(5, 0.1, [](int i) { return 1.0 + i; });
-  // 0.1 s per update against a 10 Hz reference the engine waits for (1.5 periods on average).
-  const PlaybackPace pace = pace_playback(plan_of(p, 1.0), fast, 10.0);
-  EXPECT_GT(pace.worst_needed_s, 0.15);
-  EXPECT_LT(pace.worst_needed_s, 0.16);
-  const std::string e = refusal(plan_of(p, 1.0), fast);
+  // 0.1 s per update against a 5 Hz reference whose next reading the engine waits for (half a
+  // period on average), plus the requests.
+  const PlaybackPace pace = pace_playback(plan_of(p, 1.0), fast, 5.0);
+  EXPECT_GT(pace.worst_needed_s, 0.10);
+  EXPECT_LT(pace.worst_needed_s, 0.11);
+  const std::string e = refusal(plan_of(p, 1.0), fast, 5.0);
   EXPECT_NE(e.find("a reference reading (reference.rate_hz"), std::string::npos) << e;
-  EXPECT_EQ(refusal(plan_of(p, 0.5), fast), "") << "0.2 s per update";
+  EXPECT_EQ(refusal(plan_of(p, 0.5), fast, 5.0), "") << "0.2 s per update";
+  EXPECT_EQ(refusal(plan_of(p, 1.0), fast, 10.0), "") << "a 10 Hz reference keeps 0.1 s per update";
 }
 
 TEST(PlaybackPace, ThePredictionCountsThePlaybacksDuration) {
