@@ -62,8 +62,3 @@ if(SIMAVR_FOUND AND TARGET firmware)
   target_link_libraries(helmcal-flush-soak PRIVATE helmcal_sim_avr ${CMAKE_DL_LIBS})
   set_target_properties(helmcal-flush-soak PROPERTIES ENABLE_EXPORTS ON)
 endif()
-
-# Compiled on their own until their file-scope helpers (remaining_until, a steady-clock alias)
-# move to a shared header.
-set_source_files_properties(serial/reference_magnetometer.cpp serial/hmc5883l_bridge.cpp
-  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

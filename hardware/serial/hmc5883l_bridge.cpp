@@ -9,6 +9,7 @@
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/line_checksum.hpp"
+#include "hardware/serial/deadline.hpp"
 #include "hardware/serial/reopen_line.hpp"
 #include "hardware/serial_line.hpp"
 
@@ -26,9 +27,6 @@ std::string rate_text(double hz) {
   return out.str();
 }
 
-milliseconds remaining_until(Steady::time_point deadline) {
-  return std::chrono::ceil<milliseconds>(deadline - Steady::now());
-}
 
 // "S,<a>,<b>,<c>": three signed integers.
 std::optional<std::array<std::int32_t, 3>> parse_counts(std::string_view payload) {

@@ -7,6 +7,7 @@
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/line_checksum.hpp"
+#include "hardware/serial/deadline.hpp"
 #include "hardware/serial/reopen_line.hpp"
 #include "hardware/serial_line.hpp"
 
@@ -16,9 +17,6 @@ namespace {
 using Steady = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
-milliseconds remaining_until(Steady::time_point deadline) {
-  return std::chrono::ceil<milliseconds>(deadline - Steady::now());
-}
 
 std::optional<double> parse_number(std::string_view text) {
   while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);

@@ -192,7 +192,9 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   const auto read_guard = std::chrono::duration_cast<Clock::Duration>(Millis(5));
 
   std::vector<double> lateness_s;
-  std::vector<double> tracking_sq;
+  // The tracking error kept as a running sum (in update order, as a sum over a list would add them).
+  double tracking_sum_sq = 0.0;
+  long tracking_count = 0;
   // Per model the corrected readings; the targets they are compared with are the same for every
   // model (one per usable reading).
   std::vector<std::vector<Vec3>> corrected_ut(check.models.size());
@@ -267,7 +269,9 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
         ref.field_ut(0), ref.field_ut(1), ref.field_ut(2), seconds_between(wall_origin, sensor.time),
         sensor.field_ut(0), sensor.field_ut(1), sensor.field_ut(2), u / per_loop, sample.line, check_columns));
     lateness_s.push_back(t_actual_s - scheduled_s(u));
-    tracking_sq.push_back((ref.field_ut - target_coil).squaredNorm());
+    const double tracking_sq = (ref.field_ut - target_coil).squaredNorm();
+    tracking_sum_sq += tracking_sq;
+    ++tracking_count;
     ++summary_.points_measured;
     PlaybackEvent event;
     event.update = u;
@@ -278,10 +282,8 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     event.sensor_ut = sensor.field_ut;
     event.set_a = current;
     event.readback_a = readback;
-    event.tracking_ut = std::sqrt(tracking_sq.back());
-    double sum_sq_so_far = 0.0;
-    for (double v : tracking_sq) sum_sq_so_far += v;
-    event.tracking_rms_ut = std::sqrt(sum_sq_so_far / static_cast<double>(tracking_sq.size()));
+    event.tracking_ut = std::sqrt(tracking_sq);
+    event.tracking_rms_ut = std::sqrt(tracking_sum_sq / static_cast<double>(tracking_count));
     notify([&](RunObserver& o) { o.on_playback_update(event); });
     if (options_.after_point) options_.after_point(index, u);
   }
@@ -291,9 +293,8 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   make_safe("ambient field after the playback");
   const Vec3 ambient_end = read_reference(s.ambient_samples, Millis(200)).mean_ut;
   const Vec3 drift = ambient_end - ambient_start;
-  double sum_sq = 0.0;
-  for (double v : tracking_sq) sum_sq += v;
-  const double tracking_rms_ut = tracking_sq.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(tracking_sq.size()));
+  const double tracking_rms_ut =
+      tracking_count == 0 ? 0.0 : std::sqrt(tracking_sum_sq / static_cast<double>(tracking_count));
   std::vector<double> jitter_abs;
   for (double v : lateness_s) jitter_abs.push_back(std::abs(v));
   runfolder::PlaybackFile out;
