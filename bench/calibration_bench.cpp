@@ -198,7 +198,7 @@ double truth_worst_heading_deg(const std::vector<Sample>& samples) {
   return heading_error(corrected, truth_applied)->max_deg;
 }
 
-// The honesty figure: over 200 noise draws of 200 points x 4 samples at 0.15 uT, the
+// The honesty figure: over 200 noise draws of 200 points x 4 samples at 0.15 uT, the
 // spread of the rotation error about each axis over the mean reported sigma (goal: 0.8-1.2), and
 // the worst heading error after the vector and the scalar fit over the draws.
 void BM_VectorSigmaHonesty(benchmark::State& state) {
@@ -255,7 +255,7 @@ void BM_VectorSigmaHonesty(benchmark::State& state) {
 
 // calibrate() on a 2e4-row stream (one sample a row, no repeats: the stream noise floor) of the
 // Table I sensor with 2 % of the rows pushed 3 uT along the field, with and without --huber
-// (range(0) = 1). The figure: Huber within 3x the plain fit's time.
+// (range(0) = 1). The goal: Huber within 3x the plain fit's time.
 std::vector<Sample> stream_with_outliers(int n) {
   const Constants truth = Constants::paper_table1();
   std::mt19937_64 rng(9);

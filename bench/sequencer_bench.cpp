@@ -57,10 +57,10 @@ void BM_SweepPoint(benchmark::State& state) {
   }
   state.counters["points"] = static_cast<double>(measured);
   state.counters["sensor_rate_hz"] = 500;
-  // The sequencer's own wall time per point beyond ramp, settle and sampling (the issue's goal: < 2 ms).
+  // The sequencer's own wall time per point beyond ramp, settle and sampling (the goal: < 2 ms).
   state.counters["sequencer_ms_per_point"] = timing.overhead_ms_per_point();
   state.counters["disk_sync_ms_per_point"] = timing.storage_ms_per_point();
-  // The issue 9 goal: under 0.5 ms per point beyond the one disk sync.
+  // The goal: under 0.5 ms per point beyond the one disk sync.
   state.counters["beyond_sync_ms_per_point"] = timing.overhead_ms_per_point() - timing.storage_ms_per_point();
   const auto per_point_ms = [&](auto d) {
     return timing.points ? 1000.0 * std::chrono::duration<double>(d).count() / static_cast<double>(timing.points) : 0.0;

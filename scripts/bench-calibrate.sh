@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Times the whole `helmcal calibrate` process on a 1e5-sample file (issue 9: at most 0.1 s).
+# Times the whole `helmcal calibrate` process on a 1e5-sample file (the goal: at most 0.1 s).
 # Usage: scripts/bench-calibrate.sh [BUILD] [RUNS]   (default build-rel, 10 runs; configure it
 # with -DCMAKE_BUILD_TYPE=Release). Prints each run's wall time and the median.
 # The data: 25000 points on the sphere at 60 uT, 4 samples each, through a sensor with offsets,

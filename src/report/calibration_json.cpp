@@ -367,8 +367,8 @@ CalibrationReport read_calibration_json(const std::string& path) {
     if (!s.is_string()) rd.fail("reasons", "must be a list of strings");
     r.verdict.reasons.push_back(s.get<std::string>());
   }
-  // The rest is optional, so a hand-written file with the issue's keys still applies.
-  // Added by issue 20; a file written before has neither, and its sources stay unknown (empty).
+  // The rest is optional, so a hand-written file with only the model's keys still applies.
+  // Added with the closed-form start; a file written before has neither, and its sources stay unknown (empty).
   r.field_source.clear();
   if (j.contains("field_source")) {
     if (!j["field_source"].is_string()) rd.fail("field_source", "must be a string");

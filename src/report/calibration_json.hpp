@@ -4,7 +4,7 @@
 //   schema_version (runfolder/schema.hpp), helmcal_version, field_ut,
 //   field_source ('option', 'igrf' or 'campaign') and field_igrf {latitude_deg, longitude_deg,
 //   altitude_km, date, decimal_year} when it is 'igrf', start_method ('ellipsoid', 'sphere' or
-//   'identity') and start_centre_ut (both issue 20; optional when read: older files lack them),
+//   'identity') and start_centre_ut (optional when read: files older than the closed-form start lack them),
 //   solver {name, iterations, converged, stop_reason},
 //   constants {C:[x,y,z], B:[x,y,z], A:[x,y,z], O:{yx, zy, zx}}, sigma (same shape),
 //   metrics {before, after} each {delta_min, delta_max, pp_ut, std_ut, mean_ut},

@@ -1,4 +1,4 @@
-// The vector method: b_fixture = R . g(raw). On the data set (Table I sensor mounted
+// The vector method: b_fixture = R . g(raw). On the vector method's data set (Table I sensor mounted
 // 1.7 deg off about an oblique axis, 0.15 uT noise, 200 points x 4 samples) it must find the
 // rotation, say honestly how well, and remove the heading error the scalar fit cannot see.
 #include <gtest/gtest.h>
@@ -101,7 +101,7 @@ double truth_worst_heading_deg(const std::vector<Sample>& samples) {
   return heading_error(corrected, truth)->max_deg;
 }
 
-// The 0.35 deg worst heading is missed in some draws; this says why: the noise alone,
+// The 0.35 deg worst-heading goal is missed in some draws; this says why: the noise alone,
 // with the true constants and rotation, leaves the same worst heading (docs/calibration.md has
 // its distribution: median 0.31 deg, above 0.35 deg in 23 % of draws). The fit may add little:
 // a wrong rotation of 0.1 deg or a bias in the constants would show here as a larger excess.
@@ -129,7 +129,7 @@ TEST(VectorFit, StartsRightForAnyMountingNotOnlySmallOnes) {
 }
 
 // Over independent noise draws the spread of the rotation error about each fixture axis must
-// match the reported sigma within the 20 %. 200 draws put the sample std within ~5 %
+// match the reported sigma within the 20 % goal. 200 draws put the sample std within ~5 %
 // (1 / sqrt(2 * 200)) of the truth, so a miss means the sigma is wrong, not unlucky. Each fit
 // takes about a millisecond: the 200 draws are the test itself (about 0.2 s).
 TEST(VectorFit, RotationSigmaMatchesTheSpreadOverNoiseDraws) {

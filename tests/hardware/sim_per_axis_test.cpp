@@ -103,7 +103,7 @@ TEST(SimRiden, RefusesWritesToReadingsAndBeyondItsRating) {
   EXPECT_FALSE(unit.check_write(SimRidenUnit::kVSet, 1200));
 }
 
-// The danger issue 10 names: an RD6012 on a port the RD6006 map expects. Its register 0 says so,
+// The danger of a Riden lab: an RD6012 on a port the RD6006 map expects. Its register 0 says so,
 // and it counts 10 mA: the 1500 counts the RD6006 map writes for 1.5 A drive 15 A.
 TEST(SimRiden, AnotherModelIdBringsItsOwnScale) {
   ManualClock clock;

@@ -1,4 +1,4 @@
-// The fault matrix of issue 6: each fault injected into the simulated lab at one phase of a small
+// The fault matrix (docs/reliability.md): each fault injected into the simulated lab at one phase of a small
 // campaign (Earth-field estimate, ramp, settle, sampling, between orientations), run by the real
 // engine through the real drivers. Each case states its expected outcome (recovered: the run
 // completes; stopped: it ends failed or aborted with a clear message), and every case must end

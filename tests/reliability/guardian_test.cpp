@@ -33,7 +33,7 @@ using namespace helmcal::reliability;
 namespace fs = std::filesystem;
 
 constexpr int kPoints = 12;
-constexpr auto kSafeWithin = 2s;  // the promise: no current for more than 2 s
+constexpr auto kSafeWithin = 2s;  // the guardian's promise: no current for more than 2 s
 
 // The two shipped simulated labs: the bipolar supply, and unipolar channels with polarity relays.
 enum class Lab { bipolar, relays };
@@ -136,7 +136,7 @@ class Guardian : public ::testing::Test {
     return v;
   }
 
-  // Within kSafeWithin of `since` (a bounded wait, the promise, not a benchmark): the
+  // Within kSafeWithin of `since` (a bounded wait, the guardian's promise, not a benchmark): the
   // device itself drives nothing, and mbpoll reads every setpoint zero and the outputs off.
   void expect_safe_within_2s(std::chrono::steady_clock::time_point since) {
     sim::SimSupplyState s = control->supply_state();

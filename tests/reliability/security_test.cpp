@@ -1,4 +1,4 @@
-// Security properties of issue 6 that hold without a running campaign:
+// Security properties (docs/reliability.md) that hold without a running campaign:
 //  - the simulator's sockets are bound to loopback (read back from the kernel, /proc/net/tcp,
 //    not from what the simulator says it did);
 //  - no procedure can command a current beyond the lab's limits: validation refuses it, and the

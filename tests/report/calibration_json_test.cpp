@@ -106,7 +106,7 @@ TEST_F(CalibrationJson, WriteThenReadRoundTrips) {
   EXPECT_EQ(files, 1);  // the temp file was renamed, not left behind
 }
 
-// Issue 20: where the field magnitude and the solver's start came from.
+// Where the field magnitude and the solver's start came from.
 TEST_F(CalibrationJson, TheSourcesOfTheFieldAndTheStartRoundTrip) {
   CalibrationReport a = sample_report();
   a.fit.start_method = "sphere";
@@ -136,7 +136,7 @@ TEST_F(CalibrationJson, TheSourcesOfTheFieldAndTheStartRoundTrip) {
   EXPECT_FALSE(nlohmann::json::parse(calibration_json_text(sample_report())).contains("field_igrf"));
 }
 
-// A file written before issue 20 has neither key: it still reads, with the sources unknown
+// A file written before the closed-form start has neither key: it still reads, with the sources unknown
 // (empty), not guessed as the campaign's.
 TEST_F(CalibrationJson, AnOlderFileWithoutTheSourcesStillReads) {
   nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
