@@ -21,6 +21,12 @@ option(HELMCAL_UNITY_BUILD "Compile each target as one translation unit" ON)
 if(HELMCAL_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
   set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
+  # gcc warns when a class defined outside the main file has a member of a file-local type, a
+  # real ODR risk in a header; in a unity build the "other file" is the one .cpp that defines
+  # both, included once.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-subobject-linkage)
+  endif()
 endif()
 # A static library's objects need not wait for the libraries it links (only its users' link does).
 set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
