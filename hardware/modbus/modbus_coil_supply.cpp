@@ -216,20 +216,28 @@ struct ModbusCoilSupply::Impl {
     }
   }
 
-  // Polls the readback until every channel in `channels` is within tolerance of its setpoint.
-  void settle(const std::set<int>& channels, const std::string& when) {
+  // Reads the readback of every channel in `channels` until `ok(channel, reading)` holds for all
+  // of them (true), or supply.settle_timeout_ms has passed (false); `rb` keeps the last readings.
+  template <typename Ok>
+  bool poll_readback(const std::set<int>& channels, Ok ok, Vec3& rb) {
     const auto deadline = clock.now() + config.settle_timeout;
-    Vec3 rb = Vec3::Zero();
     while (true) {
-      bool ok = true;
+      bool all = true;
       for (int i : channels) {
         rb(i) = read_readback(i);
-        ok = ok && std::abs(rb(i) - setpoint_a(i)) <= config.limits.readback_tolerance_a;
+        all = all && ok(i, rb(i));
       }
-      if (ok) return;
-      if (clock.now() >= deadline) break;
+      if (all) return true;
+      if (clock.now() >= deadline) return false;
       clock.sleep_for(config.poll_interval);
     }
+  }
+
+  // Polls the readback until every channel in `channels` is within tolerance of its setpoint.
+  void settle(const std::set<int>& channels, const std::string& when) {
+    Vec3 rb = Vec3::Zero();
+    const double tolerance_a = config.limits.readback_tolerance_a;
+    if (poll_readback(channels, [&](int i, double r) { return std::abs(r - setpoint_a(i)) <= tolerance_a; }, rb)) return;
     throw_if_faulted(when);
     std::string detail;
     for (int i : channels) {
@@ -253,18 +261,8 @@ struct ModbusCoilSupply::Impl {
   // wait for a reading under half the tolerance: the other half is the reading's own error.
   void wait_for_zero_current(const std::set<int>& channels, const std::string& when) {
     const double zero_a = 0.5 * config.limits.readback_tolerance_a;
-    const auto deadline = clock.now() + config.settle_timeout;
     Vec3 rb = Vec3::Zero();
-    while (true) {
-      bool ok = true;
-      for (int i : channels) {
-        rb(i) = read_readback(i);
-        ok = ok && std::abs(rb(i)) <= zero_a;
-      }
-      if (ok) return;
-      if (clock.now() >= deadline) break;
-      clock.sleep_for(config.poll_interval);
-    }
+    if (poll_readback(channels, [&](int, double r) { return std::abs(r) <= zero_a; }, rb)) return;
     throw_if_faulted(when);
     std::string detail;
     for (int i : channels) {

@@ -61,15 +61,15 @@ std::optional<Image> read_png(const fs::path& file) {
 }
 
 // The event stream never ends, so Chromium's --virtual-time-budget would wait forever: --timeout
-// takes the picture 3 s after the load began, time enough for the snapshot event and one frame.
-std::optional<Image> screenshot(unsigned short port, const fs::path& dir, const std::string& name) {
+// takes the picture `timeout_ms` after the load began.
+std::optional<Image> screenshot_after(unsigned short port, const fs::path& dir, const std::string& name, int timeout_ms) {
   const fs::path profile = dir / (name + "-profile");
   const fs::path png = dir / (name + ".png");
   fs::create_directories(profile);
   const std::string cmd = "HOME='" + dir.string() + "' timeout 60 /usr/bin/chromium --headless --no-sandbox "
                           "--disable-gpu --disable-background-networking --disable-component-update --disable-sync "
                           "--disable-quic --no-first-run --user-data-dir='" + profile.string() +
-                          "' --window-size=1280,1000 --timeout=3000 --screenshot='" + png.string() +
+                          "' --window-size=1280,1000 --timeout=" + std::to_string(timeout_ms) + " --screenshot='" + png.string() +
                           "' http://127.0.0.1:" + std::to_string(port) + "/ >'" + (dir / (name + ".log")).string() +
                           "' 2>&1";
   std::system(cmd.c_str());
@@ -82,6 +82,23 @@ long count(const Image& im, Rgb c, int y0, int y1, int tolerance = 8) {
   for (int y = std::max(0, y0); y < std::min(im.height, y1); ++y)
     for (int x = 0; x < im.width; ++x) n += im.is(x, y, c, tolerance) ? 1 : 0;
   return n;
+}
+
+// The header: the first 50 rows (the state badge sits in it).
+constexpr int kHeaderRows = 50;
+
+// A picture of the page once it shows its state: 3 s after the load is time enough for the
+// snapshot event and one frame on a quiet machine, not beside a sanitized suite, where Chromium's
+// own start can take most of it (a blank picture was seen). So the picture is taken again, later,
+// until the header's state badge (paused or done, the states these tests photograph) is in it;
+// the last picture is returned either way, for the test to judge.
+std::optional<Image> screenshot(unsigned short port, const fs::path& dir, const std::string& name) {
+  std::optional<Image> shot;
+  for (int timeout_ms : {3000, 8000, 20000}) {
+    shot = screenshot_after(port, dir, name, timeout_ms);
+    if (shot && count(*shot, kBadgePaused, 0, kHeaderRows) + count(*shot, kBadgeDone, 0, kHeaderRows) > 100) break;
+  }
+  return shot;
 }
 
 // Rows where a progress fill of at least 20 px ends in at least 20 px of empty track: a bar
@@ -128,9 +145,6 @@ Dots legend_dots(const Image& im) {
   const auto [y0, y1] = coverage_rows(im);
   return dots_in_rows(im, y1, y1 + 90);
 }
-
-// The header: the first 50 rows (the state badge sits in it).
-constexpr int kHeaderRows = 50;
 
 TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfter) {
   if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh)";
