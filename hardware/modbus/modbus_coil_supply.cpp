@@ -371,11 +371,9 @@ struct ModbusCoilSupply::Impl {
       if (config.channels[i].polarity) with_relay.insert(i);
     }
     if (!with_relay.empty()) wait_for_zero_current(with_relay, "before resetting the polarity relays");
-    for (int i = 0; i < 3; ++i) {
-      if (config.channels[i].polarity) {
-        write_switch(*config.channels[i].polarity, false, channel_name(i) + " polarity");
-        polarity_sign[i] = 1;
-      }
+    for (int i : with_relay) {
+      write_switch(*config.channels[i].polarity, false, channel_name(i) + " polarity");
+      polarity_sign[i] = 1;
     }
     write_outputs({0, 1, 2}, true);
     active = true;

@@ -156,8 +156,7 @@ void RunFollower::on_point(const json& r) {
     e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", json_vec(row->target_sensor_ut)}};
   }
   if (n > 0) {
-    const Eigen::Vector3d mean = sum / n;
-    e["last_point"]["measured_ut"] = json::array({mean(0), mean(1), mean(2)});
+    e["last_point"]["measured_ut"] = json_vec(sum / n);
     e["sensor"] = {{"field_ut", e["last_point"]["measured_ut"]}, {"rate_hz", 0.0}};
   }
   server_.publish(std::move(e));
