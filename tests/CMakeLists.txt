@@ -85,13 +85,3 @@ if(TARGET test_hardware)
   add_dependencies(test_hardware modbus_watchdog_child)
   target_compile_definitions(test_hardware PRIVATE HELMCAL_WATCHDOG_CHILD="$<TARGET_FILE:modbus_watchdog_child>")
 endif()
-
-# Unity builds (HELMCAL_UNITY_BUILD): each of these files defines at file scope a helper that
-# another file of its folder defines too (a command runner and its Result, a fast world config, a
-# row counter, a test constant), so it compiles on its own until the folders share one harness.
-set_source_files_properties(
-  cli/run_test.cpp cli/relays_test.cpp cli/shipped_configs_test.cpp
-  hardware/lab_world_config_test.cpp hardware/sim_supply_test.cpp
-  reliability/guardian_test.cpp reliability/per_axis_dry_run_test.cpp reliability/playback_faults_test.cpp
-  reliability/process_faults_test.cpp report/method_figures_test.cpp report/section_methods_test.cpp
-  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -64,13 +64,19 @@ std::vector<PortInfo> list_serial_ports() {
       }
       info.serial_number = text_or_empty(sp_get_port_usb_serial(*p));
     }
-    info.by_path = names_leading_to("/dev/serial/by-path", info.path);
-    info.by_id = names_leading_to("/dev/serial/by-id", info.path);
     result.push_back(std::move(info));
   }
   sp_free_port_list(ports);
-  std::sort(result.begin(), result.end(), [](const PortInfo& a, const PortInfo& b) { return a.path < b.path; });
-  return result;
+  return with_stable_names(std::move(result), "/dev/serial");
+}
+
+std::vector<PortInfo> with_stable_names(std::vector<PortInfo> ports, const std::string& serial_dir) {
+  for (PortInfo& info : ports) {
+    info.by_path = names_leading_to(serial_dir + "/by-path", info.path);
+    info.by_id = names_leading_to(serial_dir + "/by-id", info.path);
+  }
+  std::sort(ports.begin(), ports.end(), [](const PortInfo& a, const PortInfo& b) { return a.path < b.path; });
+  return ports;
 }
 
 }  // namespace helmcal::hardware

@@ -21,6 +21,12 @@ struct PortInfo {
 // as full paths, sorted. A missing `dir` gives none.
 std::vector<std::string> names_leading_to(const std::string& dir, const std::string& device);
 
+// `ports` with the stable names the links under `serial_dir` give them (by_path from
+// serial_dir/by-path, by_id from serial_dir/by-id; udev's is /dev/serial), sorted by path: what
+// list_serial_ports makes of what libserialport found. Apart so that a test can hand it
+// pseudo-terminals and a folder of links, which no kernel lists as serial ports.
+std::vector<PortInfo> with_stable_names(std::vector<PortInfo> ports, const std::string& serial_dir);
+
 // Lists the ports libserialport sees (pseudo-terminals are not among them). Sorted by path.
 // Throws HardwareError if the system cannot be enumerated.
 std::vector<PortInfo> list_serial_ports();

@@ -18,8 +18,8 @@ class ApplyCli : public ::testing::Test {
     report_ = test::simulated_report(test::simulated_samples(40, 0.15));
     write_calibration_json((dir_.path() / "calibration.json").string(), report_);
   }
-  test::CommandResult apply(const std::string& args) {
-    return test::run_command(std::string(HELMCAL_BINARY) + " apply " +
+  test_support::RunResult apply(const std::string& args) {
+    return test_support::run_shell(std::string(HELMCAL_BINARY) + " apply " +
                              test::quoted(dir_.path() / "calibration.json") + " " + args);
   }
   test::TempDir dir_{"apply-cli"};
@@ -54,7 +54,7 @@ TEST_F(ApplyCli, BadInputExitsTwoAndWritesNothing) {
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("nope.csv: cannot open"), std::string::npos) << missing.output;
   test::write_text(dir_.path() / "broken.json", "{\"field_ut\": 60}");
-  const auto broken = test::run_command(std::string(HELMCAL_BINARY) + " apply " +
+  const auto broken = test_support::run_shell(std::string(HELMCAL_BINARY) + " apply " +
                                         test::quoted(dir_.path() / "broken.json") + " " +
                                         test::quoted(dir_.path() / "bad.csv"));
   EXPECT_EQ(broken.exit_code, 2) << broken.output;

@@ -10,27 +10,21 @@
 #include <string>
 
 #include "tests/calibration/simulated_data.hpp"
-#include "tests/support/run_app.hpp"
+#include "tests/support/subprocess.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::calibration {
 namespace {
 
 namespace fs = std::filesystem;
 
-using Outcome = test_support::AppOutcome;
+using Outcome = test_support::RunResult;
 
 Outcome run(const std::string& args) { return test_support::run_app("calibrate", args); }
 
 class CalibrateCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("helmcal_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_ / "out");
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  void SetUp() override { fs::create_directories(dir_ / "out"); }
 
   std::string write(const std::string& name, const std::string& text) {
     const fs::path p = dir_ / name;
@@ -58,7 +52,8 @@ class CalibrateCli : public ::testing::Test {
     return std::string(std::istreambuf_iterator<char>(in), {});
   }
 
-  fs::path dir_;
+  test_support::TempDir scratch_{"calibrate-cli"};
+  fs::path dir_ = scratch_.path();
 };
 
 TEST_F(CalibrateCli, GoodDataIsAcceptedAndWritten) {

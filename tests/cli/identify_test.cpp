@@ -8,8 +8,10 @@
 #include <fstream>
 #include <string>
 
-#include "tests/support/run_app.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/support/source_tree.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace {
 
@@ -17,12 +19,9 @@ namespace fs = std::filesystem;
 using helmcal::test_support::run_app;
 using helmcal::test_support::TempDir;
 
-const fs::path kSource(HELMCAL_SOURCE_DIR);
+using helmcal::test_support::kSource;
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using helmcal::test_support::read_text;
 
 TEST(IdentifyCli, ReadsEachUnitsModelSerialNumberAndFirmwareAndPrintsTheSection) {
   const auto o = run_app("identify", "--config " + (kSource / "config/simulated-riden.yaml").string());
@@ -39,7 +38,7 @@ TEST(IdentifyCli, ReadsEachUnitsModelSerialNumberAndFirmwareAndPrintsTheSection)
 // y's port looks to helmcal: `check` refuses it naming both axes, and `identify` says which.
 TEST(IdentifyCli, ALabWhoseUnitsAreOnEachOthersPortsIsRefused) {
   TempDir dir("identify-swapped");
-  std::string text = text_of(kSource / "config/simulated-riden.yaml");
+  std::string text = read_text(kSource / "config/simulated-riden.yaml");
   text += "\nidentify:\n  x: {serial_number: \"00010001\"}\n  y: {serial_number: \"00010000\"}\n";
   std::ofstream(dir.path() / "swapped.yaml") << text;
   const auto check = run_app("check", "--config " + (dir.path() / "swapped.yaml").string() + " --samples 1");
@@ -52,7 +51,7 @@ TEST(IdentifyCli, ALabWhoseUnitsAreOnEachOthersPortsIsRefused) {
   EXPECT_EQ(identify.exit_code, 1) << identify.output;
   EXPECT_NE(identify.output.find("identify.x 00010001 (DIFFERENT)"), std::string::npos) << identify.output;
   // The right way round, the same lab passes.
-  text = text_of(kSource / "config/simulated-riden.yaml") +
+  text = read_text(kSource / "config/simulated-riden.yaml") +
          "\nidentify:\n  x: {serial_number: \"00010000\"}\n  y: {serial_number: \"00010001\"}\n";
   std::ofstream(dir.path() / "right.yaml") << text;
   const auto ok = run_app("identify", "--config " + (dir.path() / "right.yaml").string());

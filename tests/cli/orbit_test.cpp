@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/run_app.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal {
@@ -15,7 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using Outcome = test_support::AppOutcome;
+using Outcome = test_support::RunResult;
 
 Outcome run_orbit(const std::string& args) { return test_support::run_app("orbit", args); }
 

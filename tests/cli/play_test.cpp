@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "report/calibration_json.hpp"
-#include "tests/support/run_app.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal {
@@ -17,7 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using Outcome = test_support::AppOutcome;
+using Outcome = test_support::RunResult;
 
 Outcome run_play(const std::string& args) { return test_support::run_app("play", args); }
 

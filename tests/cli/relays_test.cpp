@@ -7,8 +7,9 @@
 #include <fstream>
 #include <string>
 
-#include "tests/support/run_app.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/support/source_tree.hpp"
 
 namespace {
 
@@ -16,9 +17,9 @@ namespace fs = std::filesystem;
 using helmcal::test_support::run_app;
 using helmcal::test_support::TempDir;
 
-const fs::path kSource(HELMCAL_SOURCE_DIR);
+using helmcal::test_support::kSource;
 
-helmcal::test_support::AppOutcome relays_with_answers(const std::string& answers) {
+helmcal::test_support::RunResult relays_with_answers(const std::string& answers) {
   TempDir dir("relays");
   std::ofstream(dir.path() / "answers.txt") << answers;
   return run_app("relays", "--config " + (kSource / "config/simulated-riden.yaml").string() + " < " +

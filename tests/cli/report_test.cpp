@@ -18,10 +18,10 @@ TEST(ReportCli, RemakesTheReportAndRejectsAMissingFolder) {
   const auto samples = test::simulated_samples(200, 0.15);
   write_calibration_json((dir.path() / "calibration.json").string(), test::simulated_report(samples));
   write_dataset_csv((dir.path() / "dataset.csv").string(), samples);
-  const auto ok = test::run_command(std::string(HELMCAL_BINARY) + " report " + test::quoted(dir.path()));
+  const auto ok = test_support::run_shell(std::string(HELMCAL_BINARY) + " report " + test::quoted(dir.path()));
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_TRUE(fs::exists(dir.path() / "report.html"));
-  const auto missing = test::run_command(std::string(HELMCAL_BINARY) + " report " +
+  const auto missing = test_support::run_shell(std::string(HELMCAL_BINARY) + " report " +
                                          test::quoted(dir.path() / "no-such-run"));
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
   EXPECT_NE(missing.output.find("no-such-run: not a folder"), std::string::npos) << missing.output;

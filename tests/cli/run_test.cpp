@@ -1,35 +1,22 @@
 // `helmcal validate` and `helmcal run` as a user calls them.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <utility>
 #include <vector>
 
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
+using helmcal::test_support::RunResult;
 
-Result sh(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using helmcal::test_support::run_shell;
 
 std::string first_line(const fs::path& p) {
   std::ifstream in(p);
@@ -40,21 +27,21 @@ std::string first_line(const fs::path& p) {
 
 TEST(RunCli, BrokenProceduresExitTwoWithTheirMessageAndTouchNoHardware) {
   const fs::path dir = fs::path(HELMCAL_SOURCE_DIR) / "tests/data/procedures/bad";
-  const std::string out = helmcal::test::fresh_dir("cli-bad");
+  const helmcal::test_support::TempDir out_scratch("cli-bad");
+  const std::string out = out_scratch.path().string();
   for (const char* name : {"unknown_step", "unreachable", "flip_mismatch", "wrong_type"}) {
     const fs::path file = dir / (std::string(name) + ".yaml");
     const std::string expected = file.string() + ":" + first_line(fs::path(file).replace_extension(".expected"));
-    const Result v = sh(std::string(HELMCAL_BINARY) + " validate " + file.string());
-    EXPECT_EQ(v.code, 2) << v.output;
+    const RunResult v = run_shell(std::string(HELMCAL_BINARY) + " validate " + file.string());
+    EXPECT_EQ(v.exit_code, 2) << v.output;
     EXPECT_NE(v.output.find(expected), std::string::npos) << v.output;
     // run refuses before creating the run folder or starting the (simulated) lab.
     const std::string run_dir = out + "/" + name;
-    const Result r = sh(std::string(HELMCAL_BINARY) + " run " + file.string() + " --yes --out " + run_dir);
-    EXPECT_EQ(r.code, 2) << r.output;
+    const RunResult r = run_shell(std::string(HELMCAL_BINARY) + " run " + file.string() + " --yes --out " + run_dir);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(run_dir)) << "a refused run created " << run_dir;
   }
-  fs::remove_all(out);
 }
 
 // The shipped simulated lab with `from` replaced by `to` in its text, written to `path`; the
@@ -76,37 +63,38 @@ void write_changed_lab(const fs::path& path, const std::string& from, const std:
 TEST(RunCli, ASupplyLimitOverTheSimulatedDevicesIsBadInputBeforeAnythingMoves) {
   // supply.limits.max_current_a (3 A) above what the simulated supply accepts: the drivers would
   // command currents the device refuses mid-run. That is the config's mistake: exit 2, no run folder.
-  const std::string out = helmcal::test::fresh_dir("cli-limit");
+  const helmcal::test_support::TempDir out_scratch("cli-limit");
+  const std::string out = out_scratch.path().string();
   const fs::path lab = fs::path(out) / "lab.yaml";
   write_changed_lab(lab, "    max_current_a: 3.2", "    max_current_a: 0.3");
   const std::string procedure = std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml";
   const std::string expected = "supply.limits.max_current_a is 3 A but the simulated supply allows only 0.3 A";
-  const Result v = sh(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + lab.string());
-  EXPECT_EQ(v.code, 2) << v.output;
+  const RunResult v = run_shell(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + lab.string());
+  EXPECT_EQ(v.exit_code, 2) << v.output;
   EXPECT_NE(v.output.find(lab.string() + ":"), std::string::npos) << v.output;
   EXPECT_NE(v.output.find(expected), std::string::npos) << v.output;
   const std::string run_dir = out + "/run";
-  const Result r =
-      sh(std::string(HELMCAL_BINARY) + " run " + procedure + " --config " + lab.string() + " --yes --out " + run_dir);
-  EXPECT_EQ(r.code, 2) << r.output;
+  const RunResult r =
+      run_shell(std::string(HELMCAL_BINARY) + " run " + procedure + " --config " + lab.string() + " --yes --out " + run_dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(run_dir)) << "a refused run created " << run_dir;
-  fs::remove_all(out);
 }
 
 // The predicted campaign time follows the lab's request budget: the same procedure at 8 requests
 // per second is predicted in minutes, not seconds (every ramp step's three writes take 375 ms).
 TEST(RunCli, ValidatePrintsThePredictedCampaignTimeFromTheLabsFigures) {
-  const std::string out = helmcal::test::fresh_dir("cli-predict");
+  const helmcal::test_support::TempDir out_scratch("cli-predict");
+  const std::string out = out_scratch.path().string();
   const std::string procedure = std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml";
   const fs::path fast = fs::path(out) / "fast.yaml";
   const fs::path paced = fs::path(out) / "paced.yaml";
   write_changed_lab(fast, "    retries: 2\n", "    retries: 2\n");
   write_changed_lab(paced, "    retries: 2\n", "    retries: 2\n    max_requests_per_s: 8\n");
-  const Result f = sh(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + fast.string());
-  const Result p = sh(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + paced.string());
-  ASSERT_EQ(f.code, 0) << f.output;
-  ASSERT_EQ(p.code, 0) << p.output;
+  const RunResult f = run_shell(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + fast.string());
+  const RunResult p = run_shell(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + paced.string());
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  ASSERT_EQ(p.exit_code, 0) << p.output;
   const auto predicted = [](const std::string& text) {
     const auto at = text.find("campaign time predicted ");
     return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
@@ -114,30 +102,29 @@ TEST(RunCli, ValidatePrintsThePredictedCampaignTimeFromTheLabsFigures) {
   EXPECT_NE(predicted(f.output).find(" s (operator prompts excluded: 4)"), std::string::npos) << f.output;
   EXPECT_EQ(predicted(f.output).find("min"), std::string::npos) << f.output;
   EXPECT_NE(predicted(p.output).find(" min "), std::string::npos) << p.output;
-  fs::remove_all(out);
 }
 
 TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
-  const std::string out = helmcal::test::fresh_dir("cli-run") + "/run";
+  const helmcal::test_support::TempDir out_scratch("cli-run");
+  const std::string out = out_scratch.path().string() + "/run";
   const std::string cmd = std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +
                           "/procedures/quick-check.yaml --config " + HELMCAL_SOURCE_DIR +
                           "/tests/integration/sim-fast.yaml --yes --out " + out;
-  const Result r = sh(cmd);
-  ASSERT_EQ(r.code, 0) << r.output;
+  const RunResult r = run_shell(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("results in"), std::string::npos);
   EXPECT_NE(r.output.find("Earth field"), std::string::npos);
   for (const char* f : {"procedure.yaml", "lab.yaml", "campaign.log", "measurements.csv", "earth_field.json",
                         "dataset.csv", "calibration.json", "combine.json", "journal.jsonl", "run.json"}) {
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   }
-  const Result again = sh(cmd);
-  EXPECT_EQ(again.code, 2) << again.output;
+  const RunResult again = run_shell(cmd);
+  EXPECT_EQ(again.exit_code, 2) << again.output;
   EXPECT_NE(again.output.find("already exists"), std::string::npos) << again.output;
-  const Result resume_done = sh(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +
+  const RunResult resume_done = run_shell(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +
                                 "/procedures/quick-check.yaml --config " + HELMCAL_SOURCE_DIR +
                                 "/tests/integration/sim-fast.yaml --yes --resume " + out);
-  EXPECT_EQ(resume_done.code, 2) << resume_done.output;
-  fs::remove_all(fs::path(out).parent_path());
+  EXPECT_EQ(resume_done.exit_code, 2) << resume_done.output;
 }
 
 // sim-fast.yaml with the preset path made absolute and `edits` (from, to) applied, in `dir`.
@@ -157,8 +144,8 @@ fs::path write_fast_lab(const std::string& dir, const std::vector<std::pair<std:
   return lab;
 }
 
-std::string run_quick_check(const fs::path& lab, const std::string& out, Result& r) {
-  r = sh(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR + "/procedures/quick-check.yaml --config " +
+std::string run_quick_check(const fs::path& lab, const std::string& out, RunResult& r) {
+  r = run_shell(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR + "/procedures/quick-check.yaml --config " +
          lab.string() + " --yes --out " + out);
   std::ifstream log(out + "/campaign.log");
   return std::string((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
@@ -167,32 +154,32 @@ std::string run_quick_check(const fs::path& lab, const std::string& out, Result&
 // The quick-check campaign with the supply over Modbus RTU: the simulated supply behind a
 // pseudo-terminal (simulation.supply_link: rtu), the driver on the other end, the whole run.
 TEST(RunCli, QuickCheckRunsWithTheSupplyOverModbusRtu) {
-  const std::string dir = helmcal::test::fresh_dir("cli-rtu");
+  const helmcal::test_support::TempDir dir_scratch("cli-rtu");
+  const std::string dir = dir_scratch.path().string();
   const fs::path lab = write_fast_lab(dir, {{"  modbus_port: 0", "  supply_link: rtu\n  modbus_port: 0"}});
-  Result r;
+  RunResult r;
   const std::string campaign = run_quick_check(lab, dir + "/run", r);
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir + "/run/calibration.json"));
   EXPECT_NE(campaign.find("Modbus RTU /dev/pts/"), std::string::npos) << "the supply was driven over RTU";
-  fs::remove_all(dir);
 }
 
 // A whole dry run through named links: each channel on its own link (three connections to the
 // simulated supply, which the simulator points every link at), the watchdog on x's.
 TEST(RunCli, QuickCheckRunsThroughNamedLinks) {
-  const std::string dir = helmcal::test::fresh_dir("cli-links");
+  const helmcal::test_support::TempDir dir_scratch("cli-links");
+  const std::string dir = dir_scratch.path().string();
   const fs::path lab = write_fast_lab(
       dir, {{"  limits:\n    max_current_a: 3.0",
              "  links:\n    x: {type: tcp, port: 1502}\n    y: {type: tcp, port: 1503}\n    z: {type: tcp, port: 1504}\n"
              "  channels: {x: {link: x}, y: {link: y}, z: {link: z}}\n  limits:\n    max_current_a: 3.0"}});
-  Result r;
+  RunResult r;
   const std::string campaign = run_quick_check(lab, dir + "/run", r);
-  ASSERT_EQ(r.code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir + "/run/calibration.json"));
   for (const char* name : {"x: Modbus TCP", "y: Modbus TCP", "z: Modbus TCP"}) {
     EXPECT_NE(campaign.find(name), std::string::npos) << name << " in the supply's description:\n" << campaign.substr(0, 2000);
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

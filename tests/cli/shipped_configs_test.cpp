@@ -12,8 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/run_app.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/support/source_tree.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace {
 
@@ -21,7 +23,7 @@ namespace fs = std::filesystem;
 using helmcal::test_support::run_app;
 using helmcal::test_support::TempDir;
 
-const fs::path kSource(HELMCAL_SOURCE_DIR);
+using helmcal::test_support::kSource;
 
 const std::vector<std::string> kAllProcedures = {"earth-field.yaml", "four-orientation.yaml", "paper-vector.yaml",
                                                  "quick-check.yaml", "skcube-preflight.yaml"};
@@ -41,10 +43,7 @@ std::set<std::string> yaml_files_in(const fs::path& dir) {
   return out;
 }
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using helmcal::test_support::read_text;
 
 TEST(ShippedConfigs, TheTableNamesEveryShippedConfigAndProcedure) {
   std::set<std::string> configs;
@@ -82,7 +81,7 @@ TEST(ShippedConfigs, APresetBesideTheConfigComesBeforeTheShareFolder) {
   TempDir dir("own-preset");
   fs::copy_file(kSource / "config/example-riden-lab.yaml", dir.path() / "my-lab.yaml");
   fs::create_directory(dir.path() / "presets");
-  std::string preset = text_of(kSource / "config/presets/riden-rd6006.yaml");
+  std::string preset = read_text(kSource / "config/presets/riden-rd6006.yaml");
   // The lab's own copy with a coarser readback: the tolerance check must see this one.
   const std::string from = "readback: {table: holding, address: 11, type: uint16, scale_a_per_count: 0.001}";
   ASSERT_NE(preset.find(from), std::string::npos);
@@ -97,7 +96,7 @@ TEST(ShippedConfigs, APresetBesideTheConfigComesBeforeTheShareFolder) {
 
 TEST(ShippedConfigs, AMissingPresetListsEveryAbsolutePathTried) {
   TempDir dir("missing-preset");
-  std::string text = text_of(kSource / "config/example-riden-lab.yaml");
+  std::string text = read_text(kSource / "config/example-riden-lab.yaml");
   const std::string from = "register_map: presets/riden-rd6006.yaml";
   ASSERT_NE(text.find(from), std::string::npos);
   text.replace(text.find(from), from.size(), "register_map: presets/riden-rd6666.yaml");

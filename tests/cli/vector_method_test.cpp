@@ -23,32 +23,17 @@ using calibration::Vec3;
 // The Table I sensor mounted 1.7 deg about an oblique axis: it reads R^T b for the fixture-frame
 // field b, and the rows carry b as bx,by,bz.
 std::vector<calibration::Sample> mounted_samples() {
-  const Eigen::Matrix3d mounting =
-      Eigen::AngleAxisd(1.7 * std::numbers::pi / 180.0, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  const auto truth = calibration::Constants::paper_table1();
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> noise(0.0, 0.15);
-  std::vector<calibration::Sample> out;
-  long id = 0;
-  for (const Vec3& u : calibration::equal_area_points(200)) {
-    const Vec3 raw = calibration::distort(truth, mounting.transpose() * u) * 60.0;
-    for (int k = 0; k < 4; ++k) {
-      calibration::Sample s;
-      s.reading_ut = raw + Vec3(noise(rng), noise(rng), noise(rng));
-      s.point = id;
-      s.applied_ut = u * 60.0;
-      out.push_back(s);
-    }
-    ++id;
-  }
-  return out;
+  calibration::testing::SimulationSpec spec;
+  spec.mounting = Eigen::AngleAxisd(1.7 * std::numbers::pi / 180.0, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  spec.seed = 5;
+  return calibration::testing::simulate(spec);  // 200 points, 4 samples each, 0.15 uT noise, 60 uT
 }
 
 class VectorMethodCli : public ::testing::Test {
  protected:
   void SetUp() override { test::write_text(dir_.path() / "data.csv", test::dataset_csv(mounted_samples())); }
-  test::CommandResult helmcal(const std::string& args) {
-    return test::run_command(std::string(HELMCAL_BINARY) + " " + args);
+  test_support::RunResult helmcal(const std::string& args) {
+    return test_support::run_shell(std::string(HELMCAL_BINARY) + " " + args);
   }
   std::string path(const char* name) const { return test::quoted(dir_.path() / name); }
   test::TempDir dir_{"vector-cli"};
@@ -108,13 +93,13 @@ TEST_F(VectorMethodCli, CHeaderApplyVectorMatchesHelmcalApplyToAMicroteslaMillio
                    "  while (scanf(\"%lf %lf %lf\", &in[0], &in[1], &in[2]) == 3) {\n"
                    "    helmcal_apply_vector(in, out);\n"
                    "    printf(\"%.17g %.17g %.17g\\n\", out[0], out[1], out[2]);\n  }\n  return 0;\n}\n");
-  const auto compile = test::run_command("cc -std=c99 -Wall -Wextra -pedantic -Werror -O2 -o " +
+  const auto compile = test_support::run_shell("cc -std=c99 -Wall -Wextra -pedantic -Werror -O2 -o " +
                                          path("apply_vector") + " " + path("main.c") + " -lm");
   ASSERT_EQ(compile.exit_code, 0) << compile.output;
   std::ostringstream input;
   for (std::size_t i = 1; i < rows.size(); ++i) input << rows[i][1] << " " << rows[i][2] << " " << rows[i][3] << "\n";
   test::write_text(dir_.path() / "in.txt", input.str());
-  const auto run = test::run_command(path("apply_vector") + " < " + path("in.txt"));
+  const auto run = test_support::run_shell(path("apply_vector") + " < " + path("in.txt"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   std::istringstream out(run.output);
   for (std::size_t i = 1; i < rows.size(); ++i) {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal {
 namespace {
@@ -16,16 +17,8 @@ namespace fs = std::filesystem;
 
 class DurableFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("helmcal_durable_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add);
-    fs::remove_all(dir_);
-  }
+  // A test takes the write permission away: give it back, so that the folder can go.
+  void TearDown() override { fs::permissions(dir_, fs::perms::owner_all, fs::perm_options::add); }
   static std::string read(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     std::stringstream s;
@@ -33,7 +26,8 @@ class DurableFile : public ::testing::Test {
     return s.str();
   }
   std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir_), {})); }
-  fs::path dir_;
+  test_support::TempDir scratch_{"durable"};
+  fs::path dir_ = scratch_.path();
 };
 
 TEST_F(DurableFile, AtomicWriteReplacesAndLeavesNoTemporary) {

@@ -15,6 +15,7 @@
 #include "hardware/serial/hmc5883l_bridge.hpp"
 #include "hardware/sim/world.hpp"
 #include "hardware/sim_avr/emulated_bridge.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -46,9 +47,8 @@ SensorConfig driver_config(const std::string& path) {
 
 TEST(EmulatedFirmware, IdentifiesTheChipAndStreamsItsCountsInXZYOrder) {
   auto c = firmware();
-  c.link_path = (std::filesystem::temp_directory_path() /
-                 ("helmcal-by-id-usb-Arduino_Nano-" + std::to_string(::getpid())))
-                    .string();  // opened through a link, like /dev/serial/by-id/
+  const helmcal::test_support::TempDir by_id("by-id");
+  c.link_path = (by_id.path() / "usb-Arduino_Nano").string();  // opened through a link, like /dev/serial/by-id/
   EmulatedBridge emu(c);
   emu.start();
   Hmc5883lBridge bridge(driver_config(emu.path()));

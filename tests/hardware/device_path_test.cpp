@@ -15,6 +15,7 @@
 #include "hardware/serial/serial_backends.hpp"
 #include "hardware/serial_line.hpp"
 #include "tests/support/pty.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -26,12 +27,8 @@ using helmcal::test_support::Pty;
 
 // A folder like /dev/serial/by-id/, removed afterwards.
 struct ByIdFolder {
-  fs::path dir = fs::temp_directory_path() / ("helmcal-by-id-" + std::to_string(::getpid()));
-  ByIdFolder() {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~ByIdFolder() { fs::remove_all(dir); }
+  helmcal::test_support::TempDir scratch{"by-id"};
+  fs::path dir = scratch.path();
   fs::path link_to(const std::string& target, const std::string& name = "usb-1a86_USB_Serial-if00-port0") const {
     const fs::path link = dir / name;
     fs::remove(link);

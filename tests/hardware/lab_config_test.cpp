@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "hardware/lab_config.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -123,8 +124,8 @@ TEST(LabConfig, MissingSectionsSayWhatToAdd) {
 }
 
 TEST(LabConfig, FileProblems) {
-  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-labcfg-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const helmcal::test_support::TempDir scratch("labcfg");
+  const auto& dir = scratch.path();
   const std::string bad = (dir / "bad.yaml").string();
   std::ofstream(bad) << "name: [unclosed\n";
   try {
@@ -137,7 +138,6 @@ TEST(LabConfig, FileProblems) {
   std::ofstream(dir / "empty.yaml") << "";
   EXPECT_THROW(hardware::load_lab_config((dir / "empty.yaml").string()), InputError);
   EXPECT_THROW(hardware::load_lab_config((dir / "missing.yaml").string()), InputError);
-  std::filesystem::remove_all(dir);
 }
 
 // A real lab's bench mistakes, refused where the config names them.
@@ -175,9 +175,8 @@ TEST(LabConfig, OnePortNamedByTwoInstrumentsIsRefusedAtTheSecond) {
             0u)
       << e;
   // Two names of one port (a by-id and a by-path link to the same device) are one port.
-  const fs::path dir = fs::temp_directory_path() / ("helmcal-two-names-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const helmcal::test_support::TempDir scratch("two-names");
+  const auto& dir = scratch.path();
   std::ofstream(dir / "ttyUSB7").put('x');
   fs::create_symlink(dir / "ttyUSB7", dir / "by-path-name");
   fs::create_symlink(dir / "ttyUSB7", dir / "by-id-name");
@@ -187,7 +186,6 @@ TEST(LabConfig, OnePortNamedByTwoInstrumentsIsRefusedAtTheSecond) {
   const std::string two = error_of(text);
   EXPECT_NE(two.find("reference.serial.path is " + (dir / "by-id-name").string()), std::string::npos) << two;
   EXPECT_NE(two.find("both lead to " + (dir / "ttyUSB7").string()), std::string::npos) << two;
-  fs::remove_all(dir);
 }
 
 TEST(LabConfig, AToleranceFinerThanTheRegistersCountIsRefused) {

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <optional>
+#include <vector>
 
 #include "hardware/lab_lock.hpp"
 #include "support/temp_dir.hpp"
@@ -47,8 +49,15 @@ TEST(LabLock, ASecondHolderIsRefusedNamingTheFirst) {
 TEST(LabLock, OtherUnitsAndPortsAreOtherLabs) {
   TempDir dir("lock");
   LabLock a({tcp(1502, 1)}, holder("run", ""), dir.path().string());
-  EXPECT_NO_THROW(LabLock({tcp(1502, 2)}, holder("run", ""), dir.path().string()));
-  EXPECT_NO_THROW(LabLock({tcp(1503, 1)}, holder("run", ""), dir.path().string()));
+  // Held all at once, one lock file each; while each is held its own lab is refused, so the
+  // others' going through is their being other labs, not the lock doing nothing.
+  std::optional<LabLock> other_unit, other_port;
+  EXPECT_NO_THROW(other_unit.emplace(std::vector<LockEndpoint>{tcp(1502, 2)}, holder("run", ""), dir.path().string()));
+  EXPECT_NO_THROW(other_port.emplace(std::vector<LockEndpoint>{tcp(1503, 1)}, holder("run", ""), dir.path().string()));
+  EXPECT_EQ(dir.entries().size(), 3u);
+  for (const LockEndpoint& held : {tcp(1502, 1), tcp(1502, 2), tcp(1503, 1)}) {
+    EXPECT_THROW(LabLock({held}, holder("field", ""), dir.path().string()), LabBusy) << held.port << ":" << held.unit;
+  }
 }
 
 // Two names of one host are one supply: the host is resolved before it becomes a key.

@@ -8,7 +8,7 @@ namespace {
 
 using namespace helmcal;
 
-std::string error_of(const std::string& text) {
+std::string world_error_of(const std::string& text) {
   try {
     sim::parse_world_config(YAML::Load(text), "lab.yaml");
   } catch (const InputError& e) {
@@ -43,17 +43,17 @@ TEST(WorldConfig, DiagonalShorthandAndDefaults) {
 }
 
 TEST(WorldConfig, ErrorsNameFileLineColumnAndTheFix) {
-  EXPECT_EQ(error_of("earth_field_ut: [1, 2, 3]\nearth_feld_ut: 4\n"),
+  EXPECT_EQ(world_error_of("earth_field_ut: [1, 2, 3]\nearth_feld_ut: 4\n"),
             "lab.yaml:2:1: unknown key 'earth_feld_ut' in simulation.world; allowed: coil_matrix_ut_per_a, "
             "earth_field_ut, coil_time_constant_s, orientation");
-  EXPECT_EQ(error_of("earth_field_ut: [1, two, 3]\n"),
+  EXPECT_EQ(world_error_of("earth_field_ut: [1, two, 3]\n"),
             "lab.yaml:1:21: simulation.world.earth_field_ut[1] must be a finite number in uT (got 'two')");
-  EXPECT_EQ(error_of("earth_field_ut: [1, 2]\n").rfind("lab.yaml:1:17: simulation.world.earth_field_ut must be a list of three", 0), 0u);
-  EXPECT_EQ(error_of("orientation: z90\n"),
+  EXPECT_EQ(world_error_of("earth_field_ut: [1, 2]\n").rfind("lab.yaml:1:17: simulation.world.earth_field_ut must be a list of three", 0), 0u);
+  EXPECT_EQ(world_error_of("orientation: z90\n"),
             "lab.yaml:1:14: simulation.world.orientation must be one of initial, z180, y180, x180 (got 'z90')");
-  EXPECT_NE(error_of("coil_matrix_ut_per_a: [[1, 2, 3], [2, 4, 6], [0, 0, 1]]\n").find("singular"), std::string::npos);
-  EXPECT_NE(error_of("coil_time_constant_s: -1\n").find("lab.yaml:1:23"), std::string::npos);
-  EXPECT_NE(error_of("[1, 2]").find("must be a map"), std::string::npos);
+  EXPECT_NE(world_error_of("coil_matrix_ut_per_a: [[1, 2, 3], [2, 4, 6], [0, 0, 1]]\n").find("singular"), std::string::npos);
+  EXPECT_NE(world_error_of("coil_time_constant_s: -1\n").find("lab.yaml:1:23"), std::string::npos);
+  EXPECT_NE(world_error_of("[1, 2]").find("must be a map"), std::string::npos);
 }
 
 }  // namespace

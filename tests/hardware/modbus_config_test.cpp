@@ -10,6 +10,7 @@
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "hardware/modbus/supply_config.hpp"
 #include "modbus_sim_fixture.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::hardware {
 namespace {
@@ -239,7 +240,8 @@ TEST(ModbusConfig, WriteOnlyTableForReadbackIsRefused) {
 }
 
 TEST(ModbusConfig, PresetIsFoundRelativeToTheConfigFile) {
-  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-preset-" + std::to_string(::getpid()));
+  const helmcal::test_support::TempDir scratch("preset");
+  const auto& dir = scratch.path();
   std::filesystem::create_directories(dir / "presets");
   std::filesystem::copy_file(testing::preset_path("simulated-supply.yaml"), dir / "presets" / "sim.yaml",
                              std::filesystem::copy_options::overwrite_existing);
@@ -253,7 +255,6 @@ TEST(ModbusConfig, PresetIsFoundRelativeToTheConfigFile) {
   std::ofstream(dir / "presets" / "bad.yaml") << "channels:\n  x: {setpoint: {adress: 1}}\n";
   const auto e2 = error_of("register_map: presets/bad.yaml", file);
   EXPECT_NE(e2.find("bad.yaml:2:"), std::string::npos) << e2;
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

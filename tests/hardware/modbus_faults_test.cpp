@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,8 +13,9 @@
 #include "hardware/modbus/modbus_coil_supply.hpp"
 #include "modbus_sim_fixture.hpp"
 #include "support/eventually.hpp"
+#include "tests/support/subprocess.hpp"
+#include "tests/support/temp_dir.hpp"
 
-extern char** environ;
 
 namespace helmcal::hardware {
 namespace {
@@ -166,33 +166,23 @@ TEST(ModbusFaults, VanishedServerEndsInAClearError) {
 // activates, sets 0.7 A on x and holds, its keep-alive feeding the watchdog, until killed.
 TEST(ModbusFaults, WatchdogTurnsOutputsOffWhenTheClientIsKilled) {
   SimSupplyRig rig;
-  std::string exe = HELMCAL_WATCHDOG_CHILD;
-  std::string supply_yaml =
+  const std::string supply_yaml =
       testing::sim_supply_yaml(rig.server.port(), "watchdog: {table: holding, address: 4, timeout_ms: 150}");
-  char* argv[] = {exe.data(), supply_yaml.data(), nullptr};
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, exe.c_str(), nullptr, nullptr, argv, environ), 0) << exe;
-  struct Reaper {  // never leave the child behind, whatever fails below
-    pid_t pid;
-    ~Reaper() {
-      if (pid > 0 && ::kill(pid, SIGKILL) == 0) ::waitpid(pid, nullptr, 0);
-    }
-  } reaper{pid};
+  test_support::TempDir logs("watchdog-child");
+  // Killed when the handle goes, whatever fails below: never left behind.
+  test_support::BackgroundProcess child({HELMCAL_WATCHDOG_CHILD, supply_yaml}, {}, logs.path() / "child.log");
 
   auto deadline = SteadyClock::now() + 15s;
   while (SteadyClock::now() < deadline && !(rig.supply.outputs_on() && rig.supply.setpoint_a()(0) > 0.69)) {
     std::this_thread::sleep_for(5ms);
   }
-  ASSERT_TRUE(rig.supply.outputs_on()) << "the child never turned the outputs on";
+  ASSERT_TRUE(rig.supply.outputs_on()) << "the child never turned the outputs on: " << child.output();
   // What is tested is that nothing happens for a while: no condition to wait for. 400 ms is over
   // two and a half watchdog periods, so only the keep-alive can hold the outputs on.
   std::this_thread::sleep_for(400ms);
   EXPECT_TRUE(rig.supply.outputs_on()) << "keep-alive did not feed the watchdog";
-  ASSERT_EQ(kill(pid, SIGKILL), 0);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  reaper.pid = 0;
-  EXPECT_TRUE(WIFSIGNALED(status));
+  ASSERT_FALSE(child.exited()) << child.output();
+  EXPECT_EQ(child.kill().signal, SIGKILL);
 
   deadline = SteadyClock::now() + 5s;
   while (SteadyClock::now() < deadline && rig.supply.outputs_on()) std::this_thread::sleep_for(5ms);

@@ -10,11 +10,11 @@
 
 #include "modbus_sim_fixture.hpp"
 #include "support/shell.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::sim {
 namespace {
 
-using helmcal::testing::shell_output;
 using helmcal::testing::have_program;
 
 using namespace std::chrono_literals;
@@ -34,18 +34,18 @@ TEST(ModbusMbpoll, ReadsInputRegistersAndWritesAHoldingRegister) {
   testing::SimSupplyRig rig(c, 0.001, clock);
 
   // Write holding 0 (x setpoint) = 4000 counts = 0.4 A, and holding 3 = 1 (outputs on).
-  int status = 0;
-  std::string out = shell_output(mbpoll(rig.server.port(), "-t 4 -r 0") + " 4000", status);
-  ASSERT_EQ(status, 0) << out;
-  out = shell_output(mbpoll(rig.server.port(), "-t 4 -r 3") + " 1", status);
-  ASSERT_EQ(status, 0) << out;
+  test_support::RunResult shell;
+  std::string out = (shell = test_support::run_shell(mbpoll(rig.server.port(), "-t 4 -r 0") + " 4000")).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll(rig.server.port(), "-t 4 -r 3") + " 1")).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
   EXPECT_NEAR(rig.supply.setpoint_a()(0), 0.4, 1e-9);
   EXPECT_TRUE(rig.supply.outputs_on());
   clock.advance(30ms);  // the coil settles (L/R = 1 ms)
 
   // Read input 0..6: measured currents, voltages, status.
-  out = shell_output(mbpoll(rig.server.port(), "-t 3 -r 0 -c 7"), status);
-  ASSERT_EQ(status, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll(rig.server.port(), "-t 3 -r 0 -c 7"))).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(\[0\]:\s*(-?\d+))"))) << out;
   EXPECT_EQ(std::stoi(m[1]), 4000) << out;
@@ -53,8 +53,8 @@ TEST(ModbusMbpoll, ReadsInputRegistersAndWritesAHoldingRegister) {
   EXPECT_EQ(std::stoi(m[1]), 0) << out;
 
   // A write the supply refuses (3.2 A, beyond its 3 A) comes back as a Modbus exception.
-  out = shell_output(mbpoll(rig.server.port(), "-t 4 -r 1") + " 32000", status);
-  EXPECT_NE(status, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll(rig.server.port(), "-t 4 -r 1") + " 32000")).output;
+  EXPECT_NE(shell.exit_code, 0) << out;
   EXPECT_DOUBLE_EQ(rig.supply.setpoint_a()(1), 0.0);
 }
 

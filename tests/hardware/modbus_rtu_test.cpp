@@ -13,11 +13,11 @@
 #include "hardware/sim/modbus_rtu_server.hpp"
 #include "modbus_sim_fixture.hpp"
 #include "support/shell.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::sim {
 namespace {
 
-using helmcal::testing::shell_output;
 using helmcal::testing::mbpoll_rtu;
 using helmcal::testing::have_program;
 
@@ -100,22 +100,22 @@ TEST(ModbusRtu, MbpollInRtuModeReadsAndWritesTheSimulatedRegisters) {
   ManualClock clock;
   RtuRig rig(clock);
   const std::string dev = rig.server.client_path();
-  int status = 0;
-  std::string out = shell_output(mbpoll_rtu(dev, "-t 4 -r 0") + " 4000", status);  // x setpoint 0.4 A
-  ASSERT_EQ(status, 0) << out;
-  out = shell_output(mbpoll_rtu(dev, "-t 4 -r 3") + " 1", status);  // outputs on
-  ASSERT_EQ(status, 0) << out;
+  test_support::RunResult shell;
+  std::string out = (shell = test_support::run_shell(mbpoll_rtu(dev, "-t 4 -r 0") + " 4000")).output;  // x setpoint 0.4 A
+  ASSERT_EQ(shell.exit_code, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll_rtu(dev, "-t 4 -r 3") + " 1")).output;  // outputs on
+  ASSERT_EQ(shell.exit_code, 0) << out;
   EXPECT_NEAR(rig.supply.setpoint_a()(0), 0.4, 1e-9);
   EXPECT_TRUE(rig.supply.outputs_on());
   clock.advance(30ms);
-  out = shell_output(mbpoll_rtu(dev, "-t 3 -r 0 -c 7"), status);
-  ASSERT_EQ(status, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll_rtu(dev, "-t 3 -r 0 -c 7"))).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(\[0\]:\s*(-?\d+))"))) << out;
   EXPECT_NEAR(std::stoi(m[1]), 4000, 10) << "0.4 A with the readback noise: " << out;
   // A value the supply refuses comes back as an exception over RTU too.
-  out = shell_output(mbpoll_rtu(dev, "-t 4 -r 1") + " 32000", status);
-  EXPECT_NE(status, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll_rtu(dev, "-t 4 -r 1") + " 32000")).output;
+  EXPECT_NE(shell.exit_code, 0) << out;
   EXPECT_DOUBLE_EQ(rig.supply.setpoint_a()(1), 0.0);
 }
 

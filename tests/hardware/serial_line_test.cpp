@@ -22,6 +22,7 @@
 #include "tests/support/pty.hpp"
 #include "hardware/serial/serial_backends.hpp"
 #include "hardware/serial_line.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -132,11 +133,10 @@ TEST(SerialBackend, ChosenFromThePath) {
   EXPECT_EQ(choose_backend({.path = pty.path}), "asio");
   EXPECT_EQ(choose_backend({.path = "tcp://127.0.0.1:4001"}), "tcp");
   // A symlink to a pseudo-terminal (the simulator's stable link) resolves to it.
-  const auto link = std::filesystem::temp_directory_path() / ("helmcal-test-link-" + std::to_string(::getpid()));
-  std::filesystem::remove(link);
+  const helmcal::test_support::TempDir links("test-link");
+  const auto link = links.path() / "ttyLINK";
   std::filesystem::create_symlink(pty.path, link);
   EXPECT_EQ(choose_backend({.path = link.string()}), "asio");
-  std::filesystem::remove(link);
   // Real ports go to libserialport when the kernel lists them; an explicit backend wins.
   if (std::filesystem::exists("/sys/class/tty/ttyS0/device")) {
     EXPECT_EQ(choose_backend({.path = "/dev/ttyS0"}), "serialport");

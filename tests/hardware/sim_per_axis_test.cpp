@@ -25,11 +25,12 @@
 #include "hardware/sim/sim_riden_unit.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "support/shell.hpp"
+#include "tests/support/subprocess.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::sim {
 namespace {
 
-using helmcal::testing::shell_output;
 using helmcal::testing::mbpoll_rtu;
 using helmcal::testing::have_program;
 
@@ -172,19 +173,19 @@ TEST(SimulatedPerAxisLab, EachUnitAndTheBoardAnswerOnTheirOwnRtuLink) {
   EXPECT_THROW(lab.supply(), JobError) << "there is no single supply to hand out";
 
   if (!have_program("mbpoll")) GTEST_SKIP() << "mbpoll is not on PATH (Debian: apt-get install mbpoll)";
-  int status = 0;
+  test_support::RunResult shell;
   for (const char* name : {"x", "y", "z"}) {
-    const std::string out = shell_output(mbpoll_rtu(e.modbus_links.at(name), "-t 4 -r 0"), status);
-    ASSERT_EQ(status, 0) << out;
+    const std::string out = (shell = test_support::run_shell(mbpoll_rtu(e.modbus_links.at(name), "-t 4 -r 0"))).output;
+    ASSERT_EQ(shell.exit_code, 0) << out;
     EXPECT_EQ(first_value(out), 60062) << name << ": " << out;
   }
   // The relay for y first (no current), then I-SET 0.8 A and the output on, on y's link only.
-  std::string out = shell_output(mbpoll_rtu(e.modbus_links.at("relay"), "-t 0 -r 1") + " 1", status);
-  ASSERT_EQ(status, 0) << out;
-  out = shell_output(mbpoll_rtu(e.modbus_links.at("y"), "-t 4 -r 9") + " 800", status);
-  ASSERT_EQ(status, 0) << out;
-  out = shell_output(mbpoll_rtu(e.modbus_links.at("y"), "-t 4 -r 18") + " 1", status);
-  ASSERT_EQ(status, 0) << out;
+  std::string out = (shell = test_support::run_shell(mbpoll_rtu(e.modbus_links.at("relay"), "-t 0 -r 1") + " 1")).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll_rtu(e.modbus_links.at("y"), "-t 4 -r 9") + " 800")).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll_rtu(e.modbus_links.at("y"), "-t 4 -r 18") + " 1")).output;
+  ASSERT_EQ(shell.exit_code, 0) << out;
   const SimSupplyState s = lab.supply_state();
   EXPECT_TRUE(s.outputs_on);
   EXPECT_NEAR(s.setpoint_a(1), 0.8, 1e-9);
@@ -193,8 +194,8 @@ TEST(SimulatedPerAxisLab, EachUnitAndTheBoardAnswerOnTheirOwnRtuLink) {
   EXPECT_NEAR(s.output_a(1), -0.8, 1e-9) << "reversed by the relay";
   EXPECT_EQ(lab.relay_state().under_current, 0);
   // Input registers are not the Riden's: exception, over RTU too.
-  out = shell_output(mbpoll_rtu(e.modbus_links.at("x"), "-t 3 -r 0"), status);
-  EXPECT_NE(status, 0) << out;
+  out = (shell = test_support::run_shell(mbpoll_rtu(e.modbus_links.at("x"), "-t 3 -r 0"))).output;
+  EXPECT_NE(shell.exit_code, 0) << out;
 }
 
 // The driver as a Riden lab runs it: presets/riden-rd6006.yaml on links x, y, z and relay, the
@@ -257,8 +258,8 @@ TEST(SimulatedPerAxisLab, AMapTheUnitsCannotServeIsRefused) {
 TEST(SimulatedPerAxisLab, TheWrittenConfigAndEndpointsNameEveryLink) {
   sim::SimulatedLab lab(hardware::load_lab_config(kRidenLab));
   lab.start();
-  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-peraxis-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const helmcal::test_support::TempDir scratch("peraxis");
+  const auto& dir = scratch.path();
   lab.write_lab_config((dir / "lab.yaml").string());
   lab.write_endpoints_json((dir / "endpoints.json").string());
   const auto written = hardware::load_lab_config((dir / "lab.yaml").string());
@@ -272,7 +273,6 @@ TEST(SimulatedPerAxisLab, TheWrittenConfigAndEndpointsNameEveryLink) {
       EXPECT_DOUBLE_EQ(link.max_requests_per_s, 8.0) << name << ": the preset's pacing is kept";
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -12,17 +12,13 @@
 #include "hardware/sim/sim_supply.hpp"
 #include "modbus_sim_fixture.hpp"
 #include "support/eventually.hpp"
+#include "tests/hardware/fast_world.hpp"
 
 namespace helmcal::sim {
 namespace {
 
 using namespace std::chrono_literals;
 
-WorldConfig fast_world() {
-  WorldConfig w;
-  w.coil_time_constant_s = 0.001;
-  return w;
-}
 
 SimSupplyConfig relay_supply() {
   SimSupplyConfig c;

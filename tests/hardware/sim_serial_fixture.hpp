@@ -11,6 +11,7 @@
 #include "common/clock.hpp"
 #include "hardware/serial/hmc5883l_bridge.hpp"
 #include "hardware/sim/sim_sensor.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::test {
 
@@ -30,12 +31,12 @@ struct SimSensorFixture : ::testing::Test {
     c.rate_hz = 200;
     return c;
   }
-  static std::string unique_link() {
+  // A path for the device's stable link, in the fixture's scratch folder.
+  std::string unique_link() {
     static int n = 0;
-    return (std::filesystem::temp_directory_path() /
-            ("helmcal-sensor-" + std::to_string(::getpid()) + "-" + std::to_string(++n)))
-        .string();
+    return (links.path() / ("sensor-" + std::to_string(++n))).string();
   }
+  test_support::TempDir links{"sensor-links"};
   void start(sim::SimSensorConfig c) {
     device = std::make_unique<sim::SimSensorDevice>(world, c);
     device->start();

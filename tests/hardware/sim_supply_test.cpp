@@ -4,6 +4,7 @@
 #include "common/clock.hpp"
 #include "common/error.hpp"
 #include "hardware/sim/sim_supply.hpp"
+#include "tests/hardware/fast_world.hpp"
 
 namespace helmcal::sim {
 namespace {
@@ -12,11 +13,6 @@ using namespace std::chrono_literals;
 
 // Time is a ManualClock's: the device's 2 ms ticks run as the test advances it, so each check is
 // of an exact moment, not of whatever a sleep happened to last on a loaded machine.
-WorldConfig fast_world() {
-  WorldConfig w;
-  w.coil_time_constant_s = 0.001;
-  return w;
-}
 
 TEST(SimSupply, OutputSlewsTowardTheSetpointAndDrivesTheWorld) {
   ManualClock clock;

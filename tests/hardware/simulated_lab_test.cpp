@@ -13,6 +13,7 @@
 #include "hardware/sim/simulated_lab.hpp"
 #include "hardware/sim/sim_control_client.hpp"
 #include "support/eventually.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace {
 
@@ -168,8 +169,8 @@ TEST_F(SimulatedLabTest, OverflowFaultReachesTheDriver) {
 }
 
 TEST_F(SimulatedLabTest, WrittenConfigAndEndpointsServeASecondClient) {
-  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-simlab-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const helmcal::test_support::TempDir scratch("simlab");
+  const auto& dir = scratch.path();
   lab->write_lab_config((dir / "lab.yaml").string());
   lab->write_endpoints_json((dir / "endpoints.json").string());
 
@@ -191,7 +192,6 @@ TEST_F(SimulatedLabTest, WrittenConfigAndEndpointsServeASecondClient) {
   auto drivers = sim::make_lab_with_operator(written);
   drivers.supply->configure();
   EXPECT_FALSE(drivers.reference->open().empty());
-  std::filesystem::remove_all(dir);
 }
 
 TEST(SimulatedLabConfig, BadSimulationSectionIsAnInputError) {
@@ -225,8 +225,8 @@ TEST(SimulatedLabRtu, SupplyOverRtuIsInTheEndpointsAndTheLabConfig) {
   EXPECT_EQ(c.supply.link.kind, hardware::ModbusLinkConfig::Kind::rtu);
   EXPECT_EQ(c.supply.link.rtu.device, e.modbus_rtu);
 
-  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-rtu-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const helmcal::test_support::TempDir scratch("rtu");
+  const auto& dir = scratch.path();
   lab.write_endpoints_json((dir / "endpoints.json").string());
   const auto j = nlohmann::json::parse(std::ifstream(dir / "endpoints.json"));
   EXPECT_EQ(j.at("modbus_rtu"), e.modbus_rtu);
@@ -235,7 +235,6 @@ TEST(SimulatedLabRtu, SupplyOverRtuIsInTheEndpointsAndTheLabConfig) {
   const auto written = hardware::load_lab_config((dir / "lab.yaml").string());
   EXPECT_EQ(written.supply.link.kind, hardware::ModbusLinkConfig::Kind::rtu);
   EXPECT_EQ(written.supply.link.rtu.device, e.modbus_rtu);
-  std::filesystem::remove_all(dir);
 
   auto drivers = sim::make_lab_with_operator(c);
   drivers.supply->activate();

@@ -11,6 +11,7 @@
 
 #include "calibration/constants.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "runfolder/measurements_file.hpp"
 
 namespace helmcal::sequencer {
@@ -67,7 +68,8 @@ Fraction fraction_of(const Vec3& d, const Vec3& b, const Vec3& sigma) {
 TEST(Campaign, PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual) {
   SimCampaign lab;
   Interrupts irq;
-  const std::string dir = test::fresh_dir("paper");
+  helmcal::test_support::TempDir dir_scratch("paper");
+  const std::string dir = dir_scratch.path().string();
   const Procedure p = parse_procedure(kCampaign, "campaign.yaml");
   const RunSummary s = lab.run(p, dir, false, irq);
   ASSERT_EQ(s.outcome, RunState::done) << s.reason;
@@ -132,13 +134,17 @@ TEST(Campaign, PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual) {
   const Vec3 e_joint = vec(m["joint_fit"]["residual_field_ut"]);
   EXPECT_TRUE(((e_joint - e).cwiseAbs().array() < 4.0 * vec(m["joint_fit"]["residual_sigma_ut"]).array() + 0.25).all())
       << e_joint.transpose();
-  if (!HasFailure()) std::filesystem::remove_all(dir);
+  if (HasFailure()) {
+    dir_scratch.keep();
+    std::cout << "[ kept     ] " << dir << "\n";
+  }
 }
 
 TEST(Campaign, AbortMidSweepLeavesTheSimulatedSupplyAtZeroWithOutputsOff) {
   SimCampaign lab;
   Interrupts irq;
-  const std::string dir = test::fresh_dir("abort");
+  const helmcal::test_support::TempDir dir_scratch("abort");
+  const std::string dir = dir_scratch.path().string();
   bool on_mid_sweep = false;
   const RunSummary s = lab.run(parse_procedure(kShort, "short.yaml"), dir, false, irq, [&](int step, long) {
     if (step == 4 && !irq.abort_requested()) {
@@ -155,12 +161,12 @@ TEST(Campaign, AbortMidSweepLeavesTheSimulatedSupplyAtZeroWithOutputsOff) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_LT(lab.sim().supply().output_a().cwiseAbs().maxCoeff(), 1e-3);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Campaign, ResumedRunEndsWithEveryPointExactlyOnce) {
   SimCampaign lab;
-  const std::string dir = test::fresh_dir("resume");
+  const helmcal::test_support::TempDir dir_scratch("resume");
+  const std::string dir = dir_scratch.path().string();
   const Procedure p = parse_procedure(kShort, "short.yaml");
   Interrupts first_irq;
   int seen = 0;
@@ -185,7 +191,6 @@ TEST(Campaign, ResumedRunEndsWithEveryPointExactlyOnce) {
   }
   // The resumed z180 sweep ran with the fixture turned back to z180 by the simulated operator.
   EXPECT_EQ(lab.sim().world().orientation(), hardware::Orientation::y180);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -4,28 +4,16 @@
 #include <filesystem>
 #include <functional>
 #include <string>
-#include <unistd.h>
 
 #include "hardware/assembly/lab.hpp"
 #include "hardware/assembly/lab_with_operator.hpp"
 #include "hardware/lab_config.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/engine.hpp"
+#include "tests/support/engine_options.hpp"
+#include "tests/support/fake_operator.hpp"
 
 namespace helmcal::test {
-
-struct QuietOperator : sequencer::OperatorIo {
-  bool confirm(const std::string&) override { return true; }
-  bool ask_resume(const std::string&) override { return false; }
-  void tell(const std::string&) override {}
-};
-
-inline std::string fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("helmcal-it-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
 
 class SimCampaign {
  public:
@@ -35,6 +23,7 @@ class SimCampaign {
       : config_path_(std::move(config_path)),
         config_(hardware::load_lab_config(config_path_)),
         sim_(config_) {
+    op_.resume_answer = false;  // confirms every prompt; a pause is answered with abort
     sim_.start();
   }
   sim::SimulatedLab& sim() { return sim_; }
@@ -45,14 +34,10 @@ class SimCampaign {
     hardware::Lab lab = sim::make_lab_with_operator(sim_.lab_config());
     sequencer::EngineLab el{lab.supply.get(), lab.sensor.get(), lab.reference.get(), lab.fixture.get(),
                             config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
-    sequencer::EngineOptions o;
-    o.run_dir = dir;
+    sequencer::EngineOptions o = test_support::engine_options(dir, op_, irq);
     o.resume = resume;
     o.config_text = "sim-fast";
     o.config_path = config_path_;
-    o.operator_io = &op_;
-    o.interrupts = &irq;
-    o.console_log = false;
     o.after_point = std::move(hook);
     sequencer::Engine engine(p, el, o);
     sequencer::RunSummary s = engine.run();
@@ -65,7 +50,7 @@ class SimCampaign {
   std::string config_path_;
   hardware::LabConfig config_;
   sim::SimulatedLab sim_;
-  QuietOperator op_;
+  test_support::FakeOperator op_;
 };
 
 }  // namespace helmcal::test

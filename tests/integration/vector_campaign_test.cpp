@@ -14,6 +14,7 @@
 #include "calibration/rotation.hpp"
 #include "report/run_report.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::sequencer {
 namespace {
@@ -69,9 +70,10 @@ std::string mounted_config(const fs::path& dir) {
 }
 
 TEST(VectorCampaign, MethodAllFindsTheSimulatorsMountingWithinItsSigmaAndReportsEveryMethod) {
-  const std::string dir = test::fresh_dir("vector");
-  const fs::path config_dir = fs::path(dir).parent_path() / (fs::path(dir).filename().string() + "-config");
-  fs::create_directories(config_dir);
+  const helmcal::test_support::TempDir dir_scratch("vector");
+  const std::string dir = dir_scratch.path().string();
+  const helmcal::test_support::TempDir config_scratch("vector-config");
+  const fs::path config_dir = config_scratch.path();
   SimCampaign lab(mounted_config(config_dir));
   Interrupts irq;
   const RunSummary s = lab.run(parse_procedure(kVectorCampaign, "vector.yaml"), dir, false, irq);
@@ -106,7 +108,6 @@ TEST(VectorCampaign, MethodAllFindsTheSimulatorsMountingWithinItsSigmaAndReports
   const std::string html = read_text(fs::path(dir) / "report.html");
   EXPECT_NE(html.find("<td>ellipsoid</td>"), std::string::npos) << "the methods table's three rows";
   EXPECT_NE(html.find("<td>vector</td>"), std::string::npos);
-  fs::remove_all(config_dir);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-using reliability::Child;
+using test_support::BackgroundProcess;
 using test_support::TempDir;
 
 struct Rgb {
@@ -150,7 +150,7 @@ TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfte
   if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh)";
   TempDir dir("live-browser");
   const fs::path run_dir = dir.path() / "run";
-  Child run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes",
+  BackgroundProcess run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes",
              "--live", "--out", run_dir.string()},
             dir.path(), dir.path() / "run.log");
   const auto url = test::wait_for_url(run);
@@ -167,7 +167,7 @@ TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfte
   ASSERT_TRUE(paused) << run.output();
 
   const auto mid = screenshot(url->port, dir.path(), "mid");
-  ASSERT_TRUE(mid) << "no screenshot: " << reliability::read_text(dir.path() / "mid.log");
+  ASSERT_TRUE(mid) << "no screenshot: " << test_support::read_text(dir.path() / "mid.log");
   EXPECT_EQ(mid->width, 1280);
   EXPECT_GT(count(*mid, kBadgePaused, 0, kHeaderRows), 100) << "no paused badge";
   EXPECT_EQ(count(*mid, kBadgeDone, 0, kHeaderRows), 0) << "done badge mid-run";
@@ -185,11 +185,11 @@ TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfte
   ASSERT_EQ(run.wait(30s).code, 0) << run.output();
 
   // After the run: `helmcal serve` of its folder.
-  Child serve({HELMCAL_BINARY, "serve", run_dir.string()}, dir.path(), dir.path() / "serve.log");
+  BackgroundProcess serve({HELMCAL_BINARY, "serve", run_dir.string()}, dir.path(), dir.path() / "serve.log");
   const auto serve_url = test::wait_for_url(serve);
   ASSERT_TRUE(serve_url) << serve.output();
   const auto end = screenshot(serve_url->port, dir.path(), "end");
-  ASSERT_TRUE(end) << "no screenshot: " << reliability::read_text(dir.path() / "end.log");
+  ASSERT_TRUE(end) << "no screenshot: " << test_support::read_text(dir.path() / "end.log");
   EXPECT_GT(count(*end, kBadgeDone, 0, kHeaderRows), 100) << "no done badge";
   EXPECT_EQ(count(*end, kBadgePaused, 0, kHeaderRows), 0);
   EXPECT_EQ(part_filled_bar_rows(*end), 0) << "a progress bar short of full after the run";
@@ -230,7 +230,7 @@ TEST(LiveBrowser, ChromiumShowsThePlaybackPanelWithEachAxisTraceMidPlayback) {
       profile << t << "," << 20 * std::sin(t / 2) << "," << 15 * std::cos(t / 3) << "," << 10 * std::sin(t / 1.5) << "\n";
     }
   }
-  Child play({HELMCAL_BINARY, "play", (dir.path() / "orbit.csv").string(), "--yes", "--live", "--out",
+  BackgroundProcess play({HELMCAL_BINARY, "play", (dir.path() / "orbit.csv").string(), "--yes", "--live", "--out",
               (dir.path() / "run").string()},
              dir.path(), dir.path() / "play.log");
   const auto url = test::wait_for_url(play);
@@ -247,7 +247,7 @@ TEST(LiveBrowser, ChromiumShowsThePlaybackPanelWithEachAxisTraceMidPlayback) {
   ASSERT_TRUE(paused) << play.output();
 
   const auto shot = screenshot(url->port, dir.path(), "playback");
-  ASSERT_TRUE(shot) << "no screenshot: " << reliability::read_text(dir.path() / "playback.log");
+  ASSERT_TRUE(shot) << "no screenshot: " << test_support::read_text(dir.path() / "playback.log");
   EXPECT_GT(count(*shot, kBadgePaused, 0, kHeaderRows), 100) << "no paused badge";
   EXPECT_GE(part_filled_bar_rows(*shot), 8) << "the updates' progress bar is not part-filled";
   const auto [y0, y1] = coverage_rows(*shot);  // the first canvas: the playback's

@@ -10,7 +10,7 @@
 
 #include "tests/live/http_client.hpp"
 #include "tests/live/live_url.hpp"
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::live {
 namespace {
@@ -18,8 +18,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
-using reliability::Child;
-using reliability::read_text;
+using test_support::BackgroundProcess;
+using test_support::read_text;
 using test_support::TempDir;
 
 constexpr int kUpdates = 8;
@@ -47,7 +47,7 @@ TEST(LivePlay, TheStreamShowsEveryUpdateWithItsTrackingErrorAndALatePageGetsTheT
     profile << "t_s,bx_ut,by_ut,bz_ut\n";
     for (int i = 0; i < kUpdates; ++i) profile << 0.25 * i << "," << 10.0 * (i % 3) << "," << -5.0 * (i % 2) << ",5\n";
   }
-  Child play({HELMCAL_BINARY, "play", (dir.path() / "profile.csv").string(), "--yes", "--live", "--out",
+  BackgroundProcess play({HELMCAL_BINARY, "play", (dir.path() / "profile.csv").string(), "--yes", "--live", "--out",
               (dir.path() / "run").string()},
              dir.path(), dir.path() / "play.log");
   const auto url = test::wait_for_url(play);

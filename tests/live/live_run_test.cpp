@@ -12,7 +12,7 @@
 #include "support/eventually.hpp"
 #include "tests/live/http_client.hpp"
 #include "tests/live/live_url.hpp"
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::live {
 namespace {
@@ -20,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
-using reliability::Child;
-using reliability::read_text;
+using test_support::BackgroundProcess;
+using test_support::read_text;
 using test_support::TempDir;
 
 using test::wait_for_url;
@@ -36,7 +36,7 @@ void expect_token_nowhere(const fs::path& dir, const std::string& token) {
 
 TEST(LiveRun, AnEventStreamFollowsADryRunPointByPointToTheEndBesideAStalledOne) {
   TempDir dir("live-run");
-  Child run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes",
+  BackgroundProcess run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes",
              "--live", "--out", (dir.path() / "run").string()},
             dir.path(), dir.path() / "run.log");
   const auto url = wait_for_url(run);
@@ -84,12 +84,8 @@ bool have_mbpoll() { return std::system("command -v mbpoll >/dev/null 2>&1") == 
 // (config/presets/simulated-supply.yaml).
 std::array<int, 4> supply_holding(int modbus_port) {
   const std::string cmd = "timeout 20 mbpoll -m tcp -a 1 -0 -1 -o 1 -t 4 -r 0 -c 4 -p " + std::to_string(modbus_port) +
-                          " 127.0.0.1 2>&1";
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 512> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  if (p) pclose(p);
+                          " 127.0.0.1";
+  const std::string out = test_support::run_shell(cmd).output;
   std::array<int, 4> v{-1, -1, -1, -1};
   for (int i = 0; i < 4; ++i) {
     std::smatch m;
@@ -110,7 +106,7 @@ bool wait_for_state(test::EventStream& stream, const std::string& state) {
 TEST(LiveRun, PauseAndAbortFromThePageLeaveTheSupplyAtZeroWithOutputsOff) {
   if (!have_mbpoll()) GTEST_SKIP() << "mbpoll is not on PATH (Debian: apt-get install mbpoll)";
   TempDir dir("live-control");
-  Child simulator({HELMCAL_BINARY, "simulate", "--write-config", (dir.path() / "lab.yaml").string(), "--endpoints",
+  BackgroundProcess simulator({HELMCAL_BINARY, "simulate", "--write-config", (dir.path() / "lab.yaml").string(), "--endpoints",
                    (dir.path() / "endpoints.json").string()},
                   dir.path(), dir.path() / "simulate.log");
   ASSERT_TRUE(helmcal::testing::eventually(
@@ -119,7 +115,7 @@ TEST(LiveRun, PauseAndAbortFromThePageLeaveTheSupplyAtZeroWithOutputsOff) {
   const std::string modbus = json::parse(read_text(dir.path() / "endpoints.json")).at("modbus").get<std::string>();
   const int modbus_port = std::stoi(modbus.substr(modbus.rfind(':') + 1));
 
-  Child run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--config",
+  BackgroundProcess run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--config",
              (dir.path() / "lab.yaml").string(), "--yes", "--live", "--out", (dir.path() / "run").string()},
             dir.path(), dir.path() / "run.log");
   const auto url = wait_for_url(run);

@@ -14,17 +14,17 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
-using reliability::Child;
+using test_support::BackgroundProcess;
 using test_support::TempDir;
 
 TEST(LiveServe, FollowsARunInAnotherProcessMidWayToItsEnd) {
   TempDir dir("live-serve-follow");
   const fs::path run_dir = dir.path() / "run";
-  Child run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes", "--out",
+  BackgroundProcess run({HELMCAL_BINARY, "run", std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml", "--yes", "--out",
              run_dir.string()},
             dir.path(), dir.path() / "run.log");
   ASSERT_TRUE(helmcal::testing::eventually([&] { return fs::exists(run_dir / "journal.jsonl"); }, 30s)) << run.output();
-  Child serve({HELMCAL_BINARY, "serve", run_dir.string()}, dir.path(), dir.path() / "serve.log");
+  BackgroundProcess serve({HELMCAL_BINARY, "serve", run_dir.string()}, dir.path(), dir.path() / "serve.log");
   const auto url = test::wait_for_url(serve);
   ASSERT_TRUE(url) << serve.output();
   // /state every 100 ms until the run's end shows (the follower reads the files every 200 ms).

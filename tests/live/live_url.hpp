@@ -7,7 +7,7 @@
 #include <string>
 
 #include "support/eventually.hpp"
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::test {
 
@@ -16,7 +16,7 @@ struct LiveUrl {
   std::string token;
 };
 
-inline std::optional<LiveUrl> wait_for_url(const reliability::Child& child) {
+inline std::optional<LiveUrl> wait_for_url(const test_support::BackgroundProcess& child) {
   std::optional<LiveUrl> url;
   helmcal::testing::eventually(
       [&] {

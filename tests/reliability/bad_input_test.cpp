@@ -6,15 +6,24 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using helmcal::reliability::expected_fragments;
-using helmcal::reliability::run_helmcal;
-using helmcal::reliability::TempDir;
+using helmcal::test_support::run_helmcal;
+using helmcal::test_support::TempDir;
+
+// The non-empty lines of a sidecar *.expected file: message fragments that must all appear.
+std::vector<std::string> expected_fragments(const fs::path& expect_file) {
+  std::vector<std::string> lines;
+  std::istringstream in(helmcal::test_support::read_text(expect_file));
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
 
 const fs::path kBad = fs::path(HELMCAL_SOURCE_DIR) / "tests/data/bad";
 
@@ -26,7 +35,7 @@ std::vector<fs::path> files_in(const fs::path& dir, const std::string& ext) {
   return out;
 }
 
-void expect_refused(const helmcal::reliability::RunResult& r, const fs::path& expect_file) {
+void expect_refused(const helmcal::test_support::RunResult& r, const fs::path& expect_file) {
   EXPECT_FALSE(r.timed_out);
   EXPECT_EQ(r.status.code, 2) << r.output;
   for (const std::string& fragment : expected_fragments(expect_file))

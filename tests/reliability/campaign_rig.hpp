@@ -20,9 +20,17 @@
 #include "sequencer/engine.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/procedure.hpp"
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/engine_options.hpp"
+#include "tests/support/fake_operator.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::reliability {
+
+using test_support::BackgroundProcess;
+using test_support::ExitStatus;
+using test_support::FakeOperator;
+using test_support::read_text;
+using test_support::TempDir;
 
 using namespace std::chrono_literals;
 
@@ -80,14 +88,6 @@ inline void make_driver_config_fast(hardware::LabConfig& c) {
   c.sensor.command_timeout = std::chrono::milliseconds(200);
 }
 
-class SilentOperator : public sequencer::OperatorIo {
- public:
-  bool confirm(const std::string&) override { return true; }
-  bool ask_resume(const std::string&) override { return resume_after_pause; }
-  void tell(const std::string&) override {}
-  bool resume_after_pause = true;
-};
-
 struct RunOutcome {
   sequencer::RunSummary summary;
   std::string error;  // an exception that escaped Engine::run (should not happen)
@@ -104,15 +104,11 @@ struct Instruments {
 
 inline RunOutcome run_campaign(const sequencer::Procedure& procedure, const hardware::LabConfig& driven,
                                const std::string& run_dir, bool resume, const Instruments& instruments,
-                               sequencer::Interrupts& interrupts, SilentOperator& op) {
-  sequencer::EngineOptions o;
-  o.run_dir = run_dir;
+                               sequencer::Interrupts& interrupts, FakeOperator& op) {
+  sequencer::EngineOptions o = test_support::engine_options(run_dir, op, interrupts);
   o.resume = resume;
   o.config_text = "fault-matrix lab";  // stands for the config file; the same on resume
   o.config_path = "fault-matrix-lab.yaml";
-  o.operator_io = &op;
-  o.interrupts = &interrupts;
-  o.console_log = false;
   sequencer::EngineLab lab{instruments.supply, instruments.sensor, instruments.reference, instruments.fixture,
                            driven.coils.matrix_ut_per_a, driven.coils.earth_field_max_ut};
   RunOutcome out;
@@ -129,7 +125,7 @@ inline RunOutcome resume_campaign(const sequencer::Procedure& procedure, const h
                                   const std::string& run_dir) {
   hardware::Lab drivers = sim::make_lab_with_operator(driven);
   sequencer::Interrupts irq;
-  SilentOperator op;
+  FakeOperator op;
   return run_campaign(procedure, driven, run_dir, true,
                       {drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(), drivers.fixture.get()}, irq,
                       op);

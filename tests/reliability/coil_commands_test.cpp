@@ -21,37 +21,20 @@
 #include "support/shell.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/simulator_process.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace {
 
 using namespace helmcal;
 using namespace helmcal::reliability;
+using namespace helmcal::test_support;
 namespace fs = std::filesystem;
 
 constexpr int kUpdates = 10;
 constexpr auto kSafeWithin = 2s;  // the promise: no current for more than 2 s after any kill
 
-// The update number (first field) of each data row of playback.csv, every row checked complete:
-// as wide as the header and ended by a newline (no recorded update lost or cut).
-std::vector<long> updates_on_disk(const fs::path& csv) {
-  std::vector<long> out;
-  if (!fs::exists(csv)) return out;
-  const std::string text = read_text(csv);
-  EXPECT_TRUE(text.empty() || text.back() == '\n') << csv << " ends in a partial line";
-  std::istringstream in(text);
-  std::string line;
-  long header_commas = -1;
-  while (std::getline(in, line)) {
-    const long commas = std::count(line.begin(), line.end(), ',');
-    if (header_commas < 0) {
-      header_commas = commas;
-      continue;
-    }
-    EXPECT_EQ(commas, header_commas) << csv << ": " << line;
-    out.push_back(std::stol(line.substr(0, line.find(','))));
-  }
-  return out;
-}
+// The update numbers in playback.csv, every row checked whole (no recorded update lost or cut).
+using test_support::csv_first_column;
 
 class CoilCommands : public ::testing::Test {
  protected:
@@ -84,18 +67,18 @@ class CoilCommands : public ::testing::Test {
 
   std::string lab_yaml() const { return (dir.path() / "lab.yaml").string(); }
 
-  std::unique_ptr<Child> start(const std::vector<std::string>& args, const std::string& log) {
+  std::unique_ptr<BackgroundProcess> start(const std::vector<std::string>& args, const std::string& log) {
     std::vector<std::string> argv{HELMCAL_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
-    return std::make_unique<Child>(argv, dir.path(), dir.path() / log);
+    return std::make_unique<BackgroundProcess>(argv, dir.path(), dir.path() / log);
   }
   // `helmcal play` into run_dir, or with `--resume` the playback there continued.
-  std::unique_ptr<Child> start_play(const std::string& out_or_resume = "--out") {
+  std::unique_ptr<BackgroundProcess> start_play(const std::string& out_or_resume = "--out") {
     return start({"play", (dir.path() / "profile.csv").string(), "--config", lab_yaml(), "--yes", out_or_resume,
                   run_dir.string()},
                  "play-" + std::to_string(++commands) + ".log");
   }
-  std::unique_ptr<Child> start_field(const std::string& hold_s) {
+  std::unique_ptr<BackgroundProcess> start_field(const std::string& hold_s) {
     return start({"field", "-5", "0", "-5", "--config", lab_yaml(), "--hold-s", hold_s},
                  "field-" + std::to_string(++commands) + ".log");
   }
@@ -134,7 +117,7 @@ class CoilCommands : public ::testing::Test {
 
   // A second command while `holder` holds the lab: exit 1, naming the holder's pid and command
   // (and its run folder, when it has one), having changed nothing.
-  void expect_refused(const std::vector<std::string>& args, const Child& holder, const std::string& holder_command,
+  void expect_refused(const std::vector<std::string>& args, const BackgroundProcess& holder, const std::string& holder_command,
                       const std::string& holder_run_dir) {
     auto second = start(args, args[0] + "-refused-" + std::to_string(++commands) + ".log");
     const ExitStatus st = second->wait(60s);
@@ -152,14 +135,14 @@ class CoilCommands : public ::testing::Test {
     }
   }
 
-  bool wait_for_updates(const Child& play, std::size_t updates) {
+  bool wait_for_updates(const BackgroundProcess& play, std::size_t updates) {
     return helmcal::testing::eventually(
-        [&] { return updates_on_disk(run_dir / "playback.csv").size() >= updates || play.exited(); }, 180s) &&
-           updates_on_disk(run_dir / "playback.csv").size() >= updates;
+        [&] { return csv_first_column(run_dir / "playback.csv").size() >= updates || play.exited(); }, 180s) &&
+           csv_first_column(run_dir / "playback.csv").size() >= updates;
   }
 
   void expect_every_update_once() {
-    std::vector<long> updates = updates_on_disk(run_dir / "playback.csv");
+    std::vector<long> updates = csv_first_column(run_dir / "playback.csv");
     std::sort(updates.begin(), updates.end());
     std::vector<long> each_once(kUpdates);
     for (int i = 0; i < kUpdates; ++i) each_once[i] = i;
@@ -168,7 +151,7 @@ class CoilCommands : public ::testing::Test {
 
   TempDir dir{"coil-commands"};
   fs::path run_dir = dir.path() / "run";
-  std::unique_ptr<Child> simulator;
+  std::unique_ptr<BackgroundProcess> simulator;
   std::unique_ptr<sim::SimControlClient> control;
   std::map<std::string, std::string> links;
   int commands = 0;
@@ -191,7 +174,7 @@ TEST_F(CoilCommands, SigkillDuringAPlaybackTheGuardianZeroesEveryUnitAndResumePl
   EXPECT_EQ(play->wait(5s).signal, SIGKILL);
   expect_every_unit_safe_within_2s(killed_at, run_dir / "guardian.log");
   EXPECT_NE(read_text(run_dir / "journal.jsonl").find("\"event\":\"guardian\""), std::string::npos);
-  EXPECT_GE(updates_on_disk(run_dir / "playback.csv").size(), 3u);
+  EXPECT_GE(csv_first_column(run_dir / "playback.csv").size(), 3u);
   auto resumed = start_play("--resume");
   EXPECT_EQ(resumed->wait(240s).code, 0) << resumed->output();
   expect_every_update_once();

@@ -283,7 +283,7 @@ TEST_P(FaultMatrix, EndsSafeCompleteAndResumable) {
     });
     sequencer::Interrupts irq;
     sequencer::SignalScope signals(irq);
-    SilentOperator op;
+    FakeOperator op;
     const RunOutcome r = run_campaign(procedure, driven, run_dir.path().string(), false,
                                       {&supply, &sensor, drivers.reference.get(), &fixture}, irq, op);
     EXPECT_TRUE(injector.fired()) << "the probe never reached the phase";

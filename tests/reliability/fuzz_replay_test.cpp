@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "fuzz/fuzz_target.hpp"
@@ -50,14 +52,28 @@ TEST_P(FuzzReplay, EverySavedInputIsHandled) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay,
-                         ::testing::Values("bridge_line", "reference_line", "register_codec", "dataset_csv",
-                                           "procedure", "lab_config"),
+const std::vector<std::string> kReplayedTargets = {"bridge_line", "reference_line", "register_codec",
+                                                   "dataset_csv", "procedure", "lab_config"};
+
+INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay, ::testing::ValuesIn(kReplayedTargets),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 TEST(FuzzReplay, EveryTargetIsReplayed) {
-  // A new target file must be added to the list above, or its regressions would go unchecked.
-  EXPECT_EQ(helmcal::fuzz::registry().size(), 6u);
+  // Every fuzz/<name>_target.cpp must be included above and listed in kReplayedTargets, or its
+  // regressions would go unchecked: the three lists are one.
+  std::set<std::string> files;
+  for (const auto& entry : fs::directory_iterator(fs::path(HELMCAL_SOURCE_DIR) / "fuzz")) {
+    const std::string name = entry.path().filename().string();
+    const std::string suffix = "_target.cpp";
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      files.insert(name.substr(0, name.size() - suffix.size()));
+  }
+  std::set<std::string> registered;
+  for (const auto& [name, run] : helmcal::fuzz::registry()) registered.insert(name);
+  const std::set<std::string> replayed(kReplayedTargets.begin(), kReplayedTargets.end());
+  EXPECT_FALSE(files.empty()) << "no fuzz/*_target.cpp found";
+  EXPECT_EQ(registered, files) << "a target file not included here, or a registration under another name";
+  EXPECT_EQ(replayed, registered) << "a registered target not replayed";
 }
 
 }  // namespace

@@ -21,19 +21,21 @@
 #include "hardware/sim/sim_control_client.hpp"
 #include "support/eventually.hpp"
 #include "support/shell.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/simulator_process.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace {
 
-using helmcal::testing::shell_output;
 
 using namespace helmcal;
 using namespace helmcal::reliability;
+using namespace helmcal::test_support;
 namespace fs = std::filesystem;
 
-constexpr int kPoints = 12;
-constexpr auto kSafeWithin = 2s;  // the guardian's promise: no current for more than 2 s
+constexpr int kGuardianPoints = 12;
+constexpr auto kGuardianSafeWithin = 2s;  // the guardian's promise: no current for more than 2 s
 
 // The two shipped simulated labs: the bipolar supply, and unipolar channels with polarity relays.
 enum class Lab { bipolar, relays };
@@ -53,13 +55,7 @@ void write_unwatched_sim_config(const fs::path& path, double slew_a_per_s, Lab l
   write_yaml(path, doc);
 }
 
-long data_rows(const fs::path& csv) {
-  std::istringstream in(read_text(csv));
-  long rows = 0;
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty() && line[0] != '#') ++rows;
-  return rows > 0 ? rows - 1 : 0;
-}
+using test_support::csv_data_rows;
 
 bool alive(pid_t pid) { return pid > 0 && ::kill(pid, 0) == 0; }
 
@@ -69,7 +65,7 @@ class Guardian : public ::testing::Test {
     // This test's own runtime folder: its locks meet no other test's.
     ::setenv("HELMCAL_RUNTIME_DIR", (dir.path() / "locks").c_str(), 1);
     write_unwatched_sim_config(dir.path() / "sim.yaml", slew_a_per_s, lab);
-    std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"guardian", kPoints, 0.02, 0.5});
+    std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"guardian", kGuardianPoints, 0.02, 0.5});
     nlohmann::json endpoints;
     ASSERT_NO_FATAL_FAILURE(start_simulate_process(dir.path(), dir.path() / "sim.yaml", simulator, endpoints));
     control = std::make_unique<sim::SimControlClient>(endpoints.at("control").get<std::string>());
@@ -87,21 +83,21 @@ class Guardian : public ::testing::Test {
     ::unsetenv("HELMCAL_RUNTIME_DIR");  // the next test in this process must not inherit a removed folder
   }
 
-  std::unique_ptr<Child> start(const std::vector<std::string>& args, const std::string& log) {
+  std::unique_ptr<BackgroundProcess> start(const std::vector<std::string>& args, const std::string& log) {
     std::vector<std::string> argv{HELMCAL_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
-    return std::make_unique<Child>(argv, dir.path(), dir.path() / log);
+    return std::make_unique<BackgroundProcess>(argv, dir.path(), dir.path() / log);
   }
-  std::unique_ptr<Child> start_run(const std::vector<std::string>& extra) {
+  std::unique_ptr<BackgroundProcess> start_run(const std::vector<std::string>& extra) {
     std::vector<std::string> args{"run", (dir.path() / "procedure.yaml").string(), "--config",
                                   (dir.path() / "lab.yaml").string(), "--yes"};
     args.insert(args.end(), extra.begin(), extra.end());
     return start(args, "run-" + std::to_string(++runs) + ".log");
   }
-  bool wait_for_rows(const Child& run, long rows) {
+  bool wait_for_rows(const BackgroundProcess& run, long rows) {
     const auto deadline = std::chrono::steady_clock::now() + 60s;
     while (std::chrono::steady_clock::now() < deadline && !run.exited()) {
-      if (data_rows(run_dir / "measurements.csv") >= rows) return true;
+      if (csv_data_rows(run_dir / "measurements.csv") >= rows) return true;
       std::this_thread::sleep_for(2ms);
     }
     return false;
@@ -124,24 +120,23 @@ class Guardian : public ::testing::Test {
   // third-party client, so that nothing of helmcal stands between the device and the assertion.
   std::array<int, 4> mbpoll_holding() {
     std::array<int, 4> v{-1, -1, -1, -1};
-    int status = 0;
-    const std::string out = shell_output(fmt::format("timeout 10 mbpoll -m tcp -a 1 -0 -1 -o 1 -p {} -t 4 -r 0 -c 4 127.0.0.1",
-                                              modbus_port),
-                                  status);
+    const test_support::RunResult shell = test_support::run_shell(
+        fmt::format("timeout 10 mbpoll -m tcp -a 1 -0 -1 -o 1 -p {} -t 4 -r 0 -c 4 127.0.0.1", modbus_port));
+    const std::string& out = shell.output;
     for (int i = 0; i < 4; ++i) {
       std::smatch m;
       if (std::regex_search(out, m, std::regex("\\[" + std::to_string(i) + "\\]:\\s*(-?\\d+)"))) v[i] = std::stoi(m[1]);
     }
-    EXPECT_EQ(status, 0) << out;
+    EXPECT_EQ(shell.exit_code, 0) << out;
     return v;
   }
 
-  // Within kSafeWithin of `since` (a bounded wait, the guardian's promise, not a benchmark): the
+  // Within kGuardianSafeWithin of `since` (a bounded wait, the guardian's promise, not a benchmark): the
   // device itself drives nothing, and mbpoll reads every setpoint zero and the outputs off.
   void expect_safe_within_2s(std::chrono::steady_clock::time_point since) {
     sim::SimSupplyState s = control->supply_state();
     while ((s.outputs_on || s.output_a.cwiseAbs().maxCoeff() > 1e-3 || s.setpoint_a.cwiseAbs().maxCoeff() > 0) &&
-           std::chrono::steady_clock::now() < since + kSafeWithin) {
+           std::chrono::steady_clock::now() < since + kGuardianSafeWithin) {
       std::this_thread::sleep_for(5ms);
       s = control->supply_state();
     }
@@ -177,8 +172,8 @@ class Guardian : public ::testing::Test {
     std::map<std::pair<std::string, long>, std::set<int>> seen;
     for (const auto& r : rows)
       EXPECT_TRUE((seen[{r.orientation, r.point}].insert(r.sample).second)) << r.orientation << " " << r.point;
-    EXPECT_EQ(seen.size(), static_cast<std::size_t>(2 * kPoints));
-    EXPECT_EQ(rows.size(), static_cast<std::size_t>(2 * kPoints * kSamplesPerPoint));
+    EXPECT_EQ(seen.size(), static_cast<std::size_t>(2 * kGuardianPoints));
+    EXPECT_EQ(rows.size(), static_cast<std::size_t>(2 * kGuardianPoints * kSamplesPerPoint));
   }
 
   // No relay switched with current flowing, by the simulator's own count (a bipolar lab has none).
@@ -232,7 +227,7 @@ class Guardian : public ::testing::Test {
 
   TempDir dir{"guardian"};
   fs::path run_dir = dir.path() / "run";
-  std::unique_ptr<Child> simulator;
+  std::unique_ptr<BackgroundProcess> simulator;
   std::unique_ptr<sim::SimControlClient> control;
   int modbus_port = 0;
   int runs = 0;
@@ -297,7 +292,7 @@ TEST_F(Guardian, RelayLabSigkillDuringAPolarityFlipSwitchesNoRelayUnderCurrent) 
   sim::SimRelayState at_switch;
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (std::chrono::steady_clock::now() < deadline && !run->exited()) {
-    const long rows = data_rows(run_dir / "measurements.csv");
+    const long rows = csv_data_rows(run_dir / "measurements.csv");
     at_switch = control->relay_state();
     if (at_switch.switches > switches_before) {
       rows_at_switch = rows;
@@ -308,7 +303,7 @@ TEST_F(Guardian, RelayLabSigkillDuringAPolarityFlipSwitchesNoRelayUnderCurrent) 
   run->signal(SIGKILL);
   const auto killed_at = std::chrono::steady_clock::now();
   EXPECT_EQ(run->wait(5s).signal, SIGKILL);
-  EXPECT_EQ(data_rows(run_dir / "measurements.csv"), rows_at_switch)
+  EXPECT_EQ(csv_data_rows(run_dir / "measurements.csv"), rows_at_switch)
       << "the point after the flip was recorded before the kill: the kill did not land in the flip";
   EXPECT_GT(at_switch.switches, switches_before);
   expect_safe_within_2s(killed_at);

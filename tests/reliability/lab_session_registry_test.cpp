@@ -23,6 +23,7 @@
 #include "hardware/lab_lock.hpp"
 #include "hardware/sim/sim_control_client.hpp"
 #include "support/shell.hpp"
+#include "tests/support/subprocess.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/simulator_process.hpp"
 
@@ -30,6 +31,7 @@ namespace {
 
 using namespace helmcal;
 using namespace helmcal::reliability;
+using namespace helmcal::test_support;
 namespace fs = std::filesystem;
 
 enum class LabUse {
@@ -53,9 +55,9 @@ const std::map<std::string, LabUse>& registry() {
 // The subcommands `helmcal --help` lists: the lines of its "Subcommands:" part that start with
 // two spaces and a name.
 std::set<std::string> listed_subcommands() {
-  int status = 0;
-  const std::string help = helmcal::testing::shell_output(std::string(HELMCAL_BINARY) + " --help", status);
-  EXPECT_EQ(status, 0) << help;
+  test_support::RunResult shell;
+  const std::string help = (shell = test_support::run_shell(std::string(HELMCAL_BINARY) + " --help")).output;
+  EXPECT_EQ(shell.exit_code, 0) << help;
   std::set<std::string> names;
   const auto at = help.find("Subcommands:");
   EXPECT_NE(at, std::string::npos) << help;
@@ -122,7 +124,7 @@ class LabCommands : public ::testing::Test {
   RunResult run(const std::vector<std::string>& args) {
     std::vector<std::string> argv{HELMCAL_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
-    Child child(argv, dir.path(), dir.path() / ("cmd-" + std::to_string(++runs) + ".log"));
+    BackgroundProcess child(argv, dir.path(), dir.path() / ("cmd-" + std::to_string(++runs) + ".log"));
     RunResult r;
     r.status = child.wait(180s);
     r.timed_out = child.timed_out();
@@ -131,7 +133,7 @@ class LabCommands : public ::testing::Test {
   }
 
   TempDir dir{"lab-registry"};
-  std::unique_ptr<Child> simulator;
+  std::unique_ptr<BackgroundProcess> simulator;
   std::unique_ptr<sim::SimControlClient> control;
   hardware::LabConfig config;
   int runs = 0;

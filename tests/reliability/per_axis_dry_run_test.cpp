@@ -19,30 +19,26 @@
 #include "support/shell.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/simulator_process.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace {
 
 
 using namespace helmcal;
 using namespace helmcal::reliability;
+using namespace helmcal::test_support;
 namespace fs = std::filesystem;
 
-constexpr int kPoints = 5;
+constexpr int kDryRunPoints = 5;
 
-long data_rows(const fs::path& csv) {
-  std::istringstream in(fs::exists(csv) ? read_text(csv) : "");
-  long rows = 0;
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty() && line[0] != '#') ++rows;
-  return rows > 0 ? rows - 1 : 0;
-}
+using test_support::csv_data_rows;
 
 class PerAxisDryRun : public ::testing::Test {
  protected:
   void SetUp() override {
     ::setenv("HELMCAL_RUNTIME_DIR", (dir.path() / "locks").c_str(), 1);  // this test's own locks
     write_yaml(dir.path() / "sim.yaml", fast_sim_config("simulated-riden.yaml", "riden-rd6006.yaml"));
-    std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"per-axis", kPoints, 0.02, 2.0});
+    std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"per-axis", kDryRunPoints, 0.02, 2.0});
     nlohmann::json endpoints;
     ASSERT_NO_FATAL_FAILURE(start_simulate_process(dir.path(), dir.path() / "sim.yaml", simulator, endpoints));
     links = endpoints.at("modbus_links").get<std::map<std::string, std::string>>();
@@ -61,12 +57,12 @@ class PerAxisDryRun : public ::testing::Test {
   }
 
   // A new campaign into run_dir, or with `--resume run_dir` the one there continued.
-  std::unique_ptr<Child> start_run(const std::vector<std::string>& extra = {"--out"}) {
+  std::unique_ptr<BackgroundProcess> start_run(const std::vector<std::string>& extra = {"--out"}) {
     std::vector<std::string> argv{HELMCAL_BINARY, "run", (dir.path() / "procedure.yaml").string(), "--config",
                                   (dir.path() / "lab.yaml").string(), "--yes"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     argv.push_back(run_dir.string());
-    return std::make_unique<Child>(argv, dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"));
+    return std::make_unique<BackgroundProcess>(argv, dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"));
   }
 
   void expect_every_unit_at_zero_by_mbpoll() {
@@ -77,7 +73,7 @@ class PerAxisDryRun : public ::testing::Test {
 
   TempDir dir{"per-axis-dry-run"};
   fs::path run_dir = dir.path() / "run";
-  std::unique_ptr<Child> simulator;
+  std::unique_ptr<BackgroundProcess> simulator;
   std::unique_ptr<sim::SimControlClient> control;
   std::map<std::string, std::string> links;
   int runs = 0;
@@ -108,7 +104,7 @@ TEST_F(PerAxisDryRun, SigkillMidSweepTheGuardianZeroesEveryUnitOverItsOwnLink) {
         "its own link (mbpoll on each port); no relay switched under current | killed; guardian made safe | "
         "`helmcal run --resume`, every point once | ";
   auto run = start_run();
-  ASSERT_TRUE(helmcal::testing::eventually([&] { return data_rows(run_dir / "measurements.csv") >= 2 * kSamplesPerPoint; },
+  ASSERT_TRUE(helmcal::testing::eventually([&] { return csv_data_rows(run_dir / "measurements.csv") >= 2 * kSamplesPerPoint; },
                                            120s))
       << run->output();
   EXPECT_TRUE(control->supply_state().outputs_on) << "the kill did not land mid-sweep";

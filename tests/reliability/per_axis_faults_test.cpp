@@ -119,7 +119,7 @@ TEST_P(PerAxisFaultMatrix, OneLinkOfSeveralEndsSafeAndResumable) {
       ++sensor_reads;
     });
     sequencer::Interrupts irq;
-    SilentOperator op;
+    FakeOperator op;
     const long relay_switches_before = lab.relay_state().switches;
     const RunOutcome r = run_campaign(procedure, driven, run_dir.path().string(), false,
                                       {&supply, &sensor, drivers.reference.get(), drivers.fixture.get()}, irq, op);

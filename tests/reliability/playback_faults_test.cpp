@@ -15,6 +15,7 @@
 #include "sequencer/interrupts.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/probes.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace {
 
@@ -22,7 +23,7 @@ using namespace helmcal;
 using namespace helmcal::reliability;
 namespace fs = std::filesystem;
 
-constexpr int kUpdates = 12;
+constexpr int kPlaybackUpdates = 12;
 constexpr int kUpdatesBeforeTheFault = 4;
 
 enum class PlaybackFault { supply_trip, stalled_stream, sigint_twice };
@@ -54,21 +55,8 @@ std::vector<std::string> lines_of(const fs::path& p) {
   return out;
 }
 
-// Every row as wide as the header and ended by a newline; returns the update numbers.
-std::vector<long> updates_on_disk(const fs::path& csv) {
-  std::vector<long> updates;
-  if (!fs::exists(csv)) return updates;
-  const std::string text = read_text(csv);
-  EXPECT_TRUE(text.empty() || text.back() == '\n') << csv << " ends in a partial line";
-  const std::vector<std::string> lines = lines_of(csv);
-  if (lines.empty()) return updates;
-  const auto commas = [](const std::string& l) { return std::count(l.begin(), l.end(), ','); };
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    EXPECT_EQ(commas(lines[i]), commas(lines[0])) << csv << ":" << i + 1 << ": " << lines[i];
-    updates.push_back(std::stol(lines[i].substr(0, lines[i].find(','))));
-  }
-  return updates;
-}
+// The update numbers in playback.csv, every row checked whole (no recorded update lost or cut).
+using test_support::csv_first_column;
 
 std::string procedure_text(const fs::path& profile) {
   return "metadata: {name: playback-faults}\n"
@@ -107,7 +95,7 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
   {
     std::ofstream out(profile);
     out << "t_s,bx_ut,by_ut,bz_ut\n";
-    for (int i = 0; i < kUpdates; ++i) out << 0.1 * i << "," << (i % 3) * 5.0 << "," << (i % 2) * 4.0 << ",2\n";
+    for (int i = 0; i < kPlaybackUpdates; ++i) out << 0.1 * i << "," << (i % 3) * 5.0 << "," << (i % 2) * 4.0 << ",2\n";
   }
   const sequencer::Procedure procedure = sequencer::parse_procedure(procedure_text(profile), "playback-faults.yaml");
   sim::SimulatedLab lab(fast_simulated_config());
@@ -142,7 +130,7 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
     });
     sequencer::Interrupts irq;
     sequencer::SignalScope signals(irq);
-    SilentOperator op;
+    FakeOperator op;
     const RunOutcome r = run_campaign(procedure, driven, run_dir.string(), false,
                                       {&supply, drivers.sensor.get(), drivers.reference.get(), drivers.fixture.get()},
                                       irq, op);
@@ -153,9 +141,9 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
     EXPECT_NE(r.summary.outcome, sequencer::RunState::done);
     EXPECT_NE(r.summary.reason.find(expected_reason(fault)), std::string::npos) << r.summary.reason;
     expect_coils_safe(lab);
-    const std::vector<long> before = updates_on_disk(rows);
+    const std::vector<long> before = csv_first_column(rows);
     EXPECT_GE(before.size(), static_cast<std::size_t>(kUpdatesBeforeTheFault));
-    EXPECT_LT(before.size(), static_cast<std::size_t>(kUpdates));
+    EXPECT_LT(before.size(), static_cast<std::size_t>(kPlaybackUpdates));
     lab.set_sensor_faults({});
     lab.supply().clear_faults();
   }
@@ -163,7 +151,7 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
   // The operator fixes the cause and resumes, as `helmcal play --resume` does.
   hardware::Lab drivers = sim::make_lab_with_operator(driven);
   sequencer::Interrupts irq;
-  SilentOperator op;
+  FakeOperator op;
   const RunOutcome r = run_campaign(procedure, driven, run_dir.string(), true,
                                     {drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(),
                                      drivers.fixture.get()},
@@ -171,10 +159,10 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
   EXPECT_TRUE(r.error.empty()) << r.error;
   EXPECT_EQ(r.summary.outcome, sequencer::RunState::done) << r.summary.reason;
   expect_coils_safe(lab);
-  std::vector<long> updates = updates_on_disk(rows);
+  std::vector<long> updates = csv_first_column(rows);
   std::sort(updates.begin(), updates.end());
-  std::vector<long> each_once(kUpdates);
-  for (int i = 0; i < kUpdates; ++i) each_once[i] = i;
+  std::vector<long> each_once(kPlaybackUpdates);
+  for (int i = 0; i < kPlaybackUpdates; ++i) each_once[i] = i;
   EXPECT_EQ(updates, each_once);
   write_row(fault, first_run, !HasFailure());
 }

@@ -14,11 +14,13 @@
 #include "support/eventually.hpp"
 #include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/simulator_process.hpp"
+#include "tests/support/csv_rows.hpp"
 
 namespace {
 
 using namespace helmcal;
 using namespace helmcal::reliability;
+using namespace helmcal::test_support;
 namespace fs = std::filesystem;
 
 constexpr int kWatchdogMs = 300;
@@ -40,14 +42,7 @@ std::string procedure_text(int points) {
   return campaign_procedure_text({"process-faults", points, 0.02, 0.5});
 }
 
-long data_rows(const fs::path& csv) {
-  const std::string text = read_text(csv);
-  long rows = 0;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty() && line[0] != '#') ++rows;
-  return rows > 0 ? rows - 1 : 0;  // minus the column header
-}
+using test_support::csv_data_rows;
 
 class ProcessFaults : public ::testing::Test {
  protected:
@@ -69,18 +64,18 @@ class ProcessFaults : public ::testing::Test {
     }
   }
 
-  std::unique_ptr<Child> start_run(const std::vector<std::string>& extra) {
+  std::unique_ptr<BackgroundProcess> start_run(const std::vector<std::string>& extra) {
     std::vector<std::string> args{HELMCAL_BINARY, "run", (dir.path() / "procedure.yaml").string(), "--config",
                                   (dir.path() / "lab.yaml").string(), "--yes"};
     args.insert(args.end(), extra.begin(), extra.end());
-    return std::make_unique<Child>(args, dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"));
+    return std::make_unique<BackgroundProcess>(args, dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"));
   }
 
   // Waits until the campaign has written at least `rows` data rows.
-  bool wait_for_rows(const Child& run, long rows) {
+  bool wait_for_rows(const BackgroundProcess& run, long rows) {
     const auto deadline = std::chrono::steady_clock::now() + 60s;
     while (std::chrono::steady_clock::now() < deadline && !run.exited()) {
-      if (data_rows(run_dir / "measurements.csv") >= rows) return true;
+      if (csv_data_rows(run_dir / "measurements.csv") >= rows) return true;
       std::this_thread::sleep_for(2ms);
     }
     return false;
@@ -120,7 +115,7 @@ class ProcessFaults : public ::testing::Test {
   static constexpr int kPoints = 12;
   TempDir dir{"process"};
   fs::path run_dir = dir.path() / "run";
-  std::unique_ptr<Child> simulator;
+  std::unique_ptr<BackgroundProcess> simulator;
   std::unique_ptr<sim::SimControlClient> control;
   sim::SimSupplyState last_state;
   int runs = 0;

@@ -20,7 +20,9 @@
 #include "sequencer/engine.hpp"
 #include "sequencer/procedure.hpp"
 #include "support/eventually.hpp"
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/engine_options.hpp"
+#include "tests/support/fake_operator.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace {
 
@@ -110,13 +112,6 @@ TEST(Security, ValidationRefusesAProcedureBeyondTheCurrentLimit) {
   }
 }
 
-class QuietOperator : public sequencer::OperatorIo {
- public:
-  bool confirm(const std::string&) override { return true; }
-  bool ask_resume(const std::string&) override { return false; }
-  void tell(const std::string&) override {}
-};
-
 TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
   hardware::LabConfig config = hardware::load_lab_config(kSimulated);
   sim::SimulatedLab lab(config);
@@ -139,14 +134,11 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
     }
   });
 
-  reliability::TempDir run_dir("bypass");
-  QuietOperator op;
+  test_support::TempDir run_dir("bypass");
+  test_support::FakeOperator op;
+  op.resume_answer = false;
   sequencer::Interrupts irq;
-  sequencer::EngineOptions o;
-  o.run_dir = run_dir.path().string();
-  o.operator_io = &op;
-  o.interrupts = &irq;
-  o.console_log = false;
+  const sequencer::EngineOptions o = test_support::engine_options(run_dir.path().string(), op, irq);
   sequencer::EngineLab engine_lab{drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(),
                                   drivers.fixture.get(), driven.coils.matrix_ut_per_a,
                                   driven.coils.earth_field_max_ut};

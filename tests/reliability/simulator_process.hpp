@@ -15,16 +15,21 @@
 
 #include "support/eventually.hpp"
 #include "support/shell.hpp"
-#include "tests/reliability/subprocess.hpp"
+#include "tests/support/subprocess.hpp"
 
 namespace helmcal::reliability {
+
+using test_support::BackgroundProcess;
+using test_support::ExitStatus;
+using test_support::read_text;
+using test_support::TempDir;
 
 // Starts `helmcal simulate --config SIM_CONFIG` in `dir`, writing dir/lab.yaml and
 // dir/endpoints.json, and returns once it serves: both files are written whole (temp and rename),
 // lab.yaml after endpoints.json, so once both exist every instrument is listening.
 inline void start_simulate_process(const std::filesystem::path& dir, const std::filesystem::path& sim_config,
-                                   std::unique_ptr<Child>& process, nlohmann::json& endpoints) {
-  process = std::make_unique<Child>(
+                                   std::unique_ptr<BackgroundProcess>& process, nlohmann::json& endpoints) {
+  process = std::make_unique<BackgroundProcess>(
       std::vector<std::string>{HELMCAL_BINARY, "simulate", "--config", sim_config.string(), "--write-config",
                                (dir / "lab.yaml").string(), "--endpoints", (dir / "endpoints.json").string()},
       dir, dir / "simulate.log");
@@ -58,9 +63,9 @@ inline void write_yaml(const std::filesystem::path& path, const YAML::Node& doc)
 // Holding 9 (I-SET) and 18 (output enable) of the simulated RD6006 on `device`, read by Debian's
 // mbpoll in RTU mode, so that nothing of helmcal stands between the unit and the assertion.
 inline std::pair<int, int> riden_iset_and_output(const std::string& device) {
-  int status = 0;
-  const std::string out = helmcal::testing::shell_output(helmcal::testing::mbpoll_rtu(device, "-t 4 -r 9 -c 10"), status);
-  EXPECT_EQ(status, 0) << out;
+  test_support::RunResult shell;
+  const std::string out = (shell = test_support::run_shell(helmcal::testing::mbpoll_rtu(device, "-t 4 -r 9 -c 10"))).output;
+  EXPECT_EQ(shell.exit_code, 0) << out;
   std::smatch m9, m18;
   const bool ok = std::regex_search(out, m9, std::regex(R"(\[9\]:\s*(\d+))")) &&
                   std::regex_search(out, m18, std::regex(R"(\[18\]:\s*(\d+))"));

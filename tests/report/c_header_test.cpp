@@ -24,7 +24,7 @@ std::vector<calibration::Vec3> run_c_program(const std::string& header, double f
                    "  while (scanf(\"%lf %lf %lf\", &in[0], &in[1], &in[2]) == 3) {\n"
                    "    " + function + "(in, out);\n"
                    "    printf(\"%.17g %.17g %.17g\\n\", out[0], out[1], out[2]);\n  }\n  return 0;\n}\n");
-  const auto compile = test::run_command("cc -std=c99 -Wall -Wextra -pedantic -Werror -O2 -o " +
+  const auto compile = test_support::run_shell("cc -std=c99 -Wall -Wextra -pedantic -Werror -O2 -o " +
                                          test::quoted(dir.path() / "apply") + " " +
                                          test::quoted(dir.path() / "main.c") + " -lm");
   EXPECT_EQ(compile.exit_code, 0) << compile.output;
@@ -32,7 +32,7 @@ std::vector<calibration::Vec3> run_c_program(const std::string& header, double f
   input.precision(17);
   for (const auto& v : raw_ut) input << v.x() << " " << v.y() << " " << v.z() << "\n";
   test::write_text(dir.path() / "in.txt", input.str());
-  const auto run = test::run_command(test::quoted(dir.path() / "apply") + " < " +
+  const auto run = test_support::run_shell(test::quoted(dir.path() / "apply") + " < " +
                                      test::quoted(dir.path() / "in.txt"));
   EXPECT_EQ(run.exit_code, 0) << run.output;
   std::istringstream output(run.output);

@@ -4,6 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "calibration/preprocess.hpp"
 #include "report/svg_plot.hpp"
@@ -12,14 +16,7 @@
 namespace helmcal::report {
 namespace {
 
-std::vector<PointSample> point_samples(const std::vector<calibration::Sample>& samples) {
-  const auto prepared = calibration::prepare(samples, 60.0, 1);
-  std::vector<PointSample> out;
-  for (std::size_t i = 0; i < prepared.raw.size(); ++i) {
-    out.push_back({prepared.raw[i] * 60.0, *prepared.applied[i] * 60.0});
-  }
-  return out;
-}
+using test::point_samples;
 
 class FiguresTest : public ::testing::Test {
  protected:
@@ -101,9 +98,70 @@ TEST_F(FiguresTest, ErrorMapsHaveAColourBarInMicroteslaAndEveryPointMarked) {
   }
 }
 
+// The histogram's bars as drawn: each bar's interval of calibrated error (µT) and the count its
+// height stands for, read back from the SVG through its own tick labels.
+struct DrawnBar {
+  double lo_ut, hi_ut, count;
+  double edge_ut;  // how well an edge is known: pixels are written to a hundredth
+};
+
+double attribute_of(const std::string& element, const std::string& name) {
+  const std::regex re(name + "=\"([-0-9.]+)\"");
+  std::smatch m;
+  if (!std::regex_search(element, m, re)) return std::nan("");
+  return std::stod(m[1]);
+}
+
+// Tick positions (px) and values of one axis: `anchor` "middle" for x, "end" for y.
+std::vector<std::pair<double, double>> ticks_of(const std::string& svg, const std::string& anchor, const std::string& at) {
+  std::vector<std::pair<double, double>> ticks;
+  const std::regex re("<text x=\"([-0-9.]+)\" y=\"([-0-9.]+)\" text-anchor=\"" + anchor + "\">([-0-9.e+]+)</text>");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator(); ++it)
+    ticks.emplace_back(std::stod((*it)[at == "x" ? 1 : 2]), std::stod((*it)[3]));
+  return ticks;
+}
+
+std::vector<DrawnBar> drawn_histogram(const std::string& svg) {
+  // Pixel to value on each axis, from its first and last tick label (y labels sit 4 px low).
+  const auto xt = ticks_of(svg, "middle", "x");
+  const auto yt = ticks_of(svg, "end", "y");
+  EXPECT_GE(xt.size(), 2u);
+  EXPECT_GE(yt.size(), 2u);
+  if (xt.size() < 2 || yt.size() < 2) return {};
+  const double ut_per_px = (xt.back().second - xt.front().second) / (xt.back().first - xt.front().first);
+  const auto x_ut = [&](double px) { return xt.front().second + (px - xt.front().first) * ut_per_px; };
+  const double count_per_px = (yt.back().second - yt.front().second) / (yt.front().first - yt.back().first);
+  std::vector<DrawnBar> bars;
+  const std::regex rect("<rect [^>]*fill=\"#2166ac\" fill-opacity=\"0.75\" stroke=\"#ffffff\"[^>]*/>");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), rect); it != std::sregex_iterator(); ++it) {
+    const std::string e = it->str();
+    const double x = attribute_of(e, "x"), w = attribute_of(e, "width"), h = attribute_of(e, "height");
+    bars.push_back({x_ut(x), x_ut(x + w), h * count_per_px, 0.02 * std::abs(ut_per_px)});
+  }
+  return bars;
+}
+
 TEST_F(FiguresTest, HistogramCountsEveryPointAndMarksTheFloor) {
   const std::string svg = figure_residual_histogram(*points_, report_->noise_floor_ut);
   expect_figure(svg, "hist", {"(µT)", "count", "noise floor", "200 points"});
+  // Every point in exactly one bar, each bar as tall as the points in its interval: the drawn
+  // counts are whole numbers that add up to the 200 points, bar by bar.
+  const std::vector<DrawnBar> bars = drawn_histogram(svg);
+  ASSERT_FALSE(bars.empty());
+  double total = 0.0;
+  for (const DrawnBar& b : bars) {
+    const double edge_ut = b.edge_ut;
+    EXPECT_NEAR(b.count, std::round(b.count), 0.05) << "a bar of a fraction of a point";
+    total += b.count;
+    long surely_inside = 0, maybe_inside = 0;
+    for (const PointError& p : *points_) {
+      if (p.after_ut > b.lo_ut + edge_ut && p.after_ut < b.hi_ut - edge_ut) ++surely_inside;
+      if (p.after_ut > b.lo_ut - edge_ut && p.after_ut < b.hi_ut + edge_ut) ++maybe_inside;
+    }
+    EXPECT_GE(std::round(b.count), surely_inside) << "bar " << b.lo_ut << " to " << b.hi_ut << " uT";
+    EXPECT_LE(std::round(b.count), maybe_inside) << "bar " << b.lo_ut << " to " << b.hi_ut << " uT";
+  }
+  EXPECT_NEAR(total, static_cast<double>(points_->size()), 0.5);
 }
 
 TEST_F(FiguresTest, HeadingFiguresShowThePaperComparison) {

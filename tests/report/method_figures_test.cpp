@@ -24,25 +24,17 @@ namespace {
 namespace fs = std::filesystem;
 using calibration::Vec3;
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+using test::count;
 
 // The Table I sensor mounted 1.7 deg about (1, 2, 3): the element sees R^T b of the applied field b
 // (fixture frame), which dataset.csv records.
 std::vector<calibration::Sample> mounted_samples(int points, double noise_ut, std::uint64_t seed) {
-  const Eigen::Matrix3d r = calibration::rotation_exp(Vec3(1, 2, 3).normalized() * 1.7 * std::numbers::pi / 180.0);
-  auto samples = test::simulated_samples(points, 0.0, seed);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, noise_ut);
-  const auto truth = calibration::Constants::paper_table1();
-  for (auto& s : samples) {
-    s.reading_ut = calibration::distort(truth, r.transpose() * *s.applied_ut / 60.0) * 60.0 +
-                   Vec3(noise(rng), noise(rng), noise(rng));
-  }
-  return samples;
+  calibration::testing::SimulationSpec spec;
+  spec.points = points;
+  spec.noise_ut = noise_ut;
+  spec.seed = seed;
+  spec.mounting = calibration::rotation_exp(Vec3(1, 2, 3).normalized() * 1.7 * std::numbers::pi / 180.0);
+  return calibration::testing::simulate(spec);
 }
 
 calibration::CalibrationReport all_methods(const std::vector<calibration::Sample>& samples) {
@@ -54,13 +46,7 @@ calibration::CalibrationReport all_methods(const std::vector<calibration::Sample
   return r;
 }
 
-std::vector<PointSample> point_samples(const std::vector<calibration::Sample>& samples) {
-  const auto prepared = calibration::prepare(samples, 60.0, 1);
-  std::vector<PointSample> out;
-  for (std::size_t i = 0; i < prepared.raw.size(); ++i)
-    out.push_back({prepared.raw[i] * 60.0, *prepared.applied[i] * 60.0});
-  return out;
-}
+using test::point_samples;
 
 std::vector<double> values(const std::vector<MethodPoint>& points, std::optional<double> MethodPoint::*m) {
   std::vector<double> out;

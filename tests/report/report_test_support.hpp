@@ -1,47 +1,53 @@
 #pragma once
-// Shared helpers of the report tests: a simulated sensor (the paper's Table I constants), a
-// temporary folder, running a shell command and checking XML with xmllint.
-#include <sys/wait.h>
-
-#include <array>
+// Shared helpers of the report tests: the simulated Table I sensor in their words, a temporary
+// folder and checking XML with xmllint.
 #include <cstdlib>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "calibration/calibrate.hpp"
 #include "calibration/inverse_model.hpp"
+#include "calibration/preprocess.hpp"
 #include "calibration/sample.hpp"
 #include "calibration/sphere_points.hpp"
-#include "support/temp_dir.hpp"
+#include "report/point_errors.hpp"
+#include "tests/calibration/simulated_data.hpp"
+#include "tests/support/subprocess.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace helmcal::report::test {
 
-// 4 samples per point, per-axis Gaussian noise; the applied field (sensor frame) is recorded.
+// The Table I sensor of tests/calibration/simulated_data.hpp, in the report tests' words: 4 samples
+// per point, per-axis Gaussian noise, the applied field recorded, sensor and fixture frames one.
 inline std::vector<calibration::Sample> simulated_samples(int points, double noise_ut,
                                                           std::uint64_t seed = 7,
                                                           double field_ut = 60.0) {
-  const auto truth = calibration::Constants::paper_table1();
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, noise_ut);
-  std::vector<calibration::Sample> out;
-  int id = 0;
-  for (const calibration::Vec3& u : calibration::equal_area_points(points)) {
-    const calibration::Vec3 raw = calibration::distort(truth, u) * field_ut;
-    for (int k = 0; k < 4; ++k) {
-      calibration::Sample s;
-      s.reading_ut = raw + calibration::Vec3(noise(rng), noise(rng), noise(rng));
-      s.point = id;
-      s.applied_ut = u * field_ut;
-      out.push_back(s);
-    }
-    ++id;
-  }
+  calibration::testing::SimulationSpec spec;
+  spec.points = points;
+  spec.samples_per_point = 4;
+  spec.noise_ut = noise_ut;
+  spec.seed = seed;
+  spec.field_ut = field_ut;
+  return calibration::testing::simulate(spec);
+}
+
+// The per-point means of `samples` as the figures take them: raw reading and applied field in uT.
+inline std::vector<PointSample> point_samples(const std::vector<calibration::Sample>& samples) {
+  const auto prepared = calibration::prepare(samples, 60.0, 1);
+  std::vector<PointSample> out;
+  for (std::size_t i = 0; i < prepared.raw.size(); ++i) out.push_back({prepared.raw[i] * 60.0, *prepared.applied[i] * 60.0});
   return out;
+}
+
+// How many times `what` occurs in `text` (overlaps counted).
+inline int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
 }
 
 inline calibration::CalibrationReport simulated_report(const std::vector<calibration::Sample>& s) {
@@ -64,16 +70,8 @@ inline std::string dataset_csv(const std::vector<calibration::Sample>& samples) 
 
 using test_support::TempDir;
 
-inline void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
-
-inline std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_text;
+using test_support::write_text;
 
 // The rows of a CSV text, "#" comment lines and blank lines left out, split at commas.
 inline std::vector<std::vector<std::string>> data_rows(const std::string& csv) {
@@ -91,28 +89,11 @@ inline std::vector<std::vector<std::string>> data_rows(const std::string& csv) {
   return rows;
 }
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-inline CommandResult run_command(const std::string& command) {
-  CommandResult r;
-  std::FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
 inline std::string quoted(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 // xmllint's verdict (empty when the file is well-formed XML).
 inline std::string xml_problems(const std::filesystem::path& file) {
-  const CommandResult r = run_command("xmllint --noout " + quoted(file));
+  const test_support::RunResult r = test_support::run_shell("xmllint --noout " + quoted(file));
   return r.exit_code == 0 ? std::string() : "xmllint exit " + std::to_string(r.exit_code) + ": " + r.output;
 }
 

@@ -208,7 +208,7 @@ TEST(RunReportBrowser, ChromiumRendersTheVerdictAndTheFigures) {
   write_run_report(dir.path().string());
   test::TempDir profile("chromium-profile");
   const fs::path png = dir.path() / "screenshot.png";
-  const auto shot = test::run_command(
+  const auto shot = test_support::run_shell(
       "HOME=" + test::quoted(dir.path()) + " timeout 120 /usr/bin/chromium --headless --no-sandbox "
       "--disable-gpu --disable-background-networking --disable-component-update --disable-sync "
       "--disable-quic --no-first-run --user-data-dir=" + test::quoted(profile.path()) +

@@ -9,11 +9,7 @@
 namespace helmcal::report {
 namespace {
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
+using test::count;
 
 TEST(SectionMethods, AbsentWhenOnlyTheScalarFitRan) {
   const auto r = test::simulated_report(test::simulated_samples(40, 0.15));

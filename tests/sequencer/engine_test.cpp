@@ -19,7 +19,7 @@ using test::FakeFixture;
 using test::FakeMagnetometer;
 using test::FakeSupply;
 using test::FakeWorld;
-using test::ScriptedOperator;
+using test_support::FakeOperator;
 
 using Bench = test::FakeCampaign;
 

@@ -1,8 +1,6 @@
 #pragma once
 // A whole four-orientation campaign against the in-test fake lab, in a scratch run folder: the
 // engine tests and the run-folder tests drive the same one.
-#include <unistd.h>
-
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -13,6 +11,9 @@
 #include "sequencer/engine.hpp"
 #include "sequencer/fake_lab.hpp"
 #include "runfolder/measurements_file.hpp"
+#include "tests/support/engine_options.hpp"
+#include "tests/support/fake_operator.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::test {
 
@@ -42,37 +43,30 @@ struct FakeCampaign {
   FakeMagnetometer sensor{world, true};
   FakeMagnetometer reference{world, false, sequencer::Vec3(0.2, -0.15, 0.1)};
   FakeFixture fixture{world};
-  ScriptedOperator op;
+  test_support::FakeOperator op;
   sequencer::Interrupts irq;
   sequencer::Procedure procedure;
-  std::string dir;
+  test_support::TempDir scratch;
+  std::string dir;  // the run folder: scratch's, removed with it
   Clock* clock = &real_clock();
   sequencer::RunObserver* observer = nullptr;
 
   FakeCampaign(const std::string& name, const std::string& metadata = "metadata: {name: engine-test}")
-      : procedure(sequencer::parse_procedure(fake_campaign_text(metadata), "engine-test.yaml")) {
-    namespace fs = std::filesystem;
-    dir = (fs::temp_directory_path() / ("helmcal-engine-" + name + "-" + std::to_string(::getpid()))).string();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~FakeCampaign() { std::filesystem::remove_all(dir); }
+      : procedure(sequencer::parse_procedure(fake_campaign_text(metadata), "engine-test.yaml")),
+        scratch("engine-" + name),
+        dir(scratch.path().string()) {}
 
   // `interrupts`: another operator's Ctrl-C state than `irq` (a resumed run starts with none).
   sequencer::RunSummary run(bool resume = false, std::function<void(int, long)> hook = {}, bool with_fixture = true,
                             sequencer::Interrupts* interrupts = nullptr) {
     sequencer::EngineLab lab{&supply, &sensor, &reference, with_fixture ? &fixture : nullptr,
                              sequencer::Mat3::Identity() * 40.0, 65.0};
-    sequencer::EngineOptions o;
-    o.run_dir = dir;
+    sequencer::EngineOptions o =
+        test_support::engine_options(dir, op, interrupts ? *interrupts : irq, *clock);
     o.resume = resume;
     o.config_text = "lab: fake";
     o.config_path = "fake.yaml";
-    o.operator_io = &op;
-    o.interrupts = interrupts ? interrupts : &irq;
-    o.console_log = false;
     o.after_point = std::move(hook);
-    o.clock = clock;
     world.clock = clock;
     o.observer = observer;
     sequencer::Engine engine(procedure, lab, o);

@@ -141,24 +141,4 @@ class FakeFixture : public hardware::FixtureControl {
   FakeWorld& w_;
 };
 
-// An operator that answers from a script: confirm prompts, resume or abort pauses.
-class ScriptedOperator : public sequencer::OperatorIo {
- public:
-  bool confirm(const std::string& instruction) override {
-    prompts.push_back(instruction);
-    return confirm_answer;
-  }
-  bool ask_resume(const std::string&) override {
-    ++pauses;
-    if (on_pause) on_pause();
-    return resume_answer;
-  }
-  std::function<void()> on_pause;
-  void tell(const std::string& line) override { told.push_back(line); }
-  bool confirm_answer = true;
-  bool resume_answer = true;
-  int pauses = 0;
-  std::vector<std::string> prompts, told;
-};
-
 }  // namespace helmcal::test

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "common/error.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace helmcal::sequencer {
 namespace {
@@ -23,9 +24,7 @@ const std::string kRows[3] = {"initial,0\ninitial,0\n", "initial,1\ninitial,1\n"
 class MeasurementsRepair : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = (fs::temp_directory_path() / ("helmcal_repair_" + std::to_string(::getpid()) + "_" +
-                                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".csv"))
-                .string();
+    path_ = (scratch_.path() / "measurements.csv").string();
     // The journal of three confirmed points after the header.
     journal_.csv_bytes = kHeader.size();
     for (long p = 0; p < 3; ++p) {
@@ -34,7 +33,6 @@ class MeasurementsRepair : public ::testing::Test {
     }
     confirmed_ = kHeader + kRows[0] + kRows[1] + kRows[2];
   }
-  void TearDown() override { fs::remove(path_); }
   void write(const std::string& text) { std::ofstream(path_, std::ios::binary) << text; }
   std::string read() const {
     std::ifstream in(path_, std::ios::binary);
@@ -42,6 +40,7 @@ class MeasurementsRepair : public ::testing::Test {
     s << in.rdbuf();
     return s.str();
   }
+  test_support::TempDir scratch_{"repair"};
   std::string path_;
   JournalSummary journal_;
   std::string confirmed_;

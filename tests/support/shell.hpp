@@ -1,25 +1,9 @@
 #pragma once
-// Shell commands from a test, for third-party clients such as Debian's mbpoll.
-#include <array>
-#include <cstdio>
+// Third-party clients such as Debian's mbpoll, run with run_shell (tests/support/subprocess.hpp).
 #include <cstdlib>
 #include <string>
 
 namespace helmcal::testing {
-
-// What `cmd` printed (stdout and stderr); its exit status, as pclose() returns it, in `status`.
-inline std::string shell_output(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) {
-    status = -1;
-    return out;
-  }
-  std::array<char, 512> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  status = ::pclose(p);
-  return out;
-}
 
 inline bool have_program(const std::string& name) {
   return std::system(("command -v " + name + " >/dev/null 2>&1").c_str()) == 0;

@@ -19,12 +19,15 @@ class TempDir {
     path_ = pattern;
   }
   ~TempDir() {
+    if (kept_) return;
     std::error_code ignored;
     std::filesystem::remove_all(path_, ignored);
   }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
   const std::filesystem::path& path() const { return path_; }
+  // Leaves the folder behind, for a look at what a failed test left (its path is in the log).
+  void keep() { kept_ = true; }
   // The names of the entries directly inside, in no particular order.
   std::vector<std::string> entries() const {
     std::vector<std::string> names;
@@ -34,6 +37,7 @@ class TempDir {
 
  private:
   std::filesystem::path path_;
+  bool kept_ = false;
 };
 
 }  // namespace helmcal::test_support
