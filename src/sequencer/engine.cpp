@@ -86,18 +86,14 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
   if (options_.cage) {
     // The state the earth_field step leaves behind, so the steps after it cannot tell the difference.
-    earth_field_ut_ = options_.cage->earth_field_ut;
-    matrix_used_ut_per_a_ = options_.cage->matrix_used_ut_per_a;
-    have_earth_field_ = true;
+    data_.coils = CoilModel{options_.cage->earth_field_ut, options_.cage->matrix_used_ut_per_a};
   }
 }
 
 Engine::~Engine() {
   // Last line of defence: whatever happened, the coils end at zero with outputs off.
-  make_safe("engine destroyed");
+  outputs_off("engine destroyed");
 }
-
-std::string Engine::measurements_path() const { return (fs::path(options_.run_dir) / runfolder::MeasurementsFile::kFileName).string(); }
 
 void Engine::drop_observer(const char* why) noexcept {
   observer_ = nullptr;
@@ -108,7 +104,18 @@ void Engine::drop_observer(const char* why) noexcept {
   }
 }
 
-void Engine::make_safe(const char* why) noexcept {
+void Engine::notify(const std::function<void(RunObserver&)>& call) noexcept {
+  if (!observer_) return;
+  try {
+    call(*observer_);
+  } catch (const std::exception& e) {
+    drop_observer(e.what());
+  } catch (...) {
+    drop_observer("unknown exception");
+  }
+}
+
+void Engine::outputs_off(const char* why) noexcept {
   try {
     lab_.supply->deactivate();
     if (outputs_active_ && log_) log_->info("coils ramped to zero, outputs off ({})", why);
@@ -118,7 +125,7 @@ void Engine::make_safe(const char* why) noexcept {
   outputs_active_ = false;
 }
 
-void Engine::ensure_active() {
+void Engine::outputs_on() {
   if (outputs_active_) return;
   lab_.supply->activate();
   outputs_active_ = true;
@@ -129,7 +136,7 @@ void Engine::safe_point(const std::string& where) {
   if (irq.abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM) " + where};
   if (!irq.pause_requested()) return;
   state_.to(RunState::pausing, "Ctrl-C " + where);
-  make_safe("pause");
+  outputs_off("pause");
   state_.to(RunState::paused, where);
   notify([&](RunObserver& o) { o.on_prompt("resume", "paused " + where + ": resume or abort?"); });
   const bool resume = options_.operator_io->ask_resume(where);
@@ -139,11 +146,15 @@ void Engine::safe_point(const std::string& where) {
   state_.to(RunState::running, "resumed by the operator");
 }
 
-void Engine::sleep_interruptible(Millis duration) {
+void Engine::throw_if_aborted() {
+  if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+}
+
+void Engine::sleep(Millis duration) {
   Clock& clock = *options_.clock;
   const auto end = clock.now() + duration;
   for (;;) {
-    if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+    throw_if_aborted();
     const auto now = clock.now();
     if (now >= end) return;
     // In slices, so that an abort is seen within 20 ms.
@@ -152,7 +163,7 @@ void Engine::sleep_interruptible(Millis duration) {
 }
 
 void Engine::confirm(const std::string& instruction, std::optional<Orientation> orientation) {
-  make_safe("operator handles the satellite");
+  outputs_off("operator handles the satellite");
   if (orientation && lab_.fixture) {
     lab_.fixture->set_orientation(*orientation);
     log_->info("simulated operator: satellite {} ({})", hardware::describe(*orientation), instruction);
@@ -167,6 +178,20 @@ void Engine::confirm(const std::string& instruction, std::optional<Orientation> 
   notify([](RunObserver& o) { o.on_prompt_answered(); });
   if (!confirmed) throw Aborted{"the operator did not confirm: " + instruction};
   log_->info("operator confirmed");
+}
+
+void Engine::record_point(int step, const std::string& sweep, long point, const std::string& rows_csv) {
+  // One sync per point: the journal record carries the rows, so an unsynced csv append is
+  // enough (resume restores the csv from the journal).
+  const std::uint64_t bytes = measurements_->append_point(rows_csv);
+  journal_->append(runfolder::PointRecord{step, sweep, point, bytes, rows_csv});
+}
+
+void Engine::sync_measurements() { measurements_->sync(); }
+
+void Engine::point_done(int step, long point) {
+  ++summary_.points_measured;
+  if (options_.after_point) options_.after_point(step, point);
 }
 
 void Engine::open_instruments() {
@@ -194,7 +219,7 @@ void Engine::restore_from_journal() {
     for (const runfolder::MeasurementRow& row : runfolder::read_measurements(csv)) {
       const auto o = hardware::parse_orientation(row.orientation);
       if (!o) throw InputError(csv + ": unknown orientation '" + row.orientation + "'");
-      auto& sweep = sweeps_[*o];
+      auto& sweep = data_.sweeps[*o];
       sweep.orientation = row.orientation;
       sweep.rotation = hardware::rotation(*o);
       if (sweep.points.empty() || sweep.points.back().point != row.point) {
@@ -204,11 +229,7 @@ void Engine::restore_from_journal() {
     }
   }
   for (const auto& [index, rec] : resumed_.step_results) {
-    if (rec.earth_field_ut && rec.matrix_used_ut_per_a) {
-      earth_field_ut_ = *rec.earth_field_ut;
-      matrix_used_ut_per_a_ = *rec.matrix_used_ut_per_a;
-      have_earth_field_ = true;
-    }
+    if (rec.earth_field_ut && rec.matrix_used_ut_per_a) data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a};
   }
 }
 
@@ -283,14 +304,14 @@ RunSummary Engine::run() {
       });
       run_step(index, step);
     }
-    make_safe("campaign complete");
+    outputs_off("campaign complete");
     state_.to(RunState::done);
   } catch (const Aborted& a) {
-    make_safe("abort");
+    outputs_off("abort");
     if (state_.state() != RunState::aborting) state_.to(RunState::aborting, a.reason);
     state_.to(RunState::aborted, a.reason);
   } catch (const std::exception& e) {
-    make_safe("failure");
+    outputs_off("failure");
     if (log_) log_->error("{}", e.what());
     if (!is_final(state_.state())) state_.to(RunState::failed, e.what());
   }

@@ -16,14 +16,9 @@
 #include <vector>
 
 #include "calibration/calibration_options.hpp"
-#include "calibration/combine.hpp"
 #include "calibration/earth_field.hpp"
 #include "calibration/result.hpp"
-#include "common/lab_defaults.hpp"
 #include "common/clock.hpp"
-#include "hardware/coil_supply.hpp"
-#include "hardware/fixture_control.hpp"
-#include "hardware/magnetometer.hpp"
 #include "runfolder/cage_file.hpp"
 #include "runfolder/run_file.hpp"
 #include "sequencer/campaign_estimate.hpp"
@@ -37,18 +32,9 @@
 #include "sequencer/run_observer.hpp"
 #include "sequencer/sweep_timing.hpp"
 #include "sequencer/run_state.hpp"
+#include "sequencer/step_context.hpp"
 
 namespace helmcal::sequencer {
-
-// The instruments, borrowed: the caller owns them (a hardware::Lab) and keeps them alive.
-struct EngineLab {
-  hardware::CoilSupply* supply = nullptr;
-  hardware::Magnetometer* sensor = nullptr;
-  hardware::Magnetometer* reference = nullptr;    // needed by earth_field steps
-  hardware::FixtureControl* fixture = nullptr;    // non-null: the simulated operator turns it
-  Mat3 configured_matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;
-  double earth_field_max_ut = kDefaultEarthFieldMaxUt;
-};
 
 struct EngineOptions {
   std::string run_dir;           // exists; the engine writes its files there
@@ -90,10 +76,12 @@ struct RunSummary {
 JournalSummary check_resumable(const std::string& run_dir, const Procedure& procedure,
                                const std::string& config_text);
 
-class Engine {
+// Owns the state machine, the journal and the safety; each step's work is its runner's
+// (step_runners.hpp), called with a StepContext in which the engine is the StepControl.
+class Engine : private StepControl {
  public:
   Engine(const Procedure& procedure, EngineLab lab, EngineOptions options);
-  ~Engine();
+  ~Engine() override;
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
 
@@ -104,32 +92,29 @@ class Engine {
     std::string reason;
   };
 
-  // Control and safety (engine.cpp).
+  // StepControl: the runners' only way to the outputs, the operator and the journal (engine.cpp).
+  void safe_point(const std::string& where) override;
+  void sleep(Millis duration) override;
+  void throw_if_aborted() override;
+  void outputs_on() override;
+  void outputs_off(const char* why) noexcept override;
+  bool outputs_are_on() const override { return outputs_active_; }
+  void confirm(const std::string& instruction, std::optional<Orientation> orientation) override;
+  // One observer that throws is dropped (logged once), never fails the run.
+  void notify(const std::function<void(RunObserver&)>& call) noexcept override;
+  void record_point(int step, const std::string& sweep, long point, const std::string& rows_csv) override;
+  void sync_measurements() override;
+  void point_done(int step, long point) override;
+
+  // The run (engine.cpp).
   void open_instruments();
-  void make_safe(const char* why) noexcept;
-  void ensure_active();
-  void safe_point(const std::string& where);
-  void sleep_interruptible(Millis duration);
-  void confirm(const std::string& instruction, std::optional<Orientation> orientation);
   void restore_from_journal();
   void write_run_json(bool final_write);
-
-  // Calls the observer, if any; one that throws is dropped (logged once), never fails the run.
-  template <class F>
-  void notify(F&& call) noexcept {
-    if (!observer_) return;
-    try {
-      call(*observer_);
-    } catch (const std::exception& e) {
-      drop_observer(e.what());
-    } catch (...) {
-      drop_observer("unknown exception");
-    }
-  }
   void drop_observer(const char* why) noexcept;
 
-  // Steps: run_step visits the step's type; one run_body per type (steps.cpp), which may call
-  // a step_* of its own file. `done` is the step's journal record, for what it produced.
+  // The steps (steps.cpp): run_step visits the step's type, one run_body per type calls its
+  // runner and keeps what it returned in data_; `done` is the step's journal record.
+  StepContext context();
   void run_step(int index, const Step& step);
   void run_body(int index, const CheckStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const EarthFieldStep& s, runfolder::StepDoneRecord& done);
@@ -141,27 +126,7 @@ class Engine {
   void run_body(int index, const ZeroStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const WaitStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord& done);
-  void step_check();
-  void step_earth_field(int index, const EarthFieldStep& s);
-  void step_prompt(const PromptStep& s);
-  void step_sweep(int index, const SweepStep& s);
-  void step_self_test(const SelfTestStep& s);
-  void step_combine(int index, const CombineStep& s);
-  void step_calibrate(int index, const CalibrateStep& s);
-  void add_vector_method(calibration::CalibrationReport& rep, const calibration::CalibrationOptions& opts);
-  void step_playback(int index, const PlaybackStep& s);  // step_playback.cpp
-
-  // Helpers for sampling.
-  struct Averaged {
-    Vec3 mean_ut = Vec3::Zero();
-    Vec3 sem_ut = Vec3::Zero();
-    int used = 0;
-  };
-  Averaged read_reference(int samples, Millis settle);
-  PointEvent point_event(int index, const std::string& sweep, const calibration::PointSamples& point,
-                         const Vec3& set_a, const Vec3& readback_a, double sensor_rate_hz) const;
-  std::string measurements_path() const;
-  std::optional<CalibrateStep> calibrate_options_after(int index) const;
+  const CoilModel& coils_for(const char* step) const;
 
   const Procedure& procedure_;
   EngineLab lab_;
@@ -178,14 +143,7 @@ class Engine {
   std::string started_;
   std::vector<runfolder::Instrument> instruments_;
   RunSummary summary_;
-
-  // What the steps produced, in memory (restored from disk on resume).
-  Vec3 earth_field_ut_ = Vec3::Zero();
-  Mat3 matrix_used_ut_per_a_ = Mat3::Identity();
-  bool have_earth_field_ = false;
-  std::map<Orientation, calibration::OrientationSweep> sweeps_;
-  std::vector<calibration::CombinedSample> dataset_;
-  bool have_dataset_ = false;
+  CampaignData data_;                   // what the steps produced (restored from disk on resume)
 };
 
 }  // namespace helmcal::sequencer

@@ -24,7 +24,8 @@
 #include "runfolder/cage_age.hpp"
 #include "runfolder/playback_file.hpp"
 #include "sequencer/campaign_estimate.hpp"
-#include "sequencer/engine.hpp"
+#include "sequencer/reference_average.hpp"
+#include "sequencer/step_runners.hpp"
 #include "sequencer/playback_calibration.hpp"
 #include "sequencer/playback_pace.hpp"
 #include "sequencer/time_text.hpp"
@@ -95,14 +96,15 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-void Engine::step_playback(int index, const PlaybackStep& s) {
-  if (!have_earth_field_) throw JobError("playback: no Earth-field estimate (the earth_field step did not run)");
-  if (options_.cage) {
-    const double age_h = runfolder::age_hours(options_.cage->time, options_.clock->wall_now());
+void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, StepContext& ctx) {
+  const EngineLab& lab = ctx.lab;
+  const CoilModel& coils = in.coils;
+  if (in.cage) {
+    const double age_h = runfolder::age_hours(in.cage->time, ctx.clock.wall_now());
     if (age_h > s.max_age_h) {
-      log_->warn("playback: the cage file {} is {:.1f} h old, older than max_age_h {} h: the Earth field and K may "
+      ctx.log.warn("playback: the cage file {} is {:.1f} h old, older than max_age_h {} h: the Earth field and K may "
                  "have drifted since; play without --cage to measure them again",
-                 options_.cage_path, age_h, s.max_age_h);
+                 in.cage_path, age_h, s.max_age_h);
     }
   }
   const playback::Profile profile = playback::read_profile_csv(s.profile);
@@ -115,34 +117,34 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     } catch (const InputError& e) {
       throw JobError(fmt::format("playback: {}", e.what()));
     }
-    for (const std::string& note : check.notes) log_->warn("playback: {}", note);
+    for (const std::string& note : check.notes) ctx.log.warn("playback: {}", note);
   }
   const Mat3 r = hardware::rotation(s.orientation);
-  const hardware::SupplyLimits& limits = lab_.supply->limits();
+  const hardware::SupplyLimits& limits = lab.supply->limits();
 
   // The check again, now with the measured E_hat and K: a profile that fits the bound fits here
   // unless the estimate is off; say so as a job failure, not as bad input.
   playback::SupplyEnvelope envelope;
-  envelope.coil_matrix_ut_per_a = matrix_used_ut_per_a_;
+  envelope.coil_matrix_ut_per_a = coils.matrix_used_ut_per_a;
   envelope.max_current_a = limits.max_current_a;
   envelope.max_slew_a_per_s =
       limits.max_slew_a_per_s > 0 ? limits.max_slew_a_per_s : std::numeric_limits<double>::infinity();
-  envelope.config_path = options_.config_path;
+  envelope.config_path = ctx.config_path;
   try {
-    playback::check_profile(profile, envelope, {.earth_field_ut = earth_field_ut_, .earth_field_max_ut = 0.0},
+    playback::check_profile(profile, envelope, {.earth_field_ut = coils.earth_field_ut, .earth_field_max_ut = 0.0},
                             {.speed = s.speed, .fixture_to_coil = r});
     // The schedule against the driver's requests, with the relays' flips where these currents
     // (with E_hat, not the profile alone) change sign.
-    if (options_.campaign_figures) {
-      check_playback_pace(playback_plan(profile, s.loop, s.speed, matrix_used_ut_per_a_, r, earth_field_ut_),
-                          options_.campaign_figures->supply, options_.campaign_figures->reference_rate_hz,
-                          options_.config_path);
+    if (in.figures) {
+      check_playback_pace(playback_plan(profile, s.loop, s.speed, coils.matrix_used_ut_per_a, r, coils.earth_field_ut),
+                          in.figures->supply, in.figures->reference_rate_hz,
+                          ctx.config_path);
     }
   } catch (const InputError& e) {
     throw JobError(fmt::format("playback with the measured Earth field and coil matrix: {}", e.what()));
   }
 
-  const fs::path dir(options_.run_dir);
+  const fs::path dir(ctx.run_dir);
   const std::string rows_path = (dir / "playback.csv").string();
   const std::string samples_path = (dir / "playback_samples.csv").string();
   const long first = updates_on_disk(rows_path);
@@ -155,19 +157,19 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   const auto scheduled_s = [&](long u) {
     return ((u / per_loop) * loop_period_s + profile.samples[static_cast<std::size_t>(u % per_loop)].t_s) / s.speed;
   };
-  log_->info("playback {}: {} updates ({} x {}), {:.1f} s at speed {}{}", s.profile, total, s.loop, per_loop,
+  ctx.log.info("playback {}: {} updates ({} x {}), {:.1f} s at speed {}{}", s.profile, total, s.loop, per_loop,
              scheduled_s(total - 1), s.speed, first > 0 ? fmt::format(", resuming at update {}", first) : "");
 
   // Ambient at the start, coils off.
-  make_safe("ambient field before the playback");
-  const Vec3 ambient_start = read_reference(s.ambient_samples, Millis(200)).mean_ut;
+  ctx.control.outputs_off("ambient field before the playback");
+  const Vec3 ambient_start = read_reference(ctx, s.ambient_samples, Millis(200)).mean_ut;
   // With --cage, how far the ambient field has moved since the cage was characterised. E_hat is
   // the field the reference reads with the coils off, so the two compare directly.
   std::optional<Vec3> drift_since_cage;
-  if (options_.cage) {
-    drift_since_cage = ambient_start - options_.cage->earth_field_ut;
-    log_->info("playback: ambient now - E_hat of {} ({}) = ({:.3f}, {:.3f}, {:.3f}) uT, |{:.3f}| uT",
-               options_.cage_path, options_.cage->time, (*drift_since_cage)(0), (*drift_since_cage)(1),
+  if (in.cage) {
+    drift_since_cage = ambient_start - in.cage->earth_field_ut;
+    ctx.log.info("playback: ambient now - E_hat of {} ({}) = ({:.3f}, {:.3f}, {:.3f}) uT, |{:.3f}| uT",
+               in.cage_path, in.cage->time, (*drift_since_cage)(0), (*drift_since_cage)(1),
                (*drift_since_cage)(2), drift_since_cage->norm());
   }
 
@@ -176,7 +178,7 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   if (rows_file.size() == 0) rows_file.append_synced(header_text(check.models));
   if (samples_file.size() == 0) samples_file.append_unsynced(kSamplesHeader);
 
-  Clock& clock = *options_.clock;
+  Clock& clock = ctx.clock;
   // The playback's time origin: steady for scheduling, wall for the instruments' time stamps. On
   // resume the schedule continues where the disk ends.
   auto origin = clock.now() - std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(scheduled_s(first)));
@@ -203,7 +205,7 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     const playback::ProfileSample& sample = profile.samples[static_cast<std::size_t>(u % per_loop)];
     // A pause stops the clock of the playback: its time is added to the origin.
     const auto before_safe = clock.now();
-    safe_point(fmt::format("in playback before update {}", u));
+    ctx.control.safe_point(fmt::format("in playback before update {}", u));
     const auto paused = clock.now() - before_safe;
     if (paused > Millis(100)) {
       origin += paused;
@@ -218,34 +220,34 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     if (u > first) {
       const auto stop_reading = deadline - read_guard;
       while (true) {
-        if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+        ctx.control.throw_if_aborted();
         const auto left = std::chrono::duration_cast<Millis>(stop_reading - clock.now());
         if (left < Millis(1)) break;
         try {
-          log_sample(u - 1, lab_.sensor->read(std::min(left, s.sample_timeout)));
+          log_sample(u - 1, lab.sensor->read(std::min(left, s.sample_timeout)));
         } catch (const hardware::HardwareError&) {
           break;
         }
       }
     }
     while (clock.now() < deadline) {
-      if (options_.interrupts->abort_requested()) throw Aborted{"aborted by the operator (Ctrl-C twice or SIGTERM)"};
+      ctx.control.throw_if_aborted();
       clock.sleep_until(std::min(deadline, clock.now() + Millis(20)));
     }
-    ensure_active();
+    ctx.control.outputs_on();
     const double t_actual_s = since_origin_s(clock.now());
     const Vec3 target_coil = r * sample.field_ut;
-    const Vec3 current = calibration::compensation_currents_a(matrix_used_ut_per_a_, earth_field_ut_, target_coil);
-    lab_.supply->set_currents(current);
-    const Vec3 readback = lab_.supply->read_currents();
+    const Vec3 current = calibration::compensation_currents_a(coils.matrix_used_ut_per_a, coils.earth_field_ut, target_coil);
+    lab.supply->set_currents(current);
+    const Vec3 readback = lab.supply->read_currents();
     // The readings of the update: of each instrument the first sample whose line began after the
     // update settled, those before it passed over (MagSample::arrived_after, on this clock). So
     // a sample that waited in the line's buffer, like those measured with the coils off for the
     // ambient field before the first update (a 38 uT error in the calibration check when read
     // as new), is never taken for this update's, and nothing is flushed at any update.
     const auto settled = clock.now();
-    const hardware::MagSample ref = lab_.reference->read_after(settled, s.sample_timeout);
-    const hardware::MagSample sensor = lab_.sensor->read_after(settled, s.sample_timeout);
+    const hardware::MagSample ref = lab.reference->read_after(settled, s.sample_timeout);
+    const hardware::MagSample sensor = lab.sensor->read_after(settled, s.sample_timeout);
     log_sample(u, sensor);
 
     // The calibration check: a reading the chip flagged (overflow, invalid) says nothing of the
@@ -272,7 +274,6 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     const double tracking_sq = (ref.field_ut - target_coil).squaredNorm();
     tracking_sum_sq += tracking_sq;
     ++tracking_count;
-    ++summary_.points_measured;
     PlaybackEvent event;
     event.update = u;
     event.updates_total = total;
@@ -284,14 +285,14 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     event.readback_a = readback;
     event.tracking_ut = std::sqrt(tracking_sq);
     event.tracking_rms_ut = std::sqrt(tracking_sum_sq / static_cast<double>(tracking_count));
-    notify([&](RunObserver& o) { o.on_playback_update(event); });
-    if (options_.after_point) options_.after_point(index, u);
+    ctx.control.notify([&](RunObserver& o) { o.on_playback_update(event); });
+    ctx.control.point_done(index, u);
   }
   samples_file.sync();
 
   // Ambient at the end, coils off, and its drift over the playback.
-  make_safe("ambient field after the playback");
-  const Vec3 ambient_end = read_reference(s.ambient_samples, Millis(200)).mean_ut;
+  ctx.control.outputs_off("ambient field after the playback");
+  const Vec3 ambient_end = read_reference(ctx, s.ambient_samples, Millis(200)).mean_ut;
   const Vec3 drift = ambient_end - ambient_start;
   const double tracking_rms_ut =
       tracking_count == 0 ? 0.0 : std::sqrt(tracking_sum_sq / static_cast<double>(tracking_count));
@@ -312,10 +313,10 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   out.timing_error_p99_ms = 1000.0 * percentile(jitter_abs, 0.99);
   out.timing_error_max_ms = 1000.0 * percentile(jitter_abs, 1.0);
   out.time = iso_utc_now(clock);
-  if (options_.cage) {
-    out.cage = runfolder::PlaybackCage{.file = options_.cage_path,
-                                       .time = options_.cage->time,
-                                       .earth_field_ut = options_.cage->earth_field_ut,
+  if (in.cage) {
+    out.cage = runfolder::PlaybackCage{.file = in.cage_path,
+                                       .time = in.cage->time,
+                                       .earth_field_ut = in.cage->earth_field_ut,
                                        .drift_ut = *drift_since_cage};
   }
   if (!check.models.empty()) {
@@ -323,7 +324,7 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     for (std::size_t m = 0; m < check.models.size(); ++m) {
       const playback::CheckStats st = playback::check_stats(corrected_ut[m], applied_ut);
       c.methods.push_back(method_record(check.models[m].method, st));
-      log_->info("playback: {} calibration {} against the applied field: error rms ({:.4f}, {:.4f}, {:.4f}) uT, "
+      ctx.log.info("playback: {} calibration {} against the applied field: error rms ({:.4f}, {:.4f}, {:.4f}) uT, "
                  "|{:.4f}| uT; heading rms {:.2f} deg, worst {:.2f} deg over {} updates",
                  check.models[m].method, s.calibration, st.rms_ut(0), st.rms_ut(1), st.rms_ut(2), st.rms_norm_ut,
                  c.methods.back().heading_rms_deg, c.methods.back().heading_max_deg, st.updates);
@@ -331,11 +332,10 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
     out.calibration_check = c;
   }
   write_file_atomically((dir / runfolder::PlaybackFile::kFileName).string(), runfolder::file_text(out));
-  log_->info("playback: {} updates, tracking (reference - target) {:.4f} uT rms, timing p99 {:.2f} ms, max {:.2f} ms; "
+  ctx.log.info("playback: {} updates, tracking (reference - target) {:.4f} uT rms, timing p99 {:.2f} ms, max {:.2f} ms; "
              "ambient drift ({:.3f}, {:.3f}, {:.3f}) uT",
              lateness_s.size(), tracking_rms_ut, 1000.0 * percentile(jitter_abs, 0.99),
              1000.0 * percentile(jitter_abs, 1.0), drift(0), drift(1), drift(2));
-  (void)index;
 }
 
 }  // namespace helmcal::sequencer

@@ -1,18 +1,27 @@
-// The dispatch, one runner per step type, and the small steps; earth_field, sweep, combine and
-// calibrate have files of their own.
+// The step loop's glue: one run_body per step type calls its runner (step_runners.hpp,
+// combine_sweeps.hpp, calibrate_dataset.hpp), keeps its result in data_ and the run's summary,
+// and writes the files of the pure computations. prompt, zero and wait are the engine's own moves.
 #include <filesystem>
 
-#include "hardware/hardware_error.hpp"
 #include "common/durable_file.hpp"
-#include "runfolder/self_test_file.hpp"
+#include "common/error.hpp"
+#include "report/calibration_json.hpp"
+#include "sequencer/calibrate_dataset.hpp"
+#include "sequencer/calibrate_options.hpp"
+#include "sequencer/combine_sweeps.hpp"
+#include "sequencer/dataset_file.hpp"
 #include "sequencer/engine.hpp"
-#include "sequencer/json_eigen.hpp"
+#include "sequencer/step_runners.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+
+StepContext Engine::context() {
+  return StepContext{lab_, *options_.clock, *log_, *progress_, *this,
+                     options_.run_dir, options_.config_path, options_.config_text};
+}
 
 void Engine::run_step(int index, const Step& step) {
   runfolder::StepDoneRecord done{index, std::string(step.kind()), "", {}, {}};
@@ -22,86 +31,103 @@ void Engine::run_step(int index, const Step& step) {
   journal_->append(done);
 }
 
-void Engine::run_body(int, const CheckStep&, runfolder::StepDoneRecord&) { step_check(); }
-
-void Engine::run_body(int index, const EarthFieldStep& s, runfolder::StepDoneRecord& done) {
-  step_earth_field(index, s);
-  done.earth_field_ut = earth_field_ut_;
-  done.matrix_used_ut_per_a = matrix_used_ut_per_a_;
+const CoilModel& Engine::coils_for(const char* step) const {
+  if (!data_.coils) throw JobError(std::string(step) + ": no Earth-field estimate (the earth_field step did not run)");
+  return *data_.coils;
 }
 
-void Engine::run_body(int, const PromptStep& s, runfolder::StepDoneRecord&) { step_prompt(s); }
+void Engine::run_body(int, const CheckStep&, runfolder::StepDoneRecord&) {
+  StepContext ctx = context();
+  run_check(ctx);
+}
 
-void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&) { step_sweep(index, s); }
+void Engine::run_body(int, const EarthFieldStep& s, runfolder::StepDoneRecord& done) {
+  StepContext ctx = context();
+  const EarthFieldOutcome out = run_earth_field(s, ctx);
+  data_.coils = out.coils;
+  summary_.earth_field = out.estimate;
+  summary_.max_verification_error_ut = out.max_verification_error_ut;
+  done.earth_field_ut = out.coils.earth_field_ut;
+  done.matrix_used_ut_per_a = out.coils.matrix_used_ut_per_a;
+  enforce_earth_field_checks(s, out, *log_);
+}
 
-void Engine::run_body(int, const SelfTestStep& s, runfolder::StepDoneRecord&) { step_self_test(s); }
+void Engine::run_body(int, const PromptStep& s, runfolder::StepDoneRecord&) { confirm(s.message, s.orientation); }
 
-void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord&) { step_combine(index, s); }
+void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&) {
+  SweepInputs in{.coils = coils_for("sweep"), .sweep = {}, .done = {}, .figures = options_.campaign_figures};
+  if (auto it = data_.sweeps.find(s.orientation); it != data_.sweeps.end()) in.sweep = it->second;
+  if (auto it = resumed_.points_done.find(index); it != resumed_.points_done.end()) in.done = it->second;
+  StepContext ctx = context();
+  SweepOutcome out = run_sweep(index, s, std::move(in), ctx);
+  data_.sweeps[s.orientation] = std::move(out.sweep);
+  summary_.sweep_timing += out.timing;
+}
 
-void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord&) { step_calibrate(index, s); }
+void Engine::run_body(int, const SelfTestStep& s, runfolder::StepDoneRecord&) {
+  StepContext ctx = context();
+  run_self_test(s, ctx);
+}
+
+void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord&) {
+  const calibration::CalibrationOptions opts =
+      calibration_options(calibrate_step_after(procedure_, index), sweep_field_ut(procedure_));
+  CombineOutcome out = combine_sweeps(s, data_.sweeps, opts);
+  if (out.file.residual_field_source == "joint_fit" && out.file.residual_field_ut) {
+    const Vec3& e = *out.file.residual_field_ut;
+    log_->info("combine: joint fit residual field ({:.3f}, {:.3f}, {:.3f}) uT", e(0), e(1), e(2));
+  }
+  write_file_atomically((fs::path(options_.run_dir) / runfolder::CombineFile::kFileName).string(),
+                        runfolder::file_text(out.file));
+  write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), out.dataset);
+  log_->info("combine: {} samples in dataset.csv ({})", out.dataset.size(), to_string(s.use));
+  data_.dataset = std::move(out.dataset);
+}
+
+void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord&) {
+  if (!data_.dataset) {
+    data_.dataset = last_sweep_dataset(procedure_, index, data_.sweeps);
+    if (!data_.dataset) throw JobError("calibrate: no sweep data");
+    write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), *data_.dataset);
+  }
+  const CalibrateOutcome out =
+      calibrate_dataset(s, *data_.dataset, data_.sweeps, calibration_options(s, sweep_field_ut(procedure_)));
+  const calibration::CalibrationReport& rep = out.report;
+  if (rep.vector) {
+    const auto& v = *rep.vector;
+    log_->info("calibrate (vector): rotation {:.3f} deg, rms {:.3f} uT, heading max {:.3f} deg; verdict {}",
+               v.rotation_angle_deg, v.metrics.rms_ut, v.metrics.heading_max_deg,
+               v.verdict.accepted ? "accepted" : "REJECTED");
+    for (const auto& r : v.verdict.reasons) log_->warn("calibrate (vector): {}", r);
+  }
+  for (const std::string& note : out.notes) log_->warn("{}", note);
+  report::write_calibration_json((fs::path(options_.run_dir) / "calibration.json").string(), rep);
+  summary_.calibration = rep;
+  log_->info("calibrate ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "
+             "{:.3f} uT; verdict {}",
+             rep.fit.solver, rep.before.pp_ut, rep.before.std_ut, rep.after.pp_ut, rep.after.std_ut,
+             rep.noise_floor_ut, rep.verdict.accepted ? "accepted" : "REJECTED");
+  for (const auto& r : rep.verdict.reasons) log_->warn("calibrate: {}", r);
+}
 
 void Engine::run_body(int, const ZeroStep&, runfolder::StepDoneRecord&) {
-  ensure_active();
+  outputs_on();
   lab_.supply->set_currents(Vec3::Zero());
   log_->info("coils at zero (outputs on)");
 }
 
 void Engine::run_body(int, const WaitStep& s, runfolder::StepDoneRecord&) {
   log_->info("waiting {} ms{}{}", s.duration.count(), s.reason.empty() ? "" : ": ", s.reason);
-  sleep_interruptible(s.duration);
+  sleep(s.duration);
 }
 
-void Engine::run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord&) { step_playback(index, s); }
-
-void Engine::step_check() {
-  const hardware::SupplyStatus st = lab_.supply->status();
-  if (!st.faults.empty()) {
-    std::string faults;
-    for (const auto& f : st.faults) faults += (faults.empty() ? "" : ", ") + f;
-    throw hardware::HardwareError(lab_.supply->describe() + " reports faults: " + faults +
-                                  ": clear them at the supply (interlock, temperature) and run again");
-  }
-  log_->info("check: supply answers, outputs {}, readback ({:.4f}, {:.4f}, {:.4f}) A", st.outputs_on ? "on" : "off",
-             st.readback_a(0), st.readback_a(1), st.readback_a(2));
-  for (hardware::Magnetometer* m : {lab_.sensor, lab_.reference}) {
-    if (!m) continue;
-    const hardware::MagSample s = m->read_after(options_.clock->now(), Millis(3000));
-    log_->info("check: {} answers: ({:.2f}, {:.2f}, {:.2f}) uT at {:.1f} Hz nominal", m->describe(), s.field_ut(0),
-               s.field_ut(1), s.field_ut(2), m->rate_hz());
-  }
-}
-
-void Engine::step_prompt(const PromptStep& s) { confirm(s.message, s.orientation); }
-
-void Engine::step_self_test(const SelfTestStep& st) {
-  runfolder::SelfTestFile out;
-  if (!lab_.sensor->supports_self_test()) {
-    out.detail = lab_.sensor->describe() + " has no self test";
-  } else {
-    // The bias field adds to whatever is applied: run it with the coils at zero.
-    if (outputs_active_) lab_.supply->set_currents(Vec3::Zero());
-    const hardware::SelfTestResult r = lab_.sensor->self_test();
-    out.supported = true;
-    out.passed = r.passed;
-    out.positive_bias_counts = r.positive_bias_counts;
-    out.negative_bias_counts = r.negative_bias_counts;
-    out.detail = r.detail;
-  }
-  out.time = iso_utc_now(*options_.clock);
-  write_file_atomically((fs::path(options_.run_dir) / runfolder::SelfTestFile::kFileName).string(),
-                                runfolder::file_text(out));
-  log_->info("self test: {} ({})", out.passed ? "passed" : "FAILED", out.detail);
-  if (!out.passed && st.required) {
-    throw hardware::HardwareError("self test of " + lab_.sensor->describe() + " failed: " + out.detail +
-                                  ": check the sensor's supply and wiring (or set required: false)");
-  }
-}
-
-std::optional<CalibrateStep> Engine::calibrate_options_after(int index) const {
-  for (std::size_t i = static_cast<std::size_t>(index) + 1; i < procedure_.steps.size(); ++i) {
-    if (const auto* c = std::get_if<CalibrateStep>(&procedure_.steps[i].body)) return *c;
-  }
-  return std::nullopt;
+void Engine::run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord&) {
+  const PlaybackInputs in{.coils = coils_for("playback"),
+                          .cage = options_.cage ? &*options_.cage : nullptr,
+                          .cage_path = options_.cage_path,
+                          .figures = options_.campaign_figures};
+  StepContext ctx = context();
+  run_playback(index, s, in, ctx);
 }
 
 }  // namespace helmcal::sequencer
