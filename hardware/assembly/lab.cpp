@@ -6,9 +6,9 @@
 
 namespace helmcal::hardware {
 
-Lab make_lab(const LabConfig& config) {
+Lab make_lab(const LabConfig& config, DriverLog log) {
   Lab lab;
-  lab.supply = std::make_unique<ModbusCoilSupply>(config.supply);
+  lab.supply = std::make_unique<ModbusCoilSupply>(config.supply, real_clock(), std::move(log));
   lab.sensor = std::make_unique<Hmc5883lBridge>(config.sensor);
   lab.reference = std::make_unique<ReferenceMagnetometer>(config.reference);
   // lab.fixture stays null: a real lab has a person, whom the sequencer asks. A simulated lab's

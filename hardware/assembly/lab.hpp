@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "hardware/coil_supply.hpp"
+#include "hardware/driver_log.hpp"
 #include "hardware/fixture_control.hpp"
 #include "hardware/lab_config.hpp"
 #include "hardware/magnetometer.hpp"
@@ -17,6 +18,8 @@ struct Lab {
 };
 
 // The drivers only; lab.fixture is null (see sim::make_lab_with_operator for a simulated lab).
-Lab make_lab(const LabConfig& config);
+// The drivers log to `log` (null: the default logger); a command with a run folder passes the
+// campaign logger, so their warnings land in its campaign.log.
+Lab make_lab(const LabConfig& config, hardware::DriverLog log = nullptr);
 
 }  // namespace helmcal::hardware

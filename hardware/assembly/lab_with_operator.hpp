@@ -8,6 +8,7 @@
 
 namespace helmcal::sim {
 
-hardware::Lab make_lab_with_operator(const hardware::LabConfig& config);
+// `log` as hardware::make_lab takes it.
+hardware::Lab make_lab_with_operator(const hardware::LabConfig& config, hardware::DriverLog log = nullptr);
 
 }  // namespace helmcal::sim

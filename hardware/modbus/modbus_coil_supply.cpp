@@ -1,7 +1,7 @@
 #include "hardware/modbus/modbus_coil_supply.hpp"
 
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
+#include <spdlog/logger.h>
 
 #include <algorithm>
 #include <cmath>
@@ -37,14 +37,15 @@ std::string channel_name(int i) { return kAxisNames[static_cast<std::size_t>(i)]
 }  // namespace
 
 struct ModbusCoilSupply::Impl {
-  Impl(SupplyConfig c, Clock& clk) : config(resolve(std::move(c))), clock(clk) {
+  Impl(SupplyConfig c, Clock& clk, DriverLog log_sink)
+      : config(resolve(std::move(c))), clock(clk), logger(driver_log_or_default(std::move(log_sink))) {
     // One connection per link, each with its own timeouts, retries, reconnect and pacing. Its
     // name in messages says which unit's port failed when there are several.
     const auto used = supply_links(config);
     for (const auto& l : used) {
       const std::string name = used.size() > 1 || l.name != kDefaultLink ? config.name + " (link " + l.name + ")" : config.name;
       const std::string key = l.name == kDefaultLink ? "supply.link" : "supply.links." + l.name;
-      links.emplace(l.name, std::make_unique<ModbusLink>(l.config, name, key));
+      links.emplace(l.name, std::make_unique<ModbusLink>(l.config, name, key, logger));
     }
   }
 
@@ -68,6 +69,7 @@ struct ModbusCoilSupply::Impl {
 
   const SupplyConfig config;
   Clock& clock;  // ramp pacing and the readback settle wait
+  const DriverLog logger;  // retries, reconnects, what could not be made safe
   mutable std::mutex mutex;  // one request at a time, on any link, from any thread
   std::map<std::string, std::unique_ptr<ModbusLink>> links;
 
@@ -208,7 +210,7 @@ struct ModbusCoilSupply::Impl {
         } catch (const std::exception& e) {
           if (!unreachable) throw;
           unreachable->insert(i);
-          spdlog::error("{}: could not zero channel {} ({}); the other channels ramp on", config.name, channel_name(i),
+          logger->error("{}: could not zero channel {} ({}); the other channels ramp on", config.name, channel_name(i),
                         e.what());
         }
       }
@@ -341,7 +343,7 @@ struct ModbusCoilSupply::Impl {
   void activate() {
     if (!configured) configure();
     const auto before = read_faults();
-    for (const auto& f : before) spdlog::warn("{}: {} was latched before activation", config.name, f);
+    for (const auto& f : before) logger->warn("{}: {} was latched before activation", config.name, f);
     // The device may still drive current (a previous run that died, someone at the front panel):
     // ramp down from what it measures, then outputs off and wait for the coils to reach zero, so
     // that the polarity relays below never switch under current.
@@ -528,7 +530,7 @@ struct ModbusCoilSupply::Impl {
     try {
       ramp(Vec3::Zero(), &unreachable);
     } catch (const std::exception& e) {
-      spdlog::error("{}: ramp to zero failed ({})", config.name, e.what());
+      logger->error("{}: ramp to zero failed ({})", config.name, e.what());
     }
     std::set<Key> done;
     for (int i = 0; i < 3; ++i) {
@@ -538,11 +540,11 @@ struct ModbusCoilSupply::Impl {
         write_switch(sw, false, channel_name(i) + " output enable");
       } catch (const std::exception& e) {
         unreachable.insert(i);
-        spdlog::error("{}: could not turn the {} output off: {}", config.name, channel_name(i), e.what());
+        logger->error("{}: could not turn the {} output off: {}", config.name, channel_name(i), e.what());
       }
     }
     for (int i : unreachable) {
-      spdlog::error("{}: channel {} ({}) may still drive {}: turn it off at the supply's front panel", config.name,
+      logger->error("{}: channel {} ({}) may still drive {}: turn it off at the supply's front panel", config.name,
                     channel_name(i), link(config.channels[i].setpoint.ref).describe(), amps(setpoint_a(i)));
     }
     active = false;
@@ -562,7 +564,7 @@ struct ModbusCoilSupply::Impl {
                             : 0.0;
       }
     } catch (const std::exception& e) {
-      spdlog::warn("{}: could not read what the device drives ({}); zeroing at once", config.name, e.what());
+      logger->warn("{}: could not read what the device drives ({}); zeroing at once", config.name, e.what());
     }
     safe_zero();
     for (int i = 0; i < 3; ++i) {
@@ -570,7 +572,7 @@ struct ModbusCoilSupply::Impl {
         write_setpoint(i, 0.0);
         setpoint_a(i) = 0.0;
       } catch (const std::exception& e) {
-        spdlog::error("{}: could not zero channel {}: {}", config.name, channel_name(i), e.what());
+        logger->error("{}: could not zero channel {}: {}", config.name, channel_name(i), e.what());
       }
     }
   }
@@ -590,7 +592,7 @@ struct ModbusCoilSupply::Impl {
         try {
           (void)link(w).read_registers(w.unit_id, w.table, w.address, 1, "watchdog keep-alive");
         } catch (const std::exception& e) {
-          spdlog::warn("{}: watchdog keep-alive failed: {}", config.name, e.what());
+          logger->warn("{}: watchdog keep-alive failed: {}", config.name, e.what());
         }
       }
     });
@@ -606,8 +608,8 @@ struct ModbusCoilSupply::Impl {
   }
 };
 
-ModbusCoilSupply::ModbusCoilSupply(SupplyConfig config, Clock& clock)
-    : impl_(std::make_unique<Impl>(std::move(config), clock)) {}
+ModbusCoilSupply::ModbusCoilSupply(SupplyConfig config, Clock& clock, DriverLog log)
+    : impl_(std::make_unique<Impl>(std::move(config), clock, std::move(log))) {}
 
 ModbusCoilSupply::~ModbusCoilSupply() {
   if (impl_->active) deactivate();

@@ -8,6 +8,7 @@
 
 #include "common/clock.hpp"
 #include "hardware/coil_supply.hpp"
+#include "hardware/driver_log.hpp"
 #include "hardware/modbus/supply_config.hpp"
 
 namespace helmcal::hardware {
@@ -17,7 +18,9 @@ class ModbusCoilSupply final : public CoilSupply {
   // Throws InputError if the config fails validate_supply_config (e.g. a register missing).
   // `clock` paces the ramp and the readback settle wait. The link's timeouts and retries, and the
   // watchdog keep-alive, stay in real time: they are about the socket and the device's own timer.
-  explicit ModbusCoilSupply(SupplyConfig config, Clock& clock = real_clock());
+  // `log` gets the retried requests, reconnects and failures to make a channel safe (null: the
+  // default logger; a run passes its campaign logger).
+  explicit ModbusCoilSupply(SupplyConfig config, Clock& clock = real_clock(), DriverLog log = nullptr);
   ~ModbusCoilSupply() override;  // deactivates if active
 
   std::string describe() const override;

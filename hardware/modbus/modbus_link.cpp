@@ -43,8 +43,11 @@ int set_timeout(modbus_t* ctx, std::chrono::milliseconds t, int (*setter)(modbus
 
 }  // namespace
 
-ModbusLink::ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key)
-    : config_(std::move(config)), device_name_(std::move(device_name)), config_key_(std::move(config_key)) {}
+ModbusLink::ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key, DriverLog log)
+    : config_(std::move(config)),
+      device_name_(std::move(device_name)),
+      config_key_(std::move(config_key)),
+      log_(driver_log_or_default(std::move(log))) {}
 
 ModbusLink::~ModbusLink() {
   close();
@@ -196,6 +199,9 @@ void ModbusLink::run(int unit, RegisterTable table, int address, const std::stri
     } else {
       close();
     }
+    // A retry hides the failure from the caller; the log is where a flaky link shows.
+    log_->warn("{}: attempt {} of {} failed ({}); {}", where(unit, table, address, what), a + 1, attempts, last,
+               connected_ ? "retrying" : "reconnecting and retrying");
   }
   throw HardwareError(where(unit, table, address, what) + ": no valid reply after " + std::to_string(attempts) +
                       " attempt(s) (last: " + last +

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hardware/driver_log.hpp"
 #include "hardware/modbus/supply_config.hpp"
 
 struct _modbus;  // libmodbus' modbus_t
@@ -19,7 +20,9 @@ namespace helmcal::hardware {
 class ModbusLink {
  public:
   // `config_key` is where the link is configured ("supply.link", "supply.links.x"), for messages.
-  ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key = "supply.link");
+  // Each failed attempt that is retried is a warning in `log` (null: the default logger).
+  ModbusLink(ModbusLinkConfig config, std::string device_name, std::string config_key = "supply.link",
+             DriverLog log = nullptr);
   ~ModbusLink();
   ModbusLink(const ModbusLink&) = delete;
   ModbusLink& operator=(const ModbusLink&) = delete;
@@ -58,6 +61,7 @@ class ModbusLink {
   const ModbusLinkConfig config_;
   const std::string device_name_;
   const std::string config_key_;
+  const DriverLog log_;
   _modbus* ctx_ = nullptr;
   bool connected_ = false;
   std::uint64_t requests_ = 0;

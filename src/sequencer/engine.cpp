@@ -1,14 +1,12 @@
 #include "sequencer/engine.hpp"
 
-#include <spdlog/sinks/basic_file_sink.h>
-#include <spdlog/sinks/stdout_color_sinks.h>
-
 #include <filesystem>
 
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
 #include "common/durable_file.hpp"
 #include "runfolder/run_file.hpp"
+#include "sequencer/campaign_log.hpp"
 #include "sequencer/json_eigen.hpp"
 #include "sequencer/measurements_repair.hpp"
 #include "sequencer/time_text.hpp"
@@ -23,23 +21,6 @@ namespace {
 // calibrate are pure computation on the recorded data and simply run again.
 bool skipped_when_done(const Step& s) {
   return !std::holds_alternative<CombineStep>(s.body) && !std::holds_alternative<CalibrateStep>(s.body);
-}
-
-std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console, spdlog::sink_ptr extra) {
-  std::vector<spdlog::sink_ptr> sinks;
-  if (extra) sinks.push_back(std::move(extra));
-  sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / "campaign.log").string()));
-  if (console) {
-    auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
-    // Info and up on the console, terminal or not: per-point chatter (debug) would tear the live
-    // bar on a terminal and bury the step messages in a pipe; campaign.log keeps all of it.
-    err->set_level(spdlog::level::info);
-    sinks.push_back(err);
-  }
-  auto log = std::make_shared<spdlog::logger>("campaign", sinks.begin(), sinks.end());
-  log->set_level(spdlog::level::debug);
-  log->flush_on(spdlog::level::info);
-  return log;
 }
 }  // namespace
 
@@ -81,8 +62,8 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
   if (!options_.operator_io || !options_.interrupts) throw std::invalid_argument("Engine needs operator io and interrupts");
   if (!options_.clock) throw std::invalid_argument("Engine needs a clock");
   observer_ = options_.observer;
-  if (observer_) observer_sink_ = std::make_shared<ObserverLogSink>(observer_);
-  log_ = make_logger(options_.run_dir, options_.console_log, observer_sink_);
+  log_ = options_.log ? options_.log : make_campaign_logger(options_.run_dir, options_.console_log, observer_);
+  observer_sink_ = observer_sink_of(*log_);  // detached if the observer is dropped
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
   if (options_.cage) {
     // The state the earth_field step leaves behind, so the steps after it cannot tell the difference.

@@ -72,6 +72,9 @@ struct EngineOptions {
   // step had run (docs/playback.md); the playback step then reports the drift since it.
   std::optional<runfolder::CageFile> cage;
   std::string cage_path;
+  // The run's logger, shared with the lab's drivers (make_campaign_logger, with this observer).
+  // Null: the engine makes its own.
+  std::shared_ptr<spdlog::logger> log;
 };
 
 struct RunSummary {

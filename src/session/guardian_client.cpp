@@ -15,7 +15,7 @@
 #include <thread>
 
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
+#include <spdlog/logger.h>
 
 #include "hardware/hardware_error.hpp"
 
@@ -53,7 +53,7 @@ bool wait_for_exit(pid_t pid, std::chrono::steady_clock::duration limit) {
 
 }  // namespace
 
-Guardian::Guardian(const GuardianLaunch& launch) {
+Guardian::Guardian(const GuardianLaunch& launch) : log_(hardware::driver_log_or_default(launch.log)) {
   // Everything the child needs is prepared here: between fork and exec only async-signal-safe
   // calls are allowed (this process has threads).
   const std::string exe = self_executable();
@@ -134,7 +134,7 @@ Guardian::Guardian(const GuardianLaunch& launch) {
         "never in the lab config to run without it (docs/reliability.md)",
         got.empty() ? "no answer within 5 s" : "it said '" + got + "'", launch.log_path));
   }
-  spdlog::info("guardian started (pid {}), log {}", pid_, launch.log_path);
+  log_->info("guardian started (pid {}), log {}", pid_, launch.log_path);
 }
 
 void Guardian::report(std::string_view line) noexcept {
@@ -150,7 +150,7 @@ Guardian::~Guardian() {
     ::close(fd_);  // without "bye" this is what the guardian acts on
   }
   if (pid_ > 0 && !wait_for_exit(pid_, safe_ ? std::chrono::steady_clock::duration(5s) : kActingTimeout)) {
-    spdlog::warn("guardian (pid {}) still running; it ends by itself once the coils are safe", pid_);
+    log_->warn("guardian (pid {}) still running; it ends by itself once the coils are safe", pid_);
   }
 }
 

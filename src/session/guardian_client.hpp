@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hardware/coil_supply.hpp"
+#include "hardware/driver_log.hpp"
 
 namespace helmcal::session {
 
@@ -23,6 +24,7 @@ struct GuardianLaunch {
   std::string run_dir;            // guardian.log and its journal record go here; empty: no run folder
   std::string log_path;           // where guardian.log goes (in run_dir, else the runtime folder)
   std::vector<int> inherited_fds; // the lab lock's descriptors: the lab stays locked until it is done
+  hardware::DriverLog log;        // its start and a slow end (null: the default logger)
 };
 
 // A running guardian. The destructor ends it: "bye" if said_safe() was called, else it is left to
@@ -46,6 +48,7 @@ class Guardian {
   pid_t pid_ = -1;
   int fd_ = -1;
   bool safe_ = false;
+  hardware::DriverLog log_;
 };
 
 // The supply as the sequencer sees it, with a guardian started before its outputs first go on.
