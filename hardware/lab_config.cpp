@@ -73,7 +73,7 @@ YAML::Node required(const yaml::Section& root, const char* key, const std::strin
 
 }  // namespace
 
-LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path) {
+LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path, const std::string& origin_path) {
   const std::string& file = source_path;
   const yaml::Section top(file, root, "",
                           {"name", "description", "coils", "supply", "identify", "sensor", "reference",
@@ -84,7 +84,8 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   top.read("name", config.name);
   if (config.name.empty()) config.name = source_path;
   if (top.has("coils")) config.coils = parse_coils(top.get("coils"), file);
-  config.supply = parse_supply_config(required(top, "supply", file, "the Modbus coil supply, docs/modbus.md"), file);
+  config.supply =
+      parse_supply_config(required(top, "supply", file, "the Modbus coil supply, docs/modbus.md"), file, origin_path);
   if (const auto n = top.get("identify"); n && !n.IsNull()) parse_identify_section(n, file, config.supply);
   config.sensor = parse_sensor_config(required(top, "sensor", file, "the HMC5883L bridge, docs/serial.md"), file);
   config.reference =
@@ -106,12 +107,12 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   return config;
 }
 
-LabConfig load_lab_config(const std::string& path) {
+LabConfig load_lab_config(const std::string& path, const std::string& origin_path) {
   const YAML::Node root =
       yaml::parse_file(path, "the lab config", "check the path (examples are in config/)");
   if (!root || root.IsNull()) throw InputError(path + ": the lab config is empty; see docs/lab-config.md");
   try {
-    return parse_lab_config(root, path);
+    return parse_lab_config(root, path, origin_path);
   } catch (const YAML::Exception& e) {
     // A backstop: every field reader reports its own location, but no yaml-cpp error may reach the
     // operator as a job failure.

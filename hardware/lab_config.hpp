@@ -35,7 +35,9 @@ struct LabConfig {
 };
 
 // Throws InputError naming file:line:column for any unknown key, wrong type or missing value.
-LabConfig load_lab_config(const std::string& path);
-LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path);
+// `origin_path`: the config `path` is a copy of (a run folder's lab.yaml, resumed without
+// --config): files it names relatively are looked for beside the origin first, then beside the copy.
+LabConfig load_lab_config(const std::string& path, const std::string& origin_path = "");
+LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path, const std::string& origin_path = "");
 
 }  // namespace helmcal::hardware

@@ -223,9 +223,10 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
   }
 }
 
-YAML::Node load_preset(const YAML::Node& ref_node, const std::string& file, std::string& preset_path) {
+YAML::Node load_preset(const YAML::Node& ref_node, const std::string& file, const std::string& origin_path,
+                       std::string& preset_path) {
   const std::string named = yaml::as_text(file, ref_node, "supply.register_map");
-  const ResolvedFile found = resolve_config_file(file, named);
+  const ResolvedFile found = resolve_config_file(file, named, origin_path);
   if (found.path.empty()) {
     throw yaml::error(file, ref_node,
                       "supply.register_map: preset '" + named + "' not found; looked for " + tried_text(found.tried) +
@@ -435,14 +436,14 @@ bool needs_guardian(const SupplyConfig& config) {
   return !config.watchdog || config.watchdog->timeout.count() == 0;
 }
 
-SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file) {
+SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file, const std::string& origin_path) {
   const yaml::Section supply(file, node, "supply");
   SupplyConfig config;
   config.source = file;
   if (supply.has("register_map")) {
     const YAML::Node ref = supply.get("register_map");
     std::string preset_path;
-    const YAML::Node preset = load_preset(ref, file, preset_path);
+    const YAML::Node preset = load_preset(ref, file, origin_path, preset_path);
     (void)yaml::Section(preset_path, preset, "the register map preset");
     parse_layer(preset, config, preset_path, false);
     config.source = file + " with " + preset_path;

@@ -186,8 +186,9 @@ bool needs_guardian(const SupplyConfig& config);
 // `register_map: presets/x.yaml` (the config file's folder, then the installed share folder:
 // common/data_files.hpp); keys given inline
 // override the preset's. Throws InputError naming file:line:column for unknown keys, wrong types,
-// missing registers and limits the register types cannot hold.
-SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file);
+// missing registers and limits the register types cannot hold. `origin_path`: the config `file`
+// is a copy of (a run folder's lab.yaml), whose folder the preset is looked for in first.
+SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file, const std::string& origin_path = "");
 
 // The checks parse_supply_config applies, for configs built in code. Throws InputError.
 void validate_supply_config(const SupplyConfig& config);

@@ -1,8 +1,9 @@
 // `helmcal play PROFILE.csv [--config LAB] [--cage FILE] [--calibration FILE] [--speed X] [--loop N]
-// [--out DIR | --resume DIR] [--yes]`:
+// [--out DIR | --resume DIR] [--yes]`, or `helmcal play --resume DIR`:
 // a field profile through the coils, recorded. It runs a procedure made on the spot (check,
 // earth_field with its defaults, playback) through the same engine as `helmcal run`, so pause,
-// abort, faults and resume behave as in sweeps; the procedure is copied into the run folder.
+// abort, faults and resume behave as in sweeps; the procedure, the lab config and the profile are
+// copied into the run folder, and a resume given only the folder plays from those copies.
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -18,8 +19,11 @@
 #include "app/live_view.hpp"
 #include "app/run_inputs.hpp"
 #include "app/run_lab.hpp"
+#include "app/resume_inputs.hpp"
+#include "common/durable_file.hpp"
 #include "common/error.hpp"
 #include "hardware/sim/simulated_lab.hpp"
+#include "sequencer/campaign_log.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
@@ -68,6 +72,51 @@ std::string procedure_text(const PlayArgs& a) {
                      run_name(a.profile), a.cage ? "" : "  - earth_field\n", absolute(a.profile), step_keys);
 }
 
+constexpr const char* kPlayProfileCopy = "profile.csv";
+constexpr const char* kCageMadeBy = "# Made by `helmcal play --cage`: E_hat and K from ";
+constexpr const char* kCageMadeByEnd = ", then the profile.";
+
+// The cage file a play procedure was made with (its first line, written by procedure_text).
+std::optional<std::string> cage_named_in(const std::string& procedure_text) {
+  const std::string first = procedure_text.substr(0, procedure_text.find('\n'));
+  const std::string start = kCageMadeBy;
+  const std::string end = kCageMadeByEnd;
+  if (first.rfind(start, 0) != 0 || first.size() < start.size() + end.size() ||
+      first.compare(first.size() - end.size(), end.size(), end) != 0) {
+    return std::nullopt;
+  }
+  return first.substr(start.size(), first.size() - start.size() - end.size());
+}
+
+// A resume given only the folder plays the profile the run started with: the original while it
+// is unchanged (the run's files keep naming it), else the folder's copy.
+void play_profile_from_copy(sequencer::Procedure& procedure, const std::string& run_dir) {
+  const std::string copy = (std::filesystem::path(run_dir) / kPlayProfileCopy).string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(copy, ec)) return;  // a run from before profiles were copied
+  const std::string copied = sequencer::read_text_file(copy, "profile copy");
+  for (auto& step : procedure.steps) {
+    if (auto* s = std::get_if<sequencer::PlaybackStep>(&step.body)) {
+      if (!std::filesystem::is_regular_file(s->profile, ec) || sequencer::read_text_file(s->profile, "profile") != copied) {
+        s->profile = copy;
+      }
+    }
+  }
+}
+
+// A profile given to a resume must be the one the run started with (its copy), as the procedure
+// and the lab config must.
+void check_profile_matches_copy(const std::string& profile, const std::string& run_dir) {
+  const std::string copy = (std::filesystem::path(run_dir) / kPlayProfileCopy).string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(copy, ec)) return;
+  if (sequencer::read_text_file(profile, "profile") != sequencer::read_text_file(copy, "profile copy")) {
+    throw InputError("--resume " + run_dir + ": the profile " + profile +
+                     " differs from the one this playback started with (" + copy +
+                     "): resume with that profile (or with the folder alone), or start a new run");
+  }
+}
+
 // The cage file, refused (InputError, exit 2) unless it was measured on this lab config's text:
 // E_hat and K belong to the coils and the reference as that config describes them, and a changed
 // config (another supply, another matrix, a moved reference) makes them wrong without a sign. The
@@ -97,16 +146,26 @@ int run_play(const PlayArgs& a) {
   if (a.loop < 1) throw InputError(fmt::format("--loop {}: give 1 or more", a.loop));
   // Everything checked before anything is opened: the procedure, the lab, the whole profile.
   RunInputs in;
-  in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal play " + a.profile, a.cage.has_value());
-  in.config_path = a.config ? *a.config : session::default_lab_config_path();
-  in.config_text = sequencer::read_text_file(in.config_path, "lab config");
-  in.config = hardware::load_lab_config(in.config_path);
-  if (in.config.simulation && in.config.simulation.IsMap() && !in.config.simulation_control) {
-    sim::check_simulated_lab(in.config);
+  std::optional<std::string> cage_path = a.cage;
+  std::string profile = a.profile;
+  if (a.resume && a.profile.empty()) {
+    // The folder alone: the procedure it started with, which holds the profile, the speed, the
+    // loops, the calibration and the cage file.
+    const RunFolderCopies copies = read_run_folder_copies(*a.resume, "play");
+    if (!cage_path) cage_path = cage_named_in(sequencer::read_text_file(copies.procedure_copy, "procedure copy"));
+    in.procedure = procedure_from_copy(copies, cage_path.has_value());
+    play_profile_from_copy(in.procedure, *a.resume);
+    for (const auto& step : in.procedure.steps) {
+      if (const auto* s = std::get_if<sequencer::PlaybackStep>(&step.body)) profile = s->profile;
+    }
+  } else {
+    in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal play " + a.profile, a.cage.has_value());
+    if (a.resume) check_profile_matches_copy(a.profile, *a.resume);
   }
+  load_lab_inputs(in, a.config, a.resume ? *a.resume : std::string(), "play");
   sequencer::check_physics(in.procedure, lab_limits(in.config));
   std::optional<runfolder::CageFile> cage;
-  if (a.cage) cage = read_matching_cage(*a.cage, in.config_path, in.config_text);
+  if (cage_path) cage = read_matching_cage(*cage_path, in.recorded_config_path(), in.config_text);
 
   // Bound before the run folder exists, so a port in use leaves nothing behind.
   sequencer::Interrupts interrupts;
@@ -119,27 +178,36 @@ int run_play(const PlayArgs& a) {
   } else {
     run_dir = sequencer::create_run_folder(a.out, "runs", in.procedure.metadata.name, std::chrono::system_clock::now());
     sequencer::copy_inputs(run_dir, in.procedure.text, in.config_text);
+    // The profile too: a resume from the folder alone plays what this run started with, even once
+    // the original has been edited or moved.
+    write_file_atomically((std::filesystem::path(run_dir) / kPlayProfileCopy).string(),
+                          sequencer::read_text_file(a.profile, "profile"));
   }
 
   // The lab, locked for this playback (a campaign or a second playback on it is refused before it
   // opens any instrument), with its guardian when the supply has no watchdog: as `run` has it.
-  const auto lab = open_run_lab(in.config_path, "play", run_dir, !a.resume);
+  // One logger for the run, made before the lab: the drivers' retries and the engine's steps go to
+  // the same campaign.log (and the live view), in the order they happened.
+  const auto log = sequencer::make_campaign_logger(run_dir, true, view ? view->observer.get() : nullptr);
+  if (!a.resume) log->info("profile {} copied as {}", a.profile, (std::filesystem::path(run_dir) / kPlayProfileCopy).string());
+  const auto lab = open_run_lab(in.config_path, "play", run_dir, !a.resume, log, in.config_origin);
   sequencer::EngineLab engine_lab = lab->engine_lab();
 
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
   sequencer::EngineOptions options;
   options.run_dir = run_dir;
+  options.log = log;
   options.resume = a.resume.has_value();
   options.config_text = in.config_text;
-  options.config_path = in.config_path;
+  options.config_path = in.recorded_config_path();
   options.campaign_figures = campaign_figures(in.config);  // the links' request budgets, for the re-check
   options.cage = cage;
-  if (a.cage) options.cage_path = *a.cage;
+  if (cage_path) options.cage_path = *cage_path;
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
-  std::cerr << "helmcal play: " << a.profile << " on " << lab->describe() << " -> " << run_dir << "\n";
+  std::cerr << "helmcal play: " << profile << " on " << lab->describe() << " -> " << run_dir << "\n";
   if (view) {
     options.operator_io = view->op.get();
     options.observer = view->observer.get();
@@ -159,11 +227,7 @@ int run_play(const PlayArgs& a) {
               summary.reason.empty() ? "" : ": ", summary.reason.c_str(), run_dir.c_str());
   if (summary.outcome != sequencer::RunState::done) {
     std::cerr << "helmcal: the playback " << sequencer::to_string(summary.outcome)
-              << "; continue it with `helmcal play " << a.profile << (a.config ? " --config " + *a.config : "")
-              << (a.cage ? " --cage " + *a.cage : "")
-              << (a.calibration ? " --calibration " + *a.calibration : "")
-              << (a.max_age_h ? fmt::format(" --max-age-h {}", *a.max_age_h) : std::string()) << " --speed " << a.speed
-              << " --loop " << a.loop << " --resume " << run_dir << "`\n";
+              << "; continue it with `helmcal play --resume " << run_dir << "`\n";
     return kExitFailed;
   }
   return kExitDone;
@@ -178,12 +242,15 @@ void add_play_command(CLI::App& app, Runner& runner) {
               "record the reference and the sensor (playback.csv). Runs the earth_field step first (or takes\n"
               "E_hat and K from --cage FILE). The whole\n"
               "profile is checked against the supply before anything moves (exit 2 at the first bad sample).");
-  cmd->add_option("profile", args->profile, "the profile CSV")->required();
-  cmd->add_option("--config", args->config, "lab config (default: the built-in simulated lab)");
+  cmd->add_option("profile", args->profile, "the profile CSV (with --resume: default the one the run started with)");
+  cmd->add_option("--config", args->config,
+                  "lab config (default: the built-in simulated lab; with --resume: the config the run started with)");
   cmd->add_option("--speed", args->speed, "profile seconds per wall-clock second")->capture_default_str();
   cmd->add_option("--loop", args->loop, "times the profile is played")->capture_default_str();
   cmd->add_option("--out", args->out, "run folder to create (default: runs/<YYYYmmdd-HHMMSS>-play-<name>)");
-  cmd->add_option("--resume", args->resume, "continue the playback in this folder from its first update not on disk");
+  cmd->add_option("--resume", args->resume,
+                  "continue the playback in this folder from its first update not on disk (alone: with the "
+                  "profile, options and lab config it started with; given, they must be the same)");
   cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking");
   cmd->add_option("--cage", args->cage, "use this cage.json (from an earlier run's earth_field step) instead of "
                                         "measuring E_hat and K again; refused if measured on another lab config");
@@ -197,6 +264,9 @@ void add_play_command(CLI::App& app, Runner& runner) {
       ->expected(0, 1);
   cmd->callback([&runner, args] {
     if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
+    if (args->profile.empty() && !args->resume) {
+      throw CLI::ValidationError("profile", "give the profile CSV, or --resume DIR to continue a playback");
+    }
     runner.run = [args]() -> int { return run_play(*args); };
   });
 }

@@ -1,6 +1,7 @@
-// `helmcal run PROCEDURE [--config FILE] [--out DIR] [--resume DIR] [--yes]`: one calibration
-// campaign. Everything is validated before any hardware is touched; without --config the
-// built-in simulated lab runs in this process (still over loopback Modbus TCP and ptys).
+// `helmcal run PROCEDURE [--config FILE] [--out DIR] [--yes]`, or `helmcal run --resume DIR`: one
+// calibration campaign. Everything is validated before any hardware is touched; without --config
+// the built-in simulated lab runs in this process (still over loopback Modbus TCP and ptys). A
+// resume takes the procedure and the lab config from the run folder's copies unless given.
 #include <unistd.h>
 
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "common/error.hpp"
 #include "live/resumed_coverage.hpp"
 #include "report/run_report.hpp"
+#include "sequencer/campaign_log.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
@@ -30,7 +32,7 @@ namespace helmcal::app {
 namespace {
 
 struct RunArgs {
-  std::string procedure;
+  std::optional<std::string> procedure;
   std::optional<std::string> config;
   std::optional<std::string> out;
   std::optional<std::string> resume;
@@ -64,7 +66,8 @@ void print_results(const sequencer::RunSummary& s) {
 
 int run_campaign(const RunArgs& a) {
   // 1. Everything the operator could have got wrong, before anything is opened.
-  const RunInputs in = load_and_validate(a.procedure, a.config);
+  const RunInputs in = a.resume ? load_and_validate_resume(*a.resume, a.procedure, a.config)
+                               : load_and_validate(*a.procedure, a.config);
   sequencer::Interrupts interrupts;
   // Bound before the run folder exists, so a port in use leaves nothing behind.
   std::optional<LiveView> view;
@@ -80,16 +83,20 @@ int run_campaign(const RunArgs& a) {
 
   // 2. The lab (started here when simulated), locked for this campaign (a second command on it
   // is refused before it opens any instrument), with its guardian, and the engine.
-  const auto lab = open_run_lab(in.config_path, "run", run_dir, !a.resume);
+  // One logger for the run, made before the lab: the drivers' retries and the engine's steps go to
+  // the same campaign.log (and the live view), in the order they happened.
+  const auto log = sequencer::make_campaign_logger(run_dir, true, view ? view->observer.get() : nullptr);
+  const auto lab = open_run_lab(in.config_path, "run", run_dir, !a.resume, log, in.config_origin);
   sequencer::EngineLab engine_lab = lab->engine_lab();
 
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);
   sequencer::EngineOptions options;
   options.run_dir = run_dir;
+  options.log = log;
   options.resume = a.resume.has_value();
   options.config_text = in.config_text;
-  options.config_path = in.config_path;
+  options.config_path = in.recorded_config_path();
   options.operator_io = &console;
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
@@ -134,9 +141,9 @@ int run_campaign(const RunArgs& a) {
   print_results(summary);
   std::printf("  campaign time %s, %s\n", sequencer::duration_text(took_s).c_str(), predicted.c_str());
   if (summary.outcome != sequencer::RunState::done) {
-    std::cerr << "helmcal: the run " << sequencer::to_string(summary.outcome) << "; continue it with `helmcal run "
-              << a.procedure << (a.config ? " --config " + *a.config : std::string()) << " --resume " << run_dir
-              << "`\n";
+    // The folder holds what the run started with: its name is all a resume needs.
+    std::cerr << "helmcal: the run " << sequencer::to_string(summary.outcome)
+              << "; continue it with `helmcal run --resume " << run_dir << "`\n";
     return kExitFailed;
   }
   return kExitDone;
@@ -150,10 +157,14 @@ void add_run_command(CLI::App& app, Runner& runner) {
       "run", "Run a calibration campaign from a procedure file (procedures/*.yaml) and write a run folder.\n"
              "Without --config the built-in simulated lab runs in this process (a dry run).\n"
              "Ctrl-C once pauses at the next safe point (outputs off); twice, or SIGTERM, aborts.");
-  cmd->add_option("procedure", args->procedure, "procedure YAML file")->required();
-  cmd->add_option("--config", args->config, "lab config (default: the built-in simulated lab)");
+  cmd->add_option("procedure", args->procedure,
+                  "procedure YAML file (with --resume: default the run folder's copy, procedure.yaml)");
+  cmd->add_option("--config", args->config,
+                  "lab config (default: the built-in simulated lab; with --resume: the config the run started with)");
   cmd->add_option("--out", args->out, "run folder to create (default: runs/<YYYYmmdd-HHMMSS>-<name>)");
-  cmd->add_option("--resume", args->resume, "continue the run in this folder from its first incomplete point");
+  cmd->add_option("--resume", args->resume,
+                  "continue the run in this folder from its first incomplete point (alone: with the procedure and "
+                  "the lab config it started with; given, they must be the same)");
   cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking (unattended scripted runs)");
   cmd->add_option("--live", args->live,
                   "serve a live view of the run in the browser at HOST:PORT (without a value 127.0.0.1:0, a free "
@@ -161,6 +172,9 @@ void add_run_command(CLI::App& app, Runner& runner) {
       ->expected(0, 1);
   cmd->callback([&runner, args] {
     if (args->out && args->resume) throw CLI::ValidationError("--out and --resume", "give one of them, not both");
+    if (!args->procedure && !args->resume) {
+      throw CLI::ValidationError("procedure", "give the procedure file, or --resume DIR to continue a run");
+    }
     runner.run = [args]() -> int { return run_campaign(*args); };
   });
 }

@@ -6,6 +6,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "app/resume_inputs.hpp"
 #include "session/lab_source.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/run_folder.hpp"
@@ -85,17 +86,38 @@ std::string predicted_text(const sequencer::Procedure& procedure, const hardware
                      e.prompts > 0 ? fmt::format(" (operator prompts excluded: {})", e.prompts) : std::string());
 }
 
-RunInputs load_and_validate(const std::string& procedure_path, const std::optional<std::string>& config_path) {
-  RunInputs in;
-  in.procedure = sequencer::load_procedure(procedure_path);
-  in.config_path = config_path ? *config_path : session::default_lab_config_path();
+void load_lab_inputs(RunInputs& in, const std::optional<std::string>& config_path, const std::string& resume_dir,
+                     const std::string& command) {
+  if (config_path || resume_dir.empty()) {
+    in.config_path = config_path ? *config_path : session::default_lab_config_path();
+  } else {
+    const ResumedConfig c = config_from_copy(read_run_folder_copies(resume_dir, command));
+    in.config_path = c.path;
+    in.config_origin = c.origin;
+  }
   in.config_text = sequencer::read_text_file(in.config_path, "lab config");
-  in.config = hardware::load_lab_config(in.config_path);
+  in.config = hardware::load_lab_config(in.config_path, in.config_origin);
   // The simulated lab this process would start (session::LabSource) is input too, checked before the
   // run folder exists.
   if (in.config.simulation && in.config.simulation.IsMap() && !in.config.simulation_control) {
     sim::check_simulated_lab(in.config);
   }
+}
+
+RunInputs load_and_validate(const std::string& procedure_path, const std::optional<std::string>& config_path) {
+  RunInputs in;
+  in.procedure = sequencer::load_procedure(procedure_path);
+  load_lab_inputs(in, config_path);
+  sequencer::check_physics(in.procedure, lab_limits(in.config));
+  return in;
+}
+
+RunInputs load_and_validate_resume(const std::string& run_dir, const std::optional<std::string>& procedure_path,
+                                   const std::optional<std::string>& config_path) {
+  RunInputs in;
+  in.procedure = procedure_path ? sequencer::load_procedure(*procedure_path)
+                                : procedure_from_copy(read_run_folder_copies(run_dir, "run"));
+  load_lab_inputs(in, config_path, run_dir);
   sequencer::check_physics(in.procedure, lab_limits(in.config));
   return in;
 }

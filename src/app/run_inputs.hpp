@@ -12,13 +12,27 @@ namespace helmcal::app {
 
 struct RunInputs {
   sequencer::Procedure procedure;
-  std::string config_path;
+  std::string config_path;    // the file read and opened
+  std::string config_origin;  // set when config_path is a run folder's copy: the original it was copied from
   std::string config_text;
   hardware::LabConfig config;
+  // The config as run.json names it: the original, also when the copy is what was read.
+  const std::string& recorded_config_path() const { return config_origin.empty() ? config_path : config_origin; }
 };
 
 // Throws InputError naming file:line:column for the first problem found.
 RunInputs load_and_validate(const std::string& procedure_path, const std::optional<std::string>& config_path);
+
+// For `helmcal run --resume DIR`: the procedure and the config given, or else the run folder's
+// copies (app/resume_inputs.hpp). Checked as load_and_validate checks them.
+RunInputs load_and_validate_resume(const std::string& run_dir, const std::optional<std::string>& procedure_path,
+                                   const std::optional<std::string>& config_path);
+
+// The lab config given, or for a resume without one, the run folder's (app/resume_inputs.hpp);
+// read and checked, with the simulated lab it would start. Fills the config_* fields of `in`.
+// `command` ("run", "play") names the full form in a message about a missing copy.
+void load_lab_inputs(RunInputs& in, const std::optional<std::string>& config_path, const std::string& resume_dir = "",
+                     const std::string& command = "run");
 
 sequencer::LabLimits lab_limits(const hardware::LabConfig& config);
 

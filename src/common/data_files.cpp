@@ -16,7 +16,8 @@ std::vector<std::string> share_dirs() {
   return out;
 }
 
-ResolvedFile resolve_config_file(const std::string& config_path, const std::string& named) {
+ResolvedFile resolve_config_file(const std::string& config_path, const std::string& named,
+                                 const std::string& origin_path) {
   ResolvedFile r;
   const fs::path p(named);
   std::vector<fs::path> candidates;
@@ -24,6 +25,7 @@ ResolvedFile resolve_config_file(const std::string& config_path, const std::stri
     candidates.push_back(p);
   } else {
     std::error_code ec;
+    if (!origin_path.empty()) candidates.push_back(fs::absolute(fs::path(origin_path).parent_path() / p, ec));
     candidates.push_back(fs::absolute(fs::path(config_path).parent_path() / p, ec));
     for (const auto& share : share_dirs()) candidates.push_back(fs::path(share) / "config" / p);
   }

@@ -20,8 +20,11 @@ struct ResolvedFile {
 
 // `named` as written in the config at `config_path`. An absolute path is tried alone; a relative
 // one against the config's folder, then against <share>/config/ of each share_dirs() entry (where
-// the shipped configs and their presets are installed).
-ResolvedFile resolve_config_file(const std::string& config_path, const std::string& named);
+// the shipped configs and their presets are installed). A config that is a copy (a run folder's
+// lab.yaml) names its files as the config it was copied from did: given that `origin_path`, a
+// relative path is tried against the origin's folder first, then the copy's.
+ResolvedFile resolve_config_file(const std::string& config_path, const std::string& named,
+                                 const std::string& origin_path = "");
 
 // "a, b and c", for messages listing the paths tried.
 std::string tried_text(const std::vector<std::string>& tried);

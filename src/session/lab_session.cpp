@@ -24,10 +24,11 @@ hardware::LabLock lock_lab(const hardware::LabConfig& config, const LabUser& use
 }  // namespace
 
 // The lock before any instrument is built: a refused command has opened nothing.
-LabSession::LabSession(const std::optional<std::string>& config_path, const LabUser& user)
-    : source_(config_path),
+LabSession::LabSession(const std::optional<std::string>& config_path, const LabUser& user, hardware::DriverLog log,
+                       const std::string& origin_path)
+    : source_(config_path, origin_path),
       lock_(lock_lab(source_.config(), user)),
-      lab_(std::make_unique<hardware::Lab>(sim::make_lab_with_operator(source_.config()))) {}
+      lab_(std::make_unique<hardware::Lab>(sim::make_lab_with_operator(source_.config(), std::move(log)))) {}
 
 LabSession::~LabSession() = default;
 
@@ -36,10 +37,11 @@ hardware::Magnetometer& LabSession::reference() { return *lab_->reference; }
 hardware::FixtureControl* LabSession::fixture() { return lab_->fixture.get(); }
 
 InstrumentSession::InstrumentSession(const std::optional<std::string>& config_path, const LabUser& user)
-    : LabSession(config_path, user), probe_(std::make_unique<SupplyProbe>(*lab_->supply)) {}
+    : LabSession(config_path, user, nullptr, ""), probe_(std::make_unique<SupplyProbe>(*lab_->supply)) {}
 
-CoilSession::CoilSession(const std::optional<std::string>& config_path, const LabUser& user)
-    : LabSession(config_path, user) {
+CoilSession::CoilSession(const std::optional<std::string>& config_path, const LabUser& user, hardware::DriverLog log,
+                         const std::string& origin_path)
+    : LabSession(config_path, user, log, origin_path) {
   // A lab simulated in this process dies with it: only a lab that outlives us needs a guardian.
   guarded_ = !source_.simulated_here() && hardware::needs_guardian(config().supply);
   if (!guarded_) return;
@@ -49,7 +51,7 @@ CoilSession::CoilSession(const std::optional<std::string>& config_path, const La
   lab_->supply = std::make_unique<GuardedSupply>(
       std::move(lab_->supply), GuardianLaunch{source_.path(), user.run_dir,
                                               (std::filesystem::path(log_dir) / "guardian.log").string(),
-                                              lock_.descriptors()});
+                                              lock_.descriptors(), std::move(log)});
 }
 
 hardware::CoilSupply& CoilSession::supply() { return *lab_->supply; }

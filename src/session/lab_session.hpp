@@ -17,6 +17,7 @@
 #include <string>
 
 #include "hardware/coil_supply.hpp"
+#include "hardware/driver_log.hpp"
 #include "hardware/fixture_control.hpp"
 #include "hardware/lab_config.hpp"
 #include "hardware/lab_lock.hpp"
@@ -70,7 +71,9 @@ class LabSession {
   hardware::FixtureControl* fixture();  // null unless a simulated operator turns it
 
  protected:
-  LabSession(const std::optional<std::string>& config_path, const LabUser& user);
+  // The drivers log to `log` (null: the default logger, stderr).
+  LabSession(const std::optional<std::string>& config_path, const LabUser& user, hardware::DriverLog log,
+             const std::string& origin_path);
   ~LabSession();
 
   LabSource source_;
@@ -89,7 +92,11 @@ class InstrumentSession final : public LabSession {
 
 class CoilSession final : public LabSession {
  public:
-  CoilSession(const std::optional<std::string>& config_path, const LabUser& user);
+  // A command with a run folder passes its campaign logger (sequencer/campaign_log.hpp): the
+  // drivers' and the guardian's warnings then land in that run's campaign.log.
+  // `origin_path`: the config `config_path` is a copy of (a run folder's lab.yaml: LabSource).
+  CoilSession(const std::optional<std::string>& config_path, const LabUser& user, hardware::DriverLog log = nullptr,
+              const std::string& origin_path = "");
 
   // True when a guardian will watch the coils (it starts at the first activate()).
   bool guarded() const { return guarded_; }

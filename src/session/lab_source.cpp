@@ -31,9 +31,9 @@ std::string default_lab_config_path() {
                    "); give --config FILE");
 }
 
-LabSource::LabSource(const std::optional<std::string>& config_path) {
+LabSource::LabSource(const std::optional<std::string>& config_path, const std::string& origin_path) {
   source_ = config_path ? *config_path : default_lab_config_path();
-  hardware::LabConfig loaded = hardware::load_lab_config(source_);
+  hardware::LabConfig loaded = hardware::load_lab_config(source_, origin_path);
   const bool has_simulation = loaded.simulation && loaded.simulation.IsMap();
   if (has_simulation && !loaded.simulation_control) {
     sim_ = std::make_unique<sim::SimulatedLab>(loaded);

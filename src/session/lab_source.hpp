@@ -22,7 +22,8 @@ std::string default_lab_config_path();
 
 class LabSource {
  public:
-  explicit LabSource(const std::optional<std::string>& config_path);
+  // `origin_path`: the config `config_path` is a copy of (hardware::load_lab_config).
+  explicit LabSource(const std::optional<std::string>& config_path, const std::string& origin_path = "");
   ~LabSource();
   LabSource(const LabSource&) = delete;
   LabSource& operator=(const LabSource&) = delete;

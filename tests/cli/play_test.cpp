@@ -1,6 +1,10 @@
 // `helmcal play` as an operator runs it: the real executable on the built-in simulated lab.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -174,6 +178,47 @@ TEST(PlayCli, ACalibrationIsCheckedInTheLoopAndABadOneIsRefused) {
   std::ifstream json(run / "playback.json");
   const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"calibration_check\""), std::string::npos) << text;
+}
+
+// `helmcal play --resume DIR` alone continues an interrupted playback from the folder's copies
+// (procedure, lab config, profile.csv), also once the original profile has changed; given that
+// changed profile, the resume is refused. The failure hint gives the short form.
+TEST(PlayCli, AResumeGivenOnlyTheFolderPlaysTheProfileTheRunStartedWith) {
+  test_support::TempDir dir("play-cli-resume");
+  const fs::path profile = dir.path() / "p.csv";
+  std::string rows = "t_s,bx_ut,by_ut,bz_ut\n";
+  constexpr int kRows = 81;  // 16 s at 0.2 s
+  for (int i = 0; i < kRows; ++i) rows += std::to_string(0.2 * i) + "," + std::to_string(i % 2 == 0 ? 10 : -10) + ",0,0\n";
+  std::ofstream(profile) << rows;
+  const fs::path run = dir.path() / "run";
+  // SIGINT while it plays; with nothing at stdin to answer the pause, the engine aborts.
+  Outcome interrupted;
+  {
+    const std::string command = "timeout --preserve-status -s INT 6 " + std::string(HELMCAL_BINARY) + " play " +
+                                profile.string() + " --out " + run.string() + " < /dev/null 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) interrupted.output += buf.data();
+    const int status = pclose(pipe);
+    interrupted.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  ASSERT_EQ(interrupted.exit_code, 1) << interrupted.output;
+  EXPECT_NE(interrupted.output.find("continue it with `helmcal play --resume " + run.string() + "`"),
+            std::string::npos)
+      << interrupted.output;
+  ASSERT_TRUE(fs::exists(run / "profile.csv"));
+  EXPECT_LT(line_count(run / "playback.csv"), kRows + 1u) << "the playback ended before the interrupt";
+
+  std::ofstream(profile, std::ios::app) << "16.2,0,0,0\n";  // edited after the run started
+  const Outcome changed = run_play(profile.string() + " --yes --resume " + run.string());
+  EXPECT_EQ(changed.exit_code, 2) << changed.output;
+  EXPECT_NE(changed.output.find("differs from the one this playback started with"), std::string::npos)
+      << changed.output;
+
+  const Outcome resumed = run_play("--yes --resume " + run.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(line_count(run / "playback.csv"), kRows + 1u) << "every update of the original profile once";
 }
 
 }  // namespace

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "tests/integration/sim_campaign.hpp"
 
@@ -192,6 +195,118 @@ TEST(RunCli, QuickCheckRunsThroughNamedLinks) {
   for (const char* name : {"x: Modbus TCP", "y: Modbus TCP", "z: Modbus TCP"}) {
     EXPECT_NE(campaign.find(name), std::string::npos) << name << " in the supply's description:\n" << campaign.substr(0, 2000);
   }
+  fs::remove_all(dir);
+}
+
+// A procedure with a prompt the simulated operator does not answer (no orientation): run without
+// --yes and with nothing at stdin, it aborts there, between its two sweeps.
+constexpr const char* kPromptedProcedure = R"(metadata: {name: resume-cli}
+steps:
+  - check
+  - earth_field: {current_a: 0.5, samples: 4, settle_s: 0.0, verify_ut: [[0, 0, 0]]}
+  - prompt: {message: "Mount the satellite in its initial position", orientation: initial}
+  - sweep: {orientation: initial, points: 6, samples: 1, settle_s: 0}
+  - prompt: {message: "Check the cables"}
+  - prompt: {message: "Turn the satellite 180 deg about z", orientation: z180}
+  - sweep: {orientation: z180, points: 6, samples: 1, settle_s: 0}
+)";
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+long data_rows(const fs::path& csv) {
+  std::istringstream in(text_of(csv));
+  long rows = 0;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] != '#') ++rows;
+  return rows > 0 ? rows - 1 : 0;  // minus the column header
+}
+
+// sim-fast.yaml in `dir`/lab/ with its register map preset beside it under a name the share folder
+// does not have: found only from that folder, as a lab's own preset is.
+fs::path write_lab_with_own_preset(const fs::path& dir) {
+  const fs::path lab_dir = dir / "lab";
+  fs::create_directories(lab_dir / "presets");
+  fs::copy_file(fs::path(HELMCAL_SOURCE_DIR) / "config/presets/simulated-supply.yaml",
+                lab_dir / "presets/our-supply.yaml");
+  std::string text = text_of(fs::path(HELMCAL_SOURCE_DIR) / "tests/integration/sim-fast.yaml");
+  const std::string from = "register_map: ../../config/presets/simulated-supply.yaml";
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos) text.replace(at, from.size(), "register_map: presets/our-supply.yaml");
+  std::ofstream(lab_dir / "lab.yaml") << text;
+  return lab_dir / "lab.yaml";
+}
+
+// `helmcal run --resume DIR` alone continues a run as the full form does: the procedure and the lab
+// config from the folder's copies, the config's relative preset from the original's folder, and
+// run.json still naming the originals. The failure hint gives that short form.
+TEST(RunCli, AResumeGivenOnlyTheFolderCompletesTheRunAsTheFullFormDoes) {
+  const fs::path dir = helmcal::test::fresh_dir("cli-resume-short");
+  const fs::path procedure = dir / "prompted.yaml";
+  std::ofstream(procedure) << kPromptedProcedure;
+  const fs::path lab = write_lab_with_own_preset(dir);
+  const std::string run = std::string(HELMCAL_BINARY) + " run " + procedure.string() + " --config " + lab.string();
+  const fs::path full = dir / "full";
+  const fs::path alone = dir / "alone";
+  for (const fs::path& out : {full, alone}) {
+    const Result r = sh(run + " --out " + out.string() + " < /dev/null");
+    ASSERT_EQ(r.code, 1) << r.output;
+    EXPECT_NE(r.output.find("continue it with `helmcal run --resume " + out.string() + "`"), std::string::npos)
+        << r.output;
+    EXPECT_EQ(data_rows(out / "measurements.csv"), 6) << "aborted between the sweeps";
+  }
+
+  const Result by_full = sh(run + " --yes --resume " + full.string());
+  ASSERT_EQ(by_full.code, 0) << by_full.output;
+  // The original edited after the run started: the copy is what the run resumes with, and its
+  // preset, relative, is still found beside the original.
+  std::ofstream(lab, std::ios::app) << "# edited after the run started\n";
+  const Result by_folder = sh(std::string(HELMCAL_BINARY) + " run --yes --resume " + alone.string());
+  ASSERT_EQ(by_folder.code, 0) << by_folder.output;
+
+  for (const fs::path& out : {full, alone}) {
+    EXPECT_EQ(data_rows(out / "measurements.csv"), 12) << out;
+    const nlohmann::json run_json = nlohmann::json::parse(text_of(out / "run.json"));
+    EXPECT_EQ(run_json.at("outcome"), "done") << out;
+    EXPECT_EQ(run_json.at("procedure").at("path"), procedure.string()) << out;
+    EXPECT_EQ(run_json.at("config").at("path"), lab.string()) << out;
+  }
+  EXPECT_EQ(text_of(full / "procedure.yaml"), text_of(alone / "procedure.yaml"));
+  fs::remove_all(dir);
+}
+
+TEST(RunCli, AResumeFromTheFolderIsRefusedForAnotherProcedureOrAMissingCopy) {
+  const fs::path dir = helmcal::test::fresh_dir("cli-resume-refused");
+  const fs::path procedure = dir / "prompted.yaml";
+  std::ofstream(procedure) << kPromptedProcedure;
+  const fs::path out = dir / "run";
+  const std::string lab = std::string(HELMCAL_SOURCE_DIR) + "/tests/integration/sim-fast.yaml";
+  const Result aborted = sh(std::string(HELMCAL_BINARY) + " run " + procedure.string() + " --config " + lab +
+                            " --out " + out.string() + " < /dev/null");
+  ASSERT_EQ(aborted.code, 1) << aborted.output;
+  const std::string journal = text_of(out / "journal.jsonl");
+
+  const Result other = sh(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +
+                          "/procedures/quick-check.yaml --yes --resume " + out.string());
+  EXPECT_EQ(other.code, 2) << other.output;
+  EXPECT_NE(other.output.find("differs from the one this run started with"), std::string::npos) << other.output;
+  EXPECT_EQ(text_of(out / "journal.jsonl"), journal) << "a refused resume wrote to the run";
+
+  for (const char* copy : {"procedure.yaml", "lab.yaml"}) {
+    const fs::path broken = dir / (std::string("without-") + copy);
+    fs::copy(out, broken, fs::copy_options::recursive);
+    fs::remove(broken / copy);
+    const Result r = sh(std::string(HELMCAL_BINARY) + " run --yes --resume " + broken.string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("the run folder has no " + std::string(copy)), std::string::npos) << r.output;
+    EXPECT_EQ(text_of(broken / "journal.jsonl"), journal) << copy;
+  }
+  const Result nothing = sh(std::string(HELMCAL_BINARY) + " run --yes");
+  EXPECT_EQ(nothing.code, 2) << nothing.output;
+  EXPECT_NE(nothing.output.find("--resume DIR"), std::string::npos) << nothing.output;
   fs::remove_all(dir);
 }
 

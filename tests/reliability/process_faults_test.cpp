@@ -98,8 +98,12 @@ class ProcessFaults : public ::testing::Test {
     last_state = s;
   }
 
-  void resume_and_check() {
-    auto resumed = start_run({"--resume", run_dir.string()});
+  // `folder_alone`: `helmcal run --resume DIR` only, the procedure and the config from the run's copies.
+  void resume_and_check(bool folder_alone = false) {
+    auto resumed = folder_alone ? std::make_unique<Child>(
+                                      std::vector<std::string>{HELMCAL_BINARY, "run", "--yes", "--resume", run_dir.string()},
+                                      dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"))
+                                : start_run({"--resume", run_dir.string()});
     const ExitStatus st = resumed->wait(120s);
     EXPECT_EQ(st.code, 0) << resumed->output();
     // The prediction is the whole campaign's, and a resume says so beside its shorter actual time.
@@ -163,6 +167,20 @@ TEST_F(ProcessFaults, SigintMidSweepWithNoOperatorAbortsSafely) {
   expect_supply_safe(1s);
   expect_complete_rows(run_dir / "measurements.csv");
   resume_and_check();
+}
+
+// The same interruption, continued as the failure hint now says: the folder alone. It completes
+// as the full form does, every point once.
+TEST_F(ProcessFaults, SigintMidSweepResumedFromTheFolderAlone) {
+  auto run = start_run({"--out", run_dir.string()});
+  ASSERT_TRUE(wait_for_rows(*run, 3 * kSamplesPerPoint)) << run->output();
+  run->signal(SIGINT);
+  const ExitStatus st = run->wait(30s);
+  EXPECT_NE(st.code, 0) << run->output();
+  EXPECT_NE(run->output().find("continue it with `helmcal run --resume " + run_dir.string() + "`"), std::string::npos)
+      << run->output();
+  expect_supply_safe(1s);
+  resume_and_check(true);
 }
 
 TEST_F(ProcessFaults, AnExistingRunFolderIsNeverClobbered) {
