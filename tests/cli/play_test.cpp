@@ -187,7 +187,7 @@ TEST(PlayCli, AResumeGivenOnlyTheFolderPlaysTheProfileTheRunStartedWith) {
   test_support::TempDir dir("play-cli-resume");
   const fs::path profile = dir.path() / "p.csv";
   std::string rows = "t_s,bx_ut,by_ut,bz_ut\n";
-  constexpr int kRows = 81;  // 16 s at 0.2 s
+  constexpr int kRows = 51;  // 10 s at 0.2 s: longer than the 6 s before the interrupt
   for (int i = 0; i < kRows; ++i) rows += std::to_string(0.2 * i) + "," + std::to_string(i % 2 == 0 ? 10 : -10) + ",0,0\n";
   std::ofstream(profile) << rows;
   const fs::path run = dir.path() / "run";
@@ -210,7 +210,7 @@ TEST(PlayCli, AResumeGivenOnlyTheFolderPlaysTheProfileTheRunStartedWith) {
   ASSERT_TRUE(fs::exists(run / "profile.csv"));
   EXPECT_LT(line_count(run / "playback.csv"), kRows + 1u) << "the playback ended before the interrupt";
 
-  std::ofstream(profile, std::ios::app) << "16.2,0,0,0\n";  // edited after the run started
+  std::ofstream(profile, std::ios::app) << "10.2,0,0,0\n";  // edited after the run started
   const Outcome changed = run_play(profile.string() + " --yes --resume " + run.string());
   EXPECT_EQ(changed.exit_code, 2) << changed.output;
   EXPECT_NE(changed.output.find("differs from the one this playback started with"), std::string::npos)
