@@ -34,6 +34,7 @@ extern "C" void on_sigterm(int) { g_terminate.store(true); }
 
 struct GuardArgs {
   std::string config;
+  std::string config_origin;
   std::string log;
   std::string run_dir;
   long parent = 0;
@@ -125,7 +126,7 @@ int run_guard(const GuardArgs& a) {
   bool ok = false;
   try {
     const session::SafeOutcome outcome =
-        session::make_coils_safe(a.config, [&log](const std::string& line) { log.line(line); });
+        session::make_coils_safe(a.config, [&log](const std::string& line) { log.line(line); }, a.config_origin);
     ok = outcome.safe;
     detail = outcome.detail;
   } catch (const std::exception& e) {
@@ -144,6 +145,8 @@ void add_guard_command(CLI::App& app, Runner& runner) {
   CLI::App* cmd = app.add_subcommand("guard", "the guardian process helmcal starts itself (docs/reliability.md)");
   cmd->group("");  // hidden: an operator never starts it
   cmd->add_option("--config", args->config, "lab config to reconnect with")->required();
+  cmd->add_option("--config-origin", args->config_origin,
+                  "the config --config is a copy of: its relative paths are looked for beside this one first");
   cmd->add_option("--log", args->log, "guardian.log to append to")->required();
   cmd->add_option("--run-dir", args->run_dir, "run folder whose journal gets the record");
   cmd->add_option("--parent", args->parent, "pid of the helmcal it guards");

@@ -36,10 +36,11 @@ void release_inherited_tty_claims() {
 
 }  // namespace
 
-SafeOutcome make_coils_safe(const std::string& config_path, const std::function<void(const std::string&)>& log) {
+SafeOutcome make_coils_safe(const std::string& config_path, const std::function<void(const std::string&)>& log,
+                            const std::string& origin_path) {
   release_inherited_tty_claims();
   // The same lab-building code every session uses, so the guardian reaches every link the lab has.
-  LabSource source(config_path);
+  LabSource source(config_path, origin_path);
   hardware::Lab lab = hardware::make_lab(source.config());
   hardware::CoilSupply& supply = *lab.supply;
   const auto deadline = std::chrono::steady_clock::now() + kReconnectFor;

@@ -14,7 +14,9 @@ struct SafeOutcome {
   std::string detail;  // what it found and left, or why it could not
 };
 
-// `log` gets each step as it happens. Throws only what opening the config throws.
-SafeOutcome make_coils_safe(const std::string& config_path, const std::function<void(const std::string&)>& log);
+// `log` gets each step as it happens. Throws only what opening the config throws. `origin_path`:
+// the config `config_path` is a copy of (a run resumed from its folder's lab.yaml: LabSource).
+SafeOutcome make_coils_safe(const std::string& config_path, const std::function<void(const std::string&)>& log,
+                            const std::string& origin_path = "");
 
 }  // namespace helmcal::session

@@ -63,6 +63,10 @@ Guardian::Guardian(const GuardianLaunch& launch) : log_(hardware::driver_log_or_
     args.push_back("--run-dir");
     args.push_back(launch.run_dir);
   }
+  if (!launch.config_origin.empty()) {
+    args.push_back("--config-origin");
+    args.push_back(launch.config_origin);
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -21,6 +21,7 @@ namespace helmcal::session {
 
 struct GuardianLaunch {
   std::string config_path;        // the lab config it reconnects with (the same file `run` read)
+  std::string config_origin;      // set when config_path is a run folder's copy: its original
   std::string run_dir;            // guardian.log and its journal record go here; empty: no run folder
   std::string log_path;           // where guardian.log goes (in run_dir, else the runtime folder)
   std::vector<int> inherited_fds; // the lab lock's descriptors: the lab stays locked until it is done

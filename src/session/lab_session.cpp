@@ -49,7 +49,7 @@ CoilSession::CoilSession(const std::optional<std::string>& config_path, const La
   // command's refusal and the operator can find it.
   const std::string log_dir = user.run_dir.empty() ? hardware::lock_runtime_dir() : user.run_dir;
   lab_->supply = std::make_unique<GuardedSupply>(
-      std::move(lab_->supply), GuardianLaunch{source_.path(), user.run_dir,
+      std::move(lab_->supply), GuardianLaunch{source_.path(), origin_path, user.run_dir,
                                               (std::filesystem::path(log_dir) / "guardian.log").string(),
                                               lock_.descriptors(), std::move(log)});
 }

@@ -310,4 +310,24 @@ TEST(RunCli, AResumeFromTheFolderIsRefusedForAnotherProcedureOrAMissingCopy) {
   fs::remove_all(dir);
 }
 
+// The guardian of a run resumed from its folder's copy reconnects with that copy: told the
+// original (--config-origin), it finds the preset beside the original as the run did.
+TEST(RunCli, TheGuardianOfARunResumedFromTheCopyFindsThePresetBesideTheOriginal) {
+  const fs::path dir = helmcal::test::fresh_dir("cli-guard-origin");
+  const fs::path lab = write_lab_with_own_preset(dir);
+  fs::create_directories(dir / "run");
+  fs::copy_file(lab, dir / "run/lab.yaml");
+  const std::string guard = std::string(HELMCAL_BINARY) + " guard --config " + (dir / "run/lab.yaml").string() +
+                            " --parent 1 < /dev/null --log ";
+  const Result with_origin = sh(guard + (dir / "with.log").string() + " --config-origin " + lab.string());
+  EXPECT_EQ(with_origin.code, 0) << with_origin.output << text_of(dir / "with.log");
+  EXPECT_NE(text_of(dir / "with.log").find("made safe"), std::string::npos) << text_of(dir / "with.log");
+  // Without it the copy alone cannot be opened: the test would pass without the origin otherwise.
+  const Result without = sh(guard + (dir / "without.log").string());
+  EXPECT_EQ(without.code, 1) << without.output;
+  EXPECT_NE(text_of(dir / "without.log").find("preset 'presets/our-supply.yaml' not found"), std::string::npos)
+      << text_of(dir / "without.log");
+  fs::remove_all(dir);
+}
+
 }  // namespace
