@@ -15,14 +15,17 @@
 #include <vector>
 
 #include "hardware/coil_supply.hpp"
+#include "hardware/driver_log.hpp"
 
 namespace helmcal::session {
 
 struct GuardianLaunch {
   std::string config_path;        // the lab config it reconnects with (the same file `run` read)
+  std::string config_origin;      // set when config_path is a run folder's copy: its original
   std::string run_dir;            // guardian.log and its journal record go here; empty: no run folder
   std::string log_path;           // where guardian.log goes (in run_dir, else the runtime folder)
   std::vector<int> inherited_fds; // the lab lock's descriptors: the lab stays locked until it is done
+  hardware::DriverLog log;        // its start and a slow end (null: the default logger)
 };
 
 // A running guardian. The destructor ends it: "bye" if said_safe() was called, else it is left to
@@ -46,6 +49,7 @@ class Guardian {
   pid_t pid_ = -1;
   int fd_ = -1;
   bool safe_ = false;
+  hardware::DriverLog log_;
 };
 
 // The supply as the sequencer sees it, with a guardian started before its outputs first go on.
