@@ -1,4 +1,4 @@
-// Fuzz target: the dataset CSV reader of `helmcal calibrate` (src/report/dataset_csv.hpp), and
+// Fuzz target: the dataset CSV reader of `helmcal calibrate` (src/runfolder/dataset_file.hpp), and
 // the CSV reader of `helmcal apply` (src/report/apply_csv.hpp) on the same bytes.
 #include <sstream>
 #include <string>
@@ -8,17 +8,17 @@
 #include "fuzz/fuzz_support.hpp"
 #include "fuzz/fuzz_target.hpp"
 #include "report/apply_csv.hpp"
-#include "report/dataset_csv.hpp"
+#include "runfolder/dataset_file.hpp"
 
 HELMCAL_FUZZ_TARGET(dataset_csv) {
   const std::string_view text = as_text(data, size);
   {
     const TempFile file("data.csv", text);
     try {
-      (void)report::read_dataset_csv(file.path());
+      (void)runfolder::read_dataset(file.path());
     } catch (const InputError&) {
     } catch (const std::exception& e) {
-      unexpected("dataset_csv (read_dataset_csv)", e.what());
+      unexpected("dataset_csv (read_dataset)", e.what());
     }
   }
   try {

@@ -8,7 +8,7 @@
 #include "common/error.hpp"
 #include "report/apply_csv.hpp"
 #include "common/durable_file.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 
 namespace helmcal::app {
 
@@ -24,7 +24,7 @@ struct ApplyArgs {
 
 int run_apply(const ApplyArgs& args) {
   const calibration::CalibrationReport calibration =
-      report::read_calibration_json(args.calibration_path);
+      runfolder::read_calibration_json(args.calibration_path);
   const bool vector = args.method == "vector";
   if (vector && !calibration.vector)
     throw InputError(args.calibration_path +

@@ -20,8 +20,8 @@
 #include "common/error.hpp"
 #include "orbit/igrf.hpp"
 #include "orbit/utc_time.hpp"
-#include "report/calibration_json.hpp"
-#include "report/dataset_csv.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/dataset_file.hpp"
 
 namespace helmcal::app {
 
@@ -208,7 +208,7 @@ int run_calibrate(const CalibrateArgs& args) {
     fmt::print("field magnitude {:.3f} uT from IGRF-14 at {:.4f} deg N, {:.4f} deg E, {:.3f} km, {:.3f}\n",
                igrf->magnitude_ut, igrf->latitude_deg, igrf->longitude_deg, igrf->altitude_km,
                igrf->decimal_year);
-  const auto samples = report::read_dataset_csv(args.data_path);
+  const auto samples = runfolder::read_dataset(args.data_path);
   calibration::CalibrationReport result;
   try {
     result = calibration::calibrate(samples, options);
@@ -228,8 +228,8 @@ int run_calibrate(const CalibrateArgs& args) {
   if (ec)
     throw JobError("cannot create the output folder " + args.out_dir + " (" + ec.message() +
                    "); check the path and permissions");
-  const std::string json_path = (out_dir / "calibration.json").string();
-  report::write_calibration_json(json_path, result);
+  const std::string json_path = (out_dir / runfolder::CalibrationFile::kFileName).string();
+  runfolder::write_calibration_json(json_path, result);
   print_summary(result, json_path);
   const std::vector<std::string> rejected = rejections(result);
   if (!rejected.empty()) {

@@ -60,4 +60,17 @@ std::vector<long> points_missing_somewhere(const std::vector<OrientationSweep>& 
   return missing;
 }
 
+std::vector<Sample> to_samples(const std::vector<CombinedSample>& rows) {
+  std::vector<Sample> out;
+  out.reserve(rows.size());
+  for (const auto& r : rows) {
+    Sample s;
+    s.reading_ut = r.reading_ut;
+    s.point = r.point;
+    s.applied_ut = r.target_ut;
+    out.push_back(s);
+  }
+  return out;
+}
+
 }  // namespace helmcal::calibration

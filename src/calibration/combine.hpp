@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "calibration/constants.hpp"
+#include "calibration/sample.hpp"
 
 namespace helmcal::calibration {
 
@@ -38,6 +39,10 @@ struct CombinedSample {
 // sweep has for it, the mean over the sweeps of sample s. Keeping the sample index keeps the
 // paper's "averaged over 4 samples" for the calibration that follows.
 std::vector<CombinedSample> average_orientations(const std::vector<OrientationSweep>& sweeps);
+
+// The combined samples as the fit takes them: the reading, its point, the target as the applied
+// field (sensor frame).
+std::vector<Sample> to_samples(const std::vector<CombinedSample>& rows);
 
 // mean(R_k): the part of the residual field e that an average over these sweeps leaves behind.
 Mat3 residual_factor(const std::vector<OrientationSweep>& sweeps);

@@ -6,8 +6,8 @@
 
 #include "calibration/preprocess.hpp"
 #include "common/error.hpp"
-#include "report/calibration_json.hpp"
-#include "report/dataset_csv.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/dataset_file.hpp"
 
 namespace helmcal::report {
 namespace {
@@ -76,10 +76,10 @@ RunView load_run_view(const std::string& run_dir) {
   v.playback = load_playback_view(run_dir);
   // A playback run makes no calibration: its absence is not worth a note there.
   const bool calibration_expected = !v.playback;
-  const fs::path calibration_file = dir / "calibration.json";
+  const fs::path calibration_file = dir / runfolder::CalibrationFile::kFileName;
   if (fs::exists(calibration_file)) {
     try {
-      v.calibration = read_calibration_json(calibration_file.string());
+      v.calibration = runfolder::read_calibration_json(calibration_file.string());
     } catch (const std::exception& e) {
       v.notes.push_back(std::string("calibration.json is unreadable: ") + e.what());
     }
@@ -87,13 +87,13 @@ RunView load_run_view(const std::string& run_dir) {
     v.notes.push_back("calibration.json is missing");
   }
 
-  const fs::path dataset_file = dir / "dataset.csv";
+  const fs::path dataset_file = dir / runfolder::DatasetFile::kFileName;
   v.dataset_present = fs::exists(dataset_file);
   if (!v.dataset_present) {
     if (calibration_expected) v.notes.push_back("dataset.csv is missing");
   } else if (v.calibration) {
     try {
-      const auto samples = read_dataset_csv(dataset_file.string());
+      const auto samples = runfolder::read_dataset(dataset_file.string());
       // The same preprocessing as the fit (rejections, averaging per point), so the per-point
       // errors are those the metrics summarise.
       const double field_ut = v.calibration->field_ut;

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 
 namespace helmcal::sequencer {
 
@@ -20,7 +20,7 @@ std::string reasons_text(const calibration::Verdict& v) {
 }  // namespace
 
 PlaybackCalibration read_playback_calibration(const std::string& path) {
-  const calibration::CalibrationReport report = report::read_calibration_json(path);
+  const calibration::CalibrationReport report = runfolder::read_calibration_json(path);
   if (!report.verdict.accepted) {
     throw InputError(fmt::format("{}: holds a REJECTED calibration ({}): recalibrate, or play without --calibration",
                                  path, reasons_text(report.verdict)));

@@ -9,9 +9,9 @@
 #include "calibration/joint_fit.hpp"
 #include "common/error.hpp"
 #include "common/durable_file.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "runfolder/combine_file.hpp"
-#include "sequencer/dataset_file.hpp"
+#include "runfolder/dataset_file.hpp"
 #include "sequencer/engine.hpp"
 
 namespace helmcal::sequencer {
@@ -158,7 +158,8 @@ void Engine::step_combine(int index, const CombineStep& s) {
   }
   write_file_atomically((fs::path(options_.run_dir) / runfolder::CombineFile::kFileName).string(),
                                 runfolder::file_text(out));
-  write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
+  runfolder::write_dataset((fs::path(options_.run_dir) / runfolder::DatasetFile::kFileName).string(),
+                           to_samples(dataset_));
   log_->info("combine: {} samples in dataset.csv ({})", dataset_.size(), to_string(s.use));
 }
 
@@ -197,7 +198,8 @@ void Engine::step_calibrate(int index, const CalibrateStep& s) {
     if (!last) throw JobError("calibrate: no sweep data");
     dataset_ = calibration::average_orientations({*last});
     have_dataset_ = true;
-    write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), dataset_);
+    runfolder::write_dataset((fs::path(options_.run_dir) / runfolder::DatasetFile::kFileName).string(),
+                           to_samples(dataset_));
   }
   const calibration::CalibrationOptions opts = to_options(s, field_ut);
   calibration::CalibrationReport rep = calibration::calibrate(to_samples(dataset_), opts);
@@ -209,7 +211,8 @@ void Engine::step_calibrate(int index, const CalibrateStep& s) {
       log_->warn("calibrate (ellipsoid): not computed: {}", e.what());
     }
   }
-  report::write_calibration_json((fs::path(options_.run_dir) / "calibration.json").string(), rep);
+  runfolder::write_calibration_json((fs::path(options_.run_dir) / runfolder::CalibrationFile::kFileName).string(),
+                                    rep);
   summary_.calibration = rep;
   log_->info("calibrate ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "
              "{:.3f} uT; verdict {}",

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "calibration/inverse_model.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "tests/report/report_test_support.hpp"
 
 namespace helmcal::report {
@@ -16,7 +16,7 @@ class ApplyCli : public ::testing::Test {
  protected:
   void SetUp() override {
     report_ = test::simulated_report(test::simulated_samples(40, 0.15));
-    write_calibration_json((dir_.path() / "calibration.json").string(), report_);
+    runfolder::write_calibration_json((dir_.path() / "calibration.json").string(), report_);
   }
   test::CommandResult apply(const std::string& args) {
     return test::run_command(std::string(HELMCAL_BINARY) + " apply " +

@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "tests/support/run_app.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -150,10 +150,10 @@ TEST(PlayCli, ACalibrationIsCheckedInTheLoopAndABadOneIsRefused) {
   calibration::CalibrationReport good;
   good.field_ut = 50.0;
   good.verdict.accepted = true;
-  report::write_calibration_json((dir.path() / "good.json").string(), good);
+  runfolder::write_calibration_json((dir.path() / "good.json").string(), good);
   calibration::CalibrationReport rejected = good;
   rejected.verdict = {false, {"test: rejected"}};
-  report::write_calibration_json((dir.path() / "rejected.json").string(), rejected);
+  runfolder::write_calibration_json((dir.path() / "rejected.json").string(), rejected);
   std::ofstream(dir.path() / "corrupt.json") << "{\"field_ut\": ";
   for (const char* bad : {"missing.json", "corrupt.json", "rejected.json"}) {
     const fs::path run = dir.path() / (std::string("run-") + bad);

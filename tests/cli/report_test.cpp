@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "report/calibration_json.hpp"
-#include "report/dataset_csv.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/dataset_file.hpp"
 #include "tests/report/report_test_support.hpp"
 
 namespace helmcal::report {
@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 TEST(ReportCli, RemakesTheReportAndRejectsAMissingFolder) {
   test::TempDir dir("report-cli");
   const auto samples = test::simulated_samples(200, 0.15);
-  write_calibration_json((dir.path() / "calibration.json").string(), test::simulated_report(samples));
-  write_dataset_csv((dir.path() / "dataset.csv").string(), samples);
+  runfolder::write_calibration_json((dir.path() / "calibration.json").string(), test::simulated_report(samples));
+  runfolder::write_dataset((dir.path() / "dataset.csv").string(), samples);
   const auto ok = test::run_command(std::string(HELMCAL_BINARY) + " report " + test::quoted(dir.path()));
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_TRUE(fs::exists(dir.path() / "report.html"));

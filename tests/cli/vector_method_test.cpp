@@ -11,7 +11,7 @@
 #include "calibration/inverse_model.hpp"
 #include "calibration/sphere_points.hpp"
 #include "report/c_header.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "tests/report/report_test_support.hpp"
 
 namespace helmcal::report {
@@ -57,7 +57,7 @@ class VectorMethodCli : public ::testing::Test {
 TEST_F(VectorMethodCli, MethodAllWritesTheThreeMethodsAndKeepsTheScalarKeys) {
   const auto r = helmcal("calibrate " + path("data.csv") + " --method all --out " + path("cal"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto cal = read_calibration_json((dir_.path() / "cal" / "calibration.json").string());
+  const auto cal = runfolder::read_calibration_json((dir_.path() / "cal" / "calibration.json").string());
   ASSERT_TRUE(cal.vector.has_value());
   ASSERT_TRUE(cal.ellipsoid.has_value());
   EXPECT_NEAR(cal.vector->rotation_angle_deg, 1.7, 0.05);
@@ -93,7 +93,7 @@ TEST_F(VectorMethodCli, VectorWithoutTheAppliedColumnsExitsTwoAndNamesThem) {
 TEST_F(VectorMethodCli, CHeaderApplyVectorMatchesHelmcalApplyToAMicroteslaMillionth) {
   ASSERT_EQ(helmcal("calibrate " + path("data.csv") + " --method vector --out " + path("cal")).exit_code, 0);
   const fs::path json = dir_.path() / "cal" / "calibration.json";
-  const auto cal = read_calibration_json(json.string());
+  const auto cal = runfolder::read_calibration_json(json.string());
   ASSERT_TRUE(cal.vector.has_value());
   const auto applied = helmcal("apply " + test::quoted(json) + " " + path("data.csv") +
                                " --method vector --out " + path("fixture.csv"));
@@ -129,7 +129,7 @@ TEST_F(VectorMethodCli, ApplyRefusesARejectedCalibrationUnlessForced) {
   calibration::CalibrationReport rejected = test::simulated_report(test::simulated_samples(40, 0.15));
   rejected.verdict.accepted = false;
   rejected.verdict.reasons = {"a reason the test made up"};
-  write_calibration_json((dir_.path() / "rejected.json").string(), rejected);
+  runfolder::write_calibration_json((dir_.path() / "rejected.json").string(), rejected);
   const auto refused = helmcal("apply " + path("rejected.json") + " " + path("data.csv") + " --out " + path("out.csv"));
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
   EXPECT_NE(refused.output.find("--force"), std::string::npos) << refused.output;

@@ -11,6 +11,7 @@ set(HELMCAL_LAYERING_PROBES
   "report_sees_no_sequencer|helmcal_report|sequencer/engine.hpp"
   "report_sees_no_hardware|helmcal_report|hardware/coil_supply.hpp"
   "sequencer_sees_no_simulator|helmcal_sequencer|hardware/sim/simulated_lab.hpp"
+  "sequencer_sees_no_report|helmcal_sequencer|report/run_report.hpp"
   "orbit_sees_no_hardware|helmcal_orbit|hardware/coil_supply.hpp"
   "playback_sees_no_hardware|helmcal_playback|hardware/coil_supply.hpp"
   "sequencer_sees_no_app|helmcal_sequencer|app/commands.hpp"

@@ -10,8 +10,8 @@
 #include "calibration/preprocess.hpp"
 #include "calibration/rotation.hpp"
 #include "calibration/vector_calibration.hpp"
-#include "report/calibration_json.hpp"
-#include "report/dataset_csv.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/dataset_file.hpp"
 #include "report/run_report.hpp"
 #include "report/svg_plot.hpp"
 #include "report/run_view.hpp"
@@ -149,8 +149,8 @@ void make_folder(const fs::path& dir, bool all) {
   calibration::CalibrationOptions options;
   options.field_ut = 60.0;
   const auto c = all ? all_methods(samples) : calibration::calibrate(samples, options);
-  write_calibration_json((dir / "calibration.json").string(), c);
-  write_dataset_csv((dir / "dataset.csv").string(), samples);
+  runfolder::write_calibration_json((dir / "calibration.json").string(), c);
+  runfolder::write_dataset((dir / "dataset.csv").string(), samples);
 }
 
 TEST(RunReportMethods, MethodAllShowsBothNewFigures) {
@@ -181,8 +181,8 @@ TEST(RunReportMethods, TheVectorResidualCountsWhatTheDatasetKeptOfTheResidualFie
       {"three_orientation_average", three}, {"four_orientation_average", Eigen::Matrix3d::Zero()}};
   for (const auto& [method, factor] : cases) {
     test::TempDir dir("report-methods-combine");
-    write_calibration_json((dir.path() / "calibration.json").string(), c);
-    write_dataset_csv((dir.path() / "dataset.csv").string(), samples);
+    runfolder::write_calibration_json((dir.path() / "calibration.json").string(), c);
+    runfolder::write_dataset((dir.path() / "dataset.csv").string(), samples);
     runfolder::CombineFile combine;
     combine.field_ut = 60.0;
     combine.used_for_dataset = method;

@@ -5,8 +5,8 @@
 
 #include <cstdlib>
 
-#include "report/calibration_json.hpp"
-#include "report/dataset_csv.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/dataset_file.hpp"
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/run_file.hpp"
 #include "report_test_support.hpp"
@@ -54,8 +54,8 @@ void make_run_folder(const fs::path& dir, bool accepted = true) {
     result.verdict.accepted = false;
     result.verdict.reasons = {"residual 9.1 times the noise floor: check the fixture"};
   }
-  write_calibration_json((dir / "calibration.json").string(), result);
-  write_dataset_csv((dir / "dataset.csv").string(), samples);
+  runfolder::write_calibration_json((dir / "calibration.json").string(), result);
+  runfolder::write_dataset((dir / "dataset.csv").string(), samples);
   test::write_text(dir / "run.json", runfolder::file_text(run_file()));
   test::write_text(dir / "earth_field.json", runfolder::file_text(earth_field_file()));
 }
@@ -170,7 +170,7 @@ TEST(RunReport, AFailedFieldCheckTurnsAnAcceptedFitIntoAWarning) {
 
 TEST(RunReport, CalibrateOutputFolderWithoutDatasetStillReports) {
   test::TempDir dir("run-report-calibrate");
-  write_calibration_json((dir.path() / "calibration.json").string(),
+  runfolder::write_calibration_json((dir.path() / "calibration.json").string(),
                          test::simulated_report(test::simulated_samples(60, 0.15)));
   write_run_report(dir.path().string());
   const std::string html = test::read_text(dir.path() / "report.html");

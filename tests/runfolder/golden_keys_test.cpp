@@ -4,7 +4,7 @@
 
 #include "golden_keys.hpp"
 #include "key_paths.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "sample_files.hpp"
 
 namespace helmcal::runfolder {
@@ -78,17 +78,17 @@ TEST(GoldenKeys, CalibrationJson) {
     }
   }
   std::sort(expected.begin(), expected.end());
-  EXPECT_EQ(test::key_paths(json::parse(report::calibration_json_text(r))), expected);
+  EXPECT_EQ(test::key_paths(json::parse(runfolder::calibration_json_text(r))), expected);
 }
 
 // --field-igrf's place and date, only when the field came from IGRF-14.
 TEST(GoldenKeys, CalibrationJsonFieldIgrf) {
   calibration::CalibrationReport r;
-  const Keys without = test::key_paths(json::parse(report::calibration_json_text(r)));
+  const Keys without = test::key_paths(json::parse(runfolder::calibration_json_text(r)));
   EXPECT_TRUE(under(without, "field_igrf").empty());
   r.field_source = "igrf";
   r.field_place = calibration::FieldPlace{48.15, 17.11, 0.14, "2025-06-01", 2025.41};
-  const Keys keys = test::key_paths(json::parse(report::calibration_json_text(r)));
+  const Keys keys = test::key_paths(json::parse(runfolder::calibration_json_text(r)));
   EXPECT_EQ(under(keys, "field_igrf"),
             (Keys{"", ".altitude_km", ".date", ".decimal_year", ".latitude_deg", ".longitude_deg"}));
 }
@@ -99,7 +99,7 @@ TEST(GoldenKeys, CalibrationJsonMethodsCrossValidation) {
   r.vector->cross_validation = calibration::CrossValidation{};
   r.ellipsoid = calibration::EllipsoidReport{};
   r.ellipsoid->cross_validation = calibration::CrossValidation{};
-  const Keys keys = test::key_paths(json::parse(report::calibration_json_text(r)));
+  const Keys keys = test::key_paths(json::parse(runfolder::calibration_json_text(r)));
   EXPECT_EQ(under(keys, "vector.cross_validation"), kCrossValidationKeys);
   EXPECT_EQ(under(keys, "ellipsoid.cross_validation"), kCrossValidationKeys);
   EXPECT_TRUE(under(keys, "cross_validation").empty()) << "no scalar block when it did not run";

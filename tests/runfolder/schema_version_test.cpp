@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "sample_files.hpp"
 
 namespace helmcal::runfolder {
@@ -16,7 +16,7 @@ TEST(SchemaVersion, EveryFileWritesIt) {
   EXPECT_EQ(json(test::sample_combine())["schema_version"], kSchemaVersion);
   EXPECT_EQ(json(test::sample_run())["schema_version"], kSchemaVersion);
   EXPECT_EQ(json(test::sample_self_test())["schema_version"], kSchemaVersion);
-  EXPECT_EQ(json::parse(report::calibration_json_text({}))["schema_version"], kSchemaVersion);
+  EXPECT_EQ(json::parse(runfolder::calibration_json_text({}))["schema_version"], kSchemaVersion);
 }
 
 TEST(SchemaVersion, AFileFromBeforeTheKeyReadsAsVersionOne) {

@@ -49,5 +49,17 @@ TEST(Combine, LeavesOutPointsMissingFromASweep) {
   EXPECT_EQ(points_missing_somewhere({a, b}), std::vector<long>{2});
 }
 
+// The fit takes each combined sample's target as its applied field, with its point and reading.
+TEST(Combine, CombinedSamplesBecomeSamplesWithTheTargetApplied) {
+  const std::vector<CombinedSample> rows{{4, Vec3(1, 2, 3), Vec3(0, 0, 60)}, {7, Vec3(-1, 0, 5), Vec3(60, 0, 0)}};
+  const std::vector<Sample> samples = to_samples(rows);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[1].point, 7);
+  EXPECT_EQ(samples[1].reading_ut, Vec3(-1, 0, 5));
+  ASSERT_TRUE(samples[1].applied_ut);
+  EXPECT_EQ(*samples[1].applied_ut, Vec3(60, 0, 0));
+  EXPECT_FALSE(samples[0].overflow);
+}
+
 }  // namespace
 }  // namespace helmcal::calibration

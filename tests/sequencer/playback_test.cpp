@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "common/error.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "runfolder/playback_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/fake_campaign.hpp"
@@ -111,7 +111,7 @@ std::string write_calibration(const std::string& dir, const calibration::Constan
   r.verdict.accepted = accepted;
   if (!accepted) r.verdict.reasons.push_back("test: rejected");
   const std::string path = dir + "/calibration.json";
-  report::write_calibration_json(path, r);
+  runfolder::write_calibration_json(path, r);
   return path;
 }
 

@@ -21,12 +21,28 @@
 //   cross_validation {in_sample_rms_ut, held_out_rms_ut, ratio, expected_ratio, limit_ratio,
 //   residuals, parameters, folds_used, flagged}: the scalar fit's at the top level (always from
 //   helmcal calibrate), and the same block inside vector and ellipsoid when they ran.
-// Non-finite numbers are written as null and read back as NaN.
+// Non-finite numbers are written as null and read back as NaN; every finite double is written as
+// the shortest text that reads back as the same bits (nlohmann's dump), so a report or an apply
+// computes with exactly what calibrate had in memory. A file without schema_version reads as 1.
+#include <array>
 #include <string>
 
 #include "calibration/result.hpp"
 
-namespace helmcal::report {
+namespace helmcal::runfolder {
+
+struct CalibrationFile {
+  static constexpr const char* kFileName = "calibration.json";
+  // Every top-level key the writer may write, in its order above: the blocks heading,
+  // cross_validation, vector and ellipsoid only when computed, field_igrf only for an IGRF field.
+  // The writer writes no other (calibration_json_text checks), the golden test checks the paths.
+  static constexpr std::array<const char*, 30> kKeys{
+      "schema_version", "helmcal_version", "field_ut", "field_source", "field_igrf", "start_method",
+      "start_centre_ut", "solver", "constants", "sigma", "metrics", "noise_floor_ut", "noise_sigma_ut",
+      "noise_source", "residual_to_floor", "residual_sigma", "accepted", "reasons", "points", "samples_used",
+      "rejected", "parameter_order", "covariance", "correlation", "history", "heading", "coverage",
+      "cross_validation", "vector", "ellipsoid"};
+};
 
 // Atomic: temp file + rename, so a reader never sees half a file. JobError if it cannot write.
 void write_calibration_json(const std::string& path, const calibration::CalibrationReport& report);
@@ -37,4 +53,4 @@ std::string calibration_json_text(const calibration::CalibrationReport& report);
 // InputError "FILE: ..." naming the missing or malformed key.
 calibration::CalibrationReport read_calibration_json(const std::string& path);
 
-}  // namespace helmcal::report
+}  // namespace helmcal::runfolder

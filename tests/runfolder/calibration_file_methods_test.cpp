@@ -4,10 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "report/calibration_json.hpp"
-#include "report_test_support.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "report/report_test_support.hpp"
 
-namespace helmcal::report {
+namespace helmcal::runfolder {
 namespace {
 
 calibration::VectorReport some_vector() {
@@ -31,8 +31,8 @@ calibration::VectorReport some_vector() {
 }
 
 TEST(CalibrationJsonMethods, VectorAndEllipsoidRoundTrip) {
-  test::TempDir dir("cal-json-methods");
-  calibration::CalibrationReport r = test::simulated_report(test::simulated_samples(40, 0.15));
+  report::test::TempDir dir("cal-json-methods");
+  calibration::CalibrationReport r = report::test::simulated_report(report::test::simulated_samples(40, 0.15));
   r.vector = some_vector();
   calibration::EllipsoidReport e;
   e.offset_ut = calibration::Vec3(1.5, -2.5, 3.5);
@@ -40,8 +40,8 @@ TEST(CalibrationJsonMethods, VectorAndEllipsoidRoundTrip) {
   e.metrics = {0.09, 0.5, 0.8, 1.2};
   r.ellipsoid = e;
   const std::string path = (dir.path() / "calibration.json").string();
-  write_calibration_json(path, r);
-  const auto back = read_calibration_json(path);
+  runfolder::write_calibration_json(path, r);
+  const auto back = runfolder::read_calibration_json(path);
   ASSERT_TRUE(back.vector && back.ellipsoid);
   const auto& v = *back.vector;
   EXPECT_EQ(v.fit.solver, "lm-vector");
@@ -88,16 +88,16 @@ void expect_same(const calibration::CrossValidation& a, const calibration::Cross
 }
 
 TEST(CalibrationJsonMethods, CrossValidationOfEachMethodRoundTrips) {
-  test::TempDir dir("cal-json-cv");
-  calibration::CalibrationReport r = test::simulated_report(test::simulated_samples(40, 0.15));
+  report::test::TempDir dir("cal-json-cv");
+  calibration::CalibrationReport r = report::test::simulated_report(report::test::simulated_samples(40, 0.15));
   ASSERT_TRUE(r.cross_validation) << "calibrate() cross-validates the scalar fit";
   r.vector = some_vector();
   r.vector->cross_validation = some_cross_validation(0.5, true);
   r.ellipsoid = calibration::EllipsoidReport{};
   r.ellipsoid->cross_validation = some_cross_validation(0.140625, false);
   const std::string path = (dir.path() / "calibration.json").string();
-  write_calibration_json(path, r);
-  const auto back = read_calibration_json(path);
+  runfolder::write_calibration_json(path, r);
+  const auto back = runfolder::read_calibration_json(path);
   ASSERT_TRUE(back.cross_validation && back.vector && back.vector->cross_validation &&
               back.ellipsoid && back.ellipsoid->cross_validation);
   expect_same(*back.cross_validation, *r.cross_validation);
@@ -106,17 +106,17 @@ TEST(CalibrationJsonMethods, CrossValidationOfEachMethodRoundTrips) {
 }
 
 TEST(CalibrationJsonMethods, FileWithoutCrossValidationStillReads) {
-  test::TempDir dir("cal-json-no-cv");
-  calibration::CalibrationReport r = test::simulated_report(test::simulated_samples(40, 0.15));
+  report::test::TempDir dir("cal-json-no-cv");
+  calibration::CalibrationReport r = report::test::simulated_report(report::test::simulated_samples(40, 0.15));
   r.cross_validation.reset();
   const std::string path = (dir.path() / "calibration.json").string();
-  write_calibration_json(path, r);
-  EXPECT_FALSE(read_calibration_json(path).cross_validation);
+  runfolder::write_calibration_json(path, r);
+  EXPECT_FALSE(runfolder::read_calibration_json(path).cross_validation);
 }
 
 TEST(CalibrationJsonMethods, ScalarOnlyHasNoMethodBlocksAndKeepsItsKeys) {
-  const auto r = test::simulated_report(test::simulated_samples(40, 0.15));
-  const auto j = nlohmann::json::parse(calibration_json_text(r));
+  const auto r = report::test::simulated_report(report::test::simulated_samples(40, 0.15));
+  const auto j = nlohmann::json::parse(runfolder::calibration_json_text(r));
   EXPECT_FALSE(j.contains("vector"));
   EXPECT_FALSE(j.contains("ellipsoid"));
   for (const char* key : {"schema_version", "field_ut", "solver", "constants", "sigma", "metrics",
@@ -126,4 +126,4 @@ TEST(CalibrationJsonMethods, ScalarOnlyHasNoMethodBlocksAndKeepsItsKeys) {
 }
 
 }  // namespace
-}  // namespace helmcal::report
+}  // namespace helmcal::runfolder

@@ -1,6 +1,8 @@
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -8,55 +10,46 @@
 #include "common/error.hpp"
 #include "common/version.hpp"
 #include "common/durable_file.hpp"
+#include "runfolder/json_values.hpp"
 #include "runfolder/schema.hpp"
 
-namespace helmcal::report {
+namespace helmcal::runfolder {
 
 using nlohmann::json;
 using namespace calibration;
 
 namespace {
 
-json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json vec3(const Vec3& v) { return json::array({finite_or_null(v.x()), finite_or_null(v.y()), finite_or_null(v.z())}); }
-
 json constants_json(const Constants& k) {
-  return {{"C", vec3(k.C)},
-          {"B", vec3(k.B)},
-          {"A", vec3(k.A)},
-          {"O", {{"yx", finite_or_null(k.O_yx)}, {"zy", finite_or_null(k.O_zy)}, {"zx", finite_or_null(k.O_zx)}}}};
+  return {{"C", vec3_json(k.C)},
+          {"B", vec3_json(k.B)},
+          {"A", vec3_json(k.A)},
+          {"O", {{"yx", number_json(k.O_yx)}, {"zy", number_json(k.O_zy)}, {"zx", number_json(k.O_zx)}}}};
 }
 
 json stats_json(const ErrorStats& s) {
-  return {{"delta_min", finite_or_null(s.delta_min)}, {"delta_max", finite_or_null(s.delta_max)},
-          {"pp_ut", finite_or_null(s.pp_ut)},         {"std_ut", finite_or_null(s.std_ut)},
-          {"mean_ut", finite_or_null(s.mean_ut)}};
+  return {{"delta_min", number_json(s.delta_min)}, {"delta_max", number_json(s.delta_max)},
+          {"pp_ut", number_json(s.pp_ut)},         {"std_ut", number_json(s.std_ut)},
+          {"mean_ut", number_json(s.mean_ut)}};
 }
 
 json matrix_json(const ParameterMatrix& m) {
   json rows = json::array();
   for (int i = 0; i < kParameterCount; ++i) {
     json row = json::array();
-    for (int j = 0; j < kParameterCount; ++j) row.push_back(finite_or_null(m(i, j)));
+    for (int j = 0; j < kParameterCount; ++j) row.push_back(number_json(m(i, j)));
     rows.push_back(row);
   }
   return rows;
 }
 
-json matrix3_json(const Eigen::Matrix3d& m) {
-  json rows = json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back(vec3(m.row(i).transpose()));
-  return rows;
-}
-
 // The 5-fold cross-validation of one method (calibration/cross_validation.hpp).
 json cross_validation_json(const CrossValidation& cv) {
-  return {{"in_sample_rms_ut", finite_or_null(cv.in_sample_rms_ut)},
-          {"held_out_rms_ut", finite_or_null(cv.held_out_rms_ut)},
-          {"ratio", finite_or_null(cv.ratio)},
-          {"expected_ratio", finite_or_null(cv.expected_ratio)},
-          {"limit_ratio", finite_or_null(cv.limit_ratio)},
+  return {{"in_sample_rms_ut", number_json(cv.in_sample_rms_ut)},
+          {"held_out_rms_ut", number_json(cv.held_out_rms_ut)},
+          {"ratio", number_json(cv.ratio)},
+          {"expected_ratio", number_json(cv.expected_ratio)},
+          {"limit_ratio", number_json(cv.limit_ratio)},
           {"residuals", cv.residuals},
           {"parameters", cv.parameters},
           {"folds_used", cv.folds_used},
@@ -71,17 +64,17 @@ json vector_json(const VectorReport& v) {
                  {"stop_reason", v.fit.stop_reason}};
   j["constants"] = constants_json(v.fit.constants);
   j["sigma"] = constants_json(v.fit.sigma);
-  j["rotation"] = {{"matrix", matrix3_json(v.rotation)},
-                   {"axis", vec3(v.rotation_axis)},
-                   {"angle_deg", finite_or_null(v.rotation_angle_deg)},
-                   {"sigma_deg", vec3(v.rotation_sigma_deg)}};
-  if (v.residual_field_ut) j["residual_field_ut"] = vec3(*v.residual_field_ut);
-  if (v.residual_field_sigma_ut) j["residual_field_sigma_ut"] = vec3(*v.residual_field_sigma_ut);
-  j["metrics"] = {{"rms_ut", finite_or_null(v.metrics.rms_ut)},
-                  {"max_ut", finite_or_null(v.metrics.max_ut)},
-                  {"heading_rms_deg", finite_or_null(v.metrics.heading_rms_deg)},
-                  {"heading_max_deg", finite_or_null(v.metrics.heading_max_deg)}};
-  j["noise_floor_ut"] = finite_or_null(v.noise_floor_ut);
+  j["rotation"] = {{"matrix", mat3_json(v.rotation)},
+                   {"axis", vec3_json(v.rotation_axis)},
+                   {"angle_deg", number_json(v.rotation_angle_deg)},
+                   {"sigma_deg", vec3_json(v.rotation_sigma_deg)}};
+  if (v.residual_field_ut) j["residual_field_ut"] = vec3_json(*v.residual_field_ut);
+  if (v.residual_field_sigma_ut) j["residual_field_sigma_ut"] = vec3_json(*v.residual_field_sigma_ut);
+  j["metrics"] = {{"rms_ut", number_json(v.metrics.rms_ut)},
+                  {"max_ut", number_json(v.metrics.max_ut)},
+                  {"heading_rms_deg", number_json(v.metrics.heading_rms_deg)},
+                  {"heading_max_deg", number_json(v.metrics.heading_max_deg)}};
+  j["noise_floor_ut"] = number_json(v.noise_floor_ut);
   j["accepted"] = v.verdict.accepted;
   j["reasons"] = v.verdict.reasons;
   if (v.cross_validation) j["cross_validation"] = cross_validation_json(*v.cross_validation);
@@ -89,23 +82,23 @@ json vector_json(const VectorReport& v) {
 }
 
 json ellipsoid_json(const EllipsoidReport& e) {
-  json j = {{"offset_ut", vec3(e.offset_ut)},
-          {"matrix", matrix3_json(e.matrix)},
+  json j = {{"offset_ut", vec3_json(e.offset_ut)},
+          {"matrix", mat3_json(e.matrix)},
           {"metrics",
-           {{"std_ut", finite_or_null(e.metrics.std_ut)},
-            {"pp_ut", finite_or_null(e.metrics.pp_ut)},
-            {"rms_ut", finite_or_null(e.metrics.rms_ut)},
-            {"heading_max_deg", finite_or_null(e.metrics.heading_max_deg)}}}};
+           {{"std_ut", number_json(e.metrics.std_ut)},
+            {"pp_ut", number_json(e.metrics.pp_ut)},
+            {"rms_ut", number_json(e.metrics.rms_ut)},
+            {"heading_max_deg", number_json(e.metrics.heading_max_deg)}}}};
   if (e.cross_validation) j["cross_validation"] = cross_validation_json(*e.cross_validation);
   return j;
 }
 
 json heading_json(const HeadingStats& h) {
-  return {{"max_deg", finite_or_null(h.max_deg)}, {"rms_deg", finite_or_null(h.rms_deg)}};
+  return {{"max_deg", number_json(h.max_deg)}, {"rms_deg", number_json(h.rms_deg)}};
 }
 
 // Reading: every access names the key path in the error.
-struct Reader {
+struct CalibrationReader {
   const std::string& path;
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw InputError(path + ": key '" + key + "' " + what +
@@ -265,20 +258,20 @@ struct Reader {
 
 std::string calibration_json_text(const CalibrationReport& r) {
   json j;
-  j["schema_version"] = runfolder::kSchemaVersion;
+  j["schema_version"] = kSchemaVersion;
   j["helmcal_version"] = helmcal::version();
-  j["field_ut"] = finite_or_null(r.field_ut);
+  j["field_ut"] = number_json(r.field_ut);
   j["field_source"] = r.field_source;
   if (r.field_place)
-    j["field_igrf"] = {{"latitude_deg", finite_or_null(r.field_place->latitude_deg)},
-                       {"longitude_deg", finite_or_null(r.field_place->longitude_deg)},
-                       {"altitude_km", finite_or_null(r.field_place->altitude_km)},
+    j["field_igrf"] = {{"latitude_deg", number_json(r.field_place->latitude_deg)},
+                       {"longitude_deg", number_json(r.field_place->longitude_deg)},
+                       {"altitude_km", number_json(r.field_place->altitude_km)},
                        {"date", r.field_place->date},
-                       {"decimal_year", finite_or_null(r.field_place->decimal_year)}};
+                       {"decimal_year", number_json(r.field_place->decimal_year)}};
   // Where the solver started (calibration/closed_form_start.hpp): "ellipsoid", "sphere" or
   // "identity", and the hard-iron centre that start implies, in uT.
   j["start_method"] = r.fit.start_method;
-  j["start_centre_ut"] = vec3(r.fit.start_centre * r.field_ut);
+  j["start_centre_ut"] = vec3_json(r.fit.start_centre * r.field_ut);
   j["solver"] = {{"name", r.fit.solver},
                  {"iterations", r.fit.iterations},
                  {"converged", r.fit.converged},
@@ -286,11 +279,11 @@ std::string calibration_json_text(const CalibrationReport& r) {
   j["constants"] = constants_json(r.fit.constants);
   j["sigma"] = constants_json(r.fit.sigma);
   j["metrics"] = {{"before", stats_json(r.before)}, {"after", stats_json(r.after)}};
-  j["noise_floor_ut"] = finite_or_null(r.noise_floor_ut);
-  j["noise_sigma_ut"] = finite_or_null(r.noise_sigma_ut);
+  j["noise_floor_ut"] = number_json(r.noise_floor_ut);
+  j["noise_sigma_ut"] = number_json(r.noise_sigma_ut);
   j["noise_source"] = r.noise_source;
-  j["residual_to_floor"] = finite_or_null(r.residual_to_floor);
-  j["residual_sigma"] = finite_or_null(r.fit.residual_sigma);
+  j["residual_to_floor"] = number_json(r.residual_to_floor);
+  j["residual_sigma"] = number_json(r.fit.residual_sigma);
   j["accepted"] = r.verdict.accepted;
   j["reasons"] = r.verdict.reasons;
   j["points"] = r.points;
@@ -304,10 +297,10 @@ std::string calibration_json_text(const CalibrationReport& r) {
   json history = json::array();
   for (const HistoryEntry& h : r.fit.history)
     history.push_back({{"iteration", h.iteration},
-                       {"delta_min", finite_or_null(h.delta_min)},
-                       {"delta_max", finite_or_null(h.delta_max)},
-                       {"delta_std", finite_or_null(h.delta_std)},
-                       {"loss", finite_or_null(h.loss)}});
+                       {"delta_min", number_json(h.delta_min)},
+                       {"delta_max", number_json(h.delta_max)},
+                       {"delta_std", number_json(h.delta_std)},
+                       {"loss", number_json(h.loss)}});
   j["history"] = history;
   if (r.heading_before || r.heading_offsets_only || r.heading_after) {
     json h = json::object();
@@ -316,11 +309,16 @@ std::string calibration_json_text(const CalibrationReport& r) {
     if (r.heading_after) h["after"] = heading_json(*r.heading_after);
     j["heading"] = h;
   }
-  j["coverage"] = {{"largest_empty_cap_deg", finite_or_null(r.coverage.largest_empty_cap_deg)},
-                   {"grid_fraction", finite_or_null(r.coverage.grid_fraction)}};
+  j["coverage"] = {{"largest_empty_cap_deg", number_json(r.coverage.largest_empty_cap_deg)},
+                   {"grid_fraction", number_json(r.coverage.grid_fraction)}};
   if (r.cross_validation) j["cross_validation"] = cross_validation_json(*r.cross_validation);
   if (r.vector) j["vector"] = vector_json(*r.vector);
   if (r.ellipsoid) j["ellipsoid"] = ellipsoid_json(*r.ellipsoid);
+  for (const auto& [key, value] : j.items()) {
+    if (std::find_if(CalibrationFile::kKeys.begin(), CalibrationFile::kKeys.end(),
+                     [&](const char* k) { return key == k; }) == CalibrationFile::kKeys.end())
+      throw std::logic_error("calibration.json: key '" + key + "' is not in CalibrationFile::kKeys");
+  }
   return j.dump(2) + "\n";
 }
 
@@ -338,8 +336,8 @@ CalibrationReport read_calibration_json(const std::string& path) {
     throw InputError(path + ": not valid JSON (" + std::string(e.what()) +
                      "); use the calibration.json that helmcal calibrate wrote");
   }
-  runfolder::read_schema_version(j, path.c_str());
-  const Reader rd{path};
+  read_schema_version(j, path.c_str());
+  const CalibrationReader rd{path};
   CalibrationReport r;
   r.field_ut = rd.number(j, "field_ut");
   const json& solver = rd.at(j, "solver", "");
@@ -440,4 +438,4 @@ CalibrationReport read_calibration_json(const std::string& path) {
   return r;
 }
 
-}  // namespace helmcal::report
+}  // namespace helmcal::runfolder

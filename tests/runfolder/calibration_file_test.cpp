@@ -1,15 +1,18 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/schema.hpp"
+#include "runfolder/calibration_file.hpp"
 
-namespace helmcal::report {
+namespace helmcal::runfolder {
 namespace {
 
 namespace fs = std::filesystem;
@@ -58,7 +61,7 @@ class CalibrationJson : public ::testing::Test {
 };
 
 TEST_F(CalibrationJson, HasTheIssueKeysInTheirShapes) {
-  const nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
+  const nlohmann::json j = nlohmann::json::parse(runfolder::calibration_json_text(sample_report()));
   EXPECT_EQ(j["field_ut"], 60.0);
   EXPECT_EQ(j["solver"]["name"], "lm");
   EXPECT_EQ(j["solver"]["iterations"], 6);
@@ -82,8 +85,8 @@ TEST_F(CalibrationJson, HasTheIssueKeysInTheirShapes) {
 TEST_F(CalibrationJson, WriteThenReadRoundTrips) {
   const std::string p = (dir_ / "calibration.json").string();
   const CalibrationReport a = sample_report();
-  write_calibration_json(p, a);
-  const CalibrationReport b = read_calibration_json(p);
+  runfolder::write_calibration_json(p, a);
+  const CalibrationReport b = runfolder::read_calibration_json(p);
   EXPECT_EQ(b.fit.constants.to_vector(), a.fit.constants.to_vector());
   EXPECT_TRUE(std::isnan(b.fit.sigma.O_zx));
   EXPECT_EQ(b.fit.sigma.C, a.fit.sigma.C);
@@ -113,15 +116,15 @@ TEST_F(CalibrationJson, TheSourcesOfTheFieldAndTheStartRoundTrip) {
   a.fit.start_centre = Vec3(0.5, -0.25, 1.0);
   a.field_source = "igrf";
   a.field_place = FieldPlace{48.15, 17.11, 0.14, "2025-06-01", 2025.413};
-  const nlohmann::json j = nlohmann::json::parse(calibration_json_text(a));
+  const nlohmann::json j = nlohmann::json::parse(runfolder::calibration_json_text(a));
   EXPECT_EQ(j["start_method"], "sphere");
   EXPECT_EQ(j["start_centre_ut"][2], 60.0);  // normalised 1.0 at 60 uT
   EXPECT_EQ(j["field_source"], "igrf");
   EXPECT_EQ(j["field_igrf"]["latitude_deg"], 48.15);
   EXPECT_EQ(j["field_igrf"]["date"], "2025-06-01");
   const std::string p = (dir_ / "calibration.json").string();
-  write_calibration_json(p, a);
-  const CalibrationReport b = read_calibration_json(p);
+  runfolder::write_calibration_json(p, a);
+  const CalibrationReport b = runfolder::read_calibration_json(p);
   EXPECT_EQ(b.fit.start_method, "sphere");
   EXPECT_NEAR((b.fit.start_centre - a.fit.start_centre).norm(), 0.0, 1e-15);
   EXPECT_EQ(b.field_source, "igrf");
@@ -132,20 +135,20 @@ TEST_F(CalibrationJson, TheSourcesOfTheFieldAndTheStartRoundTrip) {
   EXPECT_EQ(b.field_place->decimal_year, 2025.413);
 
   // The campaign's calibrate step sets nothing: its field is the procedure's.
-  EXPECT_EQ(nlohmann::json::parse(calibration_json_text(CalibrationReport{}))["field_source"], "campaign");
-  EXPECT_FALSE(nlohmann::json::parse(calibration_json_text(sample_report())).contains("field_igrf"));
+  EXPECT_EQ(nlohmann::json::parse(runfolder::calibration_json_text(CalibrationReport{}))["field_source"], "campaign");
+  EXPECT_FALSE(nlohmann::json::parse(runfolder::calibration_json_text(sample_report())).contains("field_igrf"));
 }
 
 // A file written before the closed-form start has neither key: it still reads, with the sources unknown
 // (empty), not guessed as the campaign's.
 TEST_F(CalibrationJson, AnOlderFileWithoutTheSourcesStillReads) {
-  nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
+  nlohmann::json j = nlohmann::json::parse(runfolder::calibration_json_text(sample_report()));
   j.erase("field_source");
   j.erase("start_method");
   j.erase("start_centre_ut");
   const std::string p = (dir_ / "old.json").string();
   std::ofstream(p) << j.dump(2);
-  const CalibrationReport b = read_calibration_json(p);
+  const CalibrationReport b = runfolder::read_calibration_json(p);
   EXPECT_EQ(b.field_source, "");
   EXPECT_EQ(b.fit.start_method, "");
   EXPECT_FALSE(b.field_place);
@@ -155,19 +158,84 @@ TEST_F(CalibrationJson, AnOlderFileWithoutTheSourcesStillReads) {
 TEST_F(CalibrationJson, BadFilesAreInputErrorsNamingTheKey) {
   const std::string p = (dir_ / "bad.json").string();
   std::ofstream(p) << "{ not json";
-  EXPECT_THROW(read_calibration_json(p), InputError);
-  nlohmann::json j = nlohmann::json::parse(calibration_json_text(sample_report()));
+  EXPECT_THROW(runfolder::read_calibration_json(p), InputError);
+  nlohmann::json j = nlohmann::json::parse(runfolder::calibration_json_text(sample_report()));
   j["constants"].erase("B");
   std::ofstream(p, std::ios::trunc) << j.dump();
   try {
-    read_calibration_json(p);
+    runfolder::read_calibration_json(p);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(p + ": key 'constants.B' is missing"), std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(read_calibration_json((dir_ / "none.json").string()), InputError);
+  EXPECT_THROW(runfolder::read_calibration_json((dir_ / "none.json").string()), InputError);
+}
+
+// The shortest text nlohmann writes for a double reads back as the same bits, also for doubles
+// whose decimal form is long or near the ends of the range.
+TEST_F(CalibrationJson, AwkwardDoublesReadBackBitForBit) {
+  const double awkward[] = {0.1 + 0.2, 1e-300, 123456.789012345678, -2.2250738585072014e-308,
+                            4.9406564584124654e-324, 1.7976931348623157e308, 1.0 / 3.0, -0.0};
+  CalibrationReport a = sample_report();
+  a.field_ut = awkward[2];
+  a.fit.constants.C = Vec3(awkward[0], awkward[1], awkward[2]);
+  a.fit.constants.B = Vec3(awkward[3], awkward[4], awkward[5]);
+  a.fit.constants.O_yx = awkward[6];
+  a.noise_floor_ut = awkward[7];
+  for (int i = 0; i < kParameterCount; ++i)
+    for (int j = 0; j < kParameterCount; ++j) a.fit.covariance(i, j) = awkward[(i + j) % 8] * (i + 1);
+  const std::string p = (dir_ / CalibrationFile::kFileName).string();
+  runfolder::write_calibration_json(p, a);
+  const CalibrationReport b = runfolder::read_calibration_json(p);
+  const auto same_bits = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  EXPECT_TRUE(same_bits(b.field_ut, a.field_ut));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(same_bits(b.fit.constants.C(k), a.fit.constants.C(k))) << k;
+    EXPECT_TRUE(same_bits(b.fit.constants.B(k), a.fit.constants.B(k))) << k;
+  }
+  EXPECT_TRUE(same_bits(b.fit.constants.O_yx, a.fit.constants.O_yx));
+  EXPECT_TRUE(same_bits(b.noise_floor_ut, a.noise_floor_ut));
+  for (int i = 0; i < kParameterCount; ++i)
+    for (int j = 0; j < kParameterCount; ++j)
+      EXPECT_TRUE(same_bits(b.fit.covariance(i, j), a.fit.covariance(i, j))) << i << "," << j;
+  // And writing what was read gives the same text: nothing drifts on a second round.
+  const auto first = nlohmann::json::parse(runfolder::calibration_json_text(a));
+  const auto second = nlohmann::json::parse(runfolder::calibration_json_text(b));
+  for (const char* key : {"field_ut", "constants", "covariance", "noise_floor_ut"})
+    EXPECT_EQ(second[key].dump(), first[key].dump()) << key;
+}
+
+// The top-level keys of a file with every block are exactly the key list, and a file with none of
+// the optional blocks writes a subset of it.
+TEST_F(CalibrationJson, WritesTheKeysOfItsKeyListAndNoOther) {
+  CalibrationReport full = sample_report();
+  full.field_source = "igrf";
+  full.field_place = FieldPlace{48.15, 17.11, 0.14, "2025-06-01", 2025.413};
+  full.cross_validation = CrossValidation{};
+  full.vector = VectorReport{};
+  full.ellipsoid = EllipsoidReport{};
+  std::vector<std::string> written, listed(CalibrationFile::kKeys.begin(), CalibrationFile::kKeys.end());
+  for (const auto& [key, value] : nlohmann::json::parse(runfolder::calibration_json_text(full)).items())
+    written.push_back(key);
+  std::sort(written.begin(), written.end());
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(written, listed);
+  for (const auto& [key, value] : nlohmann::json::parse(runfolder::calibration_json_text({})).items())
+    EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), key)) << key;
+}
+
+// A file written before schema_version existed reads as version 1; a newer one is refused.
+TEST_F(CalibrationJson, AFileWithoutSchemaVersionReadsAndANewerOneIsRefused) {
+  nlohmann::json j = nlohmann::json::parse(runfolder::calibration_json_text(sample_report()));
+  j.erase("schema_version");
+  const std::string p = (dir_ / "old.json").string();
+  std::ofstream(p) << j.dump(2);
+  EXPECT_EQ(runfolder::read_calibration_json(p).fit.constants.to_vector(), Constants::paper_table1().to_vector());
+  j["schema_version"] = kSchemaVersion + 1;
+  std::ofstream(p, std::ios::trunc) << j.dump(2);
+  EXPECT_THROW(runfolder::read_calibration_json(p), InputError);
 }
 
 }  // namespace
-}  // namespace helmcal::report
+}  // namespace helmcal::runfolder
