@@ -184,7 +184,7 @@ TEST_F(CalibrationJson, AwkwardDoublesReadBackBitForBit) {
   a.fit.constants.O_yx = awkward[6];
   a.noise_floor_ut = awkward[7];
   for (int i = 0; i < kParameterCount; ++i)
-    for (int j = 0; j < kParameterCount; ++j) a.fit.covariance(i, j) = awkward[(i + j) % 8] * (i + 1);
+    for (int j = 0; j < kParameterCount; ++j) a.fit.covariance(i, j) = awkward[(i + j) % 8] / (i + 1);
   const std::string p = (dir_ / CalibrationFile::kFileName).string();
   runfolder::write_calibration_json(p, a);
   const CalibrationReport b = runfolder::read_calibration_json(p);
@@ -216,13 +216,13 @@ TEST_F(CalibrationJson, WritesTheKeysOfItsKeyListAndNoOther) {
   full.vector = VectorReport{};
   full.ellipsoid = EllipsoidReport{};
   std::vector<std::string> written, listed(CalibrationFile::kKeys.begin(), CalibrationFile::kKeys.end());
-  for (const auto& [key, value] : nlohmann::json::parse(runfolder::calibration_json_text(full)).items())
-    written.push_back(key);
+  const nlohmann::json full_file = nlohmann::json::parse(runfolder::calibration_json_text(full));
+  for (const auto& [key, value] : full_file.items()) written.push_back(key);
   std::sort(written.begin(), written.end());
   std::sort(listed.begin(), listed.end());
   EXPECT_EQ(written, listed);
-  for (const auto& [key, value] : nlohmann::json::parse(runfolder::calibration_json_text({})).items())
-    EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), key)) << key;
+  const nlohmann::json bare_file = nlohmann::json::parse(runfolder::calibration_json_text({}));
+  for (const auto& [key, value] : bare_file.items()) EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), key)) << key;
 }
 
 // A file written before schema_version existed reads as version 1; a newer one is refused.
