@@ -10,6 +10,7 @@
 #include "calibration/heading.hpp"
 #include "common/csv_reader.hpp"
 #include "common/error.hpp"
+#include "runfolder/playback_rows_file.hpp"
 
 namespace helmcal::report {
 namespace {
@@ -30,53 +31,32 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(i == 0 ? 0 : i - 1, v.size() - 1)];
 }
 
-struct Columns3 {
-  std::size_t c[3];
-  Vec3 read(const CsvReader& csv) const { return {csv.number(c[0]), csv.number(c[1]), csv.number(c[2])}; }
-};
-
-Columns3 columns(const CsvReader& csv, const std::string& prefix, const std::string& suffix) {
-  Columns3 out{};
-  const char* axes[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) out.c[i] = csv.column(prefix + axes[i] + suffix, "as the playback step writes it");
-  return out;
-}
-
 void read_rows(const fs::path& file, PlaybackView& v) {
-  CsvReader csv = CsvReader::open(file.string());
-  csv.read_header("(playback.csv as the playback step writes it)");
-  const std::size_t t_actual = csv.column("t_actual_s", "");
-  const std::size_t t_scheduled = csv.column("t_scheduled_s", "");
-  const Columns3 target = columns(csv, "target_", "_ut");
-  const Columns3 reference = columns(csv, "reference_", "_ut");
-  const Columns3 sensor = columns(csv, "sensor_", "_ut");
+  const runfolder::PlaybackRows rows = runfolder::read_playback_rows(file.string());
+  if (!rows.bad_row.empty()) v.notes.push_back(fmt::format("playback.csv is unreadable: {}", rows.bad_row));
   struct Check {
-    Columns3 corrected, error;
     std::vector<Vec3> corrected_ut, applied_ut;
   };
-  std::vector<Check> checks;
-  for (const char* method : {"scalar", "vector"}) {
-    if (!csv.find_column(std::string(method) + "_error_x_ut")) continue;
+  std::vector<Check> checks(rows.methods.size());
+  for (const std::string& method : rows.methods) {
     PlaybackCheckSeries series;
     series.method = method;
     v.checks.push_back(series);
-    checks.push_back({columns(csv, std::string(method) + "_", "_ut"),
-                      columns(csv, std::string(method) + "_error_", "_ut"), {}, {}});
   }
-  while (csv.next_row()) {
-    const double t = csv.number(t_actual);
+  for (const runfolder::PlaybackRow& row : rows.rows) {
+    const double t = row.t_actual_s;
     v.t_s.push_back(t);
-    v.lateness_ms.push_back(1000.0 * (t - csv.number(t_scheduled)));
-    v.target_ut.push_back(target.read(csv));
+    v.lateness_ms.push_back(1000.0 * (t - row.t_scheduled_s));
+    v.target_ut.push_back(row.target_ut);
     v.commanded_ut.push_back(v.fixture_to_coil * v.target_ut.back());
-    v.reference_ut.push_back(reference.read(csv));
-    v.sensor_ut.push_back(sensor.read(csv));
+    v.reference_ut.push_back(row.reference_ut);
+    v.sensor_ut.push_back(row.sensor_ut);
     for (std::size_t m = 0; m < checks.size(); ++m) {
-      const Vec3 e = checks[m].error.read(csv);
+      const Vec3 e = row.checks[m].error_ut;
       if (!e.allFinite()) continue;  // a flagged sensor reading: nan, left out
       v.checks[m].t_s.push_back(t);
       v.checks[m].error_ut.push_back(e);
-      checks[m].corrected_ut.push_back(checks[m].corrected.read(csv));
+      checks[m].corrected_ut.push_back(row.checks[m].corrected_ut);
       checks[m].applied_ut.push_back(v.target_ut.back());
     }
   }
@@ -118,7 +98,7 @@ void read_track(const std::string& profile, PlaybackView& v) {
 
 std::optional<PlaybackView> load_playback_view(const std::string& run_dir) {
   const fs::path dir(run_dir);
-  const fs::path rows = dir / "playback.csv";
+  const fs::path rows = dir / runfolder::PlaybackRowsFile::kFileName;
   if (!fs::exists(rows)) return std::nullopt;
   PlaybackView v;
   const fs::path json_file = dir / runfolder::PlaybackFile::kFileName;

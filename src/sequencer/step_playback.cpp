@@ -23,6 +23,7 @@
 #include "playback/profile_check.hpp"
 #include "runfolder/cage_age.hpp"
 #include "runfolder/playback_file.hpp"
+#include "runfolder/playback_rows_file.hpp"
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/playback_calibration.hpp"
@@ -34,22 +35,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPlaybackHeader =
-    "update,t_scheduled_s,t_actual_s,target_x_ut,target_y_ut,target_z_ut,set_x_a,set_y_a,set_z_a,readback_x_a,"
-    "readback_y_a,readback_z_a,reference_t_s,reference_x_ut,reference_y_ut,reference_z_ut,sensor_t_s,sensor_x_ut,"
-    "sensor_y_ut,sensor_z_ut,loop,profile_line";
-
 // With a calibration to check, each model adds its corrected reading and its error against the
 // target (fixture frame) after the fixed columns: scalar_x_ut,...,scalar_error_x_ut,...
 std::string header_text(const std::vector<playback::SensorModel>& models) {
-  std::string h = kPlaybackHeader;
-  for (const auto& m : models) {
-    h += fmt::format(",{0}_x_ut,{0}_y_ut,{0}_z_ut,{0}_error_x_ut,{0}_error_y_ut,{0}_error_z_ut", m.method);
-  }
-  return h + "\n";
+  std::vector<std::string> methods;
+  for (const auto& m : models) methods.push_back(m.method);
+  return runfolder::playback_rows_header(methods);
 }
-
-std::string number_text(double v) { return std::isfinite(v) ? fmt::format("{:.5f}", v) : "nan"; }
 
 runfolder::PlaybackCalibrationMethod method_record(const std::string& method, const playback::CheckStats& st) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -61,26 +53,10 @@ runfolder::PlaybackCalibrationMethod method_record(const std::string& method, co
           .heading_rms_deg = st.heading ? st.heading->rms_deg : nan,
           .heading_max_deg = st.heading ? st.heading->max_deg : nan};
 }
-constexpr const char* kSamplesHeader = "update,t_s,x_ut,y_ut,z_ut,overflow,invalid\n";
 
 // Complete rows already in playback.csv (a cut last line is dropped from the file), after the
 // header: the updates that are on disk.
-long updates_on_disk(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return 0;
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str();
-  const std::size_t last_newline = s.rfind('\n');
-  if (last_newline == std::string::npos) {
-    truncate_file(path, 0);
-    return 0;
-  }
-  if (last_newline + 1 != s.size()) truncate_file(path, last_newline + 1);
-  const long lines = static_cast<long>(std::count(s.begin(), s.begin() + static_cast<long>(last_newline) + 1, '\n'));
-  return std::max(0L, lines - 1);
-}
+long updates_on_disk(const std::string& path) { return runfolder::repair_playback_rows(path); }
 
 double seconds_between(std::chrono::system_clock::time_point from, std::chrono::system_clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
@@ -143,8 +119,8 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   }
 
   const fs::path dir(options_.run_dir);
-  const std::string rows_path = (dir / "playback.csv").string();
-  const std::string samples_path = (dir / "playback_samples.csv").string();
+  const std::string rows_path = (dir / runfolder::PlaybackRowsFile::kFileName).string();
+  const std::string samples_path = (dir / runfolder::PlaybackSamplesFile::kFileName).string();
   const long first = updates_on_disk(rows_path);
   const long per_loop = static_cast<long>(profile.samples.size());
   const long total = per_loop * s.loop;
@@ -174,7 +150,7 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
   AppendFile rows_file(rows_path);
   AppendFile samples_file(samples_path);
   if (rows_file.size() == 0) rows_file.append_synced(header_text(check.models));
-  if (samples_file.size() == 0) samples_file.append_unsynced(kSamplesHeader);
+  if (samples_file.size() == 0) samples_file.append_unsynced(runfolder::playback_samples_header());
 
   Clock& clock = *options_.clock;
   // The playback's time origin: steady for scheduling, wall for the instruments' time stamps. On
@@ -184,9 +160,8 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
                                             std::chrono::duration<double>(scheduled_s(first)));
   const auto since_origin_s = [&](Clock::SteadyTime t) { return std::chrono::duration<double>(t - origin).count(); };
   const auto log_sample = [&](long update, const hardware::MagSample& m) {
-    samples_file.append_unsynced(fmt::format("{},{:.6f},{:.5f},{:.5f},{:.5f},{},{}\n", update,
-                                             seconds_between(wall_origin, m.time), m.field_ut(0), m.field_ut(1),
-                                             m.field_ut(2), m.overflow ? 1 : 0, m.invalid ? 1 : 0));
+    samples_file.append_unsynced(runfolder::to_csv(runfolder::PlaybackSampleRow{
+        update, seconds_between(wall_origin, m.time), m.field_ut, m.overflow, m.invalid}));
   };
   // Reading stops this long before each update, for the read's own return and the wake-up.
   const auto read_guard = std::chrono::duration_cast<Clock::Duration>(Millis(5));
@@ -250,24 +225,20 @@ void Engine::step_playback(int index, const PlaybackStep& s) {
 
     // The calibration check: a reading the chip flagged (overflow, invalid) says nothing of the
     // calibration, so it is written as nan and left out of the figures.
-    std::string check_columns;
+    std::vector<runfolder::PlaybackCheckValues> check_columns;
     const bool sensor_usable = !sensor.overflow && !sensor.invalid && sensor.field_ut.allFinite();
     for (std::size_t m = 0; m < check.models.size(); ++m) {
       const Vec3 corrected = sensor_usable ? playback::corrected_ut(check.models[m], sensor.field_ut)
                                            : Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
       const Vec3 error = corrected - sample.field_ut;
-      for (int i = 0; i < 3; ++i) check_columns += "," + number_text(corrected(i));
-      for (int i = 0; i < 3; ++i) check_columns += "," + number_text(error(i));
+      check_columns.push_back({corrected, error});
       if (sensor_usable) corrected_ut[m].push_back(corrected);
     }
     if (sensor_usable && !check.models.empty()) applied_ut.push_back(sample.field_ut);
-    rows_file.append_synced(fmt::format(
-        "{},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},"
-        "{:.6f},{:.5f},{:.5f},{:.5f},{},{}{}\n",
-        u, scheduled_s(u), t_actual_s, sample.field_ut(0), sample.field_ut(1), sample.field_ut(2), current(0),
-        current(1), current(2), readback(0), readback(1), readback(2), seconds_between(wall_origin, ref.time),
-        ref.field_ut(0), ref.field_ut(1), ref.field_ut(2), seconds_between(wall_origin, sensor.time),
-        sensor.field_ut(0), sensor.field_ut(1), sensor.field_ut(2), u / per_loop, sample.line, check_columns));
+    rows_file.append_synced(runfolder::to_csv(runfolder::PlaybackRow{
+        u, scheduled_s(u), t_actual_s, sample.field_ut, current, readback, seconds_between(wall_origin, ref.time),
+        ref.field_ut, seconds_between(wall_origin, sensor.time), sensor.field_ut, u / per_loop, sample.line,
+        check_columns}));
     lateness_s.push_back(t_actual_s - scheduled_s(u));
     const double tracking_sq = (ref.field_ut - target_coil).squaredNorm();
     tracking_sum_sq += tracking_sq;
