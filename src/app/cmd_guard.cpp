@@ -20,6 +20,7 @@
 #include "app/commands.hpp"
 #include "common/durable_file.hpp"
 #include "common/error.hpp"
+#include "runfolder/file_names.hpp"
 #include "session/coils_made_safe.hpp"
 #include "runfolder/journal_records.hpp"
 
@@ -65,7 +66,7 @@ class GuardLog {
 
 void journal(const GuardArgs& a, const std::string& action, const std::string& detail, GuardLog& log) {
   if (a.run_dir.empty()) return;
-  const auto path = std::filesystem::path(a.run_dir) / "journal.jsonl";
+  const auto path = std::filesystem::path(a.run_dir) / runfolder::kJournalFileName;
   if (!std::filesystem::exists(path)) return;
   try {
     AppendFile f(path.string());

@@ -6,6 +6,7 @@
 #include "app/commands.hpp"
 #include "common/error.hpp"
 #include "report/run_report.hpp"
+#include "runfolder/file_names.hpp"
 
 namespace helmcal::app {
 
@@ -22,7 +23,7 @@ void add_report_command(CLI::App& app, Runner& runner) {
   cmd->callback([&runner, run_dir] {
     runner.run = [run_dir]() -> int {
       report::write_run_report(*run_dir);
-      std::cout << "wrote " << (std::filesystem::path(*run_dir) / "report.html").string() << "\n";
+      std::cout << "wrote " << (std::filesystem::path(*run_dir) / runfolder::kReportFileName).string() << "\n";
       return kExitDone;
     };
   });

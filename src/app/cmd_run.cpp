@@ -20,6 +20,7 @@
 #include "common/error.hpp"
 #include "live/resumed_coverage.hpp"
 #include "report/run_report.hpp"
+#include "runfolder/file_names.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
@@ -129,7 +130,7 @@ int run_campaign(const RunArgs& a) {
   }
   if (view) {
     view->publish_done(std::string(sequencer::to_string(summary.outcome)), summary.reason,
-                       std::filesystem::exists(std::filesystem::path(run_dir) / "report.html"));
+                       std::filesystem::exists(std::filesystem::path(run_dir) / runfolder::kReportFileName));
   }
   print_results(summary);
   std::printf("  campaign time %s, %s\n", sequencer::duration_text(took_s).c_str(), predicted.c_str());

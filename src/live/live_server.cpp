@@ -19,6 +19,7 @@
 #include "live/live_state.hpp"
 #include "live/page_assets.hpp"
 #include "live/token.hpp"
+#include "runfolder/file_names.hpp"
 
 namespace helmcal::live {
 
@@ -149,8 +150,8 @@ class Session : public std::enable_shared_from_this<Session> {
     const fs::path dir(server_.state.snapshot().value("run_dir", std::string()));
     std::optional<std::string> body;
     std::string type = "text/html; charset=utf-8";
-    if (name == "report.html") {
-      body = read_whole(dir / "report.html");
+    if (name == runfolder::kReportFileName) {
+      body = read_whole(dir / runfolder::kReportFileName);
     } else if (name.rfind("figures/", 0) == 0 && plain_svg_name(name.substr(8))) {
       body = read_whole(dir / "figures" / name.substr(8));
       type = "image/svg+xml";

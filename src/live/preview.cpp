@@ -1,5 +1,5 @@
 #include "live/preview.hpp"
-#include "live/json_vec.hpp"
+#include "runfolder/json_values.hpp"
 
 #include <map>
 
@@ -72,7 +72,7 @@ json preview_of(const std::string& measurements_csv, const std::string& after_sw
       if (it == sums.end()) continue;
       const Eigen::Vector3d raw = it->second.first / it->second.second / options.field_ut;
       const double residual_ut = (calibration::correct(r.fit.constants, raw).norm() - 1.0) * options.field_ut;
-      residuals.push_back({{"sweep", key.first}, {"target_ut", json_vec(targets_ut[id])}, {"residual_ut", residual_ut}});
+      residuals.push_back({{"sweep", key.first}, {"target_ut", runfolder::vec3_json(targets_ut[id])}, {"residual_ut", residual_ut}});
     }
     p["residuals"] = std::move(residuals);
   } catch (const std::exception& e) {

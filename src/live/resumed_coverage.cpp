@@ -4,7 +4,7 @@
 #include <map>
 #include <vector>
 
-#include "live/json_vec.hpp"
+#include "runfolder/json_values.hpp"
 #include "runfolder/measurements_file.hpp"
 
 namespace helmcal::live {
@@ -36,8 +36,8 @@ json coverage_from_measurements(const std::string& measurements_csv) {
   }
   json out = json::array();
   for (const Point& p : points) {
-    const json measured = p.samples > 0 ? json_vec(p.sum_ut / p.samples) : json(nullptr);
-    out.push_back({{"sweep", p.sweep}, {"target_ut", json_vec(p.target_ut)}, {"measured_ut", measured}});
+    const json measured = p.samples > 0 ? runfolder::vec3_json(p.sum_ut / p.samples) : json(nullptr);
+    out.push_back({{"sweep", p.sweep}, {"target_ut", runfolder::vec3_json(p.target_ut)}, {"measured_ut", measured}});
   }
   return out;
 }

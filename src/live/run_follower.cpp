@@ -8,9 +8,10 @@
 #include <fmt/format.h>
 
 #include "common/error.hpp"
-#include "live/json_vec.hpp"
+#include "runfolder/json_values.hpp"
 #include "live/live_observer.hpp"
 #include "live/preview.hpp"
+#include "runfolder/file_names.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/run_folder.hpp"
 
@@ -40,12 +41,12 @@ std::vector<std::string> new_lines(const fs::path& path, std::uint64_t& offset) 
 
 RunFollower::RunFollower(const std::string& run_dir, LiveServer& server) : run_dir_(run_dir), server_(server) {
   const fs::path dir(run_dir);
-  if (!fs::is_directory(dir) || !fs::exists(dir / "journal.jsonl") || !fs::exists(dir / "procedure.yaml")) {
+  if (!fs::is_directory(dir) || !fs::exists(dir / runfolder::kJournalFileName) || !fs::exists(dir / runfolder::kProcedureFileName)) {
     throw InputError(fmt::format("serve {}: not a run folder (it needs journal.jsonl and procedure.yaml): give the "
                                  "folder `helmcal run` printed", run_dir));
   }
   procedure_ = sequencer::parse_procedure(
-      sequencer::read_text_file((dir / "procedure.yaml").string(), "the run's procedure"), (dir / "procedure.yaml").string());
+      sequencer::read_text_file((dir / runfolder::kProcedureFileName).string(), "the run's procedure"), (dir / runfolder::kProcedureFileName).string());
   for (const auto& step : procedure_.steps) {
     if (const auto* s = std::get_if<sequencer::SweepStep>(&step.body)) points_total_ += s->points;
   }
@@ -69,18 +70,18 @@ RunFollower::~RunFollower() {
 
 void RunFollower::poll() {
   follow_log();
-  for (const std::string& line : new_lines(fs::path(run_dir_) / "journal.jsonl", journal_offset_)) {
+  for (const std::string& line : new_lines(fs::path(run_dir_) / runfolder::kJournalFileName, journal_offset_)) {
     if (line.empty()) continue;
     on_record(json::parse(line));
   }
-  if (ended_ && !report_announced_ && fs::exists(fs::path(run_dir_) / "report.html")) {
+  if (ended_ && !report_announced_ && fs::exists(fs::path(run_dir_) / runfolder::kReportFileName)) {
     report_announced_ = true;
     server_.publish(done_event(outcome_, reason_, true));
   }
 }
 
 void RunFollower::follow_log() {
-  for (const std::string& line : new_lines(fs::path(run_dir_) / "campaign.log", log_offset_)) {
+  for (const std::string& line : new_lines(fs::path(run_dir_) / runfolder::kCampaignLogFileName, log_offset_)) {
     // "[time] [campaign] [level] text": the same lines the engine's observer forwards.
     const auto level_start = line.find("] [", line.find("] [") + 1);
     if (level_start == std::string::npos) continue;
@@ -125,7 +126,7 @@ void RunFollower::on_record(const json& r) {
     ended_ = true;
     outcome_ = r.value("outcome", "");
     reason_ = r.value("reason", "");
-    const bool has_report = fs::exists(fs::path(run_dir_) / "report.html");
+    const bool has_report = fs::exists(fs::path(run_dir_) / runfolder::kReportFileName);
     report_announced_ = has_report;
     server_.publish(done_event(outcome_, reason_, has_report));
   }
@@ -152,11 +153,11 @@ void RunFollower::on_point(const json& r) {
     if (!row || row->invalid) continue;
     sum += row->field_ut;
     ++n;
-    e["supply"] = {{"set_a", json_vec(row->set_a)}, {"readback_a", json_vec(row->readback_a)}};
-    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", json_vec(row->target_sensor_ut)}};
+    e["supply"] = {{"set_a", runfolder::vec3_json(row->set_a)}, {"readback_a", runfolder::vec3_json(row->readback_a)}};
+    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", runfolder::vec3_json(row->target_sensor_ut)}};
   }
   if (n > 0) {
-    e["last_point"]["measured_ut"] = json_vec(sum / n);
+    e["last_point"]["measured_ut"] = runfolder::vec3_json(sum / n);
     e["sensor"] = {{"field_ut", e["last_point"]["measured_ut"]}, {"rate_hz", 0.0}};
   }
   server_.publish(std::move(e));

@@ -7,6 +7,8 @@
 #include "report/c_header.hpp"
 #include "report/html_report.hpp"
 #include "report/run_view.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/file_names.hpp"
 
 namespace helmcal::report {
 
@@ -30,12 +32,12 @@ void write_run_report(const std::string& run_dir) {
       info.satellite = view.run->metadata.satellite;
       info.sensor = view.run->metadata.sensor;
     }
-    info.source = (dir / "calibration.json").string();
+    info.source = (dir / runfolder::CalibrationFile::kFileName).string();
     write_file_atomically(dir / "calibration.h",
                           c_header(view.calibration->fit.constants, view.calibration->field_ut, info,
                                    view.calibration->vector ? &*view.calibration->vector : nullptr));
   }
-  write_file_atomically(dir / "report.html", rendered.html);
+  write_file_atomically(dir / runfolder::kReportFileName, rendered.html);
 }
 
 }  // namespace helmcal::report

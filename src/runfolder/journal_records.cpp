@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "runfolder/file_names.hpp"
+#include "runfolder/json_values.hpp"
 #include "runfolder/schema.hpp"
 
 namespace helmcal::runfolder {
@@ -11,20 +13,6 @@ namespace helmcal::runfolder {
 using nlohmann::json;
 
 namespace {
-
-json vec_json(const Vec3& v) { return {v(0), v(1), v(2)}; }
-json mat_json(const Mat3& m) {
-  json rows = json::array();
-  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
-  return rows;
-}
-Vec3 vec_from(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
-Mat3 mat_from(const json& j) {
-  Mat3 m;
-  for (int i = 0; i < 3; ++i)
-    for (int k = 0; k < 3; ++k) m(i, k) = j.at(i).at(k).get<double>();
-  return m;
-}
 
 // One overload per record: the event name and the keys, in the order they were always written.
 json keys(const StartRecord& r) {
@@ -44,8 +32,8 @@ json keys(const PointRecord& r) {
 }
 json keys(const StepDoneRecord& r) {
   json j = {{"event", "step_done"}, {"step", r.step}, {"kind", r.kind}};
-  if (r.earth_field_ut) j["earth_field_ut"] = vec_json(*r.earth_field_ut);
-  if (r.matrix_used_ut_per_a) j["matrix_used_ut_per_a"] = mat_json(*r.matrix_used_ut_per_a);
+  if (r.earth_field_ut) j["earth_field_ut"] = vec3_json(*r.earth_field_ut);
+  if (r.matrix_used_ut_per_a) j["matrix_used_ut_per_a"] = mat3_json(*r.matrix_used_ut_per_a);
   j["time"] = r.time;
   return j;
 }
@@ -66,7 +54,7 @@ json to_json(const JournalRecord& record) {
 JournalRecord journal_record_from_json(const json& j) {
   const std::string event = j.at("event").get<std::string>();
   if (event == "start") {
-    read_schema_version(j, "journal.jsonl");  // refuses a journal of a newer helmcal
+    read_schema_version(j, kJournalFileName);  // refuses a journal of a newer helmcal
     return StartRecord{j.at("procedure_hash").get<std::string>(), j.at("config_hash").get<std::string>(),
                        j.value("resume", false), j.value("time", ""), j.value("csv_bytes", std::uint64_t{0})};
   }
@@ -82,8 +70,8 @@ JournalRecord journal_record_from_json(const json& j) {
   }
   if (event == "step_done") {
     StepDoneRecord r{j.at("step").get<int>(), j.at("kind").get<std::string>(), j.value("time", ""), {}, {}};
-    if (j.contains("earth_field_ut")) r.earth_field_ut = vec_from(j["earth_field_ut"]);
-    if (j.contains("matrix_used_ut_per_a")) r.matrix_used_ut_per_a = mat_from(j["matrix_used_ut_per_a"]);
+    if (j.contains("earth_field_ut")) r.earth_field_ut = vec3_from(j["earth_field_ut"]);
+    if (j.contains("matrix_used_ut_per_a")) r.matrix_used_ut_per_a = mat3_from(j["matrix_used_ut_per_a"]);
     return r;
   }
   if (event == "end") {

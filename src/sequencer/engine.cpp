@@ -8,8 +8,9 @@
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
 #include "common/durable_file.hpp"
+#include "runfolder/file_names.hpp"
 #include "runfolder/run_file.hpp"
-#include "sequencer/json_eigen.hpp"
+#include "runfolder/json_values.hpp"
 #include "sequencer/measurements_repair.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -28,7 +29,7 @@ bool skipped_when_done(const Step& s) {
 std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console, spdlog::sink_ptr extra) {
   std::vector<spdlog::sink_ptr> sinks;
   if (extra) sinks.push_back(std::move(extra));
-  sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / "campaign.log").string()));
+  sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / runfolder::kCampaignLogFileName).string()));
   if (console) {
     auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
     // Info and up on the console, terminal or not: per-point chatter (debug) would tear the live
@@ -45,7 +46,7 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool con
 
 JournalSummary check_resumable(const std::string& run_dir, const Procedure& procedure, const std::string& config_text) {
   if (!fs::is_directory(run_dir)) throw InputError("--resume " + run_dir + ": no such run folder");
-  JournalSummary j = read_journal((fs::path(run_dir) / "journal.jsonl").string());
+  JournalSummary j = read_journal((fs::path(run_dir) / runfolder::kJournalFileName).string());
   if (j.procedure_hash && *j.procedure_hash != text_hash(procedure.text)) {
     throw InputError("--resume " + run_dir + ": the procedure " + procedure.source_path +
                      " differs from the one this run started with (" + run_dir +
@@ -185,7 +186,7 @@ void Engine::open_instruments() {
 
 void Engine::restore_from_journal() {
   const fs::path dir(options_.run_dir);
-  resumed_ = read_journal((dir / "journal.jsonl").string());
+  resumed_ = read_journal((dir / runfolder::kJournalFileName).string());
   const std::string csv = (dir / runfolder::MeasurementsFile::kFileName).string();
   // Rows of a point the journal never confirmed go, so that point is measured again exactly
   // once; confirmed rows the csv lost come back from the journal.
@@ -236,7 +237,7 @@ RunSummary Engine::run() {
   const fs::path dir(options_.run_dir);
   try {
     if (options_.resume) restore_from_journal();
-    journal_ = std::make_unique<Journal>((dir / "journal.jsonl").string());
+    journal_ = std::make_unique<Journal>((dir / runfolder::kJournalFileName).string());
     const std::vector<std::pair<std::string, std::string>> meta{
         {"procedure", procedure_.metadata.name}, {"satellite", procedure_.metadata.satellite},
         {"sensor", procedure_.metadata.sensor},  {"operator", procedure_.metadata.operator_name},

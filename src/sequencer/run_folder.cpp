@@ -10,6 +10,7 @@
 
 #include "common/error.hpp"
 #include "common/durable_file.hpp"
+#include "runfolder/file_names.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
@@ -49,8 +50,8 @@ std::string create_run_folder(const std::optional<std::string>& out, const std::
 }
 
 void copy_inputs(const std::string& run_dir, const std::string& procedure_text, const std::string& config_text) {
-  write_file_atomically((fs::path(run_dir) / "procedure.yaml").string(), procedure_text);
-  write_file_atomically((fs::path(run_dir) / "lab.yaml").string(), config_text);
+  write_file_atomically((fs::path(run_dir) / runfolder::kProcedureFileName).string(), procedure_text);
+  write_file_atomically((fs::path(run_dir) / runfolder::kLabConfigFileName).string(), config_text);
 }
 
 std::string read_text_file(const std::string& path, const std::string& what) {

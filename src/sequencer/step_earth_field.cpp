@@ -12,7 +12,7 @@
 #include "sequencer/engine.hpp"
 #include "runfolder/cage_file.hpp"
 #include "sequencer/journal.hpp"
-#include "sequencer/json_eigen.hpp"
+#include "runfolder/json_values.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
@@ -100,8 +100,8 @@ void Engine::step_earth_field(int index, const EarthFieldStep& s) {
       safe_point("in the Earth-field verification");
       const Vec3 current = calibration::compensation_currents_a(matrix_used_ut_per_a_, earth_field_ut_, target);
       if (current.cwiseAbs().maxCoeff() > lab_.supply->limits().max_current_a) {
-        throw JobError("earth_field: verifying " + to_json_array(target).dump() + " uT needs " +
-                       to_json_array(current).dump() + " A, beyond the supply's limit: the measured field is larger "
+        throw JobError("earth_field: verifying " + runfolder::vec3_json(target).dump() + " uT needs " +
+                       runfolder::vec3_json(current).dump() + " A, beyond the supply's limit: the measured field is larger "
                        "than coils.earth_field_max_ut allows for");
       }
       lab_.supply->set_currents(current);

@@ -6,7 +6,7 @@
 #include "common/durable_file.hpp"
 #include "runfolder/self_test_file.hpp"
 #include "sequencer/engine.hpp"
-#include "sequencer/json_eigen.hpp"
+#include "runfolder/json_values.hpp"
 #include "sequencer/time_text.hpp"
 
 namespace helmcal::sequencer {
