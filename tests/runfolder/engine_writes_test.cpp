@@ -11,6 +11,8 @@
 #include "key_paths.hpp"
 #include "report/run_view.hpp"
 #include "runfolder/cage_file.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/dataset_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/journal.hpp"
 #include "sequencer/fake_campaign.hpp"
@@ -95,6 +97,21 @@ TEST_F(EngineWrites, SelfTestJsonHasTheGoldenKeysAndReadsBack) {
   const json j = file(SelfTestFile::kFileName);
   EXPECT_EQ(test::key_paths(j), test::kSelfTestKeys);
   EXPECT_TRUE(j.get<SelfTestFile>().passed);
+}
+
+// dataset.csv as `helmcal calibrate` and real run folders have it: point,x,y,z,bx,by,bz, every row
+// with its applied field; calibration.json beside it reads back through the same type.
+TEST_F(EngineWrites, DatasetCsvHasTheRunsColumnsAndCalibrationJsonReadsBack) {
+  ASSERT_EQ(outcome_, sequencer::RunState::done);
+  std::ifstream in(fs::path(dir_) / DatasetFile::kFileName);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "point,x,y,z,bx,by,bz");
+  const auto samples = read_dataset((fs::path(dir_) / DatasetFile::kFileName).string());
+  ASSERT_FALSE(samples.empty());
+  for (const auto& s : samples) EXPECT_TRUE(s.applied_ut.has_value());
+  const auto cal = read_calibration_json((fs::path(dir_) / CalibrationFile::kFileName).string());
+  EXPECT_GT(cal.samples_used, 0);
 }
 
 TEST_F(EngineWrites, TheReportReadsEveryFileWithoutANote) {
