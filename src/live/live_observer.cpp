@@ -3,6 +3,9 @@
 
 namespace helmcal::live {
 
+// A vector as the page reads it: [x, y, z], a non-finite component null.
+using runfolder::vec3_json;
+
 using nlohmann::json;
 
 namespace {
@@ -27,14 +30,14 @@ void LiveObserver::on_point(const sequencer::PointEvent& e) {
                    {"points_total", e.points_total},
                    {"eta_s", e.campaign_eta_s},
                    {"sweep", {{"name", e.sweep}, {"done", e.sweep_done}, {"total", e.sweep_total}, {"eta_s", e.sweep_eta_s}}},
-                   {"supply", {{"set_a", runfolder::vec3_json(e.set_a)}, {"readback_a", runfolder::vec3_json(e.readback_a)}}},
-                   {"sensor", {{"field_ut", runfolder::vec3_json(e.measured_ut)}, {"rate_hz", e.sensor_rate_hz}}},
+                   {"supply", {{"set_a", vec3_json(e.set_a)}, {"readback_a", vec3_json(e.readback_a)}}},
+                   {"sensor", {{"field_ut", vec3_json(e.measured_ut)}, {"rate_hz", e.sensor_rate_hz}}},
                    {"last_point",
-                    {{"sweep", e.sweep}, {"point", e.point}, {"target_ut", runfolder::vec3_json(e.target_sensor_ut)}, {"measured_ut", runfolder::vec3_json(e.measured_ut)}}}});
+                    {{"sweep", e.sweep}, {"point", e.point}, {"target_ut", vec3_json(e.target_sensor_ut)}, {"measured_ut", vec3_json(e.measured_ut)}}}});
 }
 
 void LiveObserver::on_reading(const sequencer::ReadingEvent& e) {
-  server_.publish({{"type", "reading"}, {e.role, {{"field_ut", runfolder::vec3_json(e.field_ut)}, {"rate_hz", e.rate_hz}}}});
+  server_.publish({{"type", "reading"}, {e.role, {{"field_ut", vec3_json(e.field_ut)}, {"rate_hz", e.rate_hz}}}});
 }
 
 void LiveObserver::on_sweep_end(const sequencer::SweepEndEvent& e) {
@@ -50,15 +53,15 @@ void LiveObserver::on_playback_update(const sequencer::PlaybackEvent& e) {
                      {"t_s", e.t_s},
                      {"tracking_ut", e.tracking_ut},
                      {"tracking_rms_ut", e.tracking_rms_ut}}},
-                   {"supply", {{"set_a", runfolder::vec3_json(e.set_a)}, {"readback_a", runfolder::vec3_json(e.readback_a)}}},
-                   {"sensor", {{"field_ut", runfolder::vec3_json(e.sensor_ut)}, {"rate_hz", 0.0}}},
-                   {"reference", {{"field_ut", runfolder::vec3_json(e.reference_ut)}, {"rate_hz", 0.0}}},
-                   {"trace", {{"update", e.update}, {"target_ut", runfolder::vec3_json(e.target_ut)}, {"reference_ut", runfolder::vec3_json(e.reference_ut)}}}});
+                   {"supply", {{"set_a", vec3_json(e.set_a)}, {"readback_a", vec3_json(e.readback_a)}}},
+                   {"sensor", {{"field_ut", vec3_json(e.sensor_ut)}, {"rate_hz", 0.0}}},
+                   {"reference", {{"field_ut", vec3_json(e.reference_ut)}, {"rate_hz", 0.0}}},
+                   {"trace", {{"update", e.update}, {"target_ut", vec3_json(e.target_ut)}, {"reference_ut", vec3_json(e.reference_ut)}}}});
 }
 
 void LiveObserver::on_earth_field(const hardware::Vec3& earth_field_ut, const hardware::Vec3& sigma_ut) {
   server_.publish({{"type", "earth_field"},
-                   {"earth_field", {{"field_ut", runfolder::vec3_json(earth_field_ut)}, {"sigma_ut", runfolder::vec3_json(sigma_ut)}, {"magnitude_ut", earth_field_ut.norm()}}}});
+                   {"earth_field", {{"field_ut", vec3_json(earth_field_ut)}, {"sigma_ut", vec3_json(sigma_ut)}, {"magnitude_ut", earth_field_ut.norm()}}}});
 }
 
 void LiveObserver::on_prompt(const std::string& kind, const std::string& text) {

@@ -9,6 +9,9 @@
 
 namespace helmcal::live {
 
+// A vector as the page reads it: [x, y, z], a non-finite component null.
+using runfolder::vec3_json;
+
 using nlohmann::json;
 
 namespace {
@@ -72,7 +75,7 @@ json preview_of(const std::string& measurements_csv, const std::string& after_sw
       if (it == sums.end()) continue;
       const Eigen::Vector3d raw = it->second.first / it->second.second / options.field_ut;
       const double residual_ut = (calibration::correct(r.fit.constants, raw).norm() - 1.0) * options.field_ut;
-      residuals.push_back({{"sweep", key.first}, {"target_ut", runfolder::vec3_json(targets_ut[id])}, {"residual_ut", residual_ut}});
+      residuals.push_back({{"sweep", key.first}, {"target_ut", vec3_json(targets_ut[id])}, {"residual_ut", residual_ut}});
     }
     p["residuals"] = std::move(residuals);
   } catch (const std::exception& e) {

@@ -9,6 +9,9 @@
 
 namespace helmcal::live {
 
+// A vector as the page reads it: [x, y, z], a non-finite component null.
+using runfolder::vec3_json;
+
 using nlohmann::json;
 
 namespace {
@@ -36,8 +39,8 @@ json coverage_from_measurements(const std::string& measurements_csv) {
   }
   json out = json::array();
   for (const Point& p : points) {
-    const json measured = p.samples > 0 ? runfolder::vec3_json(p.sum_ut / p.samples) : json(nullptr);
-    out.push_back({{"sweep", p.sweep}, {"target_ut", runfolder::vec3_json(p.target_ut)}, {"measured_ut", measured}});
+    const json measured = p.samples > 0 ? vec3_json(p.sum_ut / p.samples) : json(nullptr);
+    out.push_back({{"sweep", p.sweep}, {"target_ut", vec3_json(p.target_ut)}, {"measured_ut", measured}});
   }
   return out;
 }

@@ -17,6 +17,9 @@
 
 namespace helmcal::live {
 
+// A vector as the page reads it: [x, y, z], a non-finite component null.
+using runfolder::vec3_json;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -41,12 +44,14 @@ std::vector<std::string> new_lines(const fs::path& path, std::uint64_t& offset) 
 
 RunFollower::RunFollower(const std::string& run_dir, LiveServer& server) : run_dir_(run_dir), server_(server) {
   const fs::path dir(run_dir);
-  if (!fs::is_directory(dir) || !fs::exists(dir / runfolder::kJournalFileName) || !fs::exists(dir / runfolder::kProcedureFileName)) {
+  if (!fs::is_directory(dir) || !fs::exists(dir / runfolder::kJournalFileName) ||
+      !fs::exists(dir / runfolder::kProcedureFileName)) {
     throw InputError(fmt::format("serve {}: not a run folder (it needs journal.jsonl and procedure.yaml): give the "
                                  "folder `helmcal run` printed", run_dir));
   }
   procedure_ = sequencer::parse_procedure(
-      sequencer::read_text_file((dir / runfolder::kProcedureFileName).string(), "the run's procedure"), (dir / runfolder::kProcedureFileName).string());
+      sequencer::read_text_file((dir / runfolder::kProcedureFileName).string(), "the run's procedure"),
+      (dir / runfolder::kProcedureFileName).string());
   for (const auto& step : procedure_.steps) {
     if (const auto* s = std::get_if<sequencer::SweepStep>(&step.body)) points_total_ += s->points;
   }
@@ -153,11 +158,11 @@ void RunFollower::on_point(const json& r) {
     if (!row || row->invalid) continue;
     sum += row->field_ut;
     ++n;
-    e["supply"] = {{"set_a", runfolder::vec3_json(row->set_a)}, {"readback_a", runfolder::vec3_json(row->readback_a)}};
-    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", runfolder::vec3_json(row->target_sensor_ut)}};
+    e["supply"] = {{"set_a", vec3_json(row->set_a)}, {"readback_a", vec3_json(row->readback_a)}};
+    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", vec3_json(row->target_sensor_ut)}};
   }
   if (n > 0) {
-    e["last_point"]["measured_ut"] = runfolder::vec3_json(sum / n);
+    e["last_point"]["measured_ut"] = vec3_json(sum / n);
     e["sensor"] = {{"field_ut", e["last_point"]["measured_ut"]}, {"rate_hz", 0.0}};
   }
   server_.publish(std::move(e));

@@ -29,7 +29,8 @@ bool skipped_when_done(const Step& s) {
 std::shared_ptr<spdlog::logger> make_logger(const std::string& run_dir, bool console, spdlog::sink_ptr extra) {
   std::vector<spdlog::sink_ptr> sinks;
   if (extra) sinks.push_back(std::move(extra));
-  sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / runfolder::kCampaignLogFileName).string()));
+  sinks.push_back(
+      std::make_shared<spdlog::sinks::basic_file_sink_mt>((fs::path(run_dir) / runfolder::kCampaignLogFileName).string()));
   if (console) {
     auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
     // Info and up on the console, terminal or not: per-point chatter (debug) would tear the live
