@@ -28,6 +28,7 @@
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
 #include "runfolder/cage_file.hpp"
+#include "runfolder/file_names.hpp"
 #include "sequencer/journal.hpp"
 #include "sequencer/run_folder.hpp"
 #include "session/lab_source.hpp"
@@ -72,7 +73,6 @@ std::string procedure_text(const PlayArgs& a) {
                      run_name(a.profile), a.cage ? "" : "  - earth_field\n", absolute(a.profile), step_keys);
 }
 
-constexpr const char* kPlayProfileCopy = "profile.csv";
 constexpr const char* kCageMadeBy = "# Made by `helmcal play --cage`: E_hat and K from ";
 constexpr const char* kCageMadeByEnd = ", then the profile.";
 
@@ -91,7 +91,7 @@ std::optional<std::string> cage_named_in(const std::string& procedure_text) {
 // A resume given only the folder plays the profile the run started with: the original while it
 // is unchanged (the run's files keep naming it), else the folder's copy.
 void play_profile_from_copy(sequencer::Procedure& procedure, const std::string& run_dir) {
-  const std::string copy = (std::filesystem::path(run_dir) / kPlayProfileCopy).string();
+  const std::string copy = (std::filesystem::path(run_dir) / runfolder::kPlaybackProfileFileName).string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(copy, ec)) return;  // a run from before profiles were copied
   const std::string copied = sequencer::read_text_file(copy, "profile copy");
@@ -107,7 +107,7 @@ void play_profile_from_copy(sequencer::Procedure& procedure, const std::string& 
 // A profile given to a resume must be the one the run started with (its copy), as the procedure
 // and the lab config must.
 void check_profile_matches_copy(const std::string& profile, const std::string& run_dir) {
-  const std::string copy = (std::filesystem::path(run_dir) / kPlayProfileCopy).string();
+  const std::string copy = (std::filesystem::path(run_dir) / runfolder::kPlaybackProfileFileName).string();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(copy, ec)) return;
   if (sequencer::read_text_file(profile, "profile") != sequencer::read_text_file(copy, "profile copy")) {
@@ -180,7 +180,7 @@ int run_play(const PlayArgs& a) {
     sequencer::copy_inputs(run_dir, in.procedure.text, in.config_text);
     // The profile too: a resume from the folder alone plays what this run started with, even once
     // the original has been edited or moved.
-    write_file_atomically((std::filesystem::path(run_dir) / kPlayProfileCopy).string(),
+    write_file_atomically((std::filesystem::path(run_dir) / runfolder::kPlaybackProfileFileName).string(),
                           sequencer::read_text_file(a.profile, "profile"));
   }
 
@@ -189,7 +189,7 @@ int run_play(const PlayArgs& a) {
   // One logger for the run, made before the lab: the drivers' retries and the engine's steps go to
   // the same campaign.log (and the live view), in the order they happened.
   const auto log = sequencer::make_campaign_logger(run_dir, true, view ? view->observer.get() : nullptr);
-  if (!a.resume) log->info("profile {} copied as {}", a.profile, (std::filesystem::path(run_dir) / kPlayProfileCopy).string());
+  if (!a.resume) log->info("profile {} copied as {}", a.profile, (std::filesystem::path(run_dir) / runfolder::kPlaybackProfileFileName).string());
   const auto lab = open_run_lab(in.config_path, "play", run_dir, !a.resume, log, in.config_origin);
   sequencer::EngineLab engine_lab = lab->engine_lab();
 

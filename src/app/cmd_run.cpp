@@ -22,6 +22,7 @@
 #include "live/resumed_coverage.hpp"
 #include "report/run_report.hpp"
 #include "sequencer/campaign_log.hpp"
+#include "runfolder/file_names.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
@@ -136,7 +137,7 @@ int run_campaign(const RunArgs& a) {
   }
   if (view) {
     view->publish_done(std::string(sequencer::to_string(summary.outcome)), summary.reason,
-                       std::filesystem::exists(std::filesystem::path(run_dir) / "report.html"));
+                       std::filesystem::exists(std::filesystem::path(run_dir) / runfolder::kReportFileName));
   }
   print_results(summary);
   std::printf("  campaign time %s, %s\n", sequencer::duration_text(took_s).c_str(), predicted.c_str());

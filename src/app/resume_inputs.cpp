@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "runfolder/file_names.hpp"
 #include "runfolder/run_file.hpp"
 #include "sequencer/run_folder.hpp"
 
@@ -37,8 +38,8 @@ RunFolderCopies read_run_folder_copies(const std::string& run_dir, const std::st
   if (!fs::is_directory(run_dir, ec)) throw InputError("--resume " + run_dir + ": no such run folder");
   RunFolderCopies c;
   c.run_dir = run_dir;
-  c.procedure_copy = (fs::path(run_dir) / "procedure.yaml").string();
-  c.config_copy = (fs::path(run_dir) / "lab.yaml").string();
+  c.procedure_copy = (fs::path(run_dir) / runfolder::kProcedureFileName).string();
+  c.config_copy = (fs::path(run_dir) / runfolder::kLabConfigFileName).string();
   const std::string full_form = command == "play" ? "helmcal play PROFILE --config LAB [...] --resume " + run_dir
                                                   : "helmcal run PROCEDURE --config LAB --resume " + run_dir;
   for (const auto& [copy, what] : {std::pair{c.procedure_copy, "procedure"}, std::pair{c.config_copy, "lab config"}}) {

@@ -5,7 +5,6 @@
 #include "calibration/vector_calibration.hpp"
 #include "common/error.hpp"
 #include "sequencer/combine_sweeps.hpp"
-#include "sequencer/dataset_file.hpp"
 
 namespace helmcal::sequencer {
 
@@ -13,7 +12,7 @@ CalibrateOutcome calibrate_dataset(const CalibrateStep& s, const std::vector<cal
                                    const std::map<Orientation, calibration::OrientationSweep>& sweeps,
                                    const calibration::CalibrationOptions& opts) {
   CalibrateOutcome out;
-  const std::vector<calibration::Sample> samples = to_samples(dataset);
+  const std::vector<calibration::Sample> samples = calibration::to_samples(dataset);
   out.report = calibration::calibrate(samples, opts);
   if (s.method == "vector" || s.method == "all") {
     // On the un-averaged sweeps: with two or more orientations the residual field e is fitted

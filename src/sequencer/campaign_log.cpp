@@ -4,6 +4,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <filesystem>
+
+#include "runfolder/file_names.hpp"
 #include <vector>
 
 namespace helmcal::sequencer {
@@ -12,7 +14,7 @@ std::shared_ptr<spdlog::logger> make_campaign_logger(const std::string& run_dir,
   std::vector<spdlog::sink_ptr> sinks;
   if (observer) sinks.push_back(std::make_shared<ObserverLogSink>(observer));
   sinks.push_back(
-      std::make_shared<spdlog::sinks::basic_file_sink_mt>((std::filesystem::path(run_dir) / "campaign.log").string()));
+      std::make_shared<spdlog::sinks::basic_file_sink_mt>((std::filesystem::path(run_dir) / runfolder::kCampaignLogFileName).string()));
   if (console) {
     auto err = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
     // Info and up on the console, terminal or not: per-point chatter (debug) would tear the live

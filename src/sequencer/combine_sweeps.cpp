@@ -3,7 +3,6 @@
 #include "calibration/calibrate.hpp"
 #include "calibration/joint_fit.hpp"
 #include "common/error.hpp"
-#include "sequencer/dataset_file.hpp"
 
 namespace helmcal::sequencer {
 
@@ -68,7 +67,7 @@ CombineOutcome combine_sweeps(const CombineStep& s, const std::map<Orientation, 
     entry.points_left_out = calibration::points_missing_somewhere(m.sweeps);
     factors[m.id] = calibration::residual_factor(m.sweeps);
     try {
-      const calibration::CalibrationReport rep = calibration::calibrate(to_samples(combined), opts);
+      const calibration::CalibrationReport rep = calibration::calibrate(calibration::to_samples(combined), opts);
       offsets_ut[m.id] = rep.fit.constants.A * field_ut;
       entry.offsets = rep.fit.constants.A;
       entry.offsets_ut = offsets_ut[m.id];

@@ -5,9 +5,10 @@
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
 #include "common/durable_file.hpp"
+#include "runfolder/file_names.hpp"
 #include "runfolder/run_file.hpp"
+#include "runfolder/json_values.hpp"
 #include "sequencer/campaign_log.hpp"
-#include "sequencer/json_eigen.hpp"
 #include "sequencer/measurements_repair.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -26,7 +27,7 @@ bool skipped_when_done(const Step& s) {
 
 JournalSummary check_resumable(const std::string& run_dir, const Procedure& procedure, const std::string& config_text) {
   if (!fs::is_directory(run_dir)) throw InputError("--resume " + run_dir + ": no such run folder");
-  JournalSummary j = read_journal((fs::path(run_dir) / "journal.jsonl").string());
+  JournalSummary j = read_journal((fs::path(run_dir) / runfolder::kJournalFileName).string());
   if (j.procedure_hash && *j.procedure_hash != text_hash(procedure.text)) {
     throw InputError("--resume " + run_dir + ": the procedure " + procedure.source_path +
                      " differs from the one this run started with (" + run_dir +
@@ -191,7 +192,7 @@ void Engine::open_instruments() {
 
 void Engine::restore_from_journal() {
   const fs::path dir(options_.run_dir);
-  resumed_ = read_journal((dir / "journal.jsonl").string());
+  resumed_ = read_journal((dir / runfolder::kJournalFileName).string());
   const std::string csv = (dir / runfolder::MeasurementsFile::kFileName).string();
   // Rows of a point the journal never confirmed go, so that point is measured again exactly
   // once; confirmed rows the csv lost come back from the journal.
@@ -238,7 +239,7 @@ RunSummary Engine::run() {
   const fs::path dir(options_.run_dir);
   try {
     if (options_.resume) restore_from_journal();
-    journal_ = std::make_unique<Journal>((dir / "journal.jsonl").string());
+    journal_ = std::make_unique<Journal>((dir / runfolder::kJournalFileName).string());
     const std::vector<std::pair<std::string, std::string>> meta{
         {"procedure", procedure_.metadata.name}, {"satellite", procedure_.metadata.satellite},
         {"sensor", procedure_.metadata.sensor},  {"operator", procedure_.metadata.operator_name},

@@ -11,7 +11,7 @@
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/cage_file.hpp"
 #include "sequencer/journal.hpp"
-#include "sequencer/json_eigen.hpp"
+#include "runfolder/json_values.hpp"
 #include "sequencer/reference_average.hpp"
 #include "sequencer/step_runners.hpp"
 #include "sequencer/time_text.hpp"
@@ -71,8 +71,8 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
       ctx.control.safe_point("in the Earth-field verification");
       const Vec3 current = calibration::compensation_currents_a(coils.matrix_used_ut_per_a, coils.earth_field_ut, target);
       if (current.cwiseAbs().maxCoeff() > lab.supply->limits().max_current_a) {
-        throw JobError("earth_field: verifying " + to_json_array(target).dump() + " uT needs " +
-                       to_json_array(current).dump() + " A, beyond the supply's limit: the measured field is larger "
+        throw JobError("earth_field: verifying " + runfolder::vec3_json(target).dump() + " uT needs " +
+                       runfolder::vec3_json(current).dump() + " A, beyond the supply's limit: the measured field is larger "
                        "than coils.earth_field_max_ut allows for");
       }
       lab.supply->set_currents(current);

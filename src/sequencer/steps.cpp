@@ -5,11 +5,12 @@
 
 #include "common/durable_file.hpp"
 #include "common/error.hpp"
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
+#include "runfolder/combine_file.hpp"
+#include "runfolder/dataset_file.hpp"
 #include "sequencer/calibrate_dataset.hpp"
 #include "sequencer/calibrate_options.hpp"
 #include "sequencer/combine_sweeps.hpp"
-#include "sequencer/dataset_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/step_runners.hpp"
 #include "sequencer/time_text.hpp"
@@ -79,7 +80,8 @@ void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord
   }
   write_file_atomically((fs::path(options_.run_dir) / runfolder::CombineFile::kFileName).string(),
                         runfolder::file_text(out.file));
-  write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), out.dataset);
+  runfolder::write_dataset((fs::path(options_.run_dir) / runfolder::DatasetFile::kFileName).string(),
+                           calibration::to_samples(out.dataset));
   log_->info("combine: {} samples in dataset.csv ({})", out.dataset.size(), to_string(s.use));
   data_.dataset = std::move(out.dataset);
 }
@@ -88,7 +90,8 @@ void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneReco
   if (!data_.dataset) {
     data_.dataset = last_sweep_dataset(procedure_, index, data_.sweeps);
     if (!data_.dataset) throw JobError("calibrate: no sweep data");
-    write_dataset((fs::path(options_.run_dir) / "dataset.csv").string(), *data_.dataset);
+    runfolder::write_dataset((fs::path(options_.run_dir) / runfolder::DatasetFile::kFileName).string(),
+                             calibration::to_samples(*data_.dataset));
   }
   const CalibrateOutcome out =
       calibrate_dataset(s, *data_.dataset, data_.sweeps, calibration_options(s, sweep_field_ut(procedure_)));
@@ -101,7 +104,7 @@ void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneReco
     for (const auto& r : v.verdict.reasons) log_->warn("calibrate (vector): {}", r);
   }
   for (const std::string& note : out.notes) log_->warn("{}", note);
-  report::write_calibration_json((fs::path(options_.run_dir) / "calibration.json").string(), rep);
+  runfolder::write_calibration_json((fs::path(options_.run_dir) / runfolder::CalibrationFile::kFileName).string(), rep);
   summary_.calibration = rep;
   log_->info("calibrate ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "
              "{:.3f} uT; verdict {}",

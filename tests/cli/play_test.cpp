@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "report/calibration_json.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "tests/support/subprocess.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -154,10 +154,10 @@ TEST(PlayCli, ACalibrationIsCheckedInTheLoopAndABadOneIsRefused) {
   calibration::CalibrationReport good;
   good.field_ut = 50.0;
   good.verdict.accepted = true;
-  report::write_calibration_json((dir.path() / "good.json").string(), good);
+  runfolder::write_calibration_json((dir.path() / "good.json").string(), good);
   calibration::CalibrationReport rejected = good;
   rejected.verdict = {false, {"test: rejected"}};
-  report::write_calibration_json((dir.path() / "rejected.json").string(), rejected);
+  runfolder::write_calibration_json((dir.path() / "rejected.json").string(), rejected);
   std::ofstream(dir.path() / "corrupt.json") << "{\"field_ut\": ";
   for (const char* bad : {"missing.json", "corrupt.json", "rejected.json"}) {
     const fs::path run = dir.path() / (std::string("run-") + bad);
@@ -192,17 +192,9 @@ TEST(PlayCli, AResumeGivenOnlyTheFolderPlaysTheProfileTheRunStartedWith) {
   std::ofstream(profile) << rows;
   const fs::path run = dir.path() / "run";
   // SIGINT while it plays; with nothing at stdin to answer the pause, the engine aborts.
-  Outcome interrupted;
-  {
-    const std::string command = "timeout --preserve-status -s INT 6 " + std::string(HELMCAL_BINARY) + " play " +
-                                profile.string() + " --out " + run.string() + " < /dev/null 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    std::array<char, 4096> buf{};
-    while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) interrupted.output += buf.data();
-    const int status = pclose(pipe);
-    interrupted.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
+  const Outcome interrupted = test_support::run_shell("timeout --preserve-status -s INT 6 " +
+                                                     std::string(HELMCAL_BINARY) + " play " + profile.string() +
+                                                     " --out " + run.string() + " < /dev/null");
   ASSERT_EQ(interrupted.exit_code, 1) << interrupted.output;
   EXPECT_NE(interrupted.output.find("continue it with `helmcal play --resume " + run.string() + "`"),
             std::string::npos)

@@ -51,14 +51,10 @@ TEST(CampaignLog, DriverRetriesUnderInjectedFaultsAreInCampaignLog) {
     const auto log = sequencer::make_campaign_logger(run_dir.path().string(), false, &observer);
     hardware::Lab drivers = sim::make_lab_with_operator(driven, log);
     sequencer::Interrupts irq;
-    SilentOperator op;
-    sequencer::EngineOptions o;
-    o.run_dir = run_dir.path().string();
+    FakeOperator op;
+    sequencer::EngineOptions o = test_support::engine_options(run_dir.path().string(), op, irq);
     o.config_text = "campaign-log lab";
     o.config_path = "campaign-log-lab.yaml";
-    o.operator_io = &op;
-    o.interrupts = &irq;
-    o.console_log = false;
     o.observer = &observer;
     o.log = log;
     sequencer::EngineLab engine_lab{drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(),

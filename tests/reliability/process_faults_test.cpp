@@ -95,7 +95,7 @@ class ProcessFaults : public ::testing::Test {
 
   // `folder_alone`: `helmcal run --resume DIR` only, the procedure and the config from the run's copies.
   void resume_and_check(bool folder_alone = false) {
-    auto resumed = folder_alone ? std::make_unique<Child>(
+    auto resumed = folder_alone ? std::make_unique<BackgroundProcess>(
                                       std::vector<std::string>{HELMCAL_BINARY, "run", "--yes", "--resume", run_dir.string()},
                                       dir.path(), dir.path() / ("run-" + std::to_string(++runs) + ".log"))
                                 : start_run({"--resume", run_dir.string()});
