@@ -56,12 +56,14 @@ json cross_validation_json(const CrossValidation& cv) {
           {"flagged", cv.overfit}};
 }
 
+json solver_json(const FitResult& fit) {
+  return {{"name", fit.solver}, {"iterations", fit.iterations}, {"converged", fit.converged},
+          {"stop_reason", fit.stop_reason}};
+}
+
 json vector_json(const VectorReport& v) {
   json j;
-  j["solver"] = {{"name", v.fit.solver},
-                 {"iterations", v.fit.iterations},
-                 {"converged", v.fit.converged},
-                 {"stop_reason", v.fit.stop_reason}};
+  j["solver"] = solver_json(v.fit);
   j["constants"] = constants_json(v.fit.constants);
   j["sigma"] = constants_json(v.fit.sigma);
   j["rotation"] = {{"matrix", mat3_json(v.rotation)},
@@ -272,10 +274,7 @@ std::string calibration_json_text(const CalibrationReport& r) {
   // "identity", and the hard-iron centre that start implies, in uT.
   j["start_method"] = r.fit.start_method;
   j["start_centre_ut"] = vec3_json(r.fit.start_centre * r.field_ut);
-  j["solver"] = {{"name", r.fit.solver},
-                 {"iterations", r.fit.iterations},
-                 {"converged", r.fit.converged},
-                 {"stop_reason", r.fit.stop_reason}};
+  j["solver"] = solver_json(r.fit);
   j["constants"] = constants_json(r.fit.constants);
   j["sigma"] = constants_json(r.fit.sigma);
   j["metrics"] = {{"before", stats_json(r.before)}, {"after", stats_json(r.after)}};
