@@ -1,4 +1,4 @@
-// `helmcal validate PROCEDURE [--config FILE]`: every check `helmcal run` makes before touching
+// `helmcal validate PROCEDURE [--config FILE] [--explain]`: every check `helmcal run` makes before touching
 // hardware, and nothing else. Exit 0 valid, 2 with the file:line:column of the first problem.
 #include <iostream>
 #include <optional>
@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/run_inputs.hpp"
 #include "common/error.hpp"
+#include "sequencer/campaign_explain.hpp"
 
 namespace helmcal::app {
 
@@ -15,6 +16,7 @@ namespace {
 struct ValidateArgs {
   std::string procedure;
   std::optional<std::string> config;
+  bool explain = false;
 };
 }  // namespace
 
@@ -25,6 +27,9 @@ void add_validate_command(CLI::App& app, Runner& runner) {
                   "without touching any hardware.");
   cmd->add_option("procedure", args->procedure, "procedure YAML file (procedures/*.yaml)")->required();
   cmd->add_option("--config", args->config, "lab config (default: the built-in simulated lab)");
+  cmd->add_flag("--explain", args->explain,
+                "say where the predicted time goes: per step the settle, sampling and supply time, the\n"
+                "requests per link and what they are for, the polarity relays' flips");
   cmd->callback([&runner, args] {
     runner.run = [args]() -> int {
       const RunInputs in = load_and_validate(args->procedure, args->config);
@@ -39,6 +44,12 @@ void add_validate_command(CLI::App& app, Runner& runner) {
       std::cout << args->procedure << ": valid against " << in.config_path << " (" << in.procedure.steps.size()
                 << " steps, " << sweeps << " sweeps, " << points << " points)\n"
                 << "  campaign time " << predicted_text(in.procedure, in.config) << "\n";
+      if (args->explain) {
+        const sequencer::CampaignFigures figures = campaign_figures(in.config);
+        std::cout << "  where the time goes (supply: its requests at the links' pace, the ramps at the slew "
+                     "limit, the readback polls):\n"
+                  << sequencer::explain_estimate(sequencer::estimate_campaign(in.procedure, figures), figures.supply);
+      }
       return kExitDone;
     };
   });

@@ -31,7 +31,26 @@ double sampling_s(int samples, double rate_hz) {
   return samples > 0 && rate_hz > 0 ? (samples - 0.5) / rate_hz : 0.0;
 }
 
-void model_sweep(SupplyModel& supply, const SweepStep& s, const CampaignFigures& f) {
+// The model's waits, each counted where the step's breakdown shows it.
+struct StepClock {
+  SupplyModel& supply;
+  StepEstimate* e = nullptr;  // none: not broken down
+  void settle(double s) {
+    supply.wait(s);
+    if (e) e->settle_s += s;
+  }
+  void sampling(double s) {
+    supply.wait(s);
+    if (e) e->sampling_s += s;
+  }
+  void other(double s) {
+    supply.wait(s);
+    if (e) e->other_s += s;
+  }
+};
+
+void model_sweep(StepClock clock, const SweepStep& s, const CampaignFigures& f) {
+  SupplyModel& supply = clock.supply;
   const std::vector<Vec3> directions = s.distribution == PointDistribution::equal_area
                                            ? calibration::equal_area_points(s.points)
                                            : calibration::uniform_random_points(s.points, s.seed);
@@ -47,25 +66,29 @@ void model_sweep(SupplyModel& supply, const SweepStep& s, const CampaignFigures&
   const Mat3 r = hardware::rotation(s.orientation);
   for (const long p : order) {
     supply.set_currents(k_inv * (r * (s.field_ut * directions[static_cast<std::size_t>(p)])));
-    supply.wait(seconds(s.settle) + sampling_s(s.samples, f.sensor_rate_hz));
+    clock.settle(seconds(s.settle));
+    clock.sampling(sampling_s(s.samples, f.sensor_rate_hz));
     supply.read_currents();
-    supply.wait(f.overhead_s_per_point);
+    clock.other(f.overhead_s_per_point);
   }
 }
 
-void model_earth_field(SupplyModel& supply, const EarthFieldStep& s, const CampaignFigures& f) {
+void model_earth_field(StepClock clock, const EarthFieldStep& s, const CampaignFigures& f) {
+  SupplyModel& supply = clock.supply;
   for (int j = 0; j < 3; ++j) {
     for (int sign : {+1, -1}) {
       Vec3 current = Vec3::Zero();
       current(j) = sign * s.current_a;
       supply.set_currents(current);
-      supply.wait(seconds(s.settle) + sampling_s(s.samples, f.reference_rate_hz));
+      clock.settle(seconds(s.settle));
+      clock.sampling(sampling_s(s.samples, f.reference_rate_hz));
     }
   }
   const Mat3 k_inv = f.matrix_ut_per_a.inverse();
   for (const Vec3& v : s.verify_ut) {
     supply.set_currents(k_inv * v);
-    supply.wait(seconds(s.settle) + sampling_s(s.samples, f.reference_rate_hz));
+    clock.settle(seconds(s.settle));
+    clock.sampling(sampling_s(s.samples, f.reference_rate_hz));
   }
 }
 
@@ -73,16 +96,18 @@ void model_earth_field(SupplyModel& supply, const EarthFieldStep& s, const Campa
 // on the profile's schedule (or later, where the supply cannot keep it), the ambient again. The
 // Earth field is not known before the run: the currents are those of the profile alone, which
 // is what the relays' flips follow (playback_pace.hpp).
-void model_playback_step(SupplyModel& supply, const PlaybackStep& s, const CampaignFigures& f) {
+void model_playback_step(StepClock clock, const PlaybackStep& s, const CampaignFigures& f) {
+  SupplyModel& supply = clock.supply;
   const double ambient_s = sampling_s(s.ambient_samples, f.reference_rate_hz);
   supply.set_currents(Vec3::Zero());
-  supply.wait(ambient_s);
+  clock.sampling(ambient_s);
   const playback::Profile profile = playback::read_profile_csv(s.profile);
   const PlaybackPlan plan = playback_plan(profile, s.loop, s.speed, f.matrix_ut_per_a, hardware::rotation(s.orientation),
                                           Vec3::Zero());
-  supply.wait(pace_playback(plan, f.supply, f.reference_rate_hz).seconds);
+  // The profile's own schedule (or the supply's pace where it is slower): the playback's time.
+  clock.other(pace_playback(plan, f.supply, f.reference_rate_hz).seconds);
   supply.set_currents(Vec3::Zero());
-  supply.wait(ambient_s);
+  clock.sampling(ambient_s);
 }
 
 }  // namespace
@@ -91,28 +116,36 @@ CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFig
   CampaignEstimate out;
   SupplyModel supply(figures.supply);
   for (const Step& step : procedure.steps) {
-    StepEstimate e{step.kind(), step.location, 0, 0};
+    StepEstimate e;
+    e.kind = step.kind();
+    e.location = step.location;
+    e.name = e.kind;
     const double start = supply.now_s();
+    const std::vector<long> requests_before = supply.requests();
+    const std::array<long, kRequestKinds> kinds_before = supply.requests_by_kind();
+    const long flips_before = supply.flips();
+    StepClock clock{supply, &e};
     std::visit(
         [&](const auto& body) {
           using T = std::decay_t<decltype(body)>;
           if constexpr (std::is_same_v<T, SweepStep>) {
-            model_sweep(supply, body, figures);
+            model_sweep(clock, body, figures);
             e.points = body.points;
+            e.name += std::string(" ") + std::string(hardware::to_string(body.orientation));
           } else if constexpr (std::is_same_v<T, EarthFieldStep>) {
-            model_earth_field(supply, body, figures);
+            model_earth_field(clock, body, figures);
           } else if constexpr (std::is_same_v<T, CheckStep>) {
             supply.read_currents();
-            supply.wait(sampling_s(1, figures.sensor_rate_hz) + sampling_s(1, figures.reference_rate_hz));
+            clock.sampling(sampling_s(1, figures.sensor_rate_hz) + sampling_s(1, figures.reference_rate_hz));
           } else if constexpr (std::is_same_v<T, SelfTestStep>) {
             // Three bias states (positive, negative, off), each averaged.
-            supply.wait(3 * sampling_s(figures.self_test_samples, figures.sensor_rate_hz));
+            clock.sampling(3 * sampling_s(figures.self_test_samples, figures.sensor_rate_hz));
           } else if constexpr (std::is_same_v<T, ZeroStep>) {
             supply.set_currents(Vec3::Zero());
           } else if constexpr (std::is_same_v<T, WaitStep>) {
-            supply.wait(seconds(body.duration));
+            clock.other(seconds(body.duration));
           } else if constexpr (std::is_same_v<T, PlaybackStep>) {
-            model_playback_step(supply, body, figures);
+            model_playback_step(clock, body, figures);
           } else if constexpr (std::is_same_v<T, PromptStep>) {
             ++out.prompts;  // the outputs go off for the operator: the next change ramps from zero
             supply.set_currents(Vec3::Zero());
@@ -121,6 +154,11 @@ CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFig
         },
         step.body);
     e.seconds = supply.now_s() - start;
+    e.requests = supply.requests();
+    for (std::size_t l = 0; l < e.requests.size(); ++l) e.requests[l] -= requests_before[l];
+    e.requests_by_kind = supply.requests_by_kind();
+    for (std::size_t k = 0; k < kRequestKinds; ++k) e.requests_by_kind[k] -= kinds_before[k];
+    e.flips = supply.flips() - flips_before;
     out.total_s += e.seconds;
     out.steps.push_back(e);
   }
@@ -129,7 +167,7 @@ CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFig
 
 double estimate_sweep_s(const SweepStep& sweep, const CampaignFigures& figures) {
   SupplyModel supply(figures.supply);
-  model_sweep(supply, sweep, figures);
+  model_sweep(StepClock{supply}, sweep, figures);
   return supply.now_s();
 }
 

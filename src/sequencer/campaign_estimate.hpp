@@ -14,6 +14,7 @@
 
 #include "sequencer/procedure.hpp"
 #include "sequencer/supply_figures.hpp"
+#include "sequencer/supply_model.hpp"
 
 namespace helmcal::sequencer {
 
@@ -30,8 +31,19 @@ struct CampaignFigures {
 struct StepEstimate {
   std::string kind;       // "sweep", ...
   std::string location;   // procedures/x.yaml:12:5
+  std::string name;       // "sweep initial", "earth_field", ...
   double seconds = 0;
   long points = 0;        // sweeps only
+  // Where the time goes (`helmcal validate --explain`): the procedure's settle times, waiting for
+  // samples, the sequencer's own cost and the procedure's waits; the rest is the supply's
+  // (its requests at the links' pace, the ramps at the slew limit, the readback polls).
+  double settle_s = 0;
+  double sampling_s = 0;
+  double other_s = 0;
+  double supply_s() const { return seconds - settle_s - sampling_s - other_s; }
+  std::vector<long> requests;                 // per link (SupplyFigures::link_min_interval_s)
+  std::array<long, kRequestKinds> requests_by_kind{};
+  long flips = 0;                             // polarity relay changes
 };
 
 struct CampaignEstimate {

@@ -9,7 +9,19 @@ SupplyModel::SupplyModel(const SupplyFigures& f)
     : f_(f), last_start_s_(std::max<std::size_t>(1, f.link_min_interval_s.size()), -1e9),
       requests_(last_start_s_.size(), 0) {}
 
-void SupplyModel::request(int link) {
+const char* to_string(RequestKind kind) {
+  switch (kind) {
+    case RequestKind::status: return "status";
+    case RequestKind::setpoint: return "setpoint";
+    case RequestKind::readback: return "readback";
+    case RequestKind::enable: return "enable";
+    case RequestKind::relay: return "relay";
+  }
+  return "?";
+}
+
+void SupplyModel::request(int link, RequestKind kind) {
+  ++by_kind_[static_cast<std::size_t>(kind)];
   const std::size_t l = link >= 0 && static_cast<std::size_t>(link) < f_.link_min_interval_s.size()
                             ? static_cast<std::size_t>(link)
                             : 0;
@@ -37,7 +49,7 @@ void SupplyModel::set_currents(const Vec3& to_a) {
     settle(zeroed, ramp(mid));
     switch_outputs(zeroed);
     for (int i : flip) {
-      request(f_.polarity_link[static_cast<std::size_t>(i)]);
+      request(f_.polarity_link[static_cast<std::size_t>(i)], RequestKind::relay);
       sign_[static_cast<std::size_t>(i)] = to_a(i) > 0 ? 1 : -1;
       ++flips_;
     }
@@ -48,7 +60,7 @@ void SupplyModel::set_currents(const Vec3& to_a) {
 }
 
 void SupplyModel::read_currents(const std::set<int>& channels) {
-  for (int i : channels) request(f_.channel_link[static_cast<std::size_t>(i)]);
+  for (int i : channels) request(f_.channel_link[static_cast<std::size_t>(i)], RequestKind::readback);
 }
 
 void SupplyModel::settle(const std::set<int>& channels, bool moved) {
@@ -65,12 +77,12 @@ void SupplyModel::switch_outputs(const std::set<int>& channels) {
   std::set<int> done;
   for (int i : channels) {
     const std::size_t c = static_cast<std::size_t>(i);
-    if (done.insert(f_.enable_group[c]).second) request(f_.enable_link[c]);
+    if (done.insert(f_.enable_group[c]).second) request(f_.enable_link[c], RequestKind::enable);
   }
 }
 
 void SupplyModel::read_status() {
-  for (int link : f_.status_links) request(link);
+  for (int link : f_.status_links) request(link, RequestKind::status);
 }
 
 // The same stepping as the driver's ramp(): each step goes as far as the elapsed time allows.
@@ -87,7 +99,7 @@ bool SupplyModel::ramp(const Vec3& to_a) {
     const Vec3 s = k == steps ? to_a : Vec3(from + (to_a - from) * (static_cast<double>(k) / steps));
     for (int i = 0; i < 3; ++i) {
       if (s(i) != setpoint_a_(i)) {
-        request(f_.channel_link[static_cast<std::size_t>(i)]);
+        request(f_.channel_link[static_cast<std::size_t>(i)], RequestKind::setpoint);
         setpoint_a_(i) = s(i);
       }
     }

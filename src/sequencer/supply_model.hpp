@@ -14,6 +14,11 @@ namespace helmcal::sequencer {
 
 using hardware::Vec3;
 
+// What a request is for, as the driver makes it (docs/modbus.md, "Requests per point").
+enum class RequestKind { status, setpoint, readback, enable, relay };
+inline constexpr std::size_t kRequestKinds = 5;
+const char* to_string(RequestKind kind);
+
 class SupplyModel {
  public:
   explicit SupplyModel(const SupplyFigures& f);
@@ -22,7 +27,7 @@ class SupplyModel {
   void wait(double s) { t_s_ += s; }
   void wait_until(double t_s) { t_s_ = t_s > t_s_ ? t_s : t_s_; }
 
-  void request(int link);
+  void request(int link, RequestKind kind);
 
   // CoilSupply::set_currents: faults; for a channel whose polarity relay must change, the ramp
   // to zero of it and of the channels sharing its output enable, the readback polled down, the
@@ -34,6 +39,8 @@ class SupplyModel {
 
   // Requests made so far, per link (the index of SupplyFigures::link_min_interval_s).
   const std::vector<long>& requests() const { return requests_; }
+  // Requests made so far, per kind (index: RequestKind).
+  const std::array<long, kRequestKinds>& requests_by_kind() const { return by_kind_; }
   // Polarity relay changes made so far.
   long flips() const { return flips_; }
 
@@ -47,6 +54,7 @@ class SupplyModel {
   const SupplyFigures& f_;
   std::vector<double> last_start_s_;
   std::vector<long> requests_;
+  std::array<long, kRequestKinds> by_kind_{};
   long flips_ = 0;
   double t_s_ = 0;
   Vec3 setpoint_a_ = Vec3::Zero();

@@ -109,6 +109,27 @@ TEST(RunCli, ValidatePrintsThePredictedCampaignTimeFromTheLabsFigures) {
   EXPECT_NE(predicted(p.output).find(" min "), std::string::npos) << p.output;
 }
 
+// `validate --explain` says where that time goes, per step, on a shipped relay lab: each sweep's
+// row, its requests per link and what they are for, and the relays' flips; without the flag, none.
+TEST(RunCli, ValidateExplainSaysWhereThePredictedTimeGoes) {
+  const std::string procedure = std::string(HELMCAL_SOURCE_DIR) + "/procedures/quick-check.yaml";
+  const std::string lab = std::string(HELMCAL_SOURCE_DIR) + "/config/simulated-riden.yaml";
+  const RunResult plain = run_shell(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + lab);
+  const RunResult explained =
+      run_shell(std::string(HELMCAL_BINARY) + " validate " + procedure + " --config " + lab + " --explain");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  ASSERT_EQ(explained.exit_code, 0) << explained.output;
+  EXPECT_EQ(plain.output.find("where the time goes"), std::string::npos) << plain.output;
+  EXPECT_NE(explained.output.find("where the time goes"), std::string::npos) << explained.output;
+  // The same prediction either way.
+  EXPECT_EQ(explained.output.substr(0, plain.output.size()), plain.output);
+  for (const char* sweep : {"sweep initial", "sweep z180"}) {
+    EXPECT_NE(explained.output.find(sweep), std::string::npos) << sweep << "\n" << explained.output;
+  }
+  EXPECT_NE(explained.output.find("requests per point: status "), std::string::npos) << explained.output;
+  EXPECT_NE(explained.output.find("relay flips per point "), std::string::npos) << explained.output;
+}
+
 TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
   const helmcal::test_support::TempDir out_scratch("cli-run");
   const std::string out = out_scratch.path().string() + "/run";

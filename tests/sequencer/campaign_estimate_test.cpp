@@ -100,6 +100,51 @@ TEST(CampaignEstimate, PromptsAreExcludedAndStepsAddUp) {
   EXPECT_GT(e.steps[1].seconds, 0.0);  // earth_field: six reversals and the verification
 }
 
+// `validate --explain`: a sweep's time splits into the settle, the samples, the sequencer's own
+// cost and the supply's (the rest), and its requests are counted per link and per purpose.
+TEST(CampaignEstimate, ASweepsTimeSplitsIntoSettleSamplingAndTheSupplysShare) {
+  CampaignFigures f;
+  f.supply.link_min_interval_s = {1.0 / 8};
+  f.supply.status_links = {0};
+  const CampaignEstimate e = estimate_campaign(one_sweep(30, 2, 50), f);
+  const StepEstimate& sweep = e.steps[3];
+  EXPECT_NEAR(sweep.settle_s, 30 * 0.05, 1e-9);
+  EXPECT_NEAR(sweep.sampling_s, 30 * 1.5 / f.sensor_rate_hz, 1e-9);
+  EXPECT_NEAR(sweep.other_s, 30 * f.overhead_s_per_point, 1e-9);
+  // The supply's share is what the paced link costs: every request waits 1/8 s after the last.
+  long requests = 0;
+  for (long n : sweep.requests) requests += n;
+  EXPECT_EQ(sweep.requests.size(), 1u);
+  EXPECT_GE(sweep.seconds, (requests - 1) / 8.0);
+  EXPECT_GT(sweep.supply_s(), 0.0);
+  // Per point: the status read before and after the change, a readback of each channel after the
+  // ramp and after the samples; no relays on this lab.
+  const auto kind = [&](RequestKind k) { return sweep.requests_by_kind[static_cast<std::size_t>(k)]; };
+  EXPECT_EQ(kind(RequestKind::status), 30 * 2);
+  EXPECT_EQ(kind(RequestKind::readback), 30 * 6);
+  EXPECT_GE(kind(RequestKind::setpoint), 30);
+  EXPECT_EQ(kind(RequestKind::relay), 0);
+  EXPECT_EQ(sweep.flips, 0);
+  long by_kind = 0;
+  for (long n : sweep.requests_by_kind) by_kind += n;
+  EXPECT_EQ(by_kind, requests);
+}
+
+// On a lab of unipolar channels behind polarity relays, each reversal is a relay request, counted
+// with the flips, and switches the output enable off and on.
+TEST(CampaignEstimate, RelayFlipsAreCountedWithTheirRequests) {
+  CampaignFigures f;
+  f.supply.link_min_interval_s = {0.0, 0.0};
+  f.supply.polarity_link = {1, 1, 1};
+  const CampaignEstimate e = estimate_campaign(one_sweep(40, 1, 0), f);
+  const StepEstimate& sweep = e.steps[3];
+  // Directions over the whole sphere reverse every channel somewhere.
+  EXPECT_GE(sweep.flips, 3);
+  EXPECT_EQ(sweep.requests_by_kind[static_cast<std::size_t>(RequestKind::relay)], sweep.flips);
+  EXPECT_EQ(sweep.requests.at(1), sweep.flips);  // the relay board's link carries only the relays
+  EXPECT_GE(sweep.requests_by_kind[static_cast<std::size_t>(RequestKind::enable)], 2);
+}
+
 TEST(CampaignEstimate, DurationText) {
   EXPECT_EQ(duration_text(14.24), "14.2 s");
   EXPECT_EQ(duration_text(185), "3 min 05 s");
