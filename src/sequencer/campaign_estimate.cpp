@@ -54,12 +54,9 @@ void model_sweep(StepClock clock, const SweepStep& s, const CampaignFigures& f) 
   const std::vector<Vec3> directions = s.distribution == PointDistribution::equal_area
                                            ? calibration::equal_area_points(s.points)
                                            : calibration::uniform_random_points(s.points, s.seed);
-  std::vector<long> order;
-  if (s.nearest_neighbour_order) {
-    order = nearest_neighbour_order(directions);
-  } else {
-    for (long p = 0; p < s.points; ++p) order.push_back(p);
-  }
+  // The order the engine will walk, with E_hat unknown (zero) here.
+  const std::vector<long> order =
+      sweep_visit_order(s, directions, f.matrix_ut_per_a, Vec3::Zero(), relayed_channels(f.supply));
   // I = K^-1 (R b - E): the Earth field is not known yet, and moves every point by the same
   // current, so the steps between points (what the ramps cost) do not depend on it.
   const Mat3 k_inv = f.matrix_ut_per_a.inverse();

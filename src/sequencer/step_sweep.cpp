@@ -62,12 +62,9 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
              s.settle.count(), done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
 
   const double max_a = lab.supply->limits().max_current_a;
-  std::vector<long> order;
-  if (s.nearest_neighbour_order) {
-    order = nearest_neighbour_order(directions);
-  } else {
-    for (long p = 0; p < s.points; ++p) order.push_back(p);
-  }
+  const std::vector<long> order =
+      sweep_visit_order(s, directions, in.coils.matrix_used_ut_per_a, in.coils.earth_field_ut,
+                        relayed_channels(in.figures ? std::optional<SupplyFigures>(in.figures->supply) : std::nullopt));
   Clock& clock = ctx.clock;
   SweepTiming timing;
   for (const long p : order) {
