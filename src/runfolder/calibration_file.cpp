@@ -313,7 +313,9 @@ std::string calibration_json_text(const CalibrationReport& r) {
   if (r.cross_validation) j["cross_validation"] = cross_validation_json(*r.cross_validation);
   if (r.vector) j["vector"] = vector_json(*r.vector);
   if (r.ellipsoid) j["ellipsoid"] = ellipsoid_json(*r.ellipsoid);
-  for (const auto& [key, value] : j.items()) {
+  // (A named key, not a structured binding: clang 14 cannot capture one in the lambda.)
+  for (const auto& item : j.items()) {
+    const std::string key = item.key();
     if (std::find_if(CalibrationFile::kKeys.begin(), CalibrationFile::kKeys.end(),
                      [&](const char* k) { return key == k; }) == CalibrationFile::kKeys.end())
       throw std::logic_error("calibration.json: key '" + key + "' is not in CalibrationFile::kKeys");
