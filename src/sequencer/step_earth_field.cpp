@@ -43,7 +43,7 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
       (sign > 0 ? r.plus_sem_ut : r.minus_sem_ut) = a.sem_ut;
       file.reversals.push_back({hardware::kAxisNames[j], current(j), a.mean_ut, a.sem_ut, a.used});
       ctx.log.info("earth_field: axis {} {:+.3f} A -> ({:.3f}, {:.3f}, {:.3f}) uT", hardware::kAxisNames[j], current(j),
-                 a.mean_ut(0), a.mean_ut(1), a.mean_ut(2));
+                   a.mean_ut(0), a.mean_ut(1), a.mean_ut(2));
     }
   }
   const calibration::EarthFieldEstimate est = calibration::estimate_earth_field(axes);
@@ -60,8 +60,8 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
   const CoilModel& coils = outcome.coils;
   ctx.control.notify([&](RunObserver& o) { o.on_earth_field(est.earth_field_ut, est.earth_field_sigma_ut); });
   ctx.log.info("earth_field: E = ({:.3f}, {:.3f}, {:.3f}) +- ({:.3f}, {:.3f}, {:.3f}) uT", est.earth_field_ut(0),
-             est.earth_field_ut(1), est.earth_field_ut(2), est.earth_field_sigma_ut(0), est.earth_field_sigma_ut(1),
-             est.earth_field_sigma_ut(2));
+               est.earth_field_ut(1), est.earth_field_ut(2), est.earth_field_sigma_ut(0), est.earth_field_sigma_ut(1),
+               est.earth_field_sigma_ut(2));
 
   // Verification: command test vectors with the compensation and read what the reference sees.
   double max_error = 0.0;
@@ -81,7 +81,7 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
       max_error = std::max(max_error, error.norm());
       file.verification.push_back({target, a.mean_ut, error, current});
       ctx.log.info("earth_field: verify ({:.1f}, {:.1f}, {:.1f}) uT: error {:.3f} uT", target(0), target(1), target(2),
-                 error.norm());
+                   error.norm());
     }
   }
   lab.supply->set_currents(Vec3::Zero());

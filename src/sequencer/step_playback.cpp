@@ -79,8 +79,8 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     const double age_h = runfolder::age_hours(in.cage->time, ctx.clock.wall_now());
     if (age_h > s.max_age_h) {
       ctx.log.warn("playback: the cage file {} is {:.1f} h old, older than max_age_h {} h: the Earth field and K may "
-                 "have drifted since; play without --cage to measure them again",
-                 in.cage_path, age_h, s.max_age_h);
+                   "have drifted since; play without --cage to measure them again",
+                   in.cage_path, age_h, s.max_age_h);
     }
   }
   const playback::Profile profile = playback::read_profile_csv(s.profile);
@@ -134,7 +134,7 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     return ((u / per_loop) * loop_period_s + profile.samples[static_cast<std::size_t>(u % per_loop)].t_s) / s.speed;
   };
   ctx.log.info("playback {}: {} updates ({} x {}), {:.1f} s at speed {}{}", s.profile, total, s.loop, per_loop,
-             scheduled_s(total - 1), s.speed, first > 0 ? fmt::format(", resuming at update {}", first) : "");
+               scheduled_s(total - 1), s.speed, first > 0 ? fmt::format(", resuming at update {}", first) : "");
 
   // Ambient at the start, coils off.
   ctx.control.outputs_off("ambient field before the playback");
@@ -145,8 +145,8 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
   if (in.cage) {
     drift_since_cage = ambient_start - in.cage->earth_field_ut;
     ctx.log.info("playback: ambient now - E_hat of {} ({}) = ({:.3f}, {:.3f}, {:.3f}) uT, |{:.3f}| uT",
-               in.cage_path, in.cage->time, (*drift_since_cage)(0), (*drift_since_cage)(1),
-               (*drift_since_cage)(2), drift_since_cage->norm());
+                 in.cage_path, in.cage->time, (*drift_since_cage)(0), (*drift_since_cage)(1),
+                 (*drift_since_cage)(2), drift_since_cage->norm());
   }
 
   AppendFile rows_file(rows_path);
@@ -296,17 +296,17 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
       const playback::CheckStats st = playback::check_stats(corrected_ut[m], applied_ut);
       c.methods.push_back(method_record(check.models[m].method, st));
       ctx.log.info("playback: {} calibration {} against the applied field: error rms ({:.4f}, {:.4f}, {:.4f}) uT, "
-                 "|{:.4f}| uT; heading rms {:.2f} deg, worst {:.2f} deg over {} updates",
-                 check.models[m].method, s.calibration, st.rms_ut(0), st.rms_ut(1), st.rms_ut(2), st.rms_norm_ut,
-                 c.methods.back().heading_rms_deg, c.methods.back().heading_max_deg, st.updates);
+                   "|{:.4f}| uT; heading rms {:.2f} deg, worst {:.2f} deg over {} updates",
+                   check.models[m].method, s.calibration, st.rms_ut(0), st.rms_ut(1), st.rms_ut(2), st.rms_norm_ut,
+                   c.methods.back().heading_rms_deg, c.methods.back().heading_max_deg, st.updates);
     }
     out.calibration_check = c;
   }
   write_file_atomically((dir / runfolder::PlaybackFile::kFileName).string(), runfolder::file_text(out));
   ctx.log.info("playback: {} updates, tracking (reference - target) {:.4f} uT rms, timing p99 {:.2f} ms, max {:.2f} ms; "
-             "ambient drift ({:.3f}, {:.3f}, {:.3f}) uT",
-             lateness_s.size(), tracking_rms_ut, 1000.0 * percentile(jitter_abs, 0.99),
-             1000.0 * percentile(jitter_abs, 1.0), drift(0), drift(1), drift(2));
+               "ambient drift ({:.3f}, {:.3f}, {:.3f}) uT",
+               lateness_s.size(), tracking_rms_ut, 1000.0 * percentile(jitter_abs, 0.99),
+               1000.0 * percentile(jitter_abs, 1.0), drift(0), drift(1), drift(2));
 }
 
 }  // namespace helmcal::sequencer

@@ -59,7 +59,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
   sweep.rotation = r;
   progress.begin_sweep(name, s.points, static_cast<long>(done.size()));
   ctx.log.info("sweep {}: {} points of {} uT, {} samples each, settle {} ms{}", name, s.points, s.field_ut, s.samples,
-             s.settle.count(), done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
+               s.settle.count(), done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
 
   const double max_a = lab.supply->limits().max_current_a;
   const std::vector<long> order =
@@ -135,7 +135,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
       o.on_point(point_event(progress, index, name, sweep.points.back(), current, readback, rate_hz));
     });
     ctx.log.debug("point {} {}: target ({:.2f}, {:.2f}, {:.2f}) uT, I ({:.4f}, {:.4f}, {:.4f}) A", name, p,
-                target_sensor(0), target_sensor(1), target_sensor(2), current(0), current(1), current(2));
+                  target_sensor(0), target_sensor(1), target_sensor(2), current(0), current(1), current(2));
     ctx.control.point_done(index, p);
     timing.total += clock.now() - point_start;
     ++timing.points;
