@@ -166,6 +166,11 @@ std::optional<MagSample> Hmc5883lBridge::parse_sample(const std::string& line, i
   for (std::size_t k = 0; k < 3; ++k) {
     const auto axis = static_cast<std::size_t>(config_.axes.order[k]);
     const std::int32_t c = (*counts)[k];
+    // The chip's data registers hold -2048..2047, or -4096 on an overflow (HMC5883L datasheet
+    // p.15, "Data Output X Registers A and B"): any other count is not the chip's, so the line is
+    // bad. Taken as a count it could even become the overflow mark once the axis map flips its
+    // sign (+4096 read as -4096: found by fuzz/bridge_line_target.cpp).
+    if (c != kHmcOverflow && (c < kHmcCountMin || c > kHmcCountMax)) return std::nullopt;
     if (c == kHmcOverflow) {
       // The mark is kept as sent; the field of that axis is unknown.
       s.overflow = true;

@@ -19,6 +19,9 @@ inline constexpr std::array<int, 8> kHmcGains{1370, 1090, 820, 660, 440, 390, 33
 inline constexpr std::array<double, 8> kHmcRangeGauss{0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1};
 inline constexpr std::array<double, 7> kHmcRatesHz{0.75, 1.5, 3.0, 7.5, 15.0, 30.0, 75.0};
 inline constexpr std::int32_t kHmcOverflow = -4096;
+// The ADC's output range at every gain (datasheet p.15); only kHmcOverflow lies outside it.
+inline constexpr std::int32_t kHmcCountMin = -2048;
+inline constexpr std::int32_t kHmcCountMax = 2047;
 inline constexpr double kUtPerGauss = 100.0;
 // Self-test bias fields (datasheet p.19): the straps make about 1.16 Ga on X and Y, 1.08 Ga on Z.
 inline constexpr double kHmcBiasGaussXY = 1.16;
