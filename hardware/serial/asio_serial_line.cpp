@@ -10,6 +10,7 @@
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/exclusive_tty.hpp"
 #include "hardware/serial/asio_read.hpp"
+#include "hardware/serial/asio_write.hpp"
 #include "hardware/serial/buffered_line.hpp"
 #include "hardware/serial/device_path.hpp"
 #include "hardware/serial/serial_backends.hpp"
@@ -70,9 +71,7 @@ class AsioSerialLine final : public BufferedLine {
 
   void write(std::string_view data) override {
     if (!port_.is_open()) throw HardwareError("serial " + settings_.path + ": write on a closed line");
-    boost::system::error_code ec;
-    asio::write(port_, asio::buffer(data.data(), data.size()), ec);
-    if (ec) fail("write", ec);
+    if (const boost::system::error_code ec = asio_write_all(port_, data)) fail("write", ec);
   }
 
  protected:

@@ -7,6 +7,7 @@
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/serial/asio_read.hpp"
+#include "hardware/serial/asio_write.hpp"
 #include "hardware/serial/buffered_line.hpp"
 #include "hardware/serial/serial_backends.hpp"
 
@@ -87,9 +88,7 @@ class TcpSerialLine final : public BufferedLine {
 
   void write(std::string_view data) override {
     if (!socket_.is_open()) throw HardwareError(settings_.path + ": write on a closed connection");
-    boost::system::error_code ec;
-    asio::write(socket_, asio::buffer(data.data(), data.size()), ec);
-    if (ec) fail("write", ec);
+    if (const boost::system::error_code ec = asio_write_all(socket_, data)) fail("write", ec);
   }
 
  protected:

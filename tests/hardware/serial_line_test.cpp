@@ -1,5 +1,7 @@
 // SerialLine backends over real pseudo-terminals and a loopback TCP socket.
 #include <arpa/inet.h>
+#include <pthread.h>
+#include <signal.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <pty.h>
@@ -7,6 +9,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -165,6 +168,63 @@ TEST(AsioSerialLine, ReadsLinesWrittenInPiecesWithEveryTerminator) {
   writer.join();
   line->write("ID?\n");
   EXPECT_EQ(pty.receive(500ms), "ID?\n");
+}
+
+extern "C" void on_test_signal(int) {}
+
+// helmcal's Ctrl-C handler does not restart system calls (common/signals.cpp), so an operator's
+// pause can interrupt a write that waits for the line: the write must go on, not fail as if the
+// device had gone. The pty holds far less than is written here, so the write waits for the master
+// end to read while signals interrupt it.
+TEST(AsioSerialLine, AWriteInterruptedByASignalCompletes) {
+  Pty pty;
+  auto line = helmcal::hardware::make_serial_line({.path = pty.path});
+  line->open();
+  struct sigaction handler {}, previous {};
+  handler.sa_handler = on_test_signal;
+  sigemptyset(&handler.sa_mask);
+  handler.sa_flags = 0;  // no SA_RESTART, as helmcal's own handlers
+  ASSERT_EQ(::sigaction(SIGUSR1, &handler, &previous), 0);
+
+  const std::string data(1 << 20, 'x');
+  std::string error;
+  std::atomic<bool> written{false};
+  std::thread writer([&] {
+    try {
+      line->write(data);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    written = true;
+  });
+  std::size_t received = 0;
+  int signals = 0;
+  ::fcntl(pty.master, F_SETFL, ::fcntl(pty.master, F_GETFL) | O_NONBLOCK);
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (received < data.size() && std::chrono::steady_clock::now() < deadline) {
+    // Two signals with nothing read between them: the first ends a write that had written some
+    // bytes (it returns their count), the second lands on the write that follows, which has
+    // written nothing into the full pty, and that one fails with EINTR.
+    for (int k = 0; k < 2 && !written && signals < 40; ++k) {
+      std::this_thread::sleep_for(10ms);
+      ::pthread_kill(writer.native_handle(), SIGUSR1);
+      ++signals;
+    }
+    char buffer[4096];
+    const ssize_t n = ::read(pty.master, buffer, sizeof buffer);
+    if (n > 0) {
+      received += static_cast<std::size_t>(n);
+    } else if (written) {
+      break;
+    } else {
+      std::this_thread::sleep_for(1ms);
+    }
+  }
+  writer.join();
+  ::sigaction(SIGUSR1, &previous, nullptr);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(received, data.size());
+  EXPECT_GT(signals, 0);
 }
 
 TEST(AsioSerialLine, TimesOutWithinBoundsAndDiscardsInput) {
