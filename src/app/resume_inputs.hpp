@@ -29,8 +29,6 @@ sequencer::Procedure procedure_from_copy(const RunFolderCopies& copies, bool ear
 struct ResumedConfig {
   std::string path;    // the file read and opened
   std::string origin;  // set when `path` is the copy: the original, whose folder comes first
-  // What run.json keeps naming: the original config.
-  const std::string& recorded() const { return origin.empty() ? path : origin; }
 };
 
 // The original config while its text is still the copy's (it opens exactly as it did); else the

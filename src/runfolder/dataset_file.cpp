@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <optional>
 
 #include "common/csv_reader.hpp"
 #include "common/error.hpp"
 #include "common/durable_file.hpp"
+#include "runfolder/csv_text.hpp"
 
 namespace helmcal::runfolder {
 
@@ -53,16 +53,6 @@ std::vector<calibration::Sample> read_dataset(const std::string& path) {
   return samples;
 }
 
-namespace {
-// The shortest text that reads back as the same double (std::to_chars without a precision).
-void put_dataset_number(std::string& out, double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  out += ',';
-  out.append(buf, end);
-}
-}  // namespace
-
 std::string dataset_text(const std::vector<calibration::Sample>& samples, const std::vector<std::string>& comments) {
   const bool applied = std::all_of(samples.begin(), samples.end(), [](const auto& s) { return s.applied_ut.has_value(); });
   const bool overflow = std::any_of(samples.begin(), samples.end(), [](const auto& s) { return s.overflow; });
@@ -75,9 +65,9 @@ std::string dataset_text(const std::vector<calibration::Sample>& samples, const 
   out += "\n";
   for (const auto& s : samples) {
     out += std::to_string(s.point);
-    for (int k = 0; k < 3; ++k) put_dataset_number(out, s.reading_ut(k));
+    for (int k = 0; k < 3; ++k) append_exact_number(out, s.reading_ut(k));
     if (applied)
-      for (int k = 0; k < 3; ++k) put_dataset_number(out, (*s.applied_ut)(k));
+      for (int k = 0; k < 3; ++k) append_exact_number(out, (*s.applied_ut)(k));
     if (overflow) out += s.overflow ? ",1" : ",0";
     out += "\n";
   }

@@ -5,6 +5,7 @@
 
 #include "common/csv_reader.hpp"
 #include "common/error.hpp"
+#include "runfolder/csv_text.hpp"
 
 namespace helmcal::runfolder {
 
@@ -19,21 +20,10 @@ constexpr std::array<const char*, 24> kColumns{
     "raw_0",              "raw_1",        "raw_2",        "x_ut",               "y_ut",
     "z_ut",               "overflow",     "invalid",      "time"};
 
-std::string column_line() {
-  std::string line;
-  for (const char* c : kColumns) line += (line.empty() ? "" : ",") + std::string(c);
-  return line;
-}
+std::string column_line() { return csv_header(kColumns); }
 
-// The shortest text that reads back as the same double (std::to_chars without a precision).
-void put(std::string& out, double v) {
-  char buf[32];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
-  out += ',';
-  out.append(buf, end);
-}
 void put(std::string& out, const Vec3& v) {
-  for (int k = 0; k < 3; ++k) put(out, v(k));
+  for (int k = 0; k < 3; ++k) append_exact_number(out, v(k));
 }
 
 template <typename T>

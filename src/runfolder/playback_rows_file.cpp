@@ -11,18 +11,12 @@
 #include "common/csv_reader.hpp"
 #include "common/durable_file.hpp"
 #include "common/error.hpp"
+#include "runfolder/csv_text.hpp"
 
 namespace helmcal::runfolder {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-template <std::size_t N>
-std::string joined(const std::array<const char*, N>& columns) {
-  std::string line;
-  for (const char* c : columns) line += (line.empty() ? "" : ",") + std::string(c);
-  return line;
-}
 
 // A flagged sensor reading leaves its check columns non-finite: written "nan", as always.
 std::string check_number_text(double v) { return std::isfinite(v) ? fmt::format("{:.5f}", v) : "nan"; }
@@ -82,7 +76,7 @@ void read_playback_row_lines(CsvReader& csv, const PlaybackRowColumns& c, const 
 }  // namespace
 
 std::string playback_rows_header(const std::vector<std::string>& methods) {
-  std::string h = joined(PlaybackRowsFile::kColumns);
+  std::string h = csv_header(PlaybackRowsFile::kColumns);
   for (const std::string& m : methods)
     for (const char* suffix : PlaybackRowsFile::kCheckSuffixes) h += "," + m + suffix;
   return h + "\n";
@@ -103,7 +97,7 @@ std::string to_csv(const PlaybackRow& r) {
       r.profile_line, checks);
 }
 
-std::string playback_samples_header() { return joined(PlaybackSamplesFile::kColumns) + "\n"; }
+std::string playback_samples_header() { return csv_header(PlaybackSamplesFile::kColumns) + "\n"; }
 
 std::string to_csv(const PlaybackSampleRow& r) {
   return fmt::format("{},{:.6f},{:.5f},{:.5f},{:.5f},{},{}\n", r.update, r.t_s, r.field_ut(0), r.field_ut(1),

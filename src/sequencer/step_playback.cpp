@@ -9,10 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <vector>
 
 #include "calibration/earth_field.hpp"
@@ -54,10 +52,6 @@ runfolder::PlaybackCalibrationMethod method_record(const std::string& method, co
           .heading_rms_deg = st.heading ? st.heading->rms_deg : nan,
           .heading_max_deg = st.heading ? st.heading->max_deg : nan};
 }
-
-// Complete rows already in playback.csv (a cut last line is dropped from the file), after the
-// header: the updates that are on disk.
-long updates_on_disk(const std::string& path) { return runfolder::repair_playback_rows(path); }
 
 double seconds_between(std::chrono::system_clock::time_point from, std::chrono::system_clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
@@ -123,7 +117,8 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
   const fs::path dir(ctx.run_dir);
   const std::string rows_path = (dir / runfolder::PlaybackRowsFile::kFileName).string();
   const std::string samples_path = (dir / runfolder::PlaybackSamplesFile::kFileName).string();
-  const long first = updates_on_disk(rows_path);
+  // The updates on disk: a cut last row (a crash mid-append) is dropped from the file.
+  const long first = runfolder::repair_playback_rows(rows_path);
   const long per_loop = static_cast<long>(profile.samples.size());
   const long total = per_loop * s.loop;
   // A loop restarts one (last) interval after the profile's end.

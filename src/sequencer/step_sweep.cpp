@@ -64,7 +64,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
   const double max_a = lab.supply->limits().max_current_a;
   const std::vector<long> order =
       sweep_visit_order(s, directions, in.coils.matrix_used_ut_per_a, in.coils.earth_field_ut,
-                        relayed_channels(in.figures ? std::optional<SupplyFigures>(in.figures->supply) : std::nullopt));
+                        in.figures ? relayed_channels(in.figures->supply) : std::array<bool, 3>{});
   Clock& clock = ctx.clock;
   SweepTiming timing;
   for (const long p : order) {

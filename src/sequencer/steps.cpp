@@ -19,6 +19,13 @@ namespace helmcal::sequencer {
 
 namespace fs = std::filesystem;
 
+namespace {
+void write_dataset_file(const std::string& run_dir, const std::vector<calibration::CombinedSample>& dataset) {
+  runfolder::write_dataset((fs::path(run_dir) / runfolder::DatasetFile::kFileName).string(),
+                           calibration::to_samples(dataset));
+}
+}  // namespace
+
 StepContext Engine::context() {
   return StepContext{lab_, *options_.clock, *log_, *progress_, *this,
                      options_.run_dir, options_.config_path, options_.config_text};
@@ -80,8 +87,7 @@ void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord
   }
   write_file_atomically((fs::path(options_.run_dir) / runfolder::CombineFile::kFileName).string(),
                         runfolder::file_text(out.file));
-  runfolder::write_dataset((fs::path(options_.run_dir) / runfolder::DatasetFile::kFileName).string(),
-                           calibration::to_samples(out.dataset));
+  write_dataset_file(options_.run_dir, out.dataset);
   log_->info("combine: {} samples in dataset.csv ({})", out.dataset.size(), to_string(s.use));
   data_.dataset = std::move(out.dataset);
 }
@@ -90,8 +96,7 @@ void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneReco
   if (!data_.dataset) {
     data_.dataset = last_sweep_dataset(procedure_, index, data_.sweeps);
     if (!data_.dataset) throw JobError("calibrate: no sweep data");
-    runfolder::write_dataset((fs::path(options_.run_dir) / runfolder::DatasetFile::kFileName).string(),
-                             calibration::to_samples(*data_.dataset));
+    write_dataset_file(options_.run_dir, *data_.dataset);
   }
   const CalibrateOutcome out =
       calibrate_dataset(s, *data_.dataset, data_.sweeps, calibration_options(s, sweep_field_ut(procedure_)));

@@ -104,10 +104,9 @@ std::vector<long> sweep_visit_order(const SweepStep& step, const std::vector<har
   return relay_aware_order(currents_a, relayed);
 }
 
-std::array<bool, 3> relayed_channels(const std::optional<SupplyFigures>& supply) {
+std::array<bool, 3> relayed_channels(const SupplyFigures& supply) {
   std::array<bool, 3> out{false, false, false};
-  if (!supply) return out;
-  for (std::size_t i = 0; i < 3; ++i) out[i] = supply->polarity_link[i] >= 0;
+  for (std::size_t i = 0; i < 3; ++i) out[i] = supply.polarity_link[i] >= 0;
   return out;
 }
 

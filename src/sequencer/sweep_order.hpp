@@ -5,7 +5,6 @@
 // step is a 2-3 A ramp; a nearest-neighbour path keeps the steps near the point spacing, which
 // cuts the ramp time (and coil heating) several-fold.
 #include <array>
-#include <optional>
 #include <vector>
 
 #include "hardware/units.hpp"
@@ -35,8 +34,8 @@ std::vector<long> sweep_visit_order(const SweepStep& step, const std::vector<har
                                     const hardware::Mat3& matrix_ut_per_a, const hardware::Vec3& earth_field_ut,
                                     const std::array<bool, 3>& relayed);
 
-// Which channels reverse by a polarity relay, from the supply's figures (none without them).
-std::array<bool, 3> relayed_channels(const std::optional<SupplyFigures>& supply);
+// Which channels reverse by a polarity relay, from the supply's figures.
+std::array<bool, 3> relayed_channels(const SupplyFigures& supply);
 
 }  // namespace helmcal::sequencer
 
