@@ -50,6 +50,11 @@ struct PtyDevice::Impl {
   SerialFaults faults;
   bool running = false;
 
+  bool is_running() const {
+    std::lock_guard lock(mutex);
+    return running;
+  }
+
   SerialFaults current_faults() const {
     std::lock_guard lock(mutex);
     return faults;
@@ -114,7 +119,7 @@ struct PtyDevice::Impl {
         // EIO while no one holds the slave, for instance: try again shortly, do not spin.
         retry_timer.expires_after(std::chrono::milliseconds(20));
         retry_timer.async_wait([this](const boost::system::error_code& e) {
-          if (!e) start_read();
+          if (!e && is_running()) start_read();
         });
         return;
       }
@@ -129,6 +134,7 @@ struct PtyDevice::Impl {
   }
 
   void apply_plug_state() {
+    if (!is_running()) return;  // a change posted just before stop() runs in its final poll
     const SerialFaults f = current_faults();
     if (f.unplugged && plugged) {
       close_pty();
@@ -153,7 +159,10 @@ struct PtyDevice::Impl {
     if (next_tick < now - p * 4) next_tick = now;  // fell far behind: do not burst to catch up
     tick_timer.expires_at(next_tick);
     tick_timer.async_wait([this](const boost::system::error_code& ec) {
-      if (ec) return;
+      // A tick that had already expired when stop() cancelled the timer still runs, with no
+      // error, from stop()'s final poll: it must not plug the device in again (it would make the
+      // link anew after stop() removed it).
+      if (ec || !is_running()) return;
       apply_plug_state();
       const SerialFaults f = current_faults();
       if (plugged && !f.stalled && on_tick) on_tick();
@@ -236,10 +245,11 @@ void PtyDevice::stop() {
   boost::system::error_code ignored;
   d.tick_timer.cancel(ignored);
   d.retry_timer.cancel(ignored);
-  d.close_pty();
-  // Let the cancelled handlers run out now, so a later start() does not find them queued.
+  // Let the cancelled handlers run out now, so a later start() does not find them queued; then
+  // unplug, so that nothing they did can leave the pty or its link behind.
   d.io.restart();
   d.io.poll();
+  d.close_pty();
 }
 
 bool PtyDevice::running() const {
