@@ -46,13 +46,13 @@ void BM_SweepPoint(benchmark::State& state) {
     o.operator_io = &op;
     o.interrupts = &irq;
     o.console_log = false;
-    sequencer::Engine engine(procedure, {hw.supply.get(), hw.sensor.get(), hw.reference.get(), hw.fixture.get(),
+    sequencer::Engine engine(procedure, {hw.supply.get(), &hw.sensor(), hw.reference.get(), hw.fixture.get(),
                                          config.coils.matrix_ut_per_a, config.coils.earth_field_max_ut},
                              o);
     const auto summary = engine.run();
     measured += summary.points_measured;
     timing += summary.sweep_timing;
-    hw.sensor->close();
+    hw.sensor().close();
     hw.reference->close();
   }
   state.counters["points"] = static_cast<double>(measured);

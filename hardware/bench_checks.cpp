@@ -72,27 +72,43 @@ std::vector<NamedPort> named_ports(const LabConfig& config, const YAML::Node& ro
                                        : closest(root, {"supply", "links", link.name.c_str(), "device"});
     out.push_back({key, link.config.rtu.device, node, ""});
   }
-  const auto serial = [&](const char* section, const SerialSettings& s) {
-    const YAML::Node serial_node = at_path(root, {section, "serial"});
-    const YAML::Node node = serial_node && serial_node.IsScalar() ? serial_node : closest(root, {section, "serial", "path"});
-    out.push_back({std::string(section) + ".serial.path", s.path, node, ""});
+  // `section`: the keys down to the instrument's section ({"reference"}, {"sensors", "boom"}).
+  const auto serial = [&](std::vector<const char*> section, const std::string& key, const SerialSettings& s) {
+    std::vector<const char*> serial_keys = section;
+    serial_keys.push_back("serial");
+    const YAML::Node serial_node = section.size() == 1 ? at_path(root, {section[0], "serial"})
+                                                       : at_path(root, {section[0], section[1], "serial"});
+    std::vector<const char*> path_keys = serial_keys;
+    path_keys.push_back("path");
+    const YAML::Node node = serial_node && serial_node.IsScalar() ? serial_node : closest(root, path_keys);
+    out.push_back({key + ".serial.path", s.path, node, ""});
   };
-  serial("sensor", config.sensor.serial);
-  serial("reference", config.reference.serial);
+  for (const LabSensor& sensor : config.sensors) {
+    if (config.sensors.size() == 1 && sensor.name == kSingleSensorName) {
+      serial({"sensor"}, "sensor", sensor.serial());
+    } else {
+      serial({"sensors", sensor.name.c_str()}, "sensors." + sensor.name, sensor.serial());
+    }
+  }
+  serial({"reference"}, "reference", config.reference.serial);
   for (auto& p : out) p.identity = port_identity(p.path);
   return out;
 }
 
-void check_sensor_rate(const LabConfig& config, const YAML::Node& root, const std::string& file) {
+void check_sensor_rate(const LabConfig& config, const LabSensor& sensor, const YAML::Node& root,
+                       const std::string& file) {
+  if (sensor.kind != SensorKind::hmc5883l_bridge) return;
   for (const double rate : kBridgeRatesHz) {
-    if (std::abs(config.sensor.rate_hz - rate) < 1e-9) return;
+    if (std::abs(sensor.bridge.rate_hz - rate) < 1e-9) return;
   }
-  throw yaml::error(file, closest(root, {"sensor", "rate_hz"}),
-                    fmt::format("sensor.rate_hz {} Hz is not a rate the HMC5883L bridge accepts: its RATE command "
+  const bool one = config.sensors.size() == 1 && sensor.name == kSingleSensorName;
+  const std::string key = one ? "sensor" : "sensors." + sensor.name;
+  throw yaml::error(file, one ? closest(root, {"sensor", "rate_hz"}) : closest(root, {"sensors", sensor.name.c_str(), "rate_hz"}),
+                    fmt::format("{}.rate_hz {} Hz is not a rate the HMC5883L bridge accepts: its RATE command "
                                 "takes the chip's output rates 0.75 1.5 3 7.5 15 30 75 Hz (HMC5883L datasheet, "
                                 "Table 5) and refuses others; pick one of them (75 for a campaign). Only a simulated "
                                 "lab (a simulation: section) takes other rates",
-                                config.sensor.rate_hz));
+                                key, sensor.bridge.rate_hz));
 }
 
 void check_ports(const LabConfig& config, const YAML::Node& root, const std::string& file) {
@@ -123,7 +139,9 @@ bool is_simulated_lab(const LabConfig& config) {
 }
 
 void check_bench(const LabConfig& config, const YAML::Node& root, const std::string& file) {
-  if (!is_simulated_lab(config)) check_sensor_rate(config, root, file);
+  if (!is_simulated_lab(config)) {
+    for (const LabSensor& sensor : config.sensors) check_sensor_rate(config, sensor, root, file);
+  }
   check_ports(config, root, file);
 }
 

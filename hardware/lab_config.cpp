@@ -76,7 +76,7 @@ YAML::Node required(const yaml::Section& root, const char* key, const std::strin
 LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_path, const std::string& origin_path) {
   const std::string& file = source_path;
   const yaml::Section top(file, root, "",
-                          {"name", "description", "coils", "supply", "identify", "sensor", "reference",
+                          {"name", "description", "coils", "supply", "identify", "sensor", "sensors", "reference",
                            "simulation_control", "simulation"});
   LabConfig config;
   config.source_path = source_path;
@@ -87,7 +87,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   config.supply =
       parse_supply_config(required(top, "supply", file, "the Modbus coil supply, docs/modbus.md"), file, origin_path);
   if (const auto n = top.get("identify"); n && !n.IsNull()) parse_identify_section(n, file, config.supply);
-  config.sensor = parse_sensor_config(required(top, "sensor", file, "the HMC5883L bridge, docs/serial.md"), file);
+  config.sensors = parse_lab_sensors(top, file);
   config.reference =
       parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
   if (const auto n = top.get("simulation_control"); n && !n.IsNull()) {
@@ -105,6 +105,13 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   }
   check_bench(config, root, file);
   return config;
+}
+
+const LabSensor* LabConfig::find_sensor(const std::string& sensor_name) const {
+  for (const LabSensor& s : sensors) {
+    if (s.name == sensor_name) return &s;
+  }
+  return nullptr;
 }
 
 LabConfig load_lab_config(const std::string& path, const std::string& origin_path) {

@@ -3,10 +3,12 @@
 // The full reference of every key is docs/lab-config.md.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "common/lab_defaults.hpp"
+#include "hardware/lab_sensors.hpp"
 #include "hardware/modbus/supply_config.hpp"
 #include "hardware/serial/magnetometer_config.hpp"
 #include "hardware/units.hpp"
@@ -23,7 +25,9 @@ struct LabConfig {
   std::string source_path;          // the file it was read from, for messages and the run folder
   CoilConfig coils;
   SupplyConfig supply;
-  SensorConfig sensor;              // the HMC5883L behind its bridge
+  // The magnetometers under calibration, in the file's order; never empty. The first is the
+  // primary: its calibration is the run's calibration.json, and playback reads it.
+  std::vector<LabSensor> sensors{LabSensor{}};
   ReferenceConfig reference;        // the reference magnetometer at the centre
   // Set only for a simulated lab: where its simulation control listens (tcp://127.0.0.1:PORT).
   // The simulated operator turns the fixture through it.
@@ -32,6 +36,9 @@ struct LabConfig {
   // The whole document as read, so a simulated lab can write it back with its endpoints filled
   // in (SimulatedLab::write_lab_config). A YAML::Node shares its data: YAML::Clone before editing.
   YAML::Node document;
+
+  const LabSensor& primary_sensor() const { return sensors.front(); }
+  const LabSensor* find_sensor(const std::string& name) const;
 };
 
 // Throws InputError naming file:line:column for any unknown key, wrong type or missing value.

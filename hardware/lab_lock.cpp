@@ -113,7 +113,7 @@ std::vector<LockEndpoint> lab_endpoints(const LabConfig& config) {
       out.push_back(e);
     }
   }
-  out.push_back(serial_endpoint(config.sensor.serial.path));
+  for (const LabSensor& sensor : config.sensors) out.push_back(serial_endpoint(sensor.serial().path));
   out.push_back(serial_endpoint(config.reference.serial.path));
   return out;
 }

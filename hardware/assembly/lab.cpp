@@ -6,10 +6,19 @@
 
 namespace helmcal::hardware {
 
+std::unique_ptr<Magnetometer> make_sensor_driver(const LabSensor& sensor) {
+  if (sensor.kind == SensorKind::line) {
+    ReferenceConfig line = sensor.line;
+    line.role = "sensor " + sensor.name;
+    return std::make_unique<ReferenceMagnetometer>(line);
+  }
+  return std::make_unique<Hmc5883lBridge>(sensor.bridge);
+}
+
 Lab make_lab(const LabConfig& config, DriverLog log) {
   Lab lab;
   lab.supply = std::make_unique<ModbusCoilSupply>(config.supply, real_clock(), std::move(log));
-  lab.sensor = std::make_unique<Hmc5883lBridge>(config.sensor);
+  for (const LabSensor& sensor : config.sensors) lab.sensors.push_back({sensor.name, make_sensor_driver(sensor)});
   lab.reference = std::make_unique<ReferenceMagnetometer>(config.reference);
   // lab.fixture stays null: a real lab has a person, whom the sequencer asks. A simulated lab's
   // operator comes from the simulator (sim::make_lab_with_operator).

@@ -116,13 +116,17 @@ AxisMap parse_axis_map(const YAML::Node& section, const std::string& file) {
   return map;
 }
 
-SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file) {
-  const yaml::Section f = section_fields(node, file, "sensor");
-  f.allow_only({"serial", "gain_lsb_per_gauss", "rate_hz", "averaging", "axis_order", "axis_signs", "checksum",
-                "open_timeout_ms", "command_timeout_ms", "max_consecutive_bad_lines", "reconnect_attempts",
-                "reconnect_delay_ms", "self_test_samples"});
+SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file, const std::string& section,
+                                 const std::vector<std::string_view>& extra_keys) {
+  const yaml::Section f = section_fields(node, file, section);
+  std::vector<std::string_view> keys{"serial", "gain_lsb_per_gauss", "rate_hz", "averaging", "axis_order",
+                                     "axis_signs", "checksum", "open_timeout_ms", "command_timeout_ms",
+                                     "max_consecutive_bad_lines", "reconnect_attempts", "reconnect_delay_ms",
+                                     "self_test_samples"};
+  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+  f.allow_only(keys);
   SensorConfig c;
-  c.serial = parse_serial_settings(f.get("serial"), file, "sensor");
+  c.serial = parse_serial_settings(f.get("serial"), file, section);
   f.read("gain_lsb_per_gauss", c.gain_lsb_per_gauss);
   if (hmc_gain_index(c.gain_lsb_per_gauss) < 0) {
     f.fail("gain_lsb_per_gauss", "must be one of the chip's gains: 1370 1090 820 660 440 390 330 230");
@@ -150,14 +154,18 @@ SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file
   return c;
 }
 
-ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string& file) {
-  const yaml::Section f = section_fields(node, file, "reference");
-  f.allow_only({"serial", "format", "separator", "fields", "tag", "field_count", "regex", "checksum", "unit",
-                "axis_order", "axis_signs", "reply_prefix", "init_commands", "identify_command", "identify_reply",
-                "query", "query_period_ms", "rate_hz", "max_field_ut", "open_timeout_ms",
-                "max_consecutive_bad_lines", "reconnect_attempts", "reconnect_delay_ms"});
+ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string& file, const std::string& section,
+                                       const std::vector<std::string_view>& extra_keys) {
+  const yaml::Section f = section_fields(node, file, section);
+  std::vector<std::string_view> keys{"serial", "format", "separator", "fields", "tag", "field_count", "regex",
+                                     "checksum", "unit", "axis_order", "axis_signs", "reply_prefix",
+                                     "init_commands", "identify_command", "identify_reply", "query",
+                                     "query_period_ms", "rate_hz", "max_field_ut", "open_timeout_ms",
+                                     "max_consecutive_bad_lines", "reconnect_attempts", "reconnect_delay_ms"};
+  keys.insert(keys.end(), extra_keys.begin(), extra_keys.end());
+  f.allow_only(keys);
   ReferenceConfig c;
-  c.serial = parse_serial_settings(f.get("serial"), file, "reference");
+  c.serial = parse_serial_settings(f.get("serial"), file, section);
   if (auto v = f.choice("format", {"fields", "regex"})) c.format = *v;
   f.read("separator", c.separator);
   if (c.separator.empty()) f.fail("separator", "must not be empty (\" \" means any run of spaces or tabs)");
@@ -181,7 +189,7 @@ ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string
     if (c.format == "fields" && c.field_count > 0 && index >= c.field_count) {
       f.fail(f.has("fields") ? "fields" : "field_count",
              "names field " + std::to_string(index) + " of lines with only " + std::to_string(c.field_count) +
-                 " fields (0-based): fix reference.fields or reference.field_count");
+                 " fields (0-based): fix " + section + ".fields or " + section + ".field_count");
     }
   }
   f.read("regex", c.regex);

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -43,6 +44,7 @@ double to_ut(FieldUnit unit);  // factor: value * to_ut(unit) = uT
 const char* to_string(FieldUnit unit);
 
 struct ReferenceConfig {
+  std::string role = "reference magnetometer";  // what messages call it ("sensor boom" when a sensor)
   SerialSettings serial;
   // Line format. "fields": split at `separator` (" " means any run of spaces or tabs), the values
   // are at `fields` (0-based, in line order), `tag` if not empty must be field 0, `field_count` if
@@ -76,8 +78,14 @@ struct ReferenceConfig {
 };
 
 // `node` is the section itself. Throws InputError "file:line:col: sensor.gain_lsb_per_gauss ..."
-SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file);
-ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string& file);
+// `section` names it in messages ("sensors.boom"); `extra_keys` are keys its caller reads (a
+// sensor's name, type, position).
+SensorConfig parse_sensor_config(const YAML::Node& node, const std::string& file,
+                                 const std::string& section = "sensor",
+                                 const std::vector<std::string_view>& extra_keys = {});
+ReferenceConfig parse_reference_config(const YAML::Node& node, const std::string& file,
+                                       const std::string& section = "reference",
+                                       const std::vector<std::string_view>& extra_keys = {});
 // The `serial:` part both sections share: path, baud, parity, data_bits, stop_bits, backend.
 SerialSettings parse_serial_settings(const YAML::Node& node, const std::string& file,
                                      const std::string& section);

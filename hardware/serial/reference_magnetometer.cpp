@@ -94,7 +94,7 @@ ReferenceMagnetometer::ReferenceMagnetometer(ReferenceConfig config, Clock& cloc
 
 ReferenceMagnetometer::~ReferenceMagnetometer() = default;
 
-std::string ReferenceMagnetometer::describe() const { return "reference magnetometer on " + config_.serial.path; }
+std::string ReferenceMagnetometer::describe() const { return config_.role + " on " + config_.serial.path; }
 
 std::string ReferenceMagnetometer::open() {
   if (!line_) line_ = make_serial_line(config_.serial, clock_);

@@ -434,8 +434,8 @@ hardware::LabConfig SimulatedLab::lab_config() const {
   hardware::LabConfig c = m.config;
   const Endpoints e = endpoints();
   for (const auto& [name, target] : m.link_targets()) point_link(hardware::link_config(c.supply, name), target);
-  c.sensor.serial.path = e.sensor;
-  c.sensor.serial.backend = "auto";
+  c.sensors.front().bridge.serial.path = e.sensor;
+  c.sensors.front().bridge.serial.backend = "auto";
   c.reference.serial.path = e.reference;
   c.reference.serial.backend = "auto";
   c.simulation_control = e.control;

@@ -148,12 +148,15 @@ int run_check(const CheckOptions& o) {
     if (!s.faults.empty()) throw hardware::HardwareError(d + " (clear the fault on the supply, then retry)");
     return d;
   });
-  check("sensor", [&] {
-    const std::string id = lab.sensor().open();
-    const std::string d = lab.sensor().describe() + ": " + id + "; " + stream_detail(lab.sensor(), o.samples, timeout);
-    lab.sensor().close();
-    return d;
-  });
+  for (const std::string& name : lab.sensor_names()) {
+    check(name == hardware::kSingleSensorName ? "sensor" : "sensor " + name, [&] {
+      hardware::Magnetometer& sensor = lab.sensor(name);
+      const std::string id = sensor.open();
+      const std::string d = sensor.describe() + ": " + id + "; " + stream_detail(sensor, o.samples, timeout);
+      sensor.close();
+      return d;
+    });
+  }
   check("reference", [&] {
     const std::string id = lab.reference().open();
     const std::string d =
@@ -241,7 +244,7 @@ struct ReadOptions {
 
 int run_read(const ReadOptions& o) {
   session::InstrumentSession lab(optional_path(o.config), {"read", ""});
-  hardware::Magnetometer& m = o.which == "sensor" ? lab.sensor() : lab.reference();
+  hardware::Magnetometer& m = o.which == "reference" ? lab.reference() : lab.sensor(o.which);
   const std::string id = m.open();
   std::cout << "# " << m.describe() << ": " << id << "\n"
             << "# t_s,raw_0,raw_1,raw_2,bx_ut,by_ut,bz_ut,b_ut,flags\n";
@@ -299,9 +302,8 @@ void add_bringup_commands(CLI::App& app, Runner& runner) {
   auto read_opts = std::make_shared<ReadOptions>();
   auto* read = app.add_subcommand("read", "Print samples of one magnetometer as CSV (fields in uT).");
   read->add_option("--config", read_opts->config, kConfigHelp);
-  read->add_option("instrument", read_opts->which, "sensor or reference")
-      ->required()
-      ->check(CLI::IsMember({"sensor", "reference"}));
+  read->add_option("instrument", read_opts->which, "reference, sensor (the primary) or a sensor's name in the lab config")
+      ->required();
   read->add_option("--count", read_opts->count, "Samples to print (count)")->check(CLI::Range(1, 10000000));
   read->add_option("--timeout-ms", read_opts->timeout_ms, "Longest wait for one sample (ms)")
       ->check(CLI::Range(10, 600000));

@@ -1,5 +1,6 @@
 #include "app/run_inputs.hpp"
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <tuple>
@@ -31,9 +32,11 @@ sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
   const hardware::SupplyConfig& supply = config.supply;
   sequencer::CampaignFigures f;
   f.matrix_ut_per_a = config.coils.matrix_ut_per_a;
-  f.sensor_rate_hz = config.sensor.rate_hz;
+  // The sensors are sampled side by side at each point: the slowest sets the point's time.
+  f.sensor_rate_hz = config.primary_sensor().rate_hz();
+  for (const hardware::LabSensor& sensor : config.sensors) f.sensor_rate_hz = std::min(f.sensor_rate_hz, sensor.rate_hz());
   f.reference_rate_hz = config.reference.rate_hz;
-  f.self_test_samples = config.sensor.self_test_samples;
+  f.self_test_samples = config.primary_sensor().bridge.self_test_samples;
   auto& s = f.supply;
   s.max_slew_a_per_s = supply.limits.max_slew_a_per_s;
   s.ramp_step_s = std::chrono::duration<double>(supply.ramp_step).count();

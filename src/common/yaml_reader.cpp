@@ -134,6 +134,10 @@ Section::Section(std::string file, YAML::Node node, std::string path, std::initi
 }
 
 void Section::allow_only(std::initializer_list<std::string_view> allowed) const {
+  allow_only(std::vector<std::string_view>(allowed));
+}
+
+void Section::allow_only(const std::vector<std::string_view>& allowed) const {
   if (!node_.IsDefined() || !node_.IsMap()) return;
   const std::string where = path_.empty() ? std::string("the top level") : path_;
   for (const auto& kv : node_) {

@@ -58,6 +58,7 @@ class Section {
   Section(std::string file, YAML::Node node, std::string path, std::initializer_list<std::string_view> allowed);
 
   void allow_only(std::initializer_list<std::string_view> allowed) const;
+  void allow_only(const std::vector<std::string_view>& allowed) const;
 
   // Present in the mapping (a key given with no value counts: its reader refuses "nothing").
   bool has(std::string_view key) const;

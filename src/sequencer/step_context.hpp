@@ -27,14 +27,27 @@ namespace helmcal::sequencer {
 
 class Progress;
 
+// A magnetometer under calibration, borrowed, by its name in the lab config.
+struct SensorUnderTest {
+  std::string name;
+  hardware::Magnetometer* device = nullptr;
+};
+
 // The instruments, borrowed: the caller owns them (a hardware::Lab) and keeps them alive.
 struct EngineLab {
   hardware::CoilSupply* supply = nullptr;
-  hardware::Magnetometer* sensor = nullptr;
+  hardware::Magnetometer* sensor = nullptr;       // the primary sensor (playback, the check)
   hardware::Magnetometer* reference = nullptr;    // needed by earth_field steps
   hardware::FixtureControl* fixture = nullptr;    // non-null: the simulated operator turns it
   Mat3 configured_matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;
   double earth_field_max_ut = kDefaultEarthFieldMaxUt;
+  // Every sensor a sweep samples, the primary first; empty: `sensor` alone, named "sensor".
+  std::vector<SensorUnderTest> sensors;
+
+  std::vector<SensorUnderTest> all_sensors() const {
+    if (!sensors.empty()) return sensors;
+    return {{"sensor", sensor}};
+  }
 };
 
 // The engine's side of a step: the only way a runner changes the outputs, waits, or talks to the

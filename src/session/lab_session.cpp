@@ -6,6 +6,7 @@
 
 #include "hardware/assembly/lab.hpp"
 #include "hardware/assembly/lab_with_operator.hpp"
+#include "common/error.hpp"
 #include "hardware/modbus/supply_config.hpp"
 #include "session/guardian_client.hpp"
 
@@ -32,7 +33,23 @@ LabSession::LabSession(const std::optional<std::string>& config_path, const LabU
 
 LabSession::~LabSession() = default;
 
-hardware::Magnetometer& LabSession::sensor() { return *lab_->sensor; }
+hardware::Magnetometer& LabSession::sensor() { return lab_->sensor(); }
+
+hardware::Magnetometer& LabSession::sensor(const std::string& name) {
+  for (const auto& s : lab_->sensors) {
+    if (s.name == name) return *s.device;
+  }
+  if (name == hardware::kSingleSensorName) return lab_->sensor();
+  std::string names;
+  for (const auto& s : lab_->sensors) names += (names.empty() ? "" : ", ") + s.name;
+  throw InputError("the lab " + describe() + " has no sensor '" + name + "'; its sensors: " + names);
+}
+
+std::vector<std::string> LabSession::sensor_names() const {
+  std::vector<std::string> out;
+  for (const auto& s : lab_->sensors) out.push_back(s.name);
+  return out;
+}
 hardware::Magnetometer& LabSession::reference() { return *lab_->reference; }
 hardware::FixtureControl* LabSession::fixture() { return lab_->fixture.get(); }
 
@@ -59,7 +76,8 @@ hardware::CoilSupply& CoilSession::supply() { return *lab_->supply; }
 sequencer::EngineLab CoilSession::engine_lab() {
   sequencer::EngineLab lab;
   lab.supply = lab_->supply.get();
-  lab.sensor = lab_->sensor.get();
+  lab.sensor = &lab_->sensor();
+  for (const auto& s : lab_->sensors) lab.sensors.push_back({s.name, s.device.get()});
   lab.reference = lab_->reference.get();
   lab.fixture = lab_->fixture.get();
   lab.configured_matrix_ut_per_a = config().coils.matrix_ut_per_a;

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hardware/coil_supply.hpp"
 #include "hardware/driver_log.hpp"
@@ -66,7 +67,10 @@ class LabSession {
 
   const hardware::LabConfig& config() const { return source_.config(); }
   std::string describe() const { return source_.describe(); }
-  hardware::Magnetometer& sensor();
+  hardware::Magnetometer& sensor();  // the primary
+  // By its name in the lab config; "sensor" is the primary. InputError naming the lab's sensors.
+  hardware::Magnetometer& sensor(const std::string& name);
+  std::vector<std::string> sensor_names() const;
   hardware::Magnetometer& reference();
   hardware::FixtureControl* fixture();  // null unless a simulated operator turns it
 

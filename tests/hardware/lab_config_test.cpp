@@ -51,7 +51,7 @@ TEST(LabConfig, TheShippedSimulatedLabParses) {
   EXPECT_DOUBLE_EQ(c.coils.matrix_ut_per_a(1, 1), 40.0);
   EXPECT_EQ(c.supply.link.kind, hardware::ModbusLinkConfig::Kind::tcp);
   EXPECT_DOUBLE_EQ(c.supply.limits.max_current_a, 3.0);
-  EXPECT_EQ(c.sensor.gain_lsb_per_gauss, 1090);
+  EXPECT_EQ(c.sensors.front().bridge.gain_lsb_per_gauss, 1090);
   EXPECT_FALSE(c.simulation_control.has_value());
   ASSERT_TRUE(c.simulation.IsMap());
   EXPECT_TRUE(c.simulation["world"].IsMap());
@@ -77,7 +77,7 @@ TEST(LabConfig, TheRidenExampleParses) {
   EXPECT_FALSE(c.supply.channels[1].identify->accepts(60121)) << "an RD6012 is not an RD6006";
   EXPECT_EQ(c.supply.channels[1].identify->serial_number_address, 1) << "Baldanos/rd6006 registers.md";
   EXPECT_EQ(c.supply.channels[1].identify->firmware_address, 3);
-  EXPECT_EQ(c.sensor.axes.order, (std::array<int, 3>{0, 2, 1}));
+  EXPECT_EQ(c.sensors.front().bridge.axes.order, (std::array<int, 3>{0, 2, 1}));
   EXPECT_EQ(c.reference.format, "regex");
   EXPECT_DOUBLE_EQ(c.coils.matrix_ut_per_a(2, 2), 41.2);
   EXPECT_TRUE(c.simulation.IsNull() || !c.simulation);
@@ -102,7 +102,7 @@ TEST(LabConfig, FullCoilMatrixAndSimulationControl) {
 TEST(LabConfig, UnknownTopLevelKeyListsTheAllowedOnes) {
   EXPECT_EQ(error_of(minimal_lab("coil:\n  matrix_ut_per_a: [40, 40, 40]\n")),
             "test.yaml:9:1: unknown key 'coil' in the top level; allowed: name, description, coils, supply, identify, "
-            "sensor, reference, simulation_control, simulation");
+            "sensor, sensors, reference, simulation_control, simulation");
 }
 
 TEST(LabConfig, ErrorsInsideSectionsAreLocated) {

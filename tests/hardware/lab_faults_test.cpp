@@ -84,7 +84,7 @@ TEST_F(LabFaults, UnplugRemovesTheDeviceAndReplugBringsItBack) {
   control->set_serial_faults("sensor", f);
   for (int i = 0; i < 100 && !std::filesystem::exists(path); ++i) std::this_thread::sleep_for(10ms);
   EXPECT_TRUE(std::filesystem::exists(path));
-  EXPECT_FALSE(drivers.sensor->open().empty());
+  EXPECT_FALSE(drivers.sensor().open().empty());
 }
 
 TEST_F(LabFaults, StalledReferenceTimesOutWithAHardwareError) {

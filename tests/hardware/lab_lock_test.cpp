@@ -159,7 +159,7 @@ TEST(LabLock, TheLabsEndpointsAreItsSupplyUnitsAndBothInstruments) {
   c.supply.channels[0].unit_id = 1;
   c.supply.channels[1].unit_id = 2;
   c.supply.channels[2].unit_id = 1;
-  c.sensor.serial.path = "/dev/ttyUSB0";
+  c.sensors.front().bridge.serial.path = "/dev/ttyUSB0";
   c.reference.serial.path = "tcp://10.0.0.6:4001";
   std::vector<std::string> keys;
   for (const auto& e : lab_endpoints(c)) keys.push_back(e.key());

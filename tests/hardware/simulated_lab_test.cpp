@@ -48,7 +48,7 @@ TEST_F(SimulatedLabTest, EndpointsAreLoopbackAndFilledIntoTheConfig) {
   EXPECT_TRUE(std::filesystem::exists(e.sensor)) << e.sensor;
   EXPECT_TRUE(std::filesystem::exists(e.reference)) << e.reference;
   const auto c = lab->lab_config();
-  EXPECT_EQ(c.sensor.serial.path, e.sensor);
+  EXPECT_EQ(c.sensors.front().bridge.serial.path, e.sensor);
   EXPECT_EQ(c.reference.serial.path, e.reference);
   EXPECT_EQ("127.0.0.1:" + std::to_string(c.supply.link.tcp.port), e.modbus);
   ASSERT_TRUE(c.simulation_control.has_value());
@@ -67,8 +67,8 @@ TEST_F(SimulatedLabTest, DriversReadWhatTheWorldHolds) {
   // The reference sees the centre field plus its configured offset (0.2, -0.15, 0.1 uT).
   EXPECT_LT((ref - truth - Vec3(0.2, -0.15, 0.1)).norm(), 0.1) << ref.transpose() << " vs " << truth.transpose();
 
-  EXPECT_FALSE(drivers.sensor->open().empty());
-  const Vec3 raw = mean_field(*drivers.sensor, 8);
+  EXPECT_FALSE(drivers.sensor().open().empty());
+  const Vec3 raw = mean_field(drivers.sensor(), 8);
   // The uncalibrated sensor (Table I errors, up to ~27 uT offset on x) still sees an Earth-sized field.
   EXPECT_GT(raw.norm(), 25.0);
   EXPECT_LT(raw.norm(), 90.0);
@@ -93,14 +93,14 @@ TEST_F(SimulatedLabTest, DriversReadWhatTheWorldHolds) {
 
 TEST_F(SimulatedLabTest, TurningTheFixtureChangesTheSensorReadingAsRPredicts) {
   auto drivers = sim::make_lab_with_operator(lab->lab_config());
-  drivers.sensor->open();
+  drivers.sensor().open();
   // Put a strong coil field on z so the turn makes a large, unambiguous change.
   lab->supply().set_outputs(true);
   lab->supply().set_setpoint_a(Vec3(0.0, 0.0, -1.0));  // Bz = 43.5 - 40.8 = 2.7 uT; Bx = 20.2
   ASSERT_TRUE(helmcal::testing::eventually(
       [&] { return (lab->world().coil_current_a() - Vec3(0.0, 0.0, -1.0)).norm() < 1e-4; }));  // slew, then L/R
-  drivers.sensor->flush();
-  const Vec3 before = mean_field(*drivers.sensor, 8);
+  drivers.sensor().flush();
+  const Vec3 before = mean_field(drivers.sensor(), 8);
   const Vec3 truth_before = lab->world().field_in_sensor_frame_ut();
 
   drivers.fixture->set_orientation(hardware::Orientation::z180);
@@ -109,8 +109,8 @@ TEST_F(SimulatedLabTest, TurningTheFixtureChangesTheSensorReadingAsRPredicts) {
   const Vec3 truth_after = lab->world().field_in_sensor_frame_ut();
   EXPECT_TRUE(truth_after.isApprox(hardware::rotation(hardware::Orientation::z180) * truth_before, 1e-6));
 
-  drivers.sensor->flush();
-  const Vec3 after = mean_field(*drivers.sensor, 8);
+  drivers.sensor().flush();
+  const Vec3 after = mean_field(drivers.sensor(), 8);
   // R = diag(-1, -1, 1): x and y change sign in the sensor frame. The sensor's own offset (Ax =
   // -0.45 * 60 uT) does not turn with the field, so compare the changes, which it cancels.
   const Vec3 change = after - before;
@@ -157,14 +157,14 @@ TEST_F(SimulatedLabTest, ControlReadsTheSupplyAndInjectsFaults) {
 
 TEST_F(SimulatedLabTest, OverflowFaultReachesTheDriver) {
   auto drivers = sim::make_lab_with_operator(lab->lab_config());
-  drivers.sensor->open();
+  drivers.sensor().open();
   sim::SimControlClient control(lab->endpoints().control);
   sim::SimSerialFaults f;
   f.overflow = true;
   control.set_serial_faults("sensor", f);
-  drivers.sensor->flush();
+  drivers.sensor().flush();
   bool seen = false;
-  for (int i = 0; i < 10 && !seen; ++i) seen = drivers.sensor->read(1000ms).overflow;
+  for (int i = 0; i < 10 && !seen; ++i) seen = drivers.sensor().read(1000ms).overflow;
   EXPECT_TRUE(seen);
 }
 
@@ -178,7 +178,7 @@ TEST_F(SimulatedLabTest, WrittenConfigAndEndpointsServeASecondClient) {
   EXPECT_FALSE(written.simulation.IsDefined() && !written.simulation.IsNull());
   ASSERT_TRUE(written.simulation_control.has_value());
   EXPECT_EQ(*written.simulation_control, lab->endpoints().control);
-  EXPECT_EQ(written.sensor.serial.path, lab->endpoints().sensor);
+  EXPECT_EQ(written.sensors.front().bridge.serial.path, lab->endpoints().sensor);
   EXPECT_EQ(written.supply.link.tcp.port, lab->lab_config().supply.link.tcp.port);
   EXPECT_EQ(written.supply.channels[1].setpoint.ref.address, 1);  // the preset resolved from elsewhere
 

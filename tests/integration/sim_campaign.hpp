@@ -32,7 +32,7 @@ class SimCampaign {
   sequencer::RunSummary run(const sequencer::Procedure& p, const std::string& dir, bool resume,
                             sequencer::Interrupts& irq, std::function<void(int, long)> hook = {}) {
     hardware::Lab lab = sim::make_lab_with_operator(sim_.lab_config());
-    sequencer::EngineLab el{lab.supply.get(), lab.sensor.get(), lab.reference.get(), lab.fixture.get(),
+    sequencer::EngineLab el{lab.supply.get(), &lab.sensor(), lab.reference.get(), lab.fixture.get(),
                             config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
     sequencer::EngineOptions o = test_support::engine_options(dir, op_, irq);
     o.resume = resume;
@@ -41,7 +41,7 @@ class SimCampaign {
     o.after_point = std::move(hook);
     sequencer::Engine engine(p, el, o);
     sequencer::RunSummary s = engine.run();
-    lab.sensor->close();
+    lab.sensor().close();
     if (lab.reference) lab.reference->close();
     return s;
   }

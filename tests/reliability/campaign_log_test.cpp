@@ -57,7 +57,7 @@ TEST(CampaignLog, DriverRetriesUnderInjectedFaultsAreInCampaignLog) {
     o.config_path = "campaign-log-lab.yaml";
     o.observer = &observer;
     o.log = log;
-    sequencer::EngineLab engine_lab{drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(),
+    sequencer::EngineLab engine_lab{drivers.supply.get(), &drivers.sensor(), drivers.reference.get(),
                                     drivers.fixture.get(), driven.coils.matrix_ut_per_a,
                                     driven.coils.earth_field_max_ut};
     sim::ModbusFaults busy;

@@ -73,19 +73,19 @@ inline hardware::LabConfig fast_simulated_config() {
 }
 
 inline void make_driver_config_fast(hardware::LabConfig& c) {
-  c.sensor.rate_hz = 500;
+  c.sensors.front().bridge.rate_hz = 500;
   c.reference.rate_hz = 200;
   c.supply.limits.max_slew_a_per_s = 500;
   // Above what a loaded 2-core machine can starve the simulator's Modbus thread for; the late
   // burst (700 ms) still exceeds it.
   c.supply.link.response_timeout = std::chrono::milliseconds(500);
-  c.sensor.open_timeout = std::chrono::milliseconds(3000);
+  c.sensors.front().bridge.open_timeout = std::chrono::milliseconds(3000);
   c.reference.open_timeout = std::chrono::milliseconds(3000);
   // Opening the sensor asks for its identification after a flush, and the flush's skip of a line
   // it may have cut costs the first reply: the driver asks again after command_timeout. 200 ms
   // instead of 500 ms saves 0.3 s per open (two per case) and is still far above the simulated
   // bridge's reply time; no case tests this timeout.
-  c.sensor.command_timeout = std::chrono::milliseconds(200);
+  c.sensors.front().bridge.command_timeout = std::chrono::milliseconds(200);
 }
 
 struct RunOutcome {
@@ -127,7 +127,7 @@ inline RunOutcome resume_campaign(const sequencer::Procedure& procedure, const h
   sequencer::Interrupts irq;
   FakeOperator op;
   return run_campaign(procedure, driven, run_dir, true,
-                      {drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(), drivers.fixture.get()}, irq,
+                      {drivers.supply.get(), &drivers.sensor(), drivers.reference.get(), drivers.fixture.get()}, irq,
                       op);
 }
 

@@ -271,7 +271,7 @@ TEST_P(FaultMatrix, EndsSafeCompleteAndResumable) {
       if (c.phase == Phase::ramp && entering && sensor_reads >= reads_before_point) injector.fire();
       if (c.phase == Phase::settle && !entering && sensor_reads >= reads_before_point) injector.fire();
     });
-    ProbeMagnetometer sensor(*drivers.sensor, [&] {
+    ProbeMagnetometer sensor(drivers.sensor(), [&] {
       std::lock_guard lock(m);
       if (c.phase == Phase::sampling && sensor_reads == reads_before_point) injector.fire();
       ++sensor_reads;

@@ -114,7 +114,7 @@ TEST_P(PerAxisFaultMatrix, OneLinkOfSeveralEndsSafeAndResumable) {
         });
       }
     });
-    ProbeMagnetometer sensor(*drivers.sensor, [&] {
+    ProbeMagnetometer sensor(drivers.sensor(), [&] {
       std::lock_guard lock(m);
       ++sensor_reads;
     });

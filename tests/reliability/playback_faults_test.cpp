@@ -132,7 +132,7 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
     sequencer::SignalScope signals(irq);
     FakeOperator op;
     const RunOutcome r = run_campaign(procedure, driven, run_dir.string(), false,
-                                      {&supply, drivers.sensor.get(), drivers.reference.get(), drivers.fixture.get()},
+                                      {&supply, &drivers.sensor(), drivers.reference.get(), drivers.fixture.get()},
                                       irq, op);
     EXPECT_TRUE(fired) << "the fault was never injected";
     first_run = std::string(sequencer::to_string(r.summary.outcome)) +
@@ -153,7 +153,7 @@ TEST_P(PlaybackFaultMatrix, CoilsEndAtZeroNoUpdateIsLostAndResumePlaysEachUpdate
   sequencer::Interrupts irq;
   FakeOperator op;
   const RunOutcome r = run_campaign(procedure, driven, run_dir.string(), true,
-                                    {drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(),
+                                    {drivers.supply.get(), &drivers.sensor(), drivers.reference.get(),
                                      drivers.fixture.get()},
                                     irq, op);
   EXPECT_TRUE(r.error.empty()) << r.error;

@@ -139,7 +139,7 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
   op.resume_answer = false;
   sequencer::Interrupts irq;
   const sequencer::EngineOptions o = test_support::engine_options(run_dir.path().string(), op, irq);
-  sequencer::EngineLab engine_lab{drivers.supply.get(), drivers.sensor.get(), drivers.reference.get(),
+  sequencer::EngineLab engine_lab{drivers.supply.get(), &drivers.sensor(), drivers.reference.get(),
                                   drivers.fixture.get(), driven.coils.matrix_ut_per_a,
                                   driven.coils.earth_field_max_ut};
   sequencer::RunSummary summary;
