@@ -21,6 +21,8 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.max_current_a = config.supply.limits.max_current_a;
   l.max_slew_a_per_s = config.supply.limits.max_slew_a_per_s;
   l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
+  l.sensor_names.clear();
+  for (const hardware::LabSensor& sensor : config.sensors) l.sensor_names.push_back(sensor.name);
   const sequencer::CampaignFigures figures = campaign_figures(config);
   l.supply = figures.supply;
   l.reference_rate_hz = figures.reference_rate_hz;

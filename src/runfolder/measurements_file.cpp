@@ -13,14 +13,20 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 
 // The one list of columns, in file order.
-constexpr std::array<const char*, 24> kColumns{
+constexpr std::array<const char*, 25> kColumns{
     "orientation",        "point",        "sample",       "target_coil_x_ut",   "target_coil_y_ut",
     "target_coil_z_ut",   "target_sensor_x_ut", "target_sensor_y_ut", "target_sensor_z_ut", "set_x_a",
     "set_y_a",            "set_z_a",      "readback_x_a", "readback_y_a",       "readback_z_a",
     "raw_0",              "raw_1",        "raw_2",        "x_ut",               "y_ut",
-    "z_ut",               "overflow",     "invalid",      "time"};
+    "z_ut",               "overflow",     "invalid",      "time",               "sensor"};
+// Files and journal records written before the sensor column: the same columns less the last.
+constexpr std::size_t kColumnsBeforeSensor = kColumns.size() - 1;
 
 std::string column_line() { return csv_header(kColumns); }
+std::string column_line_before_sensor() {
+  const std::string all = column_line();
+  return all.substr(0, all.rfind(','));
+}
 
 void put(std::string& out, const Vec3& v) {
   for (int k = 0; k < 3; ++k) append_exact_number(out, v(k));
@@ -55,7 +61,7 @@ std::string to_csv(const MeasurementRow& r) {
   put(out, r.field_ut);
   out += r.overflow ? ",1" : ",0";
   out += r.invalid ? ",1" : ",0";
-  out += "," + r.time + "\n";
+  out += "," + r.time + "," + r.sensor + "\n";
   return out;
 }
 
@@ -73,7 +79,7 @@ std::optional<MeasurementRow> parse_measurement_row(std::string_view line) {
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  if (f.size() != kColumns.size() || f.back().empty()) return std::nullopt;
+  if ((f.size() != kColumns.size() && f.size() != kColumnsBeforeSensor) || f.back().empty()) return std::nullopt;
   MeasurementRow r;
   r.orientation = std::string(f[0]);
   bool ok = parse_number(f[1], r.point) && parse_number(f[2], r.sample);
@@ -91,6 +97,7 @@ std::optional<MeasurementRow> parse_measurement_row(std::string_view line) {
   r.overflow = f[21] == "1";
   r.invalid = f[22] == "1";
   r.time = std::string(f[23]);
+  if (f.size() == kColumns.size()) r.sensor = std::string(f[24]);
   return r;
 }
 
@@ -104,7 +111,8 @@ std::vector<MeasurementRow> read_measurements(const std::string& path) {
   csv.read_header("(a helmcal measurements.csv): the file is damaged");
   constexpr const char* kDamaged = "this is not a helmcal measurements.csv, or it is damaged";
   std::array<std::size_t, kColumns.size()> at{};
-  for (std::size_t i = 0; i < kColumns.size(); ++i) at[i] = csv.column(kColumns[i], kDamaged);
+  for (std::size_t i = 0; i < kColumnsBeforeSensor; ++i) at[i] = csv.column(kColumns[i], kDamaged);
+  const std::optional<std::size_t> sensor_at = csv.find_column("sensor");
 
   std::vector<MeasurementRow> rows;
   while (csv.next_row()) {
@@ -124,19 +132,23 @@ std::vector<MeasurementRow> read_measurements(const std::string& path) {
     r.overflow = csv.field(at[21]) == "1";
     r.invalid = csv.field(at[22]) == "1";
     r.time = std::string(csv.field(at[23]));
+    if (sensor_at) r.sensor = std::string(csv.field(*sensor_at));
     rows.push_back(r);
   }
   return rows;
 }
 
 std::vector<MeasurementRow> read_measurements_so_far(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   std::vector<MeasurementRow> rows;
   bool columns_seen = false;
   for (std::string line; std::getline(in, line);) {
+    // A last line without its newline is a row still being written: its last column may be cut
+    // short and still parse (a sensor's name, or a row of the older form without one).
+    if (in.eof()) break;
     if (line.empty() || line[0] == '#') continue;
     if (!columns_seen) {
-      if (line != column_line()) return {};
+      if (line != column_line() && line != column_line_before_sensor()) return {};
       columns_seen = true;
       continue;
     }

@@ -30,6 +30,9 @@ struct MeasurementRow {
   bool overflow = false;
   bool invalid = false;
   std::string time;                      // ISO-8601 UTC with milliseconds
+  // Which magnetometer (its name in the lab config; "sensor" in a one-sensor run). The last
+  // column, so files written before it had one read as they were.
+  std::string sensor = "sensor";
 
   bool usable() const { return !overflow && !invalid; }
 };

@@ -1,7 +1,9 @@
 #include "sequencer/engine.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
+#include "common/error.hpp"
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
 #include "common/durable_file.hpp"
@@ -43,9 +45,28 @@ JournalSummary check_resumable(const std::string& run_dir, const Procedure& proc
   return j;
 }
 
+namespace {
+// The sensors this campaign samples: the procedure's, in its order, or every sensor of the lab.
+EngineLab with_campaign_sensors(EngineLab lab, const Procedure& procedure) {
+  const std::vector<SensorUnderTest> all = lab.all_sensors();
+  if (procedure.sensors.empty()) {
+    lab.sensors = all;
+  } else {
+    lab.sensors.clear();
+    for (const ProcedureSensor& wanted : procedure.sensors) {
+      const auto it = std::find_if(all.begin(), all.end(), [&](const SensorUnderTest& s) { return s.name == wanted.name; });
+      if (it == all.end()) throw InputError(wanted.location + ": sensor '" + wanted.name + "' is not a sensor of the lab");
+      lab.sensors.push_back(*it);
+    }
+  }
+  lab.sensor = lab.sensors.front().device;
+  return lab;
+}
+}  // namespace
+
 Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
     : procedure_(procedure),
-      lab_(lab),
+      lab_(with_campaign_sensors(lab, procedure)),
       options_(std::move(options)),
       state_([this](RunState from, RunState to, const std::string& reason) {
         if (log_) log_->info("state {} -> {}{}{}", to_string(from), to_string(to), reason.empty() ? "" : ": ", reason);
@@ -179,8 +200,11 @@ void Engine::point_done(int step, long point) {
 void Engine::open_instruments() {
   lab_.supply->configure();
   instruments_.push_back({"supply", lab_.supply->describe(), std::nullopt});
-  const std::string sensor_id = lab_.sensor->open();
-  instruments_.push_back({"sensor", lab_.sensor->describe(), sensor_id});
+  for (const SensorUnderTest& sensor : lab_.sensors) {
+    const std::string sensor_id = sensor.device->open();
+    const std::string role = lab_.sensors.size() == 1 ? "sensor" : "sensor " + sensor.name;
+    instruments_.push_back({role, sensor.device->describe(), sensor_id});
+  }
   if (lab_.reference) {
     const std::string ref_id = lab_.reference->open();
     instruments_.push_back({"reference", lab_.reference->describe(), ref_id});
@@ -201,7 +225,7 @@ void Engine::restore_from_journal() {
     for (const runfolder::MeasurementRow& row : runfolder::read_measurements(csv)) {
       const auto o = hardware::parse_orientation(row.orientation);
       if (!o) throw InputError(csv + ": unknown orientation '" + row.orientation + "'");
-      auto& sweep = data_.sweeps[*o];
+      auto& sweep = data_.sweeps[row.sensor][*o];
       sweep.orientation = row.orientation;
       sweep.rotation = hardware::rotation(*o);
       if (sweep.points.empty() || sweep.points.back().point != row.point) {

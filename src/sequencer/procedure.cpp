@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -129,13 +130,46 @@ Procedure parse_procedure(const std::string& text, const std::string& file, bool
 }
 
 namespace {
+// `sensors: {adcs: {}, boom: {optional: true}}`, or a list of names when none is optional.
+std::vector<ProcedureSensor> parse_procedure_sensors(const std::string& file, const YAML::Node& node) {
+  std::vector<ProcedureSensor> out;
+  const auto add = [&](const YAML::Node& key, bool optional) {
+    const std::string name = yaml::as_text(file, key, "a sensor's name");
+    for (const ProcedureSensor& s : out) {
+      if (s.name == name) throw yaml::error(file, key, "sensor '" + name + "' is named twice in sensors:");
+    }
+    out.push_back({name, optional, yaml::location(file, key)});
+  };
+  if (node.IsSequence()) {
+    for (const auto& item : node) add(item, false);
+  } else if (node.IsMap()) {
+    for (const auto& kv : node) {
+      bool optional = false;
+      if (kv.second && !kv.second.IsNull()) {
+        const yaml::Section entry(file, kv.second, "sensors." + kv.first.Scalar(), {"optional"});
+        entry.read("optional", optional);
+      }
+      add(kv.first, optional);
+    }
+  } else {
+    throw yaml::error(file, node, "sensors must list the lab's sensors to calibrate, e.g. sensors: {adcs: {}, "
+                                  "boom: {optional: true}}");
+  }
+  if (out.empty()) throw yaml::error(file, node, "sensors: names no sensor; leave it out to calibrate every sensor");
+  if (out.front().optional) {
+    throw yaml::error(file, node, "the first sensor (" + out.front().name + ") is the primary, whose calibration is "
+                                  "the run's calibration.json: it cannot be optional; list a required sensor first");
+  }
+  return out;
+}
+
 Procedure parse_procedure_fields(const std::string& text, const std::string& file, bool earth_field_given) {
   const YAML::Node root = yaml::parse_text(text, file);
   Procedure p;
   p.source_path = file;
   p.text = text;
   if (!root.IsMap()) throw InputError(file + ": a procedure is a mapping with 'metadata' and 'steps'");
-  const yaml::Section top(file, root, "", {"metadata", "steps"});
+  const yaml::Section top(file, root, "", {"metadata", "sensors", "steps"});
   const yaml::Section meta(file, top.get("metadata"), "metadata", {"name", "satellite", "sensor", "operator"});
   auto name = meta.text("name");
   if (!name || name->empty()) {
@@ -152,6 +186,7 @@ Procedure parse_procedure_fields(const std::string& text, const std::string& fil
   p.metadata.satellite = meta.text("satellite").value_or("");
   p.metadata.sensor = meta.text("sensor").value_or("");
   p.metadata.operator_name = meta.text("operator").value_or("");
+  if (top.has("sensors")) p.sensors = parse_procedure_sensors(file, top.get("sensors"));
 
   const YAML::Node steps = top.get("steps");
   if (!steps || steps.IsNull()) throw InputError(file + ": missing 'steps' (the list of steps to run)");
@@ -178,6 +213,13 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
   const Mat3& k = limits.matrix_ut_per_a;
   if (!k.allFinite() || std::abs(k.determinant()) < 1e-9) {
     throw InputError(limits.config_path + ": coils.matrix_ut_per_a is singular: the coils cannot make every field");
+  }
+  for (const ProcedureSensor& s : p.sensors) {
+    if (std::find(limits.sensor_names.begin(), limits.sensor_names.end(), s.name) != limits.sensor_names.end()) continue;
+    std::string names;
+    for (const std::string& n : limits.sensor_names) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(s.location + ": sensor '" + s.name + "' is not a sensor of the lab (" + limits.config_path +
+                     " has: " + names + "); name one of those, or add it to the lab config's sensors:");
   }
   const Mat3 inv = k.inverse();
   auto over = [&](const Step& step, const std::string& what, const Vec3& need_a) {

@@ -151,10 +151,21 @@ struct Step {
   std::string kind() const;  // its name in procedures: "sweep", ...
 };
 
+// A sensor the procedure calibrates (`sensors: {NAME: {optional: true}}`). An optional sensor
+// that fails mid-campaign is left out of the rest of it, its points so far kept; any other
+// sensor's failure stops the campaign.
+struct ProcedureSensor {
+  std::string name;
+  bool optional = false;
+  std::string location;  // file:line:column, for messages
+};
+
 struct Procedure {
   std::string source_path;
   std::string text;      // the file as read: copied into the run folder and hashed
   Metadata metadata;
+  // Empty: every sensor of the lab, none optional. The first is the primary (calibration.json).
+  std::vector<ProcedureSensor> sensors;
   std::vector<Step> steps;
 };
 
@@ -175,11 +186,13 @@ struct LabLimits {
   std::optional<SupplyFigures> supply;
   double reference_rate_hz = 20.0;                  // the engine waits for a reading per update
   std::string config_path;                          // for messages
+  std::vector<std::string> sensor_names{"sensor"};  // the lab's sensors: those a procedure may name
 };
 
 // Every current any step can command must be within max_current_a (and a playback's current steps
 // within the slew limit) with the configured K and any
-// ambient field up to earth_field_max_ut. Throws InputError naming the step's file:line:column.
+// ambient field up to earth_field_max_ut; every sensor the procedure names is one of the lab's.
+// Throws InputError naming the step's file:line:column.
 void check_physics(const Procedure& procedure, const LabLimits& limits);
 
 std::string_view to_string(CombineMethod m);

@@ -9,6 +9,7 @@
 // The events are generic on purpose: a new step kind needs no new event, it gets on_step with its
 // kind and location; only a new kind of fact (not a new step) adds a method here.
 #include <string>
+#include <vector>
 
 #include "hardware/units.hpp"
 
@@ -34,6 +35,13 @@ struct PointEvent {
   hardware::Vec3 set_a = hardware::Vec3::Zero();
   hardware::Vec3 readback_a = hardware::Vec3::Zero();
   double sensor_rate_hz = 0.0;  // measured over the point's samples (0 when fewer than two)
+  // Every sensor's reading at this point, the primary (measured_ut above) first.
+  struct SensorReading {
+    std::string sensor;
+    hardware::Vec3 measured_ut = hardware::Vec3::Zero();
+    double rate_hz = 0.0;
+  };
+  std::vector<SensorReading> sensors;
 };
 
 // A reading of an instrument outside a sweep's points (the reference during earth_field).

@@ -1,9 +1,10 @@
-// check and self_test: the instruments answer, and the sensor's own bias test passes.
+// check and self_test: the instruments answer, and each sensor's own bias test passes.
 #include <filesystem>
 
 #include "common/durable_file.hpp"
 #include "hardware/hardware_error.hpp"
 #include "runfolder/self_test_file.hpp"
+#include "sequencer/sensor_files.hpp"
 #include "sequencer/step_runners.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -20,7 +21,10 @@ void run_check(StepContext& ctx) {
   }
   ctx.log.info("check: supply answers, outputs {}, readback ({:.4f}, {:.4f}, {:.4f}) A", st.outputs_on ? "on" : "off",
                st.readback_a(0), st.readback_a(1), st.readback_a(2));
-  for (hardware::Magnetometer* m : {ctx.lab.sensor, ctx.lab.reference}) {
+  std::vector<hardware::Magnetometer*> magnetometers;
+  for (const SensorUnderTest& sensor : ctx.lab.all_sensors()) magnetometers.push_back(sensor.device);
+  magnetometers.push_back(ctx.lab.reference);
+  for (hardware::Magnetometer* m : magnetometers) {
     if (!m) continue;
     const hardware::MagSample s = m->read_after(ctx.clock.now(), Millis(3000));
     ctx.log.info("check: {} answers: ({:.2f}, {:.2f}, {:.2f}) uT at {:.1f} Hz nominal", m->describe(), s.field_ut(0),
@@ -28,8 +32,12 @@ void run_check(StepContext& ctx) {
   }
 }
 
-void run_self_test(const SelfTestStep& step, StepContext& ctx) {
-  hardware::Magnetometer& sensor = *ctx.lab.sensor;
+namespace {
+
+void self_test_one(const SelfTestStep& step, const SensorUnderTest& under_test, StepContext& ctx) {
+  hardware::Magnetometer& sensor = *under_test.device;
+  const std::vector<SensorUnderTest> sensors = ctx.lab.all_sensors();
+  const std::string who = sensors.size() > 1 ? "self test of sensor " + under_test.name : "self test";
   runfolder::SelfTestFile out;
   if (!sensor.supports_self_test()) {
     out.detail = sensor.describe() + " has no self test";
@@ -44,13 +52,20 @@ void run_self_test(const SelfTestStep& step, StepContext& ctx) {
     out.detail = r.detail;
   }
   out.time = iso_utc_now(ctx.clock);
-  write_file_atomically((std::filesystem::path(ctx.run_dir) / runfolder::SelfTestFile::kFileName).string(),
-                        runfolder::file_text(out));
-  ctx.log.info("self test: {} ({})", out.passed ? "passed" : "FAILED", out.detail);
-  if (!out.passed && step.required) {
-    throw hardware::HardwareError("self test of " + sensor.describe() + " failed: " + out.detail +
+  write_sensor_file(ctx.run_dir, sensors, under_test.name, runfolder::SelfTestFile::kFileName, runfolder::file_text(out));
+  ctx.log.info("{}: {} ({})", who, out.passed ? "passed" : (out.supported ? "FAILED" : "not run"), out.detail);
+  // A sensor with no self test (a line-format magnetometer) cannot fail one; in a one-sensor run
+  // it fails a required step as before, so a lab that expects the bridge learns it has another.
+  if (!out.passed && step.required && (out.supported || sensors.size() == 1)) {
+    throw hardware::HardwareError(who + " of " + sensor.describe() + " failed: " + out.detail +
                                   ": check the sensor's supply and wiring (or set required: false)");
   }
+}
+
+}  // namespace
+
+void run_self_test(const SelfTestStep& step, StepContext& ctx) {
+  for (const SensorUnderTest& sensor : ctx.lab.all_sensors()) self_test_one(step, sensor, ctx);
 }
 
 }  // namespace helmcal::sequencer

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -98,11 +99,17 @@ struct CoilModel {
   Mat3 matrix_used_ut_per_a = Mat3::Identity();
 };
 
+// One sensor's sweeps, by the fixture orientation they were measured in.
+using SensorSweeps = std::map<Orientation, calibration::OrientationSweep>;
+
 // What the steps produced so far, in memory (restored from the run folder on resume).
 struct CampaignData {
   std::optional<CoilModel> coils;
-  std::map<Orientation, calibration::OrientationSweep> sweeps;
-  std::optional<std::vector<calibration::CombinedSample>> dataset;
+  std::map<std::string, SensorSweeps> sweeps;  // by sensor name
+  // The combined averages, by sensor name: dataset.csv (the primary's) and sensors/NAME/dataset.csv.
+  std::map<std::string, std::vector<calibration::CombinedSample>> datasets;
+  // Optional sensors that failed: the rest of the campaign goes on without them.
+  std::set<std::string> dropped_sensors;
 };
 
 }  // namespace helmcal::sequencer

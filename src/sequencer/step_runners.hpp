@@ -4,6 +4,7 @@
 // the context, and returns what it produced; the engine keeps the results (CampaignData) and the
 // journal. Runners that touch the lab get a StepContext; combine and calibrate are plain
 // computation on the recorded data and get none (combine_sweeps.hpp, calibrate_dataset.hpp).
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -41,15 +42,21 @@ void enforce_earth_field_checks(const EarthFieldStep& step, const EarthFieldOutc
 // sweep: the step's points over the sphere in one fixture orientation, each recorded through
 // StepControl::record_point before the next. `sweep` holds the points a resumed run already has
 // (`done` their numbers); the outcome's sweep has them and the new ones, in point order.
+// Every sensor is sampled at each point in the same settled window, each at its own rate; a
+// point's rows of all sensors are one journal record, so a resumed run has every point of every
+// sensor exactly once.
 struct SweepOutcome {
-  calibration::OrientationSweep sweep;
+  std::map<std::string, calibration::OrientationSweep> sweeps;  // by sensor name
+  std::vector<std::string> dropped;  // optional sensors that failed in this sweep (left out after)
   SweepTiming timing;
 };
 struct SweepInputs {
   const CoilModel& coils;
-  calibration::OrientationSweep sweep;
+  std::map<std::string, calibration::OrientationSweep> sweeps;  // resumed points, by sensor name
   std::set<long> done;
   std::optional<CampaignFigures> figures;  // for the predicted-against-actual log line
+  std::vector<SensorUnderTest> sensors;    // those to sample, the primary first
+  std::set<std::string> optional_sensors;  // may be left out when they fail
 };
 SweepOutcome run_sweep(int index, const SweepStep& step, SweepInputs in, StepContext& ctx);
 

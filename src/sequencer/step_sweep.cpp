@@ -1,8 +1,11 @@
 // sweep: n field vectors over the sphere in one fixture orientation. For target b (sensor frame)
 // the coils command R b, so the currents are I = K^-1 (R b - E_hat): the orientation's flips.
 // Each point's samples are on disk (in its journal record, fsync'd) before the next point starts.
+// Every sensor of the campaign is sampled at each point, in the same settled window.
 #include <algorithm>
+#include <exception>
 #include <filesystem>
+#include <future>
 #include <set>
 
 #include "calibration/earth_field.hpp"
@@ -19,25 +22,101 @@ namespace helmcal::sequencer {
 
 namespace {
 
-PointEvent point_event(const Progress& progress, int index, const std::string& sweep,
-                       const calibration::PointSamples& point, const Vec3& set_a, const Vec3& readback_a,
-                       double sensor_rate_hz) {
+// One sensor's share of a point: its rows for measurements.csv and its averaged readings.
+struct SensorPoint {
+  std::vector<runfolder::MeasurementRow> rows;
+  calibration::PointSamples point;
+  Vec3 last = Vec3::Zero();
+  double rate_hz = 0.0;  // measured over the point's samples (0 when fewer than two)
+  std::exception_ptr error;
+};
+
+// The point's samples of one sensor. The first is the first whose line began after the settle
+// ended (what came before is passed over, not flushed): on average half a period away, not the
+// one and a half a flush cost (it cut the line on its way, then the next was waited for). The
+// rest follow it.
+SensorPoint sample_sensor(const SensorUnderTest& sensor, const SweepStep& s, Clock::SteadyTime settled,
+                          const runfolder::MeasurementRow& common, const Vec3& target_sensor) {
+  SensorPoint out;
+  out.point = {common.point, target_sensor, {}};
+  try {
+    std::chrono::system_clock::time_point first_time{}, last_time{};
+    for (int k = 0; k < s.samples; ++k) {
+      const hardware::MagSample m =
+          k == 0 ? sensor.device->read_after(settled, s.sample_timeout) : sensor.device->read(s.sample_timeout);
+      if (k == 0) first_time = m.time;
+      last_time = m.time;
+      runfolder::MeasurementRow row = common;
+      row.sample = k;
+      row.raw = m.raw;
+      row.field_ut = m.field_ut;
+      row.overflow = m.overflow;
+      row.invalid = m.invalid || !m.field_ut.allFinite();
+      row.time = iso_utc(m.time);
+      row.sensor = sensor.name;
+      if (!row.overflow && !row.invalid) out.point.readings_ut.push_back(m.field_ut);
+      out.last = m.field_ut;
+      out.rows.push_back(row);
+    }
+    const double span_s = std::chrono::duration<double>(last_time - first_time).count();
+    out.rate_hz = s.samples > 1 && span_s > 0 ? (s.samples - 1) / span_s : 0.0;
+  } catch (...) {
+    out.error = std::current_exception();
+  }
+  return out;
+}
+
+// Every sensor in the same settled window: the primary on this thread, each other on its own,
+// so a point takes the slowest sensor's time, not the sum.
+std::vector<SensorPoint> sample_sensors(const std::vector<SensorUnderTest>& sensors, const SweepStep& s,
+                                        Clock::SteadyTime settled, const runfolder::MeasurementRow& common,
+                                        const Vec3& target_sensor) {
+  std::vector<std::future<SensorPoint>> others;
+  for (std::size_t i = 1; i < sensors.size(); ++i) {
+    others.push_back(std::async(std::launch::async, sample_sensor, std::cref(sensors[i]), std::cref(s), settled,
+                                std::cref(common), std::cref(target_sensor)));
+  }
+  std::vector<SensorPoint> out;
+  out.push_back(sample_sensor(sensors.front(), s, settled, common, target_sensor));
+  for (auto& f : others) out.push_back(f.get());
+  return out;
+}
+
+std::string what_of(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
+
+PointEvent point_event(const Progress& progress, int index, const std::string& sweep, const Vec3& target_sensor,
+                       const std::vector<SensorUnderTest>& sensors, const std::vector<SensorPoint>& points,
+                       const Vec3& set_a, const Vec3& readback_a) {
   PointEvent e;
   e.step = index;
   e.sweep = sweep;
-  e.point = point.point;
+  e.point = points.front().point.point;
   e.sweep_done = progress.sweep_done();
   e.sweep_total = progress.sweep_total();
   e.points_done = progress.campaign_done();
   e.points_total = progress.campaign_total();
   e.sweep_eta_s = static_cast<double>(progress.sweep_eta().count());
   e.campaign_eta_s = static_cast<double>(progress.campaign_eta().count());
-  e.target_sensor_ut = point.target_ut;
-  for (const Vec3& r : point.readings_ut) e.measured_ut += r;
-  if (!point.readings_ut.empty()) e.measured_ut /= static_cast<double>(point.readings_ut.size());
+  e.target_sensor_ut = target_sensor;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& readings = points[i].point.readings_ut;
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& r : readings) mean += r;
+    if (!readings.empty()) mean /= static_cast<double>(readings.size());
+    e.sensors.push_back({sensors[i].name, mean, points[i].rate_hz});
+  }
+  e.measured_ut = e.sensors.front().measured_ut;
+  e.sensor_rate_hz = e.sensors.front().rate_hz;
   e.set_a = set_a;
   e.readback_a = readback_a;
-  e.sensor_rate_hz = sensor_rate_hz;
   return e;
 }
 
@@ -52,14 +131,19 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
                                            ? calibration::equal_area_points(s.points)
                                            : calibration::uniform_random_points(s.points, s.seed);
   const std::set<long>& done = in.done;
+  std::vector<SensorUnderTest> sensors = in.sensors.empty() ? lab.all_sensors() : in.sensors;
   SweepOutcome out;
-  out.sweep = std::move(in.sweep);
-  calibration::OrientationSweep& sweep = out.sweep;
-  sweep.orientation = name;
-  sweep.rotation = r;
+  out.sweeps = std::move(in.sweeps);
+  for (const SensorUnderTest& sensor : sensors) {
+    calibration::OrientationSweep& sweep = out.sweeps[sensor.name];
+    sweep.orientation = name;
+    sweep.rotation = r;
+  }
   progress.begin_sweep(name, s.points, static_cast<long>(done.size()));
-  ctx.log.info("sweep {}: {} points of {} uT, {} samples each, settle {} ms{}", name, s.points, s.field_ut, s.samples,
-               s.settle.count(), done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
+  ctx.log.info("sweep {}: {} points of {} uT, {} samples each, settle {} ms{}{}", name, s.points, s.field_ut,
+               s.samples, s.settle.count(),
+               sensors.size() > 1 ? ", " + std::to_string(sensors.size()) + " sensors" : "",
+               done.empty() ? "" : ", resuming after " + std::to_string(done.size()) + " done");
 
   const double max_a = lab.supply->limits().max_current_a;
   const std::vector<long> order =
@@ -86,53 +170,53 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     ctx.control.sleep(s.settle);
     const auto sampling_start = clock.now();
 
-    std::vector<runfolder::MeasurementRow> rows;
-    calibration::PointSamples point{p, target_sensor, {}};
-    Vec3 last = Vec3::Zero();
-    std::chrono::system_clock::time_point first_time{}, last_time{};
-    for (int k = 0; k < s.samples; ++k) {
-      // The first sample is the first whose line began after the settle ended (what came before
-      // is passed over, not flushed): on average half a period away, not the one and a half a
-      // flush cost (it cut the line on its way, then the next was waited for). The rest follow it.
-      const hardware::MagSample m = k == 0 ? lab.sensor->read_after(sampling_start, s.sample_timeout)
-                                           : lab.sensor->read(s.sample_timeout);
-      if (k == 0) first_time = m.time;
-      last_time = m.time;
-      runfolder::MeasurementRow row;
-      row.orientation = name;
-      row.point = p;
-      row.sample = k;
-      row.target_coil_ut = target_coil;
-      row.target_sensor_ut = target_sensor;
-      row.set_a = current;
-      row.raw = m.raw;
-      row.field_ut = m.field_ut;
-      row.overflow = m.overflow;
-      row.invalid = m.invalid || !m.field_ut.allFinite();
-      row.time = iso_utc(m.time);
-      if (!row.overflow && !row.invalid) point.readings_ut.push_back(m.field_ut);
-      last = m.field_ut;
-      rows.push_back(row);
-    }
+    runfolder::MeasurementRow common;
+    common.orientation = name;
+    common.point = p;
+    common.target_coil_ut = target_coil;
+    common.target_sensor_ut = target_sensor;
+    common.set_a = current;
+    std::vector<SensorPoint> points = sample_sensors(sensors, s, sampling_start, common, target_sensor);
     const auto sampling_end = clock.now();
+
+    // A sensor that failed: an optional one is left out from here on (its points so far are
+    // kept, and this point's rows of the others are recorded); any other stops the campaign.
+    for (std::size_t i = points.size(); i-- > 0;) {
+      if (!points[i].error) continue;
+      const std::string what = what_of(points[i].error);
+      if (!in.optional_sensors.count(sensors[i].name)) {
+        throw hardware::HardwareError(
+            "sensor " + sensors[i].name + " failed at sweep " + name + " point " + std::to_string(p) + ": " + what +
+            ". The points recorded so far are kept: fix the sensor and resume the run (helmcal run --resume), or, "
+            "to go on without it, mark it optional in the procedure (sensors: {" + sensors[i].name +
+            ": {optional: true}}) and resume");
+      }
+      ctx.log.warn("sensor {} failed at sweep {} point {}: {}; it is optional: the campaign goes on without it "
+                   "(its points so far are kept)",
+                   sensors[i].name, name, p, what);
+      out.dropped.push_back(sensors[i].name);
+      sensors.erase(sensors.begin() + static_cast<std::ptrdiff_t>(i));
+      points.erase(points.begin() + static_cast<std::ptrdiff_t>(i));
+    }
     timing.ramp += settle_start - ramp_start;
     timing.settle += sampling_start - settle_start;
     timing.sampling += sampling_end - sampling_start;
     const Vec3 readback = lab.supply->read_currents();
-    for (auto& row : rows) row.readback_a = readback;
+    std::string rows_csv;
+    for (SensorPoint& sp : points) {
+      for (auto& row : sp.rows) row.readback_a = readback;
+      rows_csv += runfolder::to_csv(sp.rows);
+    }
 
     // One sync per point: the journal record carries the rows, so an unsynced csv append is
     // enough (resume restores the csv from the journal).
-    const double span_s = std::chrono::duration<double>(last_time - first_time).count();
-    const double rate_hz = s.samples > 1 && span_s > 0 ? (s.samples - 1) / span_s : 0.0;
-    const std::string rows_csv = runfolder::to_csv(rows);
     const auto storage_start = clock.now();
     ctx.control.record_point(index, name, p, rows_csv);
     timing.storage += clock.now() - storage_start;
-    sweep.points.push_back(std::move(point));
-    progress.point_done(p, target_sensor, last);
+    for (std::size_t i = 0; i < points.size(); ++i) out.sweeps[sensors[i].name].points.push_back(points[i].point);
+    progress.point_done(p, target_sensor, points.front().last);
     ctx.control.notify([&](RunObserver& o) {
-      o.on_point(point_event(progress, index, name, sweep.points.back(), current, readback, rate_hz));
+      o.on_point(point_event(progress, index, name, target_sensor, sensors, points, current, readback));
     });
     ctx.log.debug("point {} {}: target ({:.2f}, {:.2f}, {:.2f}) uT, I ({:.4f}, {:.4f}, {:.4f}) A", name, p,
                   target_sensor(0), target_sensor(1), target_sensor(2), current(0), current(1), current(2));
@@ -144,7 +228,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
   progress.end_sweep();
   const std::string measurements_path = (std::filesystem::path(ctx.run_dir) / runfolder::MeasurementsFile::kFileName).string();
   ctx.control.notify([&](RunObserver& o) {
-    o.on_sweep_end({index, name, static_cast<long>(sweep.points.size()), measurements_path});
+    o.on_sweep_end({index, name, static_cast<long>(out.sweeps[sensors.front().name].points.size()), measurements_path});
   });
   if (timing.points > 0) {
     std::string predicted;
@@ -158,9 +242,11 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     ctx.log.info("sweep {}: {}{}", name, timing.describe(), predicted);
   }
   out.timing = timing;
-  // Points restored on resume came first in file order, but keep the sweep in point order.
-  std::sort(sweep.points.begin(), sweep.points.end(),
-            [](const calibration::PointSamples& a, const calibration::PointSamples& b) { return a.point < b.point; });
+  // Points restored on resume came first in file order, but keep each sweep in point order.
+  for (auto& entry : out.sweeps) {
+    std::sort(entry.second.points.begin(), entry.second.points.end(),
+              [](const calibration::PointSamples& a, const calibration::PointSamples& b) { return a.point < b.point; });
+  }
   return out;
 }
 

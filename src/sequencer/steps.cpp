@@ -12,6 +12,7 @@
 #include "sequencer/calibrate_options.hpp"
 #include "sequencer/combine_sweeps.hpp"
 #include "sequencer/engine.hpp"
+#include "sequencer/sensor_files.hpp"
 #include "sequencer/step_runners.hpp"
 #include "sequencer/time_text.hpp"
 
@@ -20,9 +21,15 @@ namespace helmcal::sequencer {
 namespace fs = std::filesystem;
 
 namespace {
-void write_dataset_file(const std::string& run_dir, const std::vector<calibration::CombinedSample>& dataset) {
-  runfolder::write_dataset((fs::path(run_dir) / runfolder::DatasetFile::kFileName).string(),
-                           calibration::to_samples(dataset));
+void write_dataset_file(const std::string& run_dir, const std::vector<SensorUnderTest>& sensors,
+                        const std::string& sensor, const std::vector<calibration::CombinedSample>& dataset) {
+  write_sensor_file(run_dir, sensors, sensor, runfolder::DatasetFile::kFileName,
+                    runfolder::dataset_text(calibration::to_samples(dataset)));
+}
+
+// "combine" in a one-sensor run, "combine (boom)" in a campaign of several: the log's prefix.
+std::string step_label(const char* step, const std::vector<SensorUnderTest>& sensors, const std::string& sensor) {
+  return sensors.size() > 1 ? std::string(step) + " (" + sensor + ")" : std::string(step);
 }
 }  // namespace
 
@@ -63,12 +70,21 @@ void Engine::run_body(int, const EarthFieldStep& s, runfolder::StepDoneRecord& d
 void Engine::run_body(int, const PromptStep& s, runfolder::StepDoneRecord&) { confirm(s.message, s.orientation); }
 
 void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&) {
-  SweepInputs in{.coils = coils_for("sweep"), .sweep = {}, .done = {}, .figures = options_.campaign_figures};
-  if (auto it = data_.sweeps.find(s.orientation); it != data_.sweeps.end()) in.sweep = it->second;
+  SweepInputs in{.coils = coils_for("sweep"), .sweeps = {}, .done = {}, .figures = options_.campaign_figures};
+  for (const SensorUnderTest& sensor : lab_.sensors) {
+    if (data_.dropped_sensors.count(sensor.name)) continue;
+    in.sensors.push_back(sensor);
+    const auto& by_orientation = data_.sweeps[sensor.name];
+    if (auto it = by_orientation.find(s.orientation); it != by_orientation.end()) in.sweeps[sensor.name] = it->second;
+  }
+  for (const ProcedureSensor& p : procedure_.sensors) {
+    if (p.optional) in.optional_sensors.insert(p.name);
+  }
   if (auto it = resumed_.points_done.find(index); it != resumed_.points_done.end()) in.done = it->second;
   StepContext ctx = context();
   SweepOutcome out = run_sweep(index, s, std::move(in), ctx);
-  data_.sweeps[s.orientation] = std::move(out.sweep);
+  for (auto& [sensor, sweep] : out.sweeps) data_.sweeps[sensor][s.orientation] = std::move(sweep);
+  for (const std::string& sensor : out.dropped) data_.dropped_sensors.insert(sensor);
   summary_.sweep_timing += out.timing;
 }
 
@@ -80,42 +96,53 @@ void Engine::run_body(int, const SelfTestStep& s, runfolder::StepDoneRecord&) {
 void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord&) {
   const calibration::CalibrationOptions opts =
       calibration_options(calibrate_step_after(procedure_, index), sweep_field_ut(procedure_));
-  CombineOutcome out = combine_sweeps(s, data_.sweeps, opts);
-  if (out.file.residual_field_source == "joint_fit" && out.file.residual_field_ut) {
-    const Vec3& e = *out.file.residual_field_ut;
-    log_->info("combine: joint fit residual field ({:.3f}, {:.3f}, {:.3f}) uT", e(0), e(1), e(2));
+  for (const SensorUnderTest& sensor : lab_.sensors) {
+    const std::string label = step_label("combine", lab_.sensors, sensor.name);
+    CombineOutcome out = combine_sweeps(s, data_.sweeps[sensor.name], opts);
+    if (out.file.residual_field_source == "joint_fit" && out.file.residual_field_ut) {
+      const Vec3& e = *out.file.residual_field_ut;
+      log_->info("{}: joint fit residual field ({:.3f}, {:.3f}, {:.3f}) uT", label, e(0), e(1), e(2));
+    }
+    write_sensor_file(options_.run_dir, lab_.sensors, sensor.name, runfolder::CombineFile::kFileName,
+                      runfolder::file_text(out.file));
+    write_dataset_file(options_.run_dir, lab_.sensors, sensor.name, out.dataset);
+    log_->info("{}: {} samples in dataset.csv ({})", label, out.dataset.size(), to_string(s.use));
+    data_.datasets[sensor.name] = std::move(out.dataset);
   }
-  write_file_atomically((fs::path(options_.run_dir) / runfolder::CombineFile::kFileName).string(),
-                        runfolder::file_text(out.file));
-  write_dataset_file(options_.run_dir, out.dataset);
-  log_->info("combine: {} samples in dataset.csv ({})", out.dataset.size(), to_string(s.use));
-  data_.dataset = std::move(out.dataset);
 }
 
 void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord&) {
-  if (!data_.dataset) {
-    data_.dataset = last_sweep_dataset(procedure_, index, data_.sweeps);
-    if (!data_.dataset) throw JobError("calibrate: no sweep data");
-    write_dataset_file(options_.run_dir, *data_.dataset);
+  std::map<std::string, calibration::CalibrationReport> reports;
+  for (const SensorUnderTest& sensor : lab_.sensors) {
+    const std::string label = step_label("calibrate", lab_.sensors, sensor.name);
+    const SensorSweeps& sweeps = data_.sweeps[sensor.name];
+    if (!data_.datasets.count(sensor.name)) {
+      auto dataset = last_sweep_dataset(procedure_, index, sweeps);
+      if (!dataset) throw JobError(label + ": no sweep data");
+      write_dataset_file(options_.run_dir, lab_.sensors, sensor.name, *dataset);
+      data_.datasets[sensor.name] = std::move(*dataset);
+    }
+    const CalibrateOutcome out = calibrate_dataset(s, data_.datasets[sensor.name], sweeps,
+                                                   calibration_options(s, sweep_field_ut(procedure_)));
+    const calibration::CalibrationReport& rep = out.report;
+    if (rep.vector) {
+      const auto& v = *rep.vector;
+      log_->info("{} (vector): rotation {:.3f} deg, rms {:.3f} uT, heading max {:.3f} deg; verdict {}", label,
+                 v.rotation_angle_deg, v.metrics.rms_ut, v.metrics.heading_max_deg,
+                 v.verdict.accepted ? "accepted" : "REJECTED");
+      for (const auto& r : v.verdict.reasons) log_->warn("{} (vector): {}", label, r);
+    }
+    for (const std::string& note : out.notes) log_->warn("{}", note);
+    write_sensor_file(options_.run_dir, lab_.sensors, sensor.name, runfolder::CalibrationFile::kFileName,
+                      runfolder::calibration_json_text(rep));
+    if (sensor.name == lab_.sensors.front().name) summary_.calibration = rep;
+    log_->info("{} ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "
+               "{:.3f} uT; verdict {}",
+               label, rep.fit.solver, rep.before.pp_ut, rep.before.std_ut, rep.after.pp_ut, rep.after.std_ut,
+               rep.noise_floor_ut, rep.verdict.accepted ? "accepted" : "REJECTED");
+    for (const auto& r : rep.verdict.reasons) log_->warn("{}: {}", label, r);
+    reports.emplace(sensor.name, rep);
   }
-  const CalibrateOutcome out =
-      calibrate_dataset(s, *data_.dataset, data_.sweeps, calibration_options(s, sweep_field_ut(procedure_)));
-  const calibration::CalibrationReport& rep = out.report;
-  if (rep.vector) {
-    const auto& v = *rep.vector;
-    log_->info("calibrate (vector): rotation {:.3f} deg, rms {:.3f} uT, heading max {:.3f} deg; verdict {}",
-               v.rotation_angle_deg, v.metrics.rms_ut, v.metrics.heading_max_deg,
-               v.verdict.accepted ? "accepted" : "REJECTED");
-    for (const auto& r : v.verdict.reasons) log_->warn("calibrate (vector): {}", r);
-  }
-  for (const std::string& note : out.notes) log_->warn("{}", note);
-  runfolder::write_calibration_json((fs::path(options_.run_dir) / runfolder::CalibrationFile::kFileName).string(), rep);
-  summary_.calibration = rep;
-  log_->info("calibrate ({}): before p-p {:.3f} uT std {:.3f} uT; after p-p {:.3f} uT std {:.3f} uT; noise floor "
-             "{:.3f} uT; verdict {}",
-             rep.fit.solver, rep.before.pp_ut, rep.before.std_ut, rep.after.pp_ut, rep.after.std_ut,
-             rep.noise_floor_ut, rep.verdict.accepted ? "accepted" : "REJECTED");
-  for (const auto& r : rep.verdict.reasons) log_->warn("calibrate: {}", r);
 }
 
 void Engine::run_body(int, const ZeroStep&, runfolder::StepDoneRecord&) {

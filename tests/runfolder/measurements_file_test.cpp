@@ -29,6 +29,7 @@ MeasurementRow awkward_row(long point, int sample) {
   r.overflow = sample == 1;
   r.invalid = sample == 2;
   r.time = "2026-12-21T22:00:00.125Z";
+  r.sensor = point % 2 == 0 ? "adcs" : "boom_2";
   return r;
 }
 
@@ -49,6 +50,7 @@ void expect_same(const MeasurementRow& a, const MeasurementRow& b) {
   EXPECT_EQ(a.overflow, b.overflow);
   EXPECT_EQ(a.invalid, b.invalid);
   EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.sensor, b.sensor);
 }
 
 std::string write_file(const test_support::TempDir& dir, const std::vector<MeasurementRow>& rows,
@@ -85,9 +87,15 @@ TEST(MeasurementsFile, ATornRowIsNoRow) {
   std::string line = to_csv(awkward_row(1, 0));
   line.pop_back();
   // Cut anywhere before the time column's first character: too few columns, or a number cut short.
-  for (std::size_t cut = 0; cut < line.rfind(',') + 1; ++cut) {
+  const std::size_t time_starts = line.rfind(',', line.rfind(',') - 1) + 1;
+  for (std::size_t cut = 0; cut < time_starts; ++cut) {
     EXPECT_FALSE(parse_measurement_row(std::string_view(line).substr(0, cut)).has_value()) << "cut at " << cut;
   }
+  // Cut just before the sensor column: a row of the older form, which had none, and reads as the
+  // one sensor of such a run.
+  const auto older = parse_measurement_row(std::string_view(line).substr(0, line.rfind(',')));
+  ASSERT_TRUE(older.has_value());
+  EXPECT_EQ(older->sensor, "sensor");
   EXPECT_FALSE(parse_measurement_row(line + ",extra").has_value()) << "a column too many";
   EXPECT_FALSE(parse_measurement_row("z180,1,0,a,b,c,1,2,3,4,5,6,7,8,9,1,2,3,4,5,6,0,0,t").has_value());
 }
@@ -102,6 +110,33 @@ TEST(MeasurementsFile, TheLiveReaderLeavesOutATornLastRowAndAgreesOtherwise) {
   ASSERT_EQ(so_far.size(), 2u);
   for (std::size_t i = 0; i < rows.size(); ++i) expect_same(rows[i], so_far[i]);
   EXPECT_THROW(read_measurements(path), std::exception) << "the strict reader names the torn row";
+}
+
+TEST(MeasurementsFile, TheLiveReaderLeavesOutALastRowWithoutItsNewlineEvenWhenItParses) {
+  const test_support::TempDir dir("measurements-live-name");
+  const std::vector<MeasurementRow> rows{awkward_row(0, 0)};
+  std::string torn = to_csv(awkward_row(1, 0));
+  torn.resize(torn.size() - 3);  // "boom_2\n" cut to "boom": a valid name, not this row's
+  ASSERT_TRUE(parse_measurement_row(torn).has_value());
+  const auto so_far = read_measurements_so_far(write_file(dir, rows, torn));
+  ASSERT_EQ(so_far.size(), 1u);
+  expect_same(rows[0], so_far[0]);
+}
+
+TEST(MeasurementsFile, AFileFromBeforeTheSensorColumnReadsAsItsOneSensor) {
+  const test_support::TempDir dir("measurements-older");
+  const std::string path = (dir.path() / MeasurementsFile::kFileName).string();
+  MeasurementRow row = awkward_row(3, 0);
+  std::string header = measurements_header({});
+  header.erase(header.rfind(",sensor"), std::string(",sensor").size());
+  std::string line = to_csv(row);
+  line.erase(line.rfind(','));
+  std::ofstream(path) << header << line << "\n";
+  row.sensor = "sensor";
+  for (const auto& back : {read_measurements(path), read_measurements_so_far(path)}) {
+    ASSERT_EQ(back.size(), 1u);
+    expect_same(row, back[0]);
+  }
 }
 
 TEST(MeasurementsFile, TheLiveReaderGivesNoRowsForAFileWithOtherColumns) {

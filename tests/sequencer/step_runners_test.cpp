@@ -121,7 +121,7 @@ TEST(StepRunners, SweepRecordsEveryPointItMeasuresAndKeepsTheRestoredOnes) {
   // A resumed sweep: points 1 and 4 are already on disk.
   calibration::OrientationSweep restored;
   for (long p : {1L, 4L}) restored.points.push_back({p, Vec3(1, 2, 3), {Vec3(1, 2, 3)}});
-  const SweepOutcome out = run_sweep(3, step, SweepInputs{coils, restored, {1, 4}, std::nullopt}, ctx);
+  const SweepOutcome out = run_sweep(3, step, SweepInputs{coils, {{"sensor", restored}}, {1, 4}, std::nullopt}, ctx);
 
   std::vector<long> recorded = b.control.recorded;
   std::sort(recorded.begin(), recorded.end());
@@ -130,12 +130,14 @@ TEST(StepRunners, SweepRecordsEveryPointItMeasuresAndKeepsTheRestoredOnes) {
   EXPECT_EQ(b.control.rows_recorded, 4 * 2);
   EXPECT_EQ(b.control.syncs, 1);
   EXPECT_EQ(b.control.sweeps, (std::set<std::string>{"initial"}));
-  ASSERT_EQ(out.sweep.points.size(), 6u);
-  for (long p = 0; p < 6; ++p) EXPECT_EQ(out.sweep.points[static_cast<std::size_t>(p)].point, p);
+  ASSERT_EQ(out.sweeps.size(), 1u);
+  const calibration::OrientationSweep& sweep = out.sweeps.at("sensor");
+  ASSERT_EQ(sweep.points.size(), 6u);
+  for (long p = 0; p < 6; ++p) EXPECT_EQ(sweep.points[static_cast<std::size_t>(p)].point, p);
   EXPECT_EQ(out.timing.points, 4);
   // The field the sensor was given is the target: the coils made R b with E compensated.
   const auto directions = calibration::equal_area_points(6);
-  const calibration::PointSamples& p0 = out.sweep.points[0];
+  const calibration::PointSamples& p0 = sweep.points[0];
   EXPECT_LT((p0.target_ut - 60.0 * directions[0]).norm(), 1e-12);
   const Vec3 seen = calibration::distort(calibration::Constants::paper_table1(), p0.target_ut / 60.0) * 60.0;
   EXPECT_LT((p0.readings_ut.at(0) - seen).norm(), 1e-9);
