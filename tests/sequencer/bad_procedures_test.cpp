@@ -37,6 +37,7 @@ TEST(BadProcedures, EachGivesItsFileLineColumnMessage) {
     if (entry.path().extension() != ".yaml") continue;
     ++cases;
     const std::string file = entry.path().string();
+    ASSERT_TRUE(fs::exists(fs::path(file).replace_extension(".expected"))) << file << " has no .expected";
     const std::string expected = file + ":" + first_line(fs::path(file).replace_extension(".expected"));
     std::string got = "(no error)";
     try {

@@ -14,6 +14,7 @@
 #include "calibration/inverse_model.hpp"
 #include "calibration/sphere_points.hpp"
 #include "common/error.hpp"
+#include "hardware/hardware_error.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/calibrate_dataset.hpp"
 #include "sequencer/calibrate_options.hpp"
@@ -141,6 +142,74 @@ TEST(StepRunners, SweepRecordsEveryPointItMeasuresAndKeepsTheRestoredOnes) {
   EXPECT_LT((p0.target_ut - 60.0 * directions[0]).norm(), 1e-12);
   const Vec3 seen = calibration::distort(calibration::Constants::paper_table1(), p0.target_ut / 60.0) * 60.0;
   EXPECT_LT((p0.readings_ut.at(0) - seen).norm(), 1e-9);
+}
+
+// A sensor that fails after `good_reads` reads, as an unplugged one does.
+class FailingMagnetometer : public test::FakeMagnetometer {
+ public:
+  FailingMagnetometer(test::FakeWorld& w, int good_reads) : FakeMagnetometer(w, true), left_(good_reads) {}
+  hardware::MagSample read(std::chrono::milliseconds timeout) override {
+    if (left_-- <= 0) throw hardware::HardwareError("fake boom: no sample (unplugged)");
+    return FakeMagnetometer::read(timeout);
+  }
+
+ private:
+  int left_;
+};
+
+TEST(StepRunners, SweepSamplesEverySensorAtEachPointInOneRecord) {
+  RunnerBench b;
+  test::FakeMagnetometer boom{b.world, true};
+  b.lab.sensors = {{"adcs", &b.sensor}, {"boom", &boom}};
+  StepContext ctx = b.context();
+  SweepStep step;
+  step.points = 5;
+  step.samples = 3;
+  step.settle = Millis(0);
+  const SweepOutcome out =
+      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}}, ctx);
+  EXPECT_EQ(b.control.recorded.size(), 5u) << "one record per point, both sensors' rows in it";
+  EXPECT_EQ(b.control.rows_recorded, 5 * 3 * 2);
+  ASSERT_EQ(out.sweeps.size(), 2u);
+  for (const char* name : {"adcs", "boom"}) {
+    const calibration::OrientationSweep& sweep = out.sweeps.at(name);
+    ASSERT_EQ(sweep.points.size(), 5u) << name;
+    for (const auto& p : sweep.points) EXPECT_EQ(p.readings_ut.size(), 3u) << name;
+  }
+  EXPECT_TRUE(out.dropped.empty());
+}
+
+TEST(StepRunners, AFailingSensorStopsTheSweepSayingWhatToDoUnlessItIsOptional) {
+  for (const bool optional : {false, true}) {
+    RunnerBench b;
+    FailingMagnetometer boom{b.world, 7};  // two points of three samples, then one good read
+    b.lab.sensors = {{"adcs", &b.sensor}, {"boom", &boom}};
+    StepContext ctx = b.context();
+    SweepStep step;
+    step.points = 6;
+    step.samples = 3;
+    step.settle = Millis(0);
+    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}};
+    if (optional) in.optional_sensors = {"boom"};
+    if (!optional) {
+      try {
+        run_sweep(1, step, in, ctx);
+        FAIL() << "a required sensor failed and the sweep went on";
+      } catch (const hardware::HardwareError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("sensor boom failed"), std::string::npos) << what;
+        EXPECT_NE(what.find("sensors: {boom: {optional: true}}"), std::string::npos) << what;
+      }
+      EXPECT_EQ(b.control.recorded.size(), 2u) << "the points before the failure are recorded, not the failed one";
+      continue;
+    }
+    const SweepOutcome out = run_sweep(1, step, in, ctx);
+    EXPECT_EQ(out.dropped, std::vector<std::string>{"boom"});
+    EXPECT_EQ(b.control.recorded.size(), 6u);
+    EXPECT_EQ(b.control.rows_recorded, 2 * 3 * 2 + 4 * 3) << "boom's rows up to its failure, adcs's all";
+    EXPECT_EQ(out.sweeps.at("adcs").points.size(), 6u);
+    EXPECT_EQ(out.sweeps.at("boom").points.size(), 2u);
+  }
 }
 
 // Sweeps as the sensor would record them in each orientation: it sees R^T (R b + e) = b + R^T e

@@ -1,0 +1,4 @@
+metadata: {name: bad}
+sensors: {boom: {optional: true}, sensor: {}}
+steps:
+  - check: {}

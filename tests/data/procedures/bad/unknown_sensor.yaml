@@ -1,0 +1,4 @@
+metadata: {name: bad}
+sensors: {sensor: {}, boom: {optional: true}}
+steps:
+  - check: {}
