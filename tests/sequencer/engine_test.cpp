@@ -146,6 +146,38 @@ TEST(Engine, ResumeCompletesEveryPointExactlyOnce) {
   EXPECT_TRUE(fs::exists(b.dir + "/calibration.json"));
 }
 
+TEST(Engine, TwoSensorsResumeWithEveryPointOfEverySensorExactlyOnceAndACalibrationEach) {
+  Bench b("two-sensors");
+  FakeMagnetometer boom{b.world, true, Vec3::Zero(), 0.05};
+  b.second_sensor = &boom;
+  int seen_in_second_sweep = 0;
+  const RunSummary first = b.run(false, [&](int step, long) {
+    if (step == 6 && ++seen_in_second_sweep == 8) b.irq.request_abort();
+  });
+  ASSERT_EQ(first.outcome, RunState::aborted);
+  const RunSummary second = b.resume();
+  ASSERT_EQ(second.outcome, RunState::done) << second.reason;
+  const auto on_disk = b.points_on_disk();
+  ASSERT_EQ(on_disk.size(), 8u) << "two sensors by four orientations";
+  for (const auto& [key, pts] : on_disk) {
+    EXPECT_EQ(pts.size(), 20u) << key;
+    EXPECT_EQ(std::set<long>(pts.begin(), pts.end()).size(), 20u) << key << ": a point repeated";
+  }
+  for (const char* name : {"adcs", "boom"}) {
+    for (const char* file : {"calibration.json", "combine.json", "dataset.csv", "self_test.json"}) {
+      EXPECT_TRUE(fs::exists(fs::path(b.dir) / "sensors" / name / file)) << name << "/" << file;
+    }
+  }
+  // The primary's calibration is also the run's.
+  const auto text = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(text(fs::path(b.dir) / "calibration.json"), text(fs::path(b.dir) / "sensors/adcs/calibration.json"));
+  EXPECT_NE(text(fs::path(b.dir) / "sensors/boom/calibration.json"), text(fs::path(b.dir) / "calibration.json"))
+      << "boom's own noise gives its own fit";
+}
+
 // A power cut after points were confirmed: the csv (appended without a sync) lost its last
 // rows, the journal (synced) has them. Resume restores them and measures nothing twice.
 TEST(Engine, ResumeRestoresConfirmedRowsTheCsvLost) {

@@ -50,6 +50,8 @@ struct FakeCampaign {
   std::string dir;  // the run folder: scratch's, removed with it
   Clock* clock = &real_clock();
   sequencer::RunObserver* observer = nullptr;
+  // Set: a campaign of two sensors, "adcs" (`sensor`) and "boom" (this one).
+  FakeMagnetometer* second_sensor = nullptr;
 
   FakeCampaign(const std::string& name, const std::string& metadata = "metadata: {name: engine-test}")
       : procedure(sequencer::parse_procedure(fake_campaign_text(metadata), "engine-test.yaml")),
@@ -69,6 +71,7 @@ struct FakeCampaign {
     o.after_point = std::move(hook);
     world.clock = clock;
     o.observer = observer;
+    if (second_sensor) lab.sensors = {{"adcs", &sensor}, {"boom", second_sensor}};
     sequencer::Engine engine(procedure, lab, o);
     return engine.run();
   }
@@ -80,10 +83,11 @@ struct FakeCampaign {
     return run(true, {}, true, &fresh);
   }
 
+  // By orientation ("initial"), or by sensor and orientation ("boom initial") with two sensors.
   std::map<std::string, std::multiset<long>> points_on_disk() const {
     std::map<std::string, std::multiset<long>> out;
     for (const auto& r : runfolder::read_measurements(dir + "/measurements.csv")) {
-      if (r.sample == 0) out[r.orientation].insert(r.point);
+      if (r.sample == 0) out[second_sensor ? r.sensor + " " + r.orientation : r.orientation].insert(r.point);
     }
     return out;
   }
