@@ -102,6 +102,8 @@ int run_campaign(const RunArgs& a) {
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
   options.campaign_figures = campaign_figures(in.config);
+  options.sensor_placements = sensor_placements(in.config, in.procedure);
+  options.coil_geometry = coil_geometry_text(in.config);
   std::cerr << "helmcal run: " << in.procedure.metadata.name << " on " << lab->describe() << " -> " << run_dir
             << "\n";
   if (view) {

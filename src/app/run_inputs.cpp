@@ -29,6 +29,23 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   return l;
 }
 
+std::vector<runfolder::SensorEntry> sensor_placements(const hardware::LabConfig& config,
+                                                      const sequencer::Procedure& procedure) {
+  (void)procedure;
+  std::vector<runfolder::SensorEntry> out;
+  for (const hardware::LabSensor& sensor : config.sensors) {
+    runfolder::SensorEntry e;
+    e.name = sensor.name;
+    e.type = hardware::to_string(sensor.kind);
+    e.mounting = sensor.mounting;
+    e.position_m = sensor.position_m;
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::string coil_geometry_text(const hardware::LabConfig&) { return ""; }
+
 sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
   using hardware::kDefaultLink;
   const hardware::SupplyConfig& supply = config.supply;

@@ -3,8 +3,10 @@
 // (syntax, keys, types, order) and its physics against the lab config (currents within limits).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "hardware/lab_config.hpp"
+#include "runfolder/sensors_file.hpp"
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/procedure.hpp"
 
@@ -39,6 +41,11 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config);
 // The lab's figures the campaign-time estimate needs (supply slew, ramp step, polling, each
 // link's request budget, the sensor's and the reference's rates).
 sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config);
+// What sensors.json says of each sensor: its type, mounting and place, and with the lab's coil
+// geometry what the coils' field departs there from the centre's at the procedure's sweep field.
+std::vector<runfolder::SensorEntry> sensor_placements(const hardware::LabConfig& config,
+                                                      const sequencer::Procedure& procedure);
+std::string coil_geometry_text(const hardware::LabConfig& config);
 
 // "predicted 2 min 14 s (prompts excluded: 4)", for validate and run.
 std::string predicted_text(const sequencer::Procedure& procedure, const hardware::LabConfig& config);

@@ -8,6 +8,7 @@
 #include "common/error.hpp"
 #include "runfolder/calibration_file.hpp"
 #include "runfolder/dataset_file.hpp"
+#include "runfolder/file_names.hpp"
 
 namespace helmcal::report {
 namespace {
@@ -56,6 +57,28 @@ calibration::Vec3 residual_left_in_dataset_ut(const RunView& v) {
       return *m.residual_factor * *v.calibration->vector->residual_field_ut;
   }
   return calibration::Vec3::Zero();
+}
+
+// sensors.json, and each sensor's own files in sensors/NAME/ (a campaign of several sensors).
+void load_sensor_views(const fs::path& dir, RunView& v) {
+  const std::optional<runfolder::SensorsFile> sensors = load_file<runfolder::SensorsFile>(dir, false, v.notes);
+  if (!sensors) return;
+  v.coil_geometry = sensors->coil_geometry;
+  for (const runfolder::SensorEntry& entry : sensors->sensors) {
+    SensorView s;
+    s.entry = entry;
+    const fs::path own = sensors->sensors.size() > 1 ? runfolder::sensor_dir(dir, entry.name) : dir;
+    const fs::path calibration_file = own / runfolder::CalibrationFile::kFileName;
+    if (fs::exists(calibration_file)) {
+      try {
+        s.calibration = runfolder::read_calibration_json(calibration_file.string());
+      } catch (const std::exception& e) {
+        v.notes.push_back("sensor " + entry.name + ": calibration.json is unreadable: " + e.what());
+      }
+    }
+    s.self_test = load_file<runfolder::SelfTestFile>(own, false, v.notes);
+    v.sensors.push_back(std::move(s));
+  }
 }
 
 }  // namespace
@@ -114,6 +137,7 @@ RunView load_run_view(const std::string& run_dir) {
   if (v.playback) {
     for (const std::string& n : v.playback->notes) v.notes.push_back(n);
   }
+  load_sensor_views(dir, v);
   return v;
 }
 

@@ -16,8 +16,16 @@
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/run_file.hpp"
 #include "runfolder/self_test_file.hpp"
+#include "runfolder/sensors_file.hpp"
 
 namespace helmcal::report {
+
+// One sensor of a campaign of several (sensors.json and sensors/NAME/): its place and its fits.
+struct SensorView {
+  runfolder::SensorEntry entry;
+  std::optional<calibration::CalibrationReport> calibration;  // sensors/NAME/calibration.json
+  std::optional<runfolder::SelfTestFile> self_test;
+};
 
 struct RunView {
   std::string run_dir;
@@ -31,6 +39,10 @@ struct RunView {
   // Every method's errors on the same points; only when calibration.json has vector or ellipsoid.
   std::vector<MethodPoint> method_points;
   bool dataset_present = false;
+  // sensors.json: the campaign's sensors, the primary first (empty for a one-sensor run at the
+  // centre); coil_geometry as described there.
+  std::vector<SensorView> sensors;
+  std::string coil_geometry;
   std::vector<std::string> notes;             // what is missing or unreadable, for the reader
 };
 

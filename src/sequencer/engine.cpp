@@ -239,6 +239,28 @@ void Engine::restore_from_journal() {
   }
 }
 
+// Only for a campaign of several sensors, or one whose place was given: a one-sensor run at the
+// centre has nothing to say here.
+void Engine::write_sensors_json() {
+  runfolder::SensorsFile file;
+  file.coil_geometry = options_.coil_geometry;
+  bool placed = false;
+  for (const SensorUnderTest& sensor : lab_.sensors) {
+    runfolder::SensorEntry e;
+    for (const runfolder::SensorEntry& p : options_.sensor_placements) {
+      if (p.name == sensor.name) e = p;
+    }
+    placed = placed || e.position_m.has_value();
+    e.name = sensor.name;
+    e.device = sensor.device->describe();
+    if (data_.dropped_sensors.count(sensor.name)) e.left_out = "left out after it failed (see campaign.log)";
+    file.sensors.push_back(e);
+  }
+  if (lab_.sensors.size() < 2 && !placed) return;
+  write_file_atomically((fs::path(options_.run_dir) / runfolder::SensorsFile::kFileName).string(),
+                        runfolder::file_text(file));
+}
+
 void Engine::write_run_json(bool final_write) {
   runfolder::RunFile run;
   run.procedure = {procedure_.metadata.name, procedure_.source_path, text_hash(procedure_.text)};
@@ -275,6 +297,7 @@ RunSummary Engine::run() {
     state_.to(RunState::running, options_.resume ? "resuming" : "");
     write_run_json(false);
     open_instruments();
+    write_sensors_json();
 
     long total = 0, done = 0;
     for (std::size_t i = 0; i < procedure_.steps.size(); ++i) {
@@ -325,6 +348,7 @@ RunSummary Engine::run() {
   summary_.reason = state_.reason();
   try {
     write_run_json(true);
+    write_sensors_json();
     if (journal_) {
       journal_->append(runfolder::EndRecord{std::string(to_string(state_.state())), state_.reason(), iso_utc_now(*options_.clock)});
     }

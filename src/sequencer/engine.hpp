@@ -20,6 +20,7 @@
 #include "calibration/result.hpp"
 #include "common/clock.hpp"
 #include "runfolder/cage_file.hpp"
+#include "runfolder/sensors_file.hpp"
 #include "runfolder/run_file.hpp"
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/interrupts.hpp"
@@ -61,6 +62,10 @@ struct EngineOptions {
   // The run's logger, shared with the lab's drivers (make_campaign_logger, with this observer).
   // Null: the engine makes its own.
   std::shared_ptr<spdlog::logger> log;
+  // What the lab config says of each sensor (type, mounting, position and the coils' departure
+  // there), for sensors.json; by name. A sensor not in it gets its name and device only.
+  std::vector<runfolder::SensorEntry> sensor_placements;
+  std::string coil_geometry;  // described, for sensors.json; empty: none given
 };
 
 struct RunSummary {
@@ -113,6 +118,7 @@ class Engine : private StepControl {
   void open_instruments();
   void restore_from_journal();
   void write_run_json(bool final_write);
+  void write_sensors_json();
   void drop_observer(const char* why) noexcept;
 
   // The steps (steps.cpp): run_step visits the step's type, one run_body per type calls its
@@ -130,6 +136,8 @@ class Engine : private StepControl {
   void run_body(int index, const WaitStep& s, runfolder::StepDoneRecord& done);
   void run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecord& done);
   const CoilModel& coils_for(const char* step) const;
+  bool optional(const std::string& sensor) const;
+  bool skipped_optional(const std::string& sensor, const std::string& label);
 
   const Procedure& procedure_;
   EngineLab lab_;

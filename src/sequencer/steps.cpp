@@ -1,6 +1,7 @@
 // The step loop's glue: one run_body per step type calls its runner (step_runners.hpp,
 // combine_sweeps.hpp, calibrate_dataset.hpp), keeps its result in data_ and the run's summary,
 // and writes the files of the pure computations. prompt, zero and wait are the engine's own moves.
+#include <algorithm>
 #include <filesystem>
 
 #include "common/durable_file.hpp"
@@ -93,12 +94,34 @@ void Engine::run_body(int, const SelfTestStep& s, runfolder::StepDoneRecord&) {
   run_self_test(s, ctx);
 }
 
+bool Engine::optional(const std::string& sensor) const {
+  return std::any_of(procedure_.sensors.begin(), procedure_.sensors.end(),
+                     [&](const ProcedureSensor& p) { return p.name == sensor && p.optional; });
+}
+
+// An optional sensor left out mid-campaign, whose points do not make what a step needs (every
+// orientation's sweep, say): the step goes on for the others, and the log says so.
+bool Engine::skipped_optional(const std::string& sensor, const std::string& label) {
+  if (!data_.dropped_sensors.count(sensor) || !data_.sweeps[sensor].empty()) return false;
+  log_->warn("{}: skipped, the optional sensor was left out before it had a point", label);
+  return true;
+}
+
 void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord&) {
   const calibration::CalibrationOptions opts =
       calibration_options(calibrate_step_after(procedure_, index), sweep_field_ut(procedure_));
   for (const SensorUnderTest& sensor : lab_.sensors) {
     const std::string label = step_label("combine", lab_.sensors, sensor.name);
-    CombineOutcome out = combine_sweeps(s, data_.sweeps[sensor.name], opts);
+    if (skipped_optional(sensor.name, label)) continue;
+    CombineOutcome out;
+    try {
+      out = combine_sweeps(s, data_.sweeps[sensor.name], opts);
+    } catch (const std::exception& e) {
+      if (!optional(sensor.name)) throw;
+      log_->warn("{}: {}; the sensor is optional: it has no calibration in this run", label, e.what());
+      data_.dropped_sensors.insert(sensor.name);
+      continue;
+    }
     if (out.file.residual_field_source == "joint_fit" && out.file.residual_field_ut) {
       const Vec3& e = *out.file.residual_field_ut;
       log_->info("{}: joint fit residual field ({:.3f}, {:.3f}, {:.3f}) uT", label, e(0), e(1), e(2));
@@ -115,15 +138,23 @@ void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneReco
   std::map<std::string, calibration::CalibrationReport> reports;
   for (const SensorUnderTest& sensor : lab_.sensors) {
     const std::string label = step_label("calibrate", lab_.sensors, sensor.name);
+    if (skipped_optional(sensor.name, label)) continue;
     const SensorSweeps& sweeps = data_.sweeps[sensor.name];
-    if (!data_.datasets.count(sensor.name)) {
-      auto dataset = last_sweep_dataset(procedure_, index, sweeps);
-      if (!dataset) throw JobError(label + ": no sweep data");
-      write_dataset_file(options_.run_dir, lab_.sensors, sensor.name, *dataset);
-      data_.datasets[sensor.name] = std::move(*dataset);
+    CalibrateOutcome out;
+    try {
+      if (!data_.datasets.count(sensor.name)) {
+        auto dataset = last_sweep_dataset(procedure_, index, sweeps);
+        if (!dataset) throw JobError(label + ": no sweep data");
+        write_dataset_file(options_.run_dir, lab_.sensors, sensor.name, *dataset);
+        data_.datasets[sensor.name] = std::move(*dataset);
+      }
+      out = calibrate_dataset(s, data_.datasets[sensor.name], sweeps, calibration_options(s, sweep_field_ut(procedure_)));
+    } catch (const std::exception& e) {
+      if (!optional(sensor.name)) throw;
+      log_->warn("{}: {}; the sensor is optional: it has no calibration in this run", label, e.what());
+      data_.dropped_sensors.insert(sensor.name);
+      continue;
     }
-    const CalibrateOutcome out = calibrate_dataset(s, data_.datasets[sensor.name], sweeps,
-                                                   calibration_options(s, sweep_field_ut(procedure_)));
     const calibration::CalibrationReport& rep = out.report;
     if (rep.vector) {
       const auto& v = *rep.vector;
