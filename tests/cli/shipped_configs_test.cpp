@@ -27,13 +27,20 @@ using helmcal::test_support::kSource;
 
 const std::vector<std::string> kAllProcedures = {"earth-field.yaml", "four-orientation.yaml", "paper-vector.yaml",
                                                  "quick-check.yaml", "skcube-preflight.yaml"};
+// Procedures that name the sensors of a lab with several (their `sensors:`).
+const std::vector<std::string> kTwoSensorProcedures = {"two-sensors.yaml"};
+std::vector<std::string> with_two_sensor_procedures() {
+  std::vector<std::string> all = kAllProcedures;
+  all.insert(all.end(), kTwoSensorProcedures.begin(), kTwoSensorProcedures.end());
+  return all;
+}
 
 // Which procedures each shipped config is meant for. Every lab runs every campaign: a config
 // that could not would be a lab the procedures were not written for.
 const std::map<std::string, std::vector<std::string>> kMeantFor = {
     {"example-riden-lab.yaml", kAllProcedures}, {"simulated.yaml", kAllProcedures},
     {"simulated-mounted.yaml", kAllProcedures}, {"simulated-relays.yaml", kAllProcedures},
-    {"simulated-riden.yaml", kAllProcedures},
+    {"simulated-riden.yaml", kAllProcedures}, {"simulated-two-sensors.yaml", with_two_sensor_procedures()},
 };
 
 std::set<std::string> yaml_files_in(const fs::path& dir) {
@@ -49,7 +56,8 @@ TEST(ShippedConfigs, TheTableNamesEveryShippedConfigAndProcedure) {
   std::set<std::string> configs;
   for (const auto& [config, procedures] : kMeantFor) configs.insert(config);
   EXPECT_EQ(configs, yaml_files_in(kSource / "config")) << "a shipped config is missing from kMeantFor, or gone";
-  const std::set<std::string> procedures(kAllProcedures.begin(), kAllProcedures.end());
+  const std::vector<std::string> all = with_two_sensor_procedures();
+  const std::set<std::string> procedures(all.begin(), all.end());
   EXPECT_EQ(procedures, yaml_files_in(kSource / "procedures")) << "a shipped procedure is missing, or gone";
 }
 
