@@ -86,6 +86,9 @@ struct VectorReport {
   Vec3 rotation_axis = Vec3::Zero();                 // unit axis; zero when there is no rotation
   double rotation_angle_deg = 0.0;
   Vec3 rotation_sigma_deg = Vec3::Zero();            // about the fixture's x, y, z
+  // Covariance of the small rotation error about the fixture's x, y, z (rad^2); its diagonal's
+  // root is rotation_sigma_deg in radians. Relative alignment of sensors needs the off-diagonals.
+  Eigen::Matrix3d rotation_covariance_rad2 = Eigen::Matrix3d::Zero();
   std::optional<Vec3> residual_field_ut;             // campaigns: e, coil frame
   std::optional<Vec3> residual_field_sigma_ut;
   VectorMetrics metrics;

@@ -45,6 +45,7 @@ VectorReport finish(const VectorFit& fit, const std::vector<VectorPoint>& points
   out.rotation_angle_deg = w.norm() * kDeg;
   out.rotation_axis = w.norm() > 0.0 ? Vec3(w.normalized()) : Vec3::Zero();
   out.rotation_sigma_deg = fit.rotation_sigma_rad * kDeg;
+  out.rotation_covariance_rad2 = fit.rotation_covariance_rad2;
   if (fit.residual_field) {
     out.residual_field_ut = *fit.residual_field * field_ut;
     out.residual_field_sigma_ut = *fit.residual_field_sigma * field_ut;

@@ -131,8 +131,12 @@ VectorFit solve(const std::vector<VectorPoint>& points, const VectorFitSettings&
   // The covariance of w, carried to the small rotation it causes in the fixture frame.
   const Eigen::Matrix3d jl = left_jacobian(w);
   const Eigen::Matrix3d cov_w = u.covariance.template block<3, 3>(kParameterCount, kParameterCount);
-  out.rotation_sigma_rad = (jl * cov_w * jl.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
-  if (!cov_w.allFinite()) out.rotation_sigma_rad.setConstant(std::numeric_limits<double>::quiet_NaN());
+  out.rotation_covariance_rad2 = jl * cov_w * jl.transpose();
+  out.rotation_sigma_rad = out.rotation_covariance_rad2.diagonal().cwiseMax(0.0).cwiseSqrt();
+  if (!cov_w.allFinite()) {
+    out.rotation_sigma_rad.setConstant(std::numeric_limits<double>::quiet_NaN());
+    out.rotation_covariance_rad2.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
   if constexpr (N == kParameterCount + 6) {
     out.residual_field = outcome.params.template tail<3>();
     out.residual_field_sigma = u.sigma.template tail<3>();

@@ -37,6 +37,9 @@ struct VectorFit {
   FitResult fit;                 // constants, their sigma and the 12x12 covariance block
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Vec3 rotation_sigma_rad = Vec3::Zero();  // 1-sigma of the small rotation about x, y, z (fixture frame)
+  // The full covariance of that small rotation (fixture frame, rad^2): rotation_sigma_rad is the
+  // root of its diagonal. NaN when the fit could not tell the rotation.
+  Eigen::Matrix3d rotation_covariance_rad2 = Eigen::Matrix3d::Zero();
   std::optional<Vec3> residual_field;        // e, normalised (campaigns)
   std::optional<Vec3> residual_field_sigma;  // its 1-sigma, normalised
 };
