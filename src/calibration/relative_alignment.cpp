@@ -8,8 +8,18 @@
 #include <string>
 
 #include "calibration/rotation.hpp"
+#include "calibration/vector_fit.hpp"
 
 namespace helmcal::calibration {
+
+std::vector<Vec3> corrected_fixture_ut(const VectorReport& vector, const std::vector<Vec3>& raw_ut,
+                                       double field_ut) {
+  std::vector<Vec3> out;
+  out.reserve(raw_ut.size());
+  for (const Vec3& raw : raw_ut)
+    out.push_back(apply_vector(vector.fit.constants, vector.rotation, raw / field_ut) * field_ut);
+  return out;
+}
 
 PairResidual pair_residual(const std::vector<Vec3>& a_fixture_ut, const std::vector<Vec3>& b_fixture_ut) {
   if (a_fixture_ut.size() != b_fixture_ut.size())

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "calibration/constants.hpp"
+#include "calibration/result.hpp"
 
 namespace helmcal::calibration {
 
@@ -58,6 +59,11 @@ struct RelativeAlignment {
   Vec3 sigma_deg = Vec3::Zero();       // 1-sigma about a's x, y, z
   PairResidual residual;               // empty per_point_ut when either sensor has no vectors
 };
+
+// A sensor's corrected field in the fixture frame (uT) at each point, R g(raw / F) F, from its
+// vector calibration and its mean raw reading per point (uT): AlignmentSensor's vectors.
+std::vector<Vec3> corrected_fixture_ut(const VectorReport& vector, const std::vector<Vec3>& raw_ut,
+                                       double field_ut);
 
 // The pair (a, b). Throws std::invalid_argument when both have corrected vectors in different
 // numbers (they must be the same points).

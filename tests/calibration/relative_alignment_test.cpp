@@ -55,12 +55,9 @@ std::vector<Vec3> corrected_per_point_ut(const std::vector<Sample>& samples, con
     entry.first += s.reading_ut;
     ++entry.second;
   }
-  std::vector<Vec3> out;
-  for (const auto& item : sums) {
-    const Vec3 raw = item.second.first / static_cast<double>(item.second.second) / kFieldUt;
-    out.push_back(apply_vector(v.fit.constants, v.rotation, raw) * kFieldUt);
-  }
-  return out;
+  std::vector<Vec3> raw_ut;
+  for (const auto& item : sums) raw_ut.push_back(item.second.first / static_cast<double>(item.second.second));
+  return corrected_fixture_ut(v, raw_ut, kFieldUt);
 }
 
 struct Draw {
@@ -105,8 +102,8 @@ TEST(RelativeAlignment, RecoversTheRotationBetweenTwoSensorsWithinFiveHundredths
 }
 
 // Over 40 draws, the error about each of a's axes divided by its sigma: rms near 1 when the sigma
-// is honest. Leaving out one sensor's covariance would give about 0.7 of the spread (rms ~ 1.4);
-// counting the rotations in the wrong frame would mix the axes' very different sigmas.
+// is honest (0.98 here; 0.99 over 300 draws). A sigma from one sensor's covariance only gives 1.34,
+// too close to the bound to be caught here: SigmaIsAboutTheFirstSensorsAxes checks the sum.
 TEST(RelativeAlignment, SigmaMatchesTheErrorOverNoiseDraws) {
   const int draws = 40;
   double sq = 0.0;
@@ -138,13 +135,13 @@ TEST(RelativeAlignment, IdenticalRotationsGiveAngleZero) {
 // The covariance is carried into a's axes: a turned 90 deg about z swaps the fixture's x and y.
 TEST(RelativeAlignment, SigmaIsAboutTheFirstSensorsAxes) {
   const Eigen::Matrix3d a = rotation_exp(Vec3(0.0, 0.0, std::numbers::pi / 2.0));
-  const Eigen::Matrix3d ca = Vec3(1e-6, 0.0, 0.0).asDiagonal();   // fixture x only
+  const Eigen::Matrix3d ca = Vec3(1e-6, 0.0, 5e-6).asDiagonal();  // fixture x and z
   const Eigen::Matrix3d cb = Vec3(0.0, 0.0, 4e-6).asDiagonal();   // fixture z only
   const RelativeAlignment p =
       relative_alignment({"a", a, ca, {}}, {"b", Eigen::Matrix3d::Identity(), cb, {}});
   EXPECT_NEAR(p.sigma_deg(0), 0.0, 1e-9);             // a's x is the fixture's y
   EXPECT_NEAR(p.sigma_deg(1), 1e-3 * kDeg, 1e-9);     // a's y is the fixture's -x
-  EXPECT_NEAR(p.sigma_deg(2), 2e-3 * kDeg, 1e-9);     // both add on z
+  EXPECT_NEAR(p.sigma_deg(2), 3e-3 * kDeg, 1e-9);     // both add on z: sqrt(5e-6 + 4e-6)
   EXPECT_NEAR(p.angle_deg, 90.0, 1e-9);
   EXPECT_NEAR(p.axis.z(), -1.0, 1e-12);               // b -> a turns back
 }
