@@ -1,30 +1,14 @@
 #include "report/c_header.hpp"
 
-#include <cstdio>
+#include <cctype>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/version.hpp"
+#include "report/c_text.hpp"
 
 namespace helmcal::report {
 namespace {
-
-// 17 significant digits: the double survives the trip through the text exactly.
-std::string c_double(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a double literal
-  return s;
-}
-
-// Comment text must not close the comment early.
-std::string comment_safe(std::string s) {
-  for (std::size_t at; (at = s.find("*/")) != std::string::npos;) s.replace(at, 2, "* /");
-  for (char& c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return s;
-}
 
 // The vector method's block: its constants, R and helmcal_apply_vector().
 std::string vector_block(const calibration::VectorReport& v) {
@@ -69,15 +53,42 @@ std::string vector_block(const calibration::VectorReport& v) {
   return h.str();
 }
 
+// `text` with the prefix after every helmcal_ and HELMCAL_ (helmcal_adcs_, HELMCAL_ADCS_). Only
+// the header's own text goes through here, never the operator's, whose words stay as written.
+std::string with_prefix(const std::string& text, const std::string& prefix) {
+  if (prefix.empty()) return text;
+  if (!c_identifier_part(prefix))
+    throw std::invalid_argument("c_header: the prefix '" + prefix +
+                                "' is not part of a C identifier (letters, digits, _)");
+  std::string lower = prefix, upper = prefix;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  std::string out;
+  out.reserve(text.size() + text.size() / 8);
+  for (std::size_t i = 0; i < text.size();) {
+    if (text.compare(i, 8, "helmcal_") == 0) {
+      out += "helmcal_" + lower + "_";
+      i += 8;
+    } else if (text.compare(i, 8, "HELMCAL_") == 0) {
+      out += "HELMCAL_" + upper + "_";
+      i += 8;
+    } else {
+      out += text[i++];
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string c_header(const calibration::Constants& k, double field_ut, const CHeaderInfo& info,
                      const calibration::VectorReport* vector) {
+  std::ostringstream intro;
+  intro << "/* calibration.h: magnetometer calibration written by helmcal " << version() << ".\n";
+  if (!info.satellite.empty()) intro << " * Satellite: " << comment_safe(info.satellite) << "\n";
+  if (!info.sensor.empty()) intro << " * Sensor: " << comment_safe(info.sensor) << "\n";
+  if (!info.source.empty()) intro << " * From: " << comment_safe(info.source) << "\n";
   std::ostringstream h;
-  h << "/* calibration.h: magnetometer calibration written by helmcal " << version() << ".\n";
-  if (!info.satellite.empty()) h << " * Satellite: " << comment_safe(info.satellite) << "\n";
-  if (!info.sensor.empty()) h << " * Sensor: " << comment_safe(info.sensor) << "\n";
-  if (!info.source.empty()) h << " * From: " << comment_safe(info.source) << "\n";
   h << " *\n"
        " * Inverse model of Kliment et al., Acta Phys. Pol. A 131, 1129 (2016), eq. (2.1), on the\n"
        " * field normalised by HELMCAL_FIELD_UT:\n"
@@ -127,7 +138,8 @@ std::string c_header(const calibration::Constants& k, double field_ut, const CHe
        "}\n\n";
   if (vector) h << vector_block(*vector);
   h << "#endif /* HELMCAL_CALIBRATION_H */\n";
-  return h.str();
+  // The operator's text (intro) is never renamed: only the identifiers the header defines.
+  return intro.str() + with_prefix(h.str(), info.prefix);
 }
 
 }  // namespace helmcal::report

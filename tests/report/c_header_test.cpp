@@ -2,10 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
+#include <stdexcept>
 #include <sstream>
 
 #include "calibration/inverse_model.hpp"
+#include "calibration/rotation.hpp"
+#include "calibration/vector_fit.hpp"
+#include "c_program.hpp"
 #include "report_test_support.hpp"
 
 namespace helmcal::report {
@@ -68,7 +73,7 @@ TEST(CHeader, MatchesTheCalibrationCoreInMicrotesla) {
   const double field_ut = 48.5;
   const auto k = odd_constants();
   const auto raw = random_vectors_ut(2000);
-  const auto out = run_c_program(c_header(k, field_ut, {"skCUBE", "HMC5883L", "test"}), field_ut,
+  const auto out = run_c_program(c_header(k, field_ut, {"skCUBE", "HMC5883L", "test", ""}), field_ut,
                                  raw, "helmcal_correct_ut");
   ASSERT_EQ(out.size(), raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) {
@@ -89,11 +94,69 @@ TEST(CHeader, NormalisedFunctionMatchesTheCore) {
 }
 
 TEST(CHeader, StatesUnitsAndKeepsCommentsClosed) {
-  const std::string h = c_header(calibration::Constants::paper_table1(), 60.0, {"sat */ x", "", ""});
+  const std::string h = c_header(calibration::Constants::paper_table1(), 60.0, {"sat */ x", "", "", ""});
   EXPECT_NE(h.find("#define HELMCAL_FIELD_UT 60.0"), std::string::npos);
   EXPECT_NE(h.find("microtesla (uT)"), std::string::npos);
   EXPECT_NE(h.find("static inline void helmcal_correct_ut"), std::string::npos);
   EXPECT_EQ(h.find("sat */ x"), std::string::npos);  // would end the comment early
+}
+
+
+// Two sensors' headers, each with its own prefix, in one translation unit: they must compile
+// together (no identifier or include guard defined twice) and each compute its own sensor's field.
+TEST(CHeader, TwoPrefixedHeadersCompileTogetherAndEachAppliesItsOwnSensor) {
+  const double field_a = 48.5, field_b = 55.0;
+  calibration::VectorReport va, vb;
+  va.fit.constants = odd_constants();
+  va.rotation = calibration::rotation_exp(calibration::Vec3(0.0174, 0.0, 0.0));
+  vb.fit.constants = calibration::Constants::paper_table1();
+  vb.rotation = calibration::rotation_exp(calibration::Vec3(0.0, -0.0436, 0.0));
+  CHeaderInfo ia{"skCUBE", "HMC5883L", "a", "adcs"}, ib{"skCUBE", "LIS3MDL", "b", "payload"};
+  const std::map<std::string, std::string> headers = {
+      {"adcs.h", c_header(va.fit.constants, field_a, ia, &va)},
+      {"payload.h", c_header(vb.fit.constants, field_b, ib, &vb)}};
+  const auto raw = random_vectors_ut(300);
+  const auto out = test::run_c_functions(
+      headers,
+      {"helmcal_adcs_correct_ut", "helmcal_payload_correct_ut", "helmcal_adcs_apply_vector",
+       "helmcal_payload_apply_vector"},
+      raw);
+  ASSERT_EQ(out.size(), 4u);
+  for (const auto& f : out) ASSERT_EQ(f.size(), raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const calibration::Vec3 ca = calibration::correct(va.fit.constants, raw[i] / field_a) * field_a;
+    const calibration::Vec3 cb = calibration::correct(vb.fit.constants, raw[i] / field_b) * field_b;
+    const calibration::Vec3 fa =
+        calibration::apply_vector(va.fit.constants, va.rotation, raw[i] / field_a) * field_a;
+    const calibration::Vec3 fb =
+        calibration::apply_vector(vb.fit.constants, vb.rotation, raw[i] / field_b) * field_b;
+    EXPECT_LE((out[0][i] - ca).norm(), 1e-12 * (1.0 + ca.norm())) << "vector " << i;
+    EXPECT_LE((out[1][i] - cb).norm(), 1e-12 * (1.0 + cb.norm())) << "vector " << i;
+    EXPECT_LE((out[2][i] - fa).norm(), 1e-12 * (1.0 + fa.norm())) << "vector " << i;
+    EXPECT_LE((out[3][i] - fb).norm(), 1e-12 * (1.0 + fb.norm())) << "vector " << i;
+  }
+}
+
+// The prefix changes the identifiers and nothing else; the operator's words keep theirs.
+TEST(CHeader, PrefixRenamesOnlyTheHeadersOwnIdentifiers) {
+  calibration::VectorReport v;
+  v.fit.constants = odd_constants();
+  const CHeaderInfo plain{"sat", "helmcal_sensor", "runs/HELMCAL_x", ""};
+  CHeaderInfo prefixed = plain;
+  prefixed.prefix = "AdCs";
+  const std::string a = c_header(v.fit.constants, 50.0, plain, &v);
+  std::string b = c_header(v.fit.constants, 50.0, prefixed, &v);
+  EXPECT_NE(b.find("#ifndef HELMCAL_ADCS_CALIBRATION_H"), std::string::npos);
+  EXPECT_NE(b.find("#define HELMCAL_ADCS_FIELD_UT 50.0"), std::string::npos);
+  EXPECT_NE(b.find("static inline void helmcal_adcs_apply_vector("), std::string::npos);
+  EXPECT_NE(b.find("Sensor: helmcal_sensor\n"), std::string::npos);
+  EXPECT_NE(b.find("From: runs/HELMCAL_x\n"), std::string::npos);
+  for (const std::string& from : {std::string("helmcal_adcs_"), std::string("HELMCAL_ADCS_")})
+    for (std::size_t at; (at = b.find(from)) != std::string::npos;)
+      b.replace(at, from.size(), from.substr(0, 8));
+  EXPECT_EQ(b, a);
+  prefixed.prefix = "ad cs";
+  EXPECT_THROW(c_header(v.fit.constants, 50.0, prefixed, &v), std::invalid_argument);
 }
 
 }  // namespace
