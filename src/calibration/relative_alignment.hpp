@@ -23,8 +23,8 @@
 //    independent in C_a and C_b makes cov_ab slightly pessimistic, never optimistic.
 //  - What neither fit sees: a field that differs between the two sensors' positions (the coils'
 //    gradient, a magnetised part near one sensor), and any shift of a mounting after the campaign.
-// The residual between the sensors' corrected vectors (pair_residual) is where the first of
-// these shows.
+// The residual between the sensors' corrected vectors (pair_residual) is where a field that
+// differs between the positions shows.
 #include <string>
 #include <vector>
 
