@@ -150,6 +150,7 @@ RenderedReport render_report(const RunView& v) {
     h << "<h2>" << title << "</h2><div class=\"wide\">" << text << "</div>";
   };
   if (!v.sensors.empty()) section("Sensors", html::sensors_section(v));
+  if (v.alignment) section("Relative alignment of the sensors", html::alignment_section(*v.alignment));
   if (v.playback) section("Field playback", html::playback_section(*v.playback));
   if (v.earth_field) section("Earth field and coil matrix", html::earth_field_section(*v.earth_field));
   if (v.combine) section("Combining the orientations", html::combine_section(*v.combine));

@@ -30,6 +30,8 @@ std::string self_test_section(const runfolder::SelfTestFile& s);
 std::string playback_section(const PlaybackView& v);
 // sensors.json and sensors/NAME/: each sensor of a campaign of several, its fit and its place.
 std::string sensors_section(const RunView& view);
+// alignment.json: each pair's rotation, its sigma and the residual between their corrected fields.
+std::string alignment_section(const runfolder::AlignmentFile& alignment);
 // run.json, and which helmcal wrote the report.
 std::string run_section(const RunView& view);
 

@@ -4,6 +4,7 @@
 
 #include "common/error.hpp"
 #include "common/durable_file.hpp"
+#include "report/alignment_header.hpp"
 #include "report/c_header.hpp"
 #include "report/html_report.hpp"
 #include "report/run_view.hpp"
@@ -11,6 +12,10 @@
 #include "runfolder/file_names.hpp"
 
 namespace helmcal::report {
+
+namespace {
+constexpr const char* kAlignmentHeaderFileName = "alignment.h";
+}  // namespace
 
 void write_run_report(const std::string& run_dir) {
   namespace fs = std::filesystem;
@@ -33,9 +38,30 @@ void write_run_report(const std::string& run_dir) {
       info.sensor = view.run->metadata.sensor;
     }
     info.source = (dir / runfolder::CalibrationFile::kFileName).string();
-    write_file_atomically(dir / "calibration.h",
+    write_file_atomically(dir / runfolder::kCHeaderFileName,
                           c_header(view.calibration->fit.constants, view.calibration->field_ut, info,
                                    view.calibration->vector ? &*view.calibration->vector : nullptr));
+  }
+  // A campaign of several sensors: each its header, its identifiers prefixed with its name, so the
+  // flight software includes them side by side with alignment.h.
+  if (view.sensors.size() > 1) {
+    for (const SensorView& s : view.sensors) {
+      if (!s.calibration) continue;
+      CHeaderInfo info;
+      if (view.run) info.satellite = view.run->metadata.satellite;
+      info.sensor = s.entry.name + (s.entry.device.empty() ? "" : " (" + s.entry.device + ")");
+      const fs::path own = runfolder::sensor_dir(dir, s.entry.name);
+      info.source = (own / runfolder::CalibrationFile::kFileName).string();
+      info.prefix = s.entry.name;
+      write_file_atomically(own / runfolder::kCHeaderFileName,
+                            c_header(s.calibration->fit.constants, s.calibration->field_ut, info,
+                                     s.calibration->vector ? &*s.calibration->vector : nullptr));
+    }
+  }
+  if (view.alignment) {
+    write_file_atomically(dir / kAlignmentHeaderFileName,
+                          alignment_c_header(runfolder::relative_alignments(*view.alignment),
+                                             (dir / runfolder::AlignmentFile::kFileName).string()));
   }
   write_file_atomically(dir / runfolder::kReportFileName, rendered.html);
 }

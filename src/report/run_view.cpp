@@ -61,6 +61,13 @@ calibration::Vec3 residual_left_in_dataset_ut(const RunView& v) {
 
 // sensors.json, and each sensor's own files in sensors/NAME/ (a campaign of several sensors).
 void load_sensor_views(const fs::path& dir, RunView& v) {
+  if (fs::exists(dir / runfolder::AlignmentFile::kFileName)) {
+    try {
+      v.alignment = runfolder::read_alignment_file((dir / runfolder::AlignmentFile::kFileName).string());
+    } catch (const std::exception& e) {
+      v.notes.push_back(e.what());
+    }
+  }
   const std::optional<runfolder::SensorsFile> sensors = load_file<runfolder::SensorsFile>(dir, false, v.notes);
   if (!sensors) return;
   v.coil_geometry = sensors->coil_geometry;

@@ -12,6 +12,7 @@
 #include "report/method_points.hpp"
 #include "report/playback_view.hpp"
 #include "report/point_errors.hpp"
+#include "runfolder/alignment_file.hpp"
 #include "runfolder/combine_file.hpp"
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/run_file.hpp"
@@ -43,6 +44,7 @@ struct RunView {
   // centre); coil_geometry as described there.
   std::vector<SensorView> sensors;
   std::string coil_geometry;
+  std::optional<runfolder::AlignmentFile> alignment;  // alignment.json: two or more vector fits
   std::vector<std::string> notes;             // what is missing or unreadable, for the reader
 };
 

@@ -67,4 +67,35 @@ std::string sensors_section(const RunView& view) {
   return h.str();
 }
 
+std::string alignment_section(const runfolder::AlignmentFile& a) {
+  std::ostringstream h;
+  h << "<p>How the sensors are rotated against each other, from their vector fits in the same sweeps: "
+       "R<sub>ab</sub> = R<sub>a</sub><sup>T</sup> R<sub>b</sub> takes a vector in b's frame to a's (v<sub>a</sub> = "
+       "R<sub>ab</sub> v<sub>b</sub>), with its 1-sigma about a's axes. Errors the two fits share (of the coil "
+       "matrix, of the fixture's orientation) cancel in it. The residual is |v<sub>a</sub> − v<sub>b</sub>| "
+       "between the two corrected fields at the points both measured: what neither fit explains, such as a "
+       "field that differs between the two places. alignment.h has each R<sub>ab</sub> for the flight "
+       "software.</p>";
+  h << "<table><tr><th>a</th><th>b</th><th>angle (deg)</th><th>axis (in a)</th><th>1-sigma about a's x, y, z "
+       "(deg)</th><th>residual rms (uT)</th><th>residual max (uT)</th><th>points</th></tr>";
+  for (const runfolder::AlignmentPairRecord& p : a.pairs) {
+    h << "<tr><td>" << esc(p.sensor_a) << "</td><td>" << esc(p.sensor_b) << "</td><td>" << fixed(p.angle_deg, 4)
+      << "</td><td>" << vector_text(p.axis, 4) << "</td><td>" << vector_text(p.sigma_deg, 4) << "</td><td>"
+      << fixed(p.residual_rms_ut, 4) << "</td><td>" << fixed(p.residual_max_ut, 4) << "</td><td>"
+      << p.residual_ut.size() << "</td></tr>";
+  }
+  h << "</table>";
+  // Each R_ab in full: its off-diagonal terms are the small angles, so six decimals.
+  for (const runfolder::AlignmentPairRecord& p : a.pairs) {
+    h << "<table class=\"grid\"><caption>R " << esc(p.sensor_a) << " ← " << esc(p.sensor_b) << "</caption>";
+    for (int i = 0; i < 3; ++i) {
+      h << "<tr>";
+      for (int j = 0; j < 3; ++j) h << "<td>" << fixed(p.rotation(i, j), 6) << "</td>";
+      h << "</tr>";
+    }
+    h << "</table>";
+  }
+  return h.str();
+}
+
 }  // namespace helmcal::report::html

@@ -13,6 +13,7 @@
 #include "sequencer/calibrate_options.hpp"
 #include "sequencer/combine_sweeps.hpp"
 #include "sequencer/engine.hpp"
+#include "sequencer/sensor_alignment.hpp"
 #include "sequencer/sensor_files.hpp"
 #include "sequencer/step_runners.hpp"
 #include "sequencer/time_text.hpp"
@@ -135,7 +136,7 @@ void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord
 }
 
 void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord&) {
-  std::map<std::string, calibration::CalibrationReport> reports;
+  std::vector<std::pair<std::string, calibration::CalibrationReport>> reports;
   for (const SensorUnderTest& sensor : lab_.sensors) {
     const std::string label = step_label("calibrate", lab_.sensors, sensor.name);
     if (skipped_optional(sensor.name, label)) continue;
@@ -172,7 +173,17 @@ void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneReco
                label, rep.fit.solver, rep.before.pp_ut, rep.before.std_ut, rep.after.pp_ut, rep.after.std_ut,
                rep.noise_floor_ut, rep.verdict.accepted ? "accepted" : "REJECTED");
     for (const auto& r : rep.verdict.reasons) log_->warn("{}: {}", label, r);
-    reports.emplace(sensor.name, rep);
+    reports.emplace_back(sensor.name, rep);
+  }
+  if (const auto alignment = align_sensors(reports, data_.sweeps)) {
+    runfolder::write_alignment_file((fs::path(options_.run_dir) / runfolder::AlignmentFile::kFileName).string(),
+                                    *alignment);
+    for (const runfolder::AlignmentPairRecord& p : alignment->pairs) {
+      log_->info("alignment {} against {}: {:.3f} deg (1-sigma {:.3f}, {:.3f}, {:.3f} deg); corrected fields differ "
+                 "by {:.3f} uT rms, {:.3f} uT at most",
+                 p.sensor_b, p.sensor_a, p.angle_deg, p.sigma_deg(0), p.sigma_deg(1), p.sigma_deg(2),
+                 p.residual_rms_ut, p.residual_max_ut);
+    }
   }
 }
 
