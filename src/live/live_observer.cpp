@@ -1,4 +1,5 @@
 #include "live/live_observer.hpp"
+#include "hardware/lab_sensors.hpp"
 #include "runfolder/json_values.hpp"
 
 namespace helmcal::live {
@@ -7,9 +8,6 @@ namespace helmcal::live {
 using runfolder::vec3_json;
 
 using nlohmann::json;
-
-namespace {
-}  // namespace
 
 void LiveObserver::on_state(const std::string&, const std::string& to, const std::string& reason) {
   server_.publish({{"type", "state"}, {"state", to}, {"reason", reason}});
@@ -25,6 +23,16 @@ void LiveObserver::on_step(const sequencer::StepEvent& e) {
 }
 
 void LiveObserver::on_point(const sequencer::PointEvent& e) {
+  // Every sensor's reading: one coverage entry each (LiveState). An engine that names none (a
+  // test's event) is a one-sensor run's.
+  json sensors = json::array();
+  for (const auto& s : e.sensors) {
+    sensors.push_back({{"sensor", s.sensor}, {"field_ut", vec3_json(s.measured_ut)}, {"rate_hz", s.rate_hz}});
+  }
+  if (sensors.empty()) {
+    sensors.push_back({{"sensor", hardware::kSingleSensorName}, {"field_ut", vec3_json(e.measured_ut)}, {"rate_hz", e.sensor_rate_hz}});
+  }
+  const std::string primary = sensors.front()["sensor"];
   server_.publish({{"type", "point"},
                    {"points_done", e.points_done},
                    {"points_total", e.points_total},
@@ -32,8 +40,10 @@ void LiveObserver::on_point(const sequencer::PointEvent& e) {
                    {"sweep", {{"name", e.sweep}, {"done", e.sweep_done}, {"total", e.sweep_total}, {"eta_s", e.sweep_eta_s}}},
                    {"supply", {{"set_a", vec3_json(e.set_a)}, {"readback_a", vec3_json(e.readback_a)}}},
                    {"sensor", {{"field_ut", vec3_json(e.measured_ut)}, {"rate_hz", e.sensor_rate_hz}}},
+                   {"sensors", std::move(sensors)},
                    {"last_point",
-                    {{"sweep", e.sweep}, {"point", e.point}, {"target_ut", vec3_json(e.target_sensor_ut)}, {"measured_ut", vec3_json(e.measured_ut)}}}});
+                    {{"sweep", e.sweep}, {"point", e.point}, {"sensor", primary}, {"target_ut", vec3_json(e.target_sensor_ut)},
+                     {"measured_ut", vec3_json(e.measured_ut)}}}});
 }
 
 void LiveObserver::on_reading(const sequencer::ReadingEvent& e) {

@@ -39,22 +39,55 @@ function discs(ctx, w, h) {
   ctx.fillStyle = '#66707a';
   ctx.fillText('+z', 6, 12); ctx.fillText('-z', w / 2 + 6, 12);
 }
-function drawCoverage() {
-  const c = $('coverage'), ctx = c.getContext('2d');
-  discs(ctx, c.width, c.height);
-  for (const p of model.coverage || []) {
-    const [x, y] = project(p.target_ut, c.width, c.height);
-    ctx.fillStyle = colourOf(p.sweep);
-    ctx.beginPath(); ctx.arc(x, y, 3, 0, 2 * Math.PI); ctx.fill();
+// A sensor's name as coverage entries and readings carry it (older events name none).
+function sensorOf(entry) { return typeof entry.sensor === 'string' ? entry.sensor : 'sensor'; }
+// One coverage map per sensor, in the order the sensors appeared (the primary first), each made
+// the first time its sensor has a point; before any point, one empty map as for one sensor.
+function coverageMap(i) {
+  const maps = $('coverage-maps');
+  while (maps.children.length <= i) {
+    const box = document.createElement('div');
+    box.className = 'coverage-map';
+    const title = document.createElement('h3');
+    title.className = 'map-title';
+    const canvas = document.createElement('canvas');
+    canvas.width = 440; canvas.height = 230;
+    const legend = document.createElement('div');
+    legend.className = 'legend';
+    box.append(title, canvas, legend);
+    maps.appendChild(box);
   }
-  const seen = [...new Set((model.coverage || []).map((p) => p.sweep))];
-  const legend = $('legend');
-  legend.textContent = '';
-  for (const s of seen) {
-    const span = document.createElement('span');
-    span.style.color = colourOf(s);
-    span.textContent = '\u25cf ' + s + ' (' + model.coverage.filter((p) => p.sweep === s).length + ')';
-    legend.appendChild(span);
+  return maps.children[i];
+}
+function drawCoverage() {
+  const coverage = model.coverage || [];
+  const sensors = [...new Set(coverage.map(sensorOf))];
+  const maps = $('coverage-maps');
+  const n = Math.max(1, sensors.length);
+  while (maps.children.length > n) maps.lastChild.remove();
+  for (let i = 0; i < n; ++i) {
+    const box = coverageMap(i);
+    const name = sensors[i];
+    box.dataset.sensor = name || '';
+    const title = box.querySelector('.map-title');
+    title.textContent = name || '';
+    title.hidden = sensors.length < 2;   // one sensor: the map as it always was
+    const points = coverage.filter((p) => sensorOf(p) === name);
+    const c = box.querySelector('canvas'), ctx = c.getContext('2d');
+    discs(ctx, c.width, c.height);
+    for (const p of points) {
+      const [x, y] = project(p.target_ut, c.width, c.height);
+      ctx.fillStyle = colourOf(p.sweep);
+      ctx.beginPath(); ctx.arc(x, y, 3, 0, 2 * Math.PI); ctx.fill();
+    }
+    const legend = box.querySelector('.legend');
+    legend.textContent = '';
+    for (const s of [...new Set(points.map((p) => p.sweep))]) {
+      const span = document.createElement('span');
+      span.style.color = colourOf(s);
+      span.textContent = '\u25cf ' + s + ' (' + points.filter((p) => p.sweep === s).length + ')';
+      legend.appendChild(span);
+    }
   }
 }
 function drawResiduals() {
@@ -98,6 +131,21 @@ function drawPlayback() {
     }
   }
 }
+// The sensor row: the primary's latest reading (points, playback updates) as for one sensor, and
+// under it, when there are several, every sensor's last point, each with its name.
+function drawSensors(m, rate) {
+  const cell = $('sensor');
+  const text = (r) => (r && r.field_ut ? `${vec(r.field_ut, 2)} uT${rate(r)}` : '-');
+  const sensors = m.sensors || [];
+  if (sensors.length < 2) { cell.textContent = m.sensor ? text(m.sensor) : '-'; return; }
+  cell.textContent = '';
+  sensors.forEach((r, i) => {
+    const line = document.createElement('div');
+    line.className = 'sensor-reading';
+    line.textContent = `${sensorOf(r)}: ${text(i === 0 && m.sensor ? m.sensor : r)}`;
+    cell.appendChild(line);
+  });
+}
 function draw() {
   drawQueued = false;
   const m = model;
@@ -126,7 +174,7 @@ function draw() {
   $('supply-set').textContent = m.supply ? vec(m.supply.set_a, 4) + ' A' : '-';
   $('supply-readback').textContent = m.supply ? vec(m.supply.readback_a, 4) + ' A' : '-';
   const rate = (r) => (r.rate_hz > 0 ? ` at ${r.rate_hz.toFixed(1)} Hz` : '');
-  $('sensor').textContent = m.sensor ? `${vec(m.sensor.field_ut, 2)} uT${rate(m.sensor)}` : '-';
+  drawSensors(m, rate);
   $('reference').textContent = m.reference ? `${vec(m.reference.field_ut, 3)} uT${rate(m.reference)}` : '-';
   const e = m.earth_field;
   $('earth-field').textContent = !e ? '-'
@@ -158,14 +206,28 @@ function apply(e) {
   if (e.type === 'snapshot') { model = e; return; }
   if (!model) return;
   for (const [k, v] of Object.entries(e)) {
-    if (k !== 'type' && k !== 'log' && k !== 'trace') model[k] = v;
+    if (k !== 'type' && k !== 'log' && k !== 'trace' && k !== 'sensors') model[k] = v;
+  }
+  if (Array.isArray(e.sensors)) {
+    model.sensors = model.sensors || [];
+    for (const r of e.sensors) {
+      const i = model.sensors.findIndex((k) => sensorOf(k) === sensorOf(r));
+      if (i < 0) model.sensors.push(r); else model.sensors[i] = r;
+    }
   }
   if (e.type === 'playback' && e.trace) {
     model.playback_trace.push(e.trace);
     if (model.playback_trace.length > 600) model.playback_trace.shift();
   }
   if (e.type === 'point' && e.last_point) {
-    model.coverage.push({ sweep: e.last_point.sweep, target_ut: e.last_point.target_ut, measured_ut: e.last_point.measured_ut });
+    const p = e.last_point;
+    if (Array.isArray(e.sensors) && e.sensors.length) {
+      for (const r of e.sensors) {
+        model.coverage.push({ sweep: p.sweep, sensor: sensorOf(r), target_ut: p.target_ut, measured_ut: r.field_ut ?? null });
+      }
+    } else {
+      model.coverage.push({ sweep: p.sweep, sensor: sensorOf(p), target_ut: p.target_ut, measured_ut: p.measured_ut ?? null });
+    }
   }
   if (e.type === 'log' && e.log) {
     model.log.push(e.log);

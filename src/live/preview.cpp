@@ -14,9 +14,6 @@ using runfolder::vec3_json;
 
 using nlohmann::json;
 
-namespace {
-}  // namespace
-
 json preview_of(const std::string& measurements_csv, const std::string& after_sweep) {
   json p{{"after_sweep", after_sweep}, {"points", 0}};
   std::vector<runfolder::MeasurementRow> rows;
@@ -26,13 +23,17 @@ json preview_of(const std::string& measurements_csv, const std::string& after_sw
     p["note"] = std::string("measurements.csv could not be read: ") + e.what();
     return {{"type", "preview"}, {"preview", p}};
   }
+  // The primary's fit: its rows come first in each point (a campaign of several sensors records
+  // them all in the one file). Another sensor's rows would be a second magnetometer averaged in.
+  const std::string sensor = rows.empty() ? std::string() : rows.front().sensor;
+  if (!rows.empty()) p["sensor"] = sensor;
   // One id per (sweep, point): calibrate() averages a point's samples.
   std::map<std::pair<std::string, long>, long> ids;
   std::map<long, Eigen::Vector3d> targets_ut;
   std::vector<calibration::Sample> samples;
   double field_ut = 0.0;
   for (const auto& r : rows) {
-    if (r.invalid) continue;
+    if (r.invalid || r.sensor != sensor) continue;
     const auto key = std::make_pair(r.orientation, r.point);
     const auto [it, added] = ids.emplace(key, static_cast<long>(ids.size()));
     if (added) {

@@ -8,9 +8,9 @@
 
 namespace helmcal::live {
 
-// One entry per recorded point, in file order, as LiveState keeps coverage: `sweep`, `target_ut`
-// (the sensor-frame target) and `measured_ut` (the mean of the point's valid, unsaturated
-// samples). Rows it cannot read are skipped: the file is the sequencer's own, and a torn last line
+// One entry per recorded point and sensor, in file order, as LiveState keeps coverage: `sweep`,
+// `sensor` (the rows' sensor column: "sensor" in a one-sensor run), `target_ut` (the sensor-frame
+// target) and `measured_ut` (the mean of that sensor's valid, unsaturated samples of the point). Rows it cannot read are skipped: the file is the sequencer's own, and a torn last line
 // after a crash is expected. A missing file gives an empty list.
 nlohmann::json coverage_from_measurements(const std::string& measurements_csv);
 

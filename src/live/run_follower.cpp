@@ -1,9 +1,11 @@
 #include "live/run_follower.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -149,22 +151,41 @@ void RunFollower::on_point(const json& r) {
          {"points_total", points_total_},
          {"eta_s", nullptr},
          {"sweep", {{"name", r.value("orientation", "")}, {"done", done_[index].size()}, {"total", sweep_total}, {"eta_s", nullptr}}}};
-  // The point's rows, as the journal record carries them (runfolder/measurements_file.hpp).
+  // The point's rows, as the journal record carries them (runfolder/measurements_file.hpp): each
+  // sensor's in turn, the primary's first. Each sensor's mean is of its usable samples, as the
+  // engine's is; the journal has no sample rate (0: not known).
+  struct SensorMean {
+    std::string sensor;
+    Eigen::Vector3d sum_ut = Eigen::Vector3d::Zero();
+    int samples = 0;
+  };
+  std::vector<SensorMean> means;
   std::istringstream rows(r.value("csv_rows", ""));
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int n = 0;
   for (std::string line; std::getline(rows, line);) {
     const auto row = runfolder::parse_measurement_row(line);
-    if (!row || row->invalid) continue;
-    sum += row->field_ut;
-    ++n;
+    if (!row) continue;
+    auto it = std::find_if(means.begin(), means.end(), [&row](const SensorMean& m) { return m.sensor == row->sensor; });
+    if (it == means.end()) it = means.insert(means.end(), SensorMean{row->sensor});
     e["supply"] = {{"set_a", vec3_json(row->set_a)}, {"readback_a", vec3_json(row->readback_a)}};
-    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"target_ut", vec3_json(row->target_sensor_ut)}};
+    e["last_point"] = {{"sweep", row->orientation}, {"point", row->point}, {"sensor", means.front().sensor},
+                       {"target_ut", vec3_json(row->target_sensor_ut)}};
+    if (!row->usable()) continue;
+    it->sum_ut += row->field_ut;
+    ++it->samples;
   }
-  if (n > 0) {
-    e["last_point"]["measured_ut"] = vec3_json(sum / n);
-    e["sensor"] = {{"field_ut", e["last_point"]["measured_ut"]}, {"rate_hz", 0.0}};
+  if (means.empty()) {
+    server_.publish(std::move(e));
+    return;
   }
+  json sensors = json::array();
+  for (const SensorMean& m : means) {
+    sensors.push_back({{"sensor", m.sensor},
+                       {"field_ut", m.samples > 0 ? vec3_json(m.sum_ut / m.samples) : json(nullptr)},
+                       {"rate_hz", 0.0}});
+  }
+  e["last_point"]["measured_ut"] = sensors.front()["field_ut"];
+  if (means.front().samples > 0) e["sensor"] = {{"field_ut", sensors.front()["field_ut"]}, {"rate_hz", 0.0}};
+  e["sensors"] = std::move(sensors);
   server_.publish(std::move(e));
 }
 
