@@ -1,7 +1,8 @@
 // The live page as an operator sees it: Debian's headless Chromium renders it from the real
 // `helmcal run --live` paused half-way through a quick-check dry run, then from `helmcal serve`
-// of the finished run folder, and from `helmcal play --live` paused mid-playback; the
-// screenshots' pixels are checked (decoded with libpng).
+// of the finished run folder, from `helmcal play --live` paused mid-playback, and from a live
+// server fed a two-sensor campaign's events; the screenshots' pixels are checked (decoded with
+// libpng), and the page's text as the browser built it (page_probe.hpp) where text tells.
 // Colours are page.css's and page.js's: a change there must change this test.
 #include <gtest/gtest.h>
 #include <png.h>
@@ -11,14 +12,19 @@
 #include <fstream>
 #include <optional>
 
+#include "live/live_observer.hpp"
+#include "live/live_server.hpp"
 #include "tests/live/http_client.hpp"
 #include "tests/live/live_url.hpp"
+#include "tests/live/page_probe.hpp"
+#include "tests/live/two_sensors.hpp"
 
 namespace helmcal::live {
 namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using nlohmann::json;
 using test_support::BackgroundProcess;
 using test_support::TempDir;
 
@@ -76,6 +82,19 @@ std::optional<Image> screenshot_after(unsigned short port, const fs::path& dir, 
   return read_png(png);
 }
 
+// The page's maps and readings (page_probe.hpp) once its badge shows `state`.
+json page_maps(unsigned short port, const fs::path& dir, const std::string& name, const std::string& state) {
+  const fs::path folder = dir / name;
+  fs::create_directories(folder);
+  test::PageProbe probe(folder, dir / (name + ".log"));
+  if (!probe.open("http://127.0.0.1:" + std::to_string(port) + "/")) return nullptr;
+  const json text = probe.evaluate_until(
+      test::kCoverageMapsExpression,
+      [&state](const json& v) { return v.is_string() && json::parse(v.get<std::string>()).value("state", "") == state; },
+      std::chrono::seconds(30));
+  return text.is_string() ? json::parse(text.get<std::string>()) : json(nullptr);
+}
+
 // Pixels of colour `c` in the rows [y0, y1).
 long count(const Image& im, Rgb c, int y0, int y1, int tolerance = 8) {
   long n = 0;
@@ -128,6 +147,22 @@ std::pair<int, int> coverage_rows(const Image& im) {
     if (count(im, kCanvasBackground, y, y + 1, 0) > 300) return {y, y + 230};
   }
   return {0, 0};
+}
+
+// Every canvas's rows, top to bottom: runs of at least 200 rows that each hold over 300 pixels of
+// the canvas background (a canvas is 230 rows; the dots and disc outlines leave most of a row).
+std::vector<std::pair<int, int>> canvas_rows(const Image& im) {
+  std::vector<std::pair<int, int>> out;
+  int start = -1;
+  for (int y = 0; y <= im.height; ++y) {
+    const bool in = y < im.height && count(im, kCanvasBackground, y, y + 1, 0) > 300;
+    if (in && start < 0) start = y;
+    if (!in && start >= 0) {
+      if (y - start >= 200) out.emplace_back(start, y);
+      start = -1;
+    }
+  }
+  return out;
 }
 
 struct Dots {
@@ -203,6 +238,15 @@ TEST(LiveBrowser, ChromiumShowsTheProgressAndCoveragePartFilledMidRunAndDoneAfte
   EXPECT_GT(legend.z180, 10);
   EXPECT_GT(legend.y180, 10);
   EXPECT_GT(legend.x180, 10);
+  // One sensor: one map, as before sensors had names, with no title over it.
+  const json end_page = page_maps(serve_url->port, dir.path(), "end-page", "done");
+  ASSERT_TRUE(end_page.is_object()) << "no answer from the page: " << test_support::read_text(dir.path() / "end-page.log");
+  ASSERT_EQ(end_page["maps"].size(), 1u) << end_page.dump();
+  EXPECT_FALSE(end_page["maps"][0]["title_shown"].get<bool>()) << end_page.dump();
+  EXPECT_EQ(end_page["maps"][0]["canvases"], 1);
+  EXPECT_EQ(end_page["maps"][0]["legend"],
+            json({"\u25cf initial (24)", "\u25cf z180 (24)", "\u25cf y180 (24)", "\u25cf x180 (24)"}));
+  EXPECT_TRUE(end_page["sensors"].empty()) << "one sensor's reading is the plain sensor row";
   serve.signal(SIGINT);
   serve.wait(10s);
   // For a person to look at: HELMCAL_KEEP_SCREENSHOTS=<folder> keeps both pictures.
@@ -262,6 +306,61 @@ TEST(LiveBrowser, ChromiumShowsThePlaybackPanelWithEachAxisTraceMidPlayback) {
   if (const char* keep = std::getenv("HELMCAL_KEEP_SCREENSHOTS")) {
     fs::create_directories(keep);
     fs::copy_file(dir.path() / "playback.png", fs::path(keep) / "playback.png", fs::copy_options::overwrite_existing);
+  }
+}
+
+// A campaign of two sensors: the real live server, fed the engine's point events through the
+// real observer (24 points of the initial sweep with both sensors, then 6 of z180 with the
+// primary only, the optional boom left out), paused. The page must draw one map per sensor, in
+// order, each titled by its name and with its own points: the primary's has z180 dots, the boom's
+// none.
+TEST(LiveBrowser, ChromiumDrawsOneCoverageMapPerSensorTitledByItsName) {
+  if (!fs::exists("/usr/bin/chromium")) GTEST_SKIP() << "chromium not installed (scripts/install-deps.sh)";
+  TempDir dir("live-browser-two");
+  LiveServer server(ServerOptions{});
+  LiveObserver observer(server);
+  observer.on_state("idle", "running", "");
+  long done = 0;
+  for (long p = 0; p < 24; ++p) observer.on_point(test::point_event("initial", p, {test::kAdcs, test::kBoom}, ++done, 48));
+  for (long p = 0; p < 6; ++p) observer.on_point(test::point_event("z180", p, {test::kAdcs}, ++done, 48));
+  observer.on_state("running", "paused", "paused from the page");
+  server.flush(std::chrono::seconds(5));
+  ASSERT_EQ(server.stats().inbox_dropped, 0);
+
+  const json page = page_maps(server.port(), dir.path(), "two-page", "paused");
+  ASSERT_TRUE(page.is_object()) << "no answer from the page: " << test_support::read_text(dir.path() / "two-page.log");
+  ASSERT_EQ(page.value("state", ""), "paused") << "the page never drew the state: " << page.dump();
+  ASSERT_EQ(page["maps"].size(), 2u) << page.dump();
+  EXPECT_EQ(page["maps"][0]["title"], "adcs");
+  EXPECT_EQ(page["maps"][1]["title"], "boom");
+  for (const json& m : page["maps"]) {
+    EXPECT_TRUE(m["title_shown"].get<bool>()) << m.dump();
+    EXPECT_EQ(m["canvases"], 1) << m.dump();
+  }
+  // Each map's legend counts its own sensor's points.
+  EXPECT_EQ(page["maps"][0]["legend"], json({"\u25cf initial (24)", "\u25cf z180 (6)"}));
+  EXPECT_EQ(page["maps"][1]["legend"], json({"\u25cf initial (24)"}));
+  // The sensor row: each sensor's latest reading with its name and rate.
+  ASSERT_EQ(page["sensors"].size(), 2u) << page.dump();
+  EXPECT_EQ(page["sensors"][0].get<std::string>().rfind("adcs: (", 0), 0u) << page.dump();
+  EXPECT_NE(page["sensors"][0].get<std::string>().find(" uT at 10.0 Hz"), std::string::npos) << page.dump();
+  EXPECT_EQ(page["sensors"][1].get<std::string>().rfind("boom: (", 0), 0u) << page.dump();
+  EXPECT_NE(page["sensors"][1].get<std::string>().find(" uT at 20.0 Hz"), std::string::npos) << page.dump();
+
+  const auto shot = screenshot(server.port(), dir.path(), "two");
+  ASSERT_TRUE(shot) << "no screenshot: " << test_support::read_text(dir.path() / "two.log");
+  EXPECT_GT(count(*shot, kBadgePaused, 0, kHeaderRows), 100) << "no paused badge";
+  const auto canvases = canvas_rows(*shot);
+  ASSERT_GE(canvases.size(), 2u) << "fewer than two canvases on the page";
+  const Dots first = dots_in_rows(*shot, canvases[0].first, canvases[0].second);
+  const Dots second = dots_in_rows(*shot, canvases[1].first, canvases[1].second);
+  EXPECT_GT(first.initial, 24 * 8) << "the primary's map lacks the first sweep";
+  EXPECT_GT(first.z180, 6 * 8) << "the primary's map lacks the z180 points";
+  EXPECT_GT(second.initial, 24 * 8) << "the second sensor's map lacks the first sweep";
+  EXPECT_EQ(second.z180, 0) << "z180 points on the map of the sensor left out before them";
+  if (const char* keep = std::getenv("HELMCAL_KEEP_SCREENSHOTS")) {
+    fs::create_directories(keep);
+    fs::copy_file(dir.path() / "two.png", fs::path(keep) / "two-sensors.png", fs::copy_options::overwrite_existing);
   }
 }
 
