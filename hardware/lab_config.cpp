@@ -9,6 +9,7 @@
 
 #include "common/yaml_reader.hpp"
 #include "hardware/bench_checks.hpp"
+#include "hardware/coil_geometry_config.hpp"
 #include "hardware/tcp_endpoint.hpp"
 
 namespace helmcal::hardware {
@@ -17,9 +18,10 @@ namespace {
 
 CoilConfig parse_coils(const YAML::Node& node, const std::string& file) {
   CoilConfig coils;
-  const yaml::Section f(file, node, "coils", {"matrix_ut_per_a", "earth_field_max_ut"});
+  const yaml::Section f(file, node, "coils", {"matrix_ut_per_a", "earth_field_max_ut", "geometry"});
   f.read_mat3("matrix_ut_per_a", coils.matrix_ut_per_a);
   if (auto v = f.positive("earth_field_max_ut")) coils.earth_field_max_ut = *v;
+  coils.geometry = parse_coil_geometry(f, "geometry");
   // Every field command goes through K^-1: a singular or tiny K would ask for absurd currents.
   const double det = coils.matrix_ut_per_a.determinant();
   if (!(std::abs(det) > 1e-6)) {
@@ -28,6 +30,23 @@ CoilConfig parse_coils(const YAML::Node& node, const std::string& file) {
                                           det));
   }
   return coils;
+}
+
+// A sensor's position turns with the fixture, so it must stay between every pair's coils in every
+// orientation: the Biot-Savart field beyond a coil plane is no calibration field.
+void check_sensors_inside_coils(const CoilGeometry& g, const std::vector<LabSensor>& sensors, const yaml::Section& top,
+                                const std::string& file) {
+  double room_m = 1e9;
+  for (const CoilAxisGeometry& a : g.axes) room_m = std::min({room_m, 0.5 * a.spacing_m, 0.5 * a.size_m});
+  for (const LabSensor& s : sensors) {
+    if (!s.position_m || s.position_m->norm() < room_m) continue;
+    const YAML::Node at = top.has("sensors") ? top.get("sensors")[s.name]["position_m"] : top.get("sensor")["position_m"];
+    throw yaml::error(file, at,
+                      fmt::format("the sensor '{}' is {:.3f} m from the coil centre, but the coils (coils.geometry) "
+                                  "leave {:.3f} m in every orientation (half the closest spacing or size): move it "
+                                  "closer or check the position's unit (m)",
+                                  s.name, s.position_m->norm(), room_m));
+  }
 }
 
 // `identify: {x: {serial_number: "00012345"}, ...}`: the unit each supply channel must find on
@@ -88,6 +107,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
       parse_supply_config(required(top, "supply", file, "the Modbus coil supply, docs/modbus.md"), file, origin_path);
   if (const auto n = top.get("identify"); n && !n.IsNull()) parse_identify_section(n, file, config.supply);
   config.sensors = parse_lab_sensors(top, file);
+  if (config.coils.geometry) check_sensors_inside_coils(*config.coils.geometry, config.sensors, top, file);
   config.reference =
       parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
   if (const auto n = top.get("simulation_control"); n && !n.IsNull()) {

@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/coil_geometry.hpp"
 #include "common/lab_defaults.hpp"
 #include "hardware/lab_sensors.hpp"
 #include "hardware/modbus/supply_config.hpp"
@@ -18,6 +19,9 @@ namespace helmcal::hardware {
 struct CoilConfig {
   Mat3 matrix_ut_per_a = Mat3::Identity() * kDefaultCoilConstantUtPerA;  // nominal K: field at the centre per ampere
   double earth_field_max_ut = kDefaultEarthFieldMaxUt;  // largest ambient field the coils must cancel
+  // The pairs' shapes, for the field away from the centre (calibration/coil_field); without it a
+  // sensor off the centre is taken to see the centre field.
+  std::optional<CoilGeometry> geometry;
 };
 
 struct LabConfig {

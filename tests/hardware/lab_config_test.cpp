@@ -221,3 +221,63 @@ TEST(LabConfig, TheIdentifySectionNamesEachAxissUnitBySerialNumber) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(LabConfigCoilGeometry, PerAxisAndScalarFormsParse) {
+  const auto c = parse(minimal_lab("coils:\n  geometry: {shape: square, size_m: [1.0, 0.95, 0.9], spacing_m: [0.545, 0.52, 0.49]}\n"));
+  ASSERT_TRUE(c.coils.geometry.has_value());
+  EXPECT_EQ(c.coils.geometry->axes[1].shape, CoilShape::square);
+  EXPECT_DOUBLE_EQ(c.coils.geometry->axes[1].size_m, 0.95);
+  EXPECT_DOUBLE_EQ(c.coils.geometry->axes[2].spacing_m, 0.49);
+  const auto r = parse(minimal_lab("coils:\n  geometry: {shape: [round, square, round], size_m: 1.2, spacing_m: 0.6}\n"));
+  ASSERT_TRUE(r.coils.geometry.has_value());
+  EXPECT_EQ(r.coils.geometry->axes[0].shape, CoilShape::round);
+  EXPECT_EQ(r.coils.geometry->axes[1].shape, CoilShape::square);
+  for (const auto& a : r.coils.geometry->axes) {
+    EXPECT_DOUBLE_EQ(a.size_m, 1.2);
+    EXPECT_DOUBLE_EQ(a.spacing_m, 0.6);
+  }
+  EXPECT_FALSE(parse(minimal_lab("")).coils.geometry.has_value());
+}
+
+// The start of an error, so a mismatch prints both.
+std::string head_of(const std::string& error, const std::string& prefix) { return error.substr(0, prefix.size()); }
+
+TEST(LabConfigCoilGeometry, BadValuesAreRefusedWhereTheyAre) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"{shape: oval, size_m: 1, spacing_m: 0.5}", "test.yaml:10:21: coils.geometry.shape must be square or round (got 'oval')"},
+      {"{shape: [square, oval, round], size_m: 1, spacing_m: 0.5}", "test.yaml:10:30: coils.geometry.shape[1] must be square or round"},
+      {"{shape: square, size_m: [1, 0, 1], spacing_m: 0.5}", "test.yaml:10:37: coils.geometry.size_m must be the y pair's side"},
+      {"{shape: square, size_m: 1, spacing_m: -0.5}", "test.yaml:10:51: coils.geometry.spacing_m must be the distance between the x pair's coils"},
+      {"{shape: square, size_m: 1, spacing_m: 4}", "test.yaml:10:51: coils.geometry.spacing_m must be the distance"},
+      {"{shape: square, size_m: 1}", "test.yaml:10:13: coils.geometry is missing spacing_m"},
+      {"{shape: square, size_m: 1, spacing_m: 0.5, turns: 20}", "test.yaml:10:56: unknown key 'turns' in coils.geometry"},
+  };
+  for (const auto& c : cases) {
+    EXPECT_EQ(head_of(error_of(minimal_lab("coils:\n  geometry: " + c.first + "\n")), c.second), c.second) << c.first;
+  }
+}
+
+std::string two_sensor_lab(const std::string& boom_position) {
+  return "name: test lab\n"
+         "coils:\n"
+         "  geometry: {shape: square, size_m: 1.0, spacing_m: 0.545}\n"
+         "supply:\n"
+         "  register_map: presets/simulated-supply.yaml\n"
+         "  link: {type: tcp, host: 127.0.0.1, port: 1502}\n"
+         "sensors:\n"
+         "  adcs: {serial: /dev/ttyUSB0}\n"
+         "  boom: {type: line, serial: /dev/ttyUSB2, position_m: " + boom_position + "}\n"
+         "reference:\n"
+         "  serial: {path: /dev/ttyUSB1, baud: 9600}\n";
+}
+
+TEST(LabConfigCoilGeometry, ASensorOutsideTheCoilsIsRefusedAtItsPosition) {
+  EXPECT_EQ(parse(two_sensor_lab("[0, 0, 0.08]")).sensors.size(), 2u);
+  // 0.3 m is beyond half the 0.545 m spacing: in some orientation the sensor is outside a pair.
+  const std::string want = "test.yaml:9:56: the sensor 'boom' is 0.300 m from the coil centre";
+  EXPECT_EQ(head_of(error_of(two_sensor_lab("[0, 0.3, 0]")), want), want);
+}
+
+}  // namespace
