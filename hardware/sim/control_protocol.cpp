@@ -1,5 +1,6 @@
 #include "hardware/sim/control_protocol.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <sstream>
 #include <vector>
@@ -15,7 +16,7 @@ const char* kHelp =
     "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | relays? | field? | "
     "faults? "
     "| fault modbus [drop=P] [late=P] [late_ms=N] [exception=P] | fault modbus close "
-    "| fault supply trip=BIT | fault sensor|reference [garbage=P] [partial=P] [stall=on|off] "
+    "| fault supply trip=BIT | fault sensor|sensor:NAME|reference [garbage=P] [partial=P] [stall=on|off] "
     "[unplug|replug] [overflow=on|off] | links? | fault link NAME [drop=P] [late=P] [late_ms=N] [exception=P] "
     "[unplug|replug] [model=ID] | fault clear";
 
@@ -131,9 +132,11 @@ std::string fault_link(ControlTarget& t, const std::vector<std::string>& w) {
   return "ok link " + describe_link(link, f);
 }
 
-std::string fault_serial(ControlTarget& t, SerialDevice device, const std::vector<std::string>& w) {
+// `sensor_name` empty: the device itself; else the lab's sensor of that name (`sensor:NAME`).
+std::string fault_serial(ControlTarget& t, SerialDevice device, const std::vector<std::string>& w,
+                         const std::string& sensor_name = {}) {
   if (w.size() < 3) throw Refusal{"fault " + w[1] + " needs garbage=P, partial=P, stall=on|off, unplug, replug or overflow=on|off"};
-  SerialFaultState f = t.serial_faults(device);
+  SerialFaultState f = sensor_name.empty() ? t.serial_faults(device) : t.named_sensor_faults(sensor_name);
   for (std::size_t i = 2; i < w.size(); ++i) {
     const auto [key, value] = key_value(w[i]);
     if (key == "garbage") f.garbage_probability = probability(key, value);
@@ -144,7 +147,8 @@ std::string fault_serial(ControlTarget& t, SerialDevice device, const std::vecto
     else if (w[i] == "replug") f.unplugged = false;
     else throw Refusal{"unknown serial fault '" + w[i] + "'; use garbage=P partial=P stall=on|off unplug replug overflow=on|off"};
   }
-  t.set_serial_faults(device, f);
+  if (sensor_name.empty()) t.set_serial_faults(device, f);
+  else t.set_named_sensor_faults(sensor_name, f);
   return "ok " + w[1] + " " + describe(f);
 }
 
@@ -183,14 +187,31 @@ std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
     return "ok " + (out.empty() ? std::string("links=one") : out);
   }
   if (verb == "faults?" && w.size() == 1) {
-    return "ok modbus " + describe(t.modbus_faults()) + " | sensor " + describe(t.serial_faults(SerialDevice::sensor)) +
-           " | reference " + describe(t.serial_faults(SerialDevice::reference));
+    std::string out = "ok modbus " + describe(t.modbus_faults()) + " | sensor " +
+                      describe(t.serial_faults(SerialDevice::sensor)) + " | reference " +
+                      describe(t.serial_faults(SerialDevice::reference));
+    // Several sensors: each by name too (the one-sensor reply stays as it was).
+    const auto names = t.sensor_names();
+    if (names.size() > 1) {
+      for (const auto& name : names) out += " | sensor:" + name + " " + describe(t.named_sensor_faults(name));
+    }
+    return out;
   }
   if (verb == "fault" && w.size() >= 2) {
     if (w[1] == "modbus") return fault_modbus(t, w);
     if (w[1] == "link") return fault_link(t, w);
     if (w[1] == "sensor") return fault_serial(t, SerialDevice::sensor, w);
     if (w[1] == "reference") return fault_serial(t, SerialDevice::reference, w);
+    if (w[1].rfind("sensor:", 0) == 0) {
+      const std::string name = w[1].substr(7);
+      const auto names = t.sensor_names();
+      if (std::find(names.begin(), names.end(), name) == names.end()) {
+        std::string known;
+        for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+        throw Refusal{"no sensor named '" + name + "'" + (known.empty() ? std::string("; use fault sensor") : "; sensors: " + known)};
+      }
+      return fault_serial(t, SerialDevice::sensor, w, name);
+    }
     if (w[1] == "supply") {
       const auto [key, value] = w.size() == 3 ? key_value(w[2]) : std::pair<std::string, std::string>{};
       if (key != "trip") throw Refusal{"fault supply needs trip=BIT (0 over-current, 1 over-temperature, 2 interlock, 3 watchdog)"};
@@ -202,6 +223,7 @@ std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
       for (const auto& link : t.supply_links()) t.set_link_faults(link, {});  // model 0: as configured
       t.set_modbus_faults({});
       t.set_serial_faults(SerialDevice::sensor, {});
+      for (const auto& name : t.sensor_names()) t.set_named_sensor_faults(name, {});
       t.set_serial_faults(SerialDevice::reference, {});
       return "ok faults cleared";
     }

@@ -48,6 +48,12 @@ class ControlTarget {
   virtual void trip_supply(int fault_bit) = 0;
   virtual void set_serial_faults(SerialDevice device, const SerialFaultState& faults) = 0;
   virtual SerialFaultState serial_faults(SerialDevice device) const = 0;
+  // The lab's sensors by name, for `fault sensor:NAME` (SerialDevice::sensor is the first). None:
+  // the target has only the one sensor.
+  virtual std::vector<std::string> sensor_names() const { return {}; }
+  // Only for a name sensor_names() lists.
+  virtual void set_named_sensor_faults(const std::string& /*name*/, const SerialFaultState& /*faults*/) {}
+  virtual SerialFaultState named_sensor_faults(const std::string& /*name*/) const { return {}; }
   // The links of a supply with one unit per link ("x", "y", "z", "relay"); none for one unit.
   virtual std::vector<std::string> supply_links() const { return {}; }
   // Only for a name supply_links() lists.

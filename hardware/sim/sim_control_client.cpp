@@ -237,6 +237,10 @@ void SimControlClient::close_modbus_connections() { command("fault modbus close"
 
 void SimControlClient::trip_supply(int fault_bit) { command("fault supply trip=" + std::to_string(fault_bit)); }
 
+void SimControlClient::set_sensor_faults(const std::string& name, const SimSerialFaults& f) {
+  set_serial_faults("sensor:" + name, f);
+}
+
 void SimControlClient::set_serial_faults(const std::string& device, const SimSerialFaults& f) {
   std::string line = "fault " + device;
   if (f.garbage_probability) line += " garbage=" + exact_number(*f.garbage_probability);

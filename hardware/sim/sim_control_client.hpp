@@ -74,8 +74,10 @@ class SimControlClient final : public hardware::FixtureControl {
   void set_modbus_faults(const SimModbusFaults& faults);
   void close_modbus_connections();
   void trip_supply(int fault_bit);
-  // device: "sensor" or "reference"
+  // device: "sensor" (the primary), "sensor:NAME" (a sensor by the lab's name) or "reference"
   void set_serial_faults(const std::string& device, const SimSerialFaults& faults);
+  // The same, for the lab's sensor `name`.
+  void set_sensor_faults(const std::string& name, const SimSerialFaults& faults);
   void clear_faults();
 
   // Sends one request line; returns the text after "ok " or throws HardwareError with the

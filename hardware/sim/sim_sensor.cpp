@@ -13,6 +13,7 @@
 #include "hardware/serial/magnetometer_config.hpp"
 #include "hardware/sim/hmc5883l_chip.hpp"
 #include "hardware/sim/pty_device.hpp"
+#include "hardware/sim/sim_element.hpp"
 #include "hardware/sim/sim_serial_yaml.hpp"
 
 namespace helmcal::sim {
@@ -37,42 +38,15 @@ std::vector<std::string> tokens(const std::string& line) {
 
 }  // namespace
 
-SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file) {
+SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file, const std::string& section) {
   SimSensorConfig c;
   if (!node || node.IsNull()) return c;
-  const yaml::Section f(file, node, "simulation.sensor");
-  f.allow_only({"truth", "mounting_rotation_deg", "truth_field_ut", "noise_ut", "rate_hz", "gain_lsb_per_gauss", "seed", "axis_order",
+  const yaml::Section f(file, node, section);
+  f.allow_only({"type", "truth", "mounting_rotation_deg", "position_m", "truth_field_ut", "noise_ut", "rate_hz", "gain_lsb_per_gauss", "seed", "axis_order",
                 "axis_signs", "self_test_bias_gauss", "checksum", "link_path", "faults"});
-  if (f.has("truth")) {
-    const YAML::Node t = f.get("truth");
-    if (t.IsScalar() && t.Scalar() == "paper_table1") {
-      c.truth = calibration::Constants::paper_table1();
-    } else if (t.IsScalar() && t.Scalar() == "identity") {
-      c.truth = calibration::Constants::identity();
-    } else {
-      const yaml::Section tf(file, t, "simulation.sensor.truth");
-      tf.allow_only({"C", "B", "A", "O_yx", "O_zy", "O_zx"});
-      tf.read_vec3("C", c.truth.C);
-      tf.read_vec3("B", c.truth.B);
-      tf.read_vec3("A", c.truth.A);
-      tf.read("O_yx", c.truth.O_yx);
-      tf.read("O_zy", c.truth.O_zy);
-      tf.read("O_zx", c.truth.O_zx);
-      if ((c.truth.B.array() <= 0.0).any() || (c.truth.C.array() < 0.0).any()) {
-        f.fail("truth", "must have B > 0 and C >= 0 on every axis (a monotonic sensor)");
-      }
-    }
-  }
-  if (f.has("mounting_rotation_deg")) {
-    Vec3 deg = Vec3::Zero();
-    f.read_vec3("mounting_rotation_deg", deg);
-    if (!deg.allFinite() || (deg.array().abs() > 180.0).any())
-      f.fail("mounting_rotation_deg", "must be three angles in degrees, each within +-180");
-    const Vec3 rad = deg * (std::numbers::pi / 180.0);
-    c.mounting = (Eigen::AngleAxisd(rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rad.y(), Vec3::UnitY()) *
-                  Eigen::AngleAxisd(rad.x(), Vec3::UnitX()))
-                     .toRotationMatrix();
-  }
+  read_truth(f, c.truth);
+  read_mounting(f, c.mounting);
+  if (auto p = f.triple("position_m")) c.position_m = Vec3((*p)[0], (*p)[1], (*p)[2]);
   f.read("truth_field_ut", c.truth_field_ut);
   if (!(c.truth_field_ut > 0)) f.fail("truth_field_ut", "must be positive (the paper's 60 uT)");
   f.read("noise_ut", c.noise_ut);
@@ -92,7 +66,7 @@ SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::strin
   f.read_vec3("self_test_bias_gauss", c.self_test_bias_gauss);
   f.read("checksum", c.checksum);
   f.read("link_path", c.link_path);
-  c.faults = parse_serial_faults(f.get("faults"), file, "simulation.sensor.faults");
+  c.faults = parse_serial_faults(f.get("faults"), file, section + ".faults");
   return c;
 }
 
@@ -133,10 +107,7 @@ struct SimSensorDevice::Impl {
 
   // The field at the chip's element, in gauss, chip axes X, Y, Z: the distorted truth plus noise.
   std::array<double, 3> element_field_gauss() {
-    // The world's field is at the fixture; the element, mounted rotated, sees it turned back.
-    const Vec3 f = config.mounting.transpose() * world.field_in_sensor_frame_ut();
-    const double F = config.truth_field_ut;
-    const Vec3 raw_ut = calibration::distort(config.truth, f / F) * F;
+    const Vec3 raw_ut = sensed_field_ut(world, config.truth, config.mounting, config.position_m, config.truth_field_ut);
     std::normal_distribution<double> noise(0.0, config.noise_ut);
     std::array<double, 3> out{};
     for (int a = 0; a < 3; ++a) {

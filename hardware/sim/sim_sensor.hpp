@@ -26,6 +26,9 @@ struct SimSensorConfig {
   // sensor element sees mounting^T f for the field f at the fixture. From
   // `mounting_rotation_deg: [rx, ry, rz]`: mounting = Rz(rz) Ry(ry) Rx(rx), degrees.
   Eigen::Matrix3d mounting = Eigen::Matrix3d::Identity();
+  // Where the element sits: metres from the coil centre in the fixture frame (it turns with the
+  // fixture). It sees the coils' field there (World::field_in_sensor_frame_at_ut).
+  Vec3 position_m = Vec3::Zero();
   double truth_field_ut = 60;
   double noise_ut = 0.15;                 // per axis, 1 sigma, before on-chip averaging
   double rate_hz = 75;                    // start-up rate; RATE changes it (up to 1000 Hz here)
@@ -42,8 +45,10 @@ struct SimSensorConfig {
   SerialFaults faults;                    // faults from the start
 };
 
-// The `simulation.sensor:` section (docs/simulation.md). Unknown keys are InputErrors.
-SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file);
+// The `simulation.sensor:` section, or one entry of `simulation.sensors:` (`section` names it in
+// messages) (docs/simulation.md). Unknown keys are InputErrors; `type` is read by the caller.
+SimSensorConfig parse_sim_sensor_config(const YAML::Node& node, const std::string& file,
+                                        const std::string& section = "simulation.sensor");
 
 class SimSensorDevice {
  public:

@@ -17,6 +17,7 @@
 #include "hardware/sim/control_server.hpp"
 #include "hardware/sim/modbus_rtu_server.hpp"
 #include "hardware/sim/per_axis_links.hpp"
+#include "hardware/sim/sim_line_sensor.hpp"
 #include "hardware/sim/sim_reference.hpp"
 #include "hardware/sim/sim_sensor.hpp"
 #include "hardware/sim/world_config.hpp"
@@ -27,6 +28,113 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The simulated device behind one sensor of the lab: its kind is the lab's.
+struct SimSensorSlot {
+  std::string name;
+  hardware::SensorKind kind = hardware::SensorKind::hmc5883l_bridge;
+  std::string section;            // "simulation.sensor" or "simulation.sensors.NAME", for messages
+  SimSensorConfig bridge;         // kind hmc5883l_bridge
+  SimLineSensorConfig line;       // kind line
+};
+
+std::string sensor_names_text(const hardware::LabConfig& config) {
+  std::string out;
+  for (const auto& s : config.sensors) out += (out.empty() ? "" : ", ") + s.name;
+  return out;
+}
+
+// The lab config's section of one sensor, to point a refusal at it.
+YAML::Node lab_sensor_node(const hardware::LabConfig& config, const std::string& name) {
+  if (!config.document || !config.document.IsMap()) return YAML::Node();
+  const YAML::Node many = config.document["sensors"];
+  if (many && many.IsMap() && many[name]) return many[name];
+  return config.document["sensor"];
+}
+
+// The simulated line sensor has one line format (docs/protocols.md): the lab's `type: line`
+// sensor must read it, or every sample would be a bad line.
+void check_reads_line_sensor(const hardware::LabConfig& config, const SimSensorSlot& slot) {
+  const hardware::LabSensor& lab = *config.find_sensor(slot.name);
+  const hardware::ReferenceConfig& r = lab.line;
+  const bool reads = r.format == "fields" && r.separator == "," && r.tag == "M" &&
+                     r.fields == std::array<int, 3>{1, 2, 3} && (r.field_count == 4 || r.field_count == 0) &&
+                     r.unit == hardware::FieldUnit::nT && r.checksum == slot.line.checksum;
+  if (reads) return;
+  const std::string where = config.sensors.size() == 1 && slot.section == "simulation.sensor" ? "sensor" : "sensors." + slot.name;
+  throw yaml::error(config.source_path, lab_sensor_node(config, slot.name),
+                    where + " cannot read the simulated line sensor, an RM3100 streaming 'M,x,y,z" +
+                        (slot.line.checksum ? "*HH" : "") + "' in nT (docs/protocols.md): give it tag: M, unit: nT, "
+                        "fields: [1, 2, 3], field_count: 4, checksum: " + (slot.line.checksum ? "true" : "false") +
+                        " and the default separator and format");
+}
+
+std::vector<SimSensorSlot> parse_sensor_slots(const hardware::LabConfig& config, const yaml::Section& f) {
+  const std::string& file = config.source_path;
+  if (f.has("sensor") && f.has("sensors")) {
+    throw f.error_at(f.get("sensors"), "give either simulation.sensor: (a lab with one sensor) or simulation.sensors: "
+                                       "{NAME: {...}} (by the lab's sensor names), not both");
+  }
+  std::map<std::string, YAML::Node> entries;
+  bool one_form = false;
+  if (f.has("sensor") && !f.get("sensor").IsNull()) {
+    if (config.sensors.size() != 1) {
+      throw f.error_at(f.get("sensor"), "simulation.sensor: is for a lab with one sensor; this lab has " +
+                                            std::to_string(config.sensors.size()) + " (" + sensor_names_text(config) +
+                                            "): give simulation.sensors: {NAME: {...}} instead");
+    }
+    entries[config.sensors.front().name] = f.get("sensor");
+    one_form = true;
+  }
+  if (f.has("sensors")) {
+    const YAML::Node map = f.get("sensors");
+    if (!map.IsMap()) {
+      throw f.error_at(map, "simulation.sensors must map the lab's sensor names to their simulation, e.g. "
+                            "sensors: {adcs: {type: hmc5883l_bridge}}");
+    }
+    for (const auto& kv : map) {
+      const std::string name = kv.first.Scalar();
+      if (!config.find_sensor(name)) {
+        throw yaml::error(file, kv.first, "simulation.sensors." + name + " names no sensor of the lab (its sensors: " +
+                                              sensor_names_text(config) + "): use one of those names");
+      }
+      entries[name] = kv.second;
+    }
+  }
+  std::vector<SimSensorSlot> out;
+  for (std::size_t i = 0; i < config.sensors.size(); ++i) {
+    const hardware::LabSensor& lab = config.sensors[i];
+    SimSensorSlot slot;
+    slot.name = lab.name;
+    slot.kind = lab.kind;
+    slot.section = one_form ? "simulation.sensor" : "simulation.sensors." + lab.name;
+    const auto found = entries.find(lab.name);
+    const YAML::Node node = found == entries.end() ? YAML::Node() : found->second;
+    const yaml::Section entry(file, node, slot.section);
+    if (auto type = entry.choice("type", {"hmc5883l_bridge", "line"}); type && *type != hardware::to_string(lab.kind)) {
+      entry.fail("type", "is " + *type + " but the lab's sensor '" + lab.name + "' is " + hardware::to_string(lab.kind) +
+                             ": a simulated sensor is of its lab sensor's type");
+    }
+    if (lab.kind == hardware::SensorKind::line) {
+      slot.line = parse_sim_line_sensor_config(node, file, slot.section);
+    } else {
+      slot.bridge = parse_sim_sensor_config(node, file, slot.section);
+    }
+    // Where the lab says the sensor is, unless the simulation puts its truth elsewhere.
+    if (!entry.has("position_m") && lab.position_m) {
+      slot.bridge.position_m = *lab.position_m;
+      slot.line.position_m = *lab.position_m;
+    }
+    // Sensors left at the default seed would share their noise: give each its own.
+    if (!entry.has("seed") && i > 0) {
+      slot.bridge.seed += 10 * i;
+      slot.line.seed += 10 * i;
+    }
+    if (lab.kind == hardware::SensorKind::line) check_reads_line_sensor(config, slot);
+    out.push_back(std::move(slot));
+  }
+  return out;
+}
+
 struct Settings {
   std::string bind = "127.0.0.1";
   int modbus_port = 0;   // 0: a free port
@@ -34,7 +142,8 @@ struct Settings {
   bool supply_rtu = false;  // simulation.supply_link: rtu serves the supply on a pseudo-terminal too
   WorldConfig world;
   SimSupplyConfig supply;
-  SimSensorConfig sensor;
+  // One per lab sensor, in the lab's order (the first is the primary).
+  std::vector<SimSensorSlot> sensors;
   SimReferenceConfig reference;
   ModbusFaults modbus_faults;
 };
@@ -48,8 +157,8 @@ Settings parse_settings(const hardware::LabConfig& config) {
                             "use config/simulated.yaml or add the section (docs/simulation.md)");
   }
   const yaml::Section f(file, node, "simulation",
-                        {"bind", "modbus_port", "control_port", "supply_link", "world", "supply", "sensor", "reference",
-                         "faults"});
+                        {"bind", "modbus_port", "control_port", "supply_link", "world", "supply", "sensor", "sensors",
+                         "reference", "faults"});
   f.read("bind", s.bind);
   {
     in6_addr scratch{};
@@ -63,8 +172,9 @@ Settings parse_settings(const hardware::LabConfig& config) {
   if (auto v = f.integer("control_port", 0, 65535)) s.control_port = static_cast<int>(*v);
   if (auto v = f.choice("supply_link", {"tcp", "rtu"})) s.supply_rtu = *v == "rtu";
   s.world = parse_world_config(f.get("world"), file);
+  if (!s.world.geometry) s.world.geometry = config.coils.geometry;  // the lab's measured cage is the truth
   s.supply = parse_sim_supply_config(f.get("supply"), file);
-  s.sensor = parse_sim_sensor_config(f.get("sensor"), file);
+  s.sensors = parse_sensor_slots(config, f);
   s.reference = parse_sim_reference_config(f.get("reference"), file);
   const yaml::Section faults = f.child("faults", {"modbus"});
   s.modbus_faults = parse_modbus_faults(faults.get("modbus"), file);
@@ -190,8 +300,27 @@ struct SimulatedLab::Impl : ControlTarget {
   // topology: per_axis
   std::unique_ptr<PerAxisSupply> per_axis;
   std::map<std::string, int> per_axis_links;  // lab config link name -> PerAxisSupply link
-  std::unique_ptr<SimSensorDevice> sensor;
+  // One device per lab sensor, in the lab's order: either a bridge or a line sensor.
+  struct SensorDevice {
+    std::string name;
+    std::unique_ptr<SimSensorDevice> bridge;
+    std::unique_ptr<SimLineSensorDevice> line;
+    void start() { bridge ? bridge->start() : line->start(); }
+    void stop() { bridge ? bridge->stop() : line->stop(); }
+    std::string path() const { return bridge ? bridge->path() : line->path(); }
+    void set_faults(const SerialFaults& f) { bridge ? bridge->set_faults(f) : line->set_faults(f); }
+    SerialFaults faults() const { return bridge ? bridge->faults() : line->faults(); }
+  };
+  std::vector<SensorDevice> sensors;
   std::unique_ptr<SimReferenceDevice> reference;
+
+  SensorDevice& sensor_named(const std::string& name) {
+    for (SensorDevice& d : sensors) {
+      if (d.name == name) return d;
+    }
+    throw JobError("simulated lab: no sensor named '" + name + "'; its sensors: " + sensor_names_text(config));
+  }
+  const SensorDevice& sensor_named(const std::string& name) const { return const_cast<Impl*>(this)->sensor_named(name); }
   std::unique_ptr<ControlServer> control;
   mutable std::mutex faults_mutex;
   ModbusFaults current_modbus_faults;
@@ -283,11 +412,22 @@ struct SimulatedLab::Impl : ControlTarget {
     if (k != PerAxisSupply::kRelayLink) per_axis->unit(k).set_model_id(s.model_id > 0 ? s.model_id : settings.supply.model_id);
   }
   void set_serial_faults(SerialDevice d, const SerialFaultState& f) override {
-    if (d == SerialDevice::sensor) sensor->set_faults(to_faults(f));
+    if (d == SerialDevice::sensor) sensors.front().set_faults(to_faults(f));
     else reference->set_faults(to_faults(f));
   }
   SerialFaultState serial_faults(SerialDevice d) const override {
-    return to_state(d == SerialDevice::sensor ? sensor->faults() : reference->faults());
+    return to_state(d == SerialDevice::sensor ? sensors.front().faults() : reference->faults());
+  }
+  std::vector<std::string> sensor_names() const override {
+    std::vector<std::string> out;
+    for (const SensorDevice& d : sensors) out.push_back(d.name);
+    return out;
+  }
+  void set_named_sensor_faults(const std::string& name, const SerialFaultState& f) override {
+    sensor_named(name).set_faults(to_faults(f));
+  }
+  SerialFaultState named_sensor_faults(const std::string& name) const override {
+    return to_state(sensor_named(name).faults());
   }
 };
 
@@ -300,7 +440,12 @@ SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_
   m.link_dir = make_temp_dir();
   // Stable names for the pseudo-terminals: after an unplug the kernel hands out a new /dev/pts/N,
   // and a driver reopening its configured path must still find the device.
-  if (m.settings.sensor.link_path.empty()) m.settings.sensor.link_path = m.link_dir + "/sensor";
+  for (SimSensorSlot& slot : m.settings.sensors) {
+    // The reference's link keeps its name; a sensor that is called so gets another.
+    const std::string link = m.link_dir + "/" + (slot.name == "reference" ? "reference_sensor" : slot.name);
+    if (slot.bridge.link_path.empty()) slot.bridge.link_path = link;
+    if (slot.line.link_path.empty()) slot.line.link_path = link;
+  }
   if (m.settings.reference.link_path.empty()) m.settings.reference.link_path = m.link_dir + "/reference";
   m.world = std::make_unique<World>(m.settings.world);
   const SimSupplyConfig& sc = m.settings.supply;
@@ -328,7 +473,13 @@ SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_
     std::lock_guard lock(m.faults_mutex);
     m.apply_modbus_faults(m.settings.modbus_faults);
   }
-  m.sensor = std::make_unique<SimSensorDevice>(*m.world, m.settings.sensor);
+  for (const SimSensorSlot& slot : m.settings.sensors) {
+    Impl::SensorDevice d;
+    d.name = slot.name;
+    if (slot.kind == hardware::SensorKind::line) d.line = std::make_unique<SimLineSensorDevice>(*m.world, slot.line);
+    else d.bridge = std::make_unique<SimSensorDevice>(*m.world, slot.bridge);
+    m.sensors.push_back(std::move(d));
+  }
   m.reference = std::make_unique<SimReferenceDevice>(*m.world, m.settings.reference);
   Impl* target = impl_.get();
   m.control = std::make_unique<ControlServer>(
@@ -349,7 +500,7 @@ void SimulatedLab::start() {
     if (m.per_axis) m.per_axis->start();
     if (m.modbus) m.modbus->start();
     if (m.modbus_rtu) m.modbus_rtu->start();
-    m.sensor->start();
+    for (auto& d : m.sensors) d.start();
     m.reference->start();
     m.control->start();
   } catch (...) {
@@ -371,7 +522,7 @@ void SimulatedLab::stop() {
   if (m.per_axis) m.per_axis->stop();
   if (m.modbus) m.modbus->stop();
   if (m.modbus_rtu) m.modbus_rtu->stop();
-  if (m.sensor) m.sensor->stop();
+  for (auto& d : m.sensors) d.stop();
   if (m.reference) m.reference->stop();
   m.running = false;
 }
@@ -387,7 +538,8 @@ Endpoints SimulatedLab::endpoints() const {
     e.modbus = connect_host(m.settings.bind) + ":" + std::to_string(m.modbus->port());
     if (m.modbus_rtu) e.modbus_rtu = m.modbus_rtu->client_path();
   }
-  e.sensor = m.sensor->path();
+  e.sensor = m.sensors.front().path();
+  for (const auto& d : m.sensors) e.sensors[d.name] = d.path();
   e.reference = m.reference->path();
   e.control = "tcp://" + connect_host(m.settings.bind) + ":" + std::to_string(m.control->port());
   return e;
@@ -434,8 +586,11 @@ hardware::LabConfig SimulatedLab::lab_config() const {
   hardware::LabConfig c = m.config;
   const Endpoints e = endpoints();
   for (const auto& [name, target] : m.link_targets()) point_link(hardware::link_config(c.supply, name), target);
-  c.sensors.front().bridge.serial.path = e.sensor;
-  c.sensors.front().bridge.serial.backend = "auto";
+  for (hardware::LabSensor& s : c.sensors) {
+    hardware::SerialSettings& serial = s.kind == hardware::SensorKind::line ? s.line.serial : s.bridge.serial;
+    serial.path = e.sensors.at(s.name);
+    serial.backend = "auto";
+  }
   c.reference.serial.path = e.reference;
   c.reference.serial.backend = "auto";
   c.simulation_control = e.control;
@@ -472,15 +627,20 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
   if (const auto preset = supply["register_map"]; preset && preset.IsScalar()) {
     if (!m.config.supply.register_map_path.empty()) supply["register_map"] = m.config.supply.register_map_path;
   }
-  for (const auto& [key, device_path] : {std::pair<const char*, std::string>{"sensor", e.sensor}, {"reference", e.reference}}) {
-    YAML::Node section = doc[key];
+  auto point_serial = [](YAML::Node section, const std::string& device_path) {
     if (section["serial"] && section["serial"].IsMap()) {
       section["serial"]["path"] = device_path;
       section["serial"].remove("backend");
     } else {
       section["serial"] = device_path;
     }
+  };
+  if (doc["sensors"] && doc["sensors"].IsMap()) {
+    for (const auto& entry : e.sensors) point_serial(doc["sensors"][entry.first], entry.second);
+  } else {
+    point_serial(doc["sensor"], e.sensor);
   }
+  point_serial(doc["reference"], e.reference);
   YAML::Emitter out;
   out << doc;
   const std::string header = "# Written by `helmcal simulate` for the simulated lab now running; valid while it runs.\n"
@@ -491,6 +651,8 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
 void SimulatedLab::write_endpoints_json(const std::string& path) const {
   const Endpoints e = endpoints();
   nlohmann::json j = {{"sensor", e.sensor}, {"reference", e.reference}, {"control", e.control}};
+  const auto& sensors = impl_->config.sensors;
+  if (sensors.size() > 1 || sensors.front().name != hardware::kSingleSensorName) j["sensors"] = e.sensors;
   if (!e.modbus.empty()) j["modbus"] = e.modbus;
   if (!e.modbus_rtu.empty()) j["modbus_rtu"] = e.modbus_rtu;
   if (!e.modbus_links.empty()) j["modbus_links"] = e.modbus_links;
@@ -535,9 +697,14 @@ ModbusServer::Stats SimulatedLab::modbus_stats() const {
   }
   return sum;
 }
-void SimulatedLab::set_sensor_faults(const SerialFaults& faults) { impl_->sensor->set_faults(faults); }
+void SimulatedLab::set_sensor_faults(const SerialFaults& faults) { impl_->sensors.front().set_faults(faults); }
+void SimulatedLab::set_sensor_faults(const std::string& name, const SerialFaults& faults) {
+  impl_->sensor_named(name).set_faults(faults);
+}
+SerialFaults SimulatedLab::sensor_faults(const std::string& name) const { return impl_->sensor_named(name).faults(); }
+std::vector<std::string> SimulatedLab::sensor_names() const { return impl_->sensor_names(); }
 void SimulatedLab::set_reference_faults(const SerialFaults& faults) { impl_->reference->set_faults(faults); }
-SerialFaults SimulatedLab::sensor_faults() const { return impl_->sensor->faults(); }
+SerialFaults SimulatedLab::sensor_faults() const { return impl_->sensors.front().faults(); }
 SerialFaults SimulatedLab::reference_faults() const { return impl_->reference->faults(); }
 
 }  // namespace helmcal::sim

@@ -1,11 +1,13 @@
 #pragma once
 // The simulated lab assembled: one World behind a Modbus supply (one three-channel unit, or one
-// Riden unit per axis and a relay board, each on its own link), two pseudo-terminal magnetometers
+// Riden unit per axis and a relay board, each on its own link), one pseudo-terminal device per
+// lab sensor (an HMC5883L bridge or an RM3100 line sensor), the reference
 // and the simulation control, all built from a lab config's `simulation:` section
 // (docs/simulation.md). Drivers reach it exactly as they reach a real lab, through lab_config().
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hardware/lab_config.hpp"
 #include "hardware/sim/modbus_server.hpp"
@@ -22,7 +24,8 @@ struct Endpoints {
   // topology: per_axis: each link (x, y, z, relay) and where it is served ("127.0.0.1:PORT" or
   // "/dev/pts/N"); empty otherwise.
   std::map<std::string, std::string> modbus_links;
-  std::string sensor;     // pseudo-terminal (a stable symlink to it)
+  std::string sensor;     // the primary sensor's pseudo-terminal (a stable symlink to it)
+  std::map<std::string, std::string> sensors;  // every sensor's, by the lab's names (link_dir/NAME)
   std::string reference;  // pseudo-terminal (a stable symlink to it)
   std::string control;    // "tcp://127.0.0.1:PORT"
 };
@@ -55,7 +58,8 @@ class SimulatedLab {
   void write_lab_config(const std::string& path) const;
   // {"modbus": "127.0.0.1:PORT", "sensor": "/...", "reference": "/...", "control": "tcp://..."},
   // plus "modbus_rtu": "/dev/pts/N" when the supply is also served over RTU; with topology:
-  // per_axis "modbus_links": {"x": ..., "y": ..., "z": ..., "relay": ...} instead of "modbus".
+  // per_axis "modbus_links": {"x": ..., "y": ..., "z": ..., "relay": ...} instead of "modbus";
+  // "sensors": {NAME: "/...", ...} unless the lab has only the one sensor named "sensor".
   void write_endpoints_json(const std::string& path) const;
 
   World& world();
@@ -72,9 +76,14 @@ class SimulatedLab {
   ModbusFaults modbus_faults() const;
   void close_modbus_connections();
   ModbusServer::Stats modbus_stats() const;  // requests, dropped, late, exceptions, connections
+  // The primary sensor (the first of the lab's sensors).
   void set_sensor_faults(const SerialFaults& faults);
-  void set_reference_faults(const SerialFaults& faults);
   SerialFaults sensor_faults() const;
+  // A sensor by the lab's name; JobError for a name the lab does not have.
+  void set_sensor_faults(const std::string& name, const SerialFaults& faults);
+  SerialFaults sensor_faults(const std::string& name) const;
+  std::vector<std::string> sensor_names() const;  // the lab's order
+  void set_reference_faults(const SerialFaults& faults);
   SerialFaults reference_faults() const;
 
  private:

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "calibration/coil_field.hpp"
+
 namespace helmcal::sim {
 
 World::World(WorldConfig config, Clock& clock)
@@ -44,6 +46,13 @@ Vec3 World::field_in_sensor_frame_ut() const {
   const Vec3 b = field_at_centre_ut();
   // R is diagonal with entries +-1, so R^T = R.
   return hardware::rotation(orientation()).transpose() * b;
+}
+
+Vec3 World::field_in_sensor_frame_at_ut(const Vec3& position_fixture_m) const {
+  if (!config_.geometry || position_fixture_m.isZero(0.0)) return field_in_sensor_frame_ut();
+  const Mat3 r = hardware::rotation(orientation());
+  const Mat3 k = calibration::coil_matrix_at(*config_.geometry, config_.coil_matrix_ut_per_a, r * position_fixture_m);
+  return r.transpose() * (config_.earth_field_ut + k * coil_current_a());
 }
 
 void World::set_orientation(Orientation o) {

@@ -6,7 +6,9 @@
 // coils' L/R settling instead of sleeping through it.
 #include <chrono>
 #include <mutex>
+#include <optional>
 
+#include "common/coil_geometry.hpp"
 #include "common/lab_defaults.hpp"
 #include "common/clock.hpp"
 #include "hardware/orientation.hpp"
@@ -24,6 +26,9 @@ struct WorldConfig {
   Vec3 earth_field_ut{20.0, 1.5, 43.5};        // ambient field in the coil frame
   double coil_time_constant_s = 0.005;         // L/R of the coils: current settles as 1 - e^(-t/tau)
   Orientation orientation = Orientation::initial;
+  // The true shapes of the coil pairs: the field off the centre follows Biot-Savart
+  // (calibration/coil_field). Without it the field is the centre field everywhere.
+  std::optional<CoilGeometry> geometry;
 };
 
 class World {
@@ -47,6 +52,10 @@ class World {
   Vec3 field_at_centre_ut() const;
   // The same field in the frame of the satellite's sensor: R^T (E + K I).
   Vec3 field_in_sensor_frame_ut() const;
+  // The field at a point of the fixture (metres from the coil centre, fixture frame, so it turns
+  // with the fixture), in the fixture frame: R^T (E + K(R p) I). The Earth field is uniform over
+  // the cage. Without a geometry, or at p = 0, exactly field_in_sensor_frame_ut().
+  Vec3 field_in_sensor_frame_at_ut(const Vec3& position_fixture_m) const;
 
   void set_orientation(Orientation o);
   Orientation orientation() const;

@@ -11,7 +11,8 @@
 namespace helmcal::sim {
 
 // Keys: coil_matrix_ut_per_a (3 rows or a diagonal), earth_field_ut [x, y, z],
-// coil_time_constant_s, orientation (initial|z180|y180|x180). Missing keys keep the defaults of
+// coil_time_constant_s, orientation (initial|z180|y180|x180), geometry (as coils.geometry: the true
+// shapes of the pairs; SimulatedLab takes coils.geometry when it is absent). Missing keys keep the defaults of
 // WorldConfig; a null node gives the defaults. Throws InputError naming file:line:column.
 WorldConfig parse_world_config(const YAML::Node& node, const std::string& file);
 
