@@ -45,7 +45,7 @@ TEST(WorldConfig, DiagonalShorthandAndDefaults) {
 TEST(WorldConfig, ErrorsNameFileLineColumnAndTheFix) {
   EXPECT_EQ(world_error_of("earth_field_ut: [1, 2, 3]\nearth_feld_ut: 4\n"),
             "lab.yaml:2:1: unknown key 'earth_feld_ut' in simulation.world; allowed: coil_matrix_ut_per_a, "
-            "earth_field_ut, coil_time_constant_s, orientation");
+            "earth_field_ut, coil_time_constant_s, orientation, geometry");
   EXPECT_EQ(world_error_of("earth_field_ut: [1, two, 3]\n"),
             "lab.yaml:1:21: simulation.world.earth_field_ut[1] must be a finite number in uT (got 'two')");
   EXPECT_EQ(world_error_of("earth_field_ut: [1, 2]\n").rfind("lab.yaml:1:17: simulation.world.earth_field_ut must be a list of three", 0), 0u);

@@ -49,6 +49,38 @@ class FakeTarget : public sim::ControlTarget {
   int closes = 0;
 };
 
+// A target with several sensors by name; the first is also SerialDevice::sensor.
+class TwoSensorTarget : public FakeTarget {
+ public:
+  std::vector<std::string> sensor_names() const override { return {"adcs", "boom"}; }
+  void set_named_sensor_faults(const std::string& name, const SerialFaultState& f) override {
+    (name == "adcs" ? sensor : boom) = f;
+  }
+  SerialFaultState named_sensor_faults(const std::string& name) const override { return name == "adcs" ? sensor : boom; }
+  SerialFaultState boom;
+};
+
+TEST(ControlProtocol, ANamedSensorHasItsOwnFaults) {
+  TwoSensorTarget t;
+  EXPECT_EQ(sim::handle_control_line(t, "fault sensor:boom unplug garbage=0.5"),
+            "ok sensor:boom garbage=0.5 partial=0 stall=off unplugged=yes overflow=off");
+  EXPECT_TRUE(t.boom.unplugged);
+  EXPECT_FALSE(t.sensor.unplugged);
+  const std::string all = sim::handle_control_line(t, "faults?");
+  EXPECT_NE(all.find(" | sensor:adcs garbage=0 partial=0 stall=off unplugged=no"), std::string::npos) << all;
+  EXPECT_NE(all.find(" | sensor:boom garbage=0.5 partial=0 stall=off unplugged=yes"), std::string::npos) << all;
+  EXPECT_EQ(sim::handle_control_line(t, "fault sensor:mast unplug"), "error no sensor named 'mast'; sensors: adcs, boom");
+  EXPECT_EQ(sim::handle_control_line(t, "fault clear"), "ok faults cleared");
+  EXPECT_FALSE(t.boom.unplugged);
+  EXPECT_EQ(t.boom.garbage_probability, 0.0);
+}
+
+TEST(ControlProtocol, AOneSensorTargetKnowsNoNamedSensorsAndKeepsItsReplies) {
+  FakeTarget t;
+  EXPECT_EQ(sim::handle_control_line(t, "fault sensor:sensor unplug").rfind("error no sensor named 'sensor'", 0), 0u);
+  EXPECT_EQ(sim::handle_control_line(t, "faults?").find("sensor:"), std::string::npos);
+}
+
 TEST(ControlProtocol, OrientAndQuery) {
   FakeTarget t;
   EXPECT_EQ(sim::handle_control_line(t, "orient z180"), "ok orientation z180");
