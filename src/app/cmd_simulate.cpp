@@ -64,8 +64,13 @@ int run_simulate(const SimulateOptions& o) {
     std::cout << "  supply     modbus rtu " << e.modbus_rtu << " 115200 8N1 (unit " << lab.supply().unit_id()
               << "; the lab config written points at this one)\n";
   }
+  if (e.sensors.size() == 1 && e.sensors.begin()->first == hardware::kSingleSensorName) {
+    std::cout << "  sensor     " << e.sensor << "\n";
+  } else {
+    // Several sensors: each by the lab's name, the first the primary.
+    for (const auto& sensor : config.sensors) std::cout << "  sensor     " << sensor.name << ": " << e.sensors.at(sensor.name) << "\n";
+  }
   std::cout
-            << "  sensor     " << e.sensor << "\n"
             << "  reference  " << e.reference << "\n"
             << "  control    " << e.control << "\n";
   if (!o.endpoints_path.empty()) std::cout << "  endpoints written to " << o.endpoints_path << "\n";

@@ -33,7 +33,7 @@ const std::vector<std::string> kAllProcedures = {"earth-field.yaml", "four-orien
 const std::map<std::string, std::vector<std::string>> kMeantFor = {
     {"example-riden-lab.yaml", kAllProcedures}, {"simulated.yaml", kAllProcedures},
     {"simulated-mounted.yaml", kAllProcedures}, {"simulated-relays.yaml", kAllProcedures},
-    {"simulated-riden.yaml", kAllProcedures},
+    {"simulated-riden.yaml", kAllProcedures}, {"simulated-two-sensors.yaml", kAllProcedures},
 };
 
 std::set<std::string> yaml_files_in(const fs::path& dir) {

@@ -188,6 +188,7 @@ TEST_F(SimulatedLabTest, WrittenConfigAndEndpointsServeASecondClient) {
   EXPECT_EQ(j.at("sensor").get<std::string>(), lab->endpoints().sensor);
   EXPECT_EQ(j.at("reference").get<std::string>(), lab->endpoints().reference);
   EXPECT_EQ(j.at("control").get<std::string>(), lab->endpoints().control);
+  EXPECT_FALSE(j.contains("sensors")) << "a one-sensor lab's endpoints stay as they were";
 
   auto drivers = sim::make_lab_with_operator(written);
   drivers.supply->configure();
