@@ -35,12 +35,17 @@ void elliptic_k_e(double m, double& k_out, double& e_out) {
 // seen from +z. Field at (rho, z) in uT: {B_rho, B_z}.
 void round_loop_field(double r, double rho, double z, double& b_rho, double& b_z) {
   const double s2 = r * r + rho * rho + z * z;
-  if (rho < 1e-7 * r) {
-    // Near the axis the exact B_rho cancels badly; its first order in rho is exact enough
-    // (the next term is rho^3) and B_z is its axis value to rho^2 ~ 1e-14.
+  if (rho < 1e-4 * r) {
+    // Near the axis the exact B_rho loses digits (its bracket cancels to order rho^2): use the
+    // expansion about the axis instead, B_z = B0 - rho^2 B0'' / 4 and B_rho = -rho B0' / 2, whose
+    // next terms are of order rho^4 and rho^3: ~1e-12 of the field at this threshold, as is the
+    // exact form's rounding there.
     const double q = r * r + z * z;
-    b_z = kMu0UtMPerA * r * r / (2.0 * q * std::sqrt(q));
-    b_rho = 0.75 * kMu0UtMPerA * r * r * z * rho / (q * q * std::sqrt(q));
+    const double c = 0.5 * kMu0UtMPerA * r * r;
+    const double b0 = c / (q * std::sqrt(q));
+    const double b0_second = 3.0 * c * (4.0 * z * z - r * r) / (q * q * q * std::sqrt(q));
+    b_z = b0 - 0.25 * rho * rho * b0_second;
+    b_rho = 1.5 * c * z * rho / (q * q * std::sqrt(q));
     return;
   }
   const double alpha2 = s2 - 2.0 * r * rho;

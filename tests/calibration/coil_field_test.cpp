@@ -105,6 +105,23 @@ TEST(CoilField, OffAxisFieldIsFreeOfDivergenceAndCurl) {
   }
 }
 
+TEST(CoilField, TheNearAxisExpansionMeetsTheExactField) {
+  // Just inside and just outside the radius where the round loop changes method, 1e-4 R: the
+  // field must not jump. Between the two points B_z changes by ~1e-10 of itself (a wrong or
+  // missing rho^2 term would jump by ~2e-9 to 4e-9), B_rho / rho by ~1e-8.
+  const CoilAxisGeometry pair = round_pair(0.5, 0.5);
+  const double rho_in = 0.5 * 0.99e-4;
+  const double rho_out = 0.5 * 1.01e-4;
+  for (double z : {0.1, -0.2, 0.3}) {
+    const Vec3 inside = pair_field_ut_per_ampere_turn(pair, 2, Vec3(rho_in, 0, z));
+    const Vec3 outside = pair_field_ut_per_ampere_turn(pair, 2, Vec3(rho_out, 0, z));
+    EXPECT_LT(std::abs(inside.z() - outside.z()) / outside.z(), 1e-9) << "z " << z;
+    const double slope_in = inside.x() / rho_in;
+    const double slope_out = outside.x() / rho_out;
+    EXPECT_LT(std::abs(slope_in - slope_out) / std::abs(slope_out), 1e-6) << "z " << z;
+  }
+}
+
 TEST(CoilField, ShapeMatrixIsTheIdentityAtTheCentre) {
   const Mat3 s = coil_shape_matrix(test_cage(), Vec3::Zero());
   EXPECT_LT((s - Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-15);
