@@ -13,7 +13,7 @@ namespace {
 
 
 const char* kHelp =
-    "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | relays? | field? | "
+    "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | relays? | field? [NAME] | "
     "faults? "
     "| fault modbus [drop=P] [late=P] [late_ms=N] [exception=P] | fault modbus close "
     "| fault supply trip=BIT | fault sensor|sensor:NAME|reference [garbage=P] [partial=P] [stall=on|off] "
@@ -180,6 +180,13 @@ std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
   }
   if (verb == "field?" && w.size() == 1) {
     return "ok centre_ut=" + vec(t.field_at_centre_ut()) + " sensor_ut=" + vec(t.field_in_sensor_frame_ut());
+  }
+  if (verb == "field?" && w.size() == 2) {
+    const auto names = t.sensor_names();
+    if (std::find(names.begin(), names.end(), w[1]) == names.end()) {
+      throw Refusal{"no sensor named '" + w[1] + "'; field? alone gives the centre field"};
+    }
+    return "ok sensor:" + w[1] + " fixture_ut=" + vec(t.field_at_sensor_ut(w[1]));
   }
   if (verb == "links?" && w.size() == 1) {
     std::string out;

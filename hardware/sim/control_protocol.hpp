@@ -54,6 +54,9 @@ class ControlTarget {
   // Only for a name sensor_names() lists.
   virtual void set_named_sensor_faults(const std::string& /*name*/, const SerialFaultState& /*faults*/) {}
   virtual SerialFaultState named_sensor_faults(const std::string& /*name*/) const { return {}; }
+  // The true field at a named sensor's position, fixture frame, before its mounting and errors
+  // (World::field_in_sensor_frame_at_ut). Only for a name sensor_names() lists.
+  virtual hardware::Vec3 field_at_sensor_ut(const std::string& /*name*/) const { return hardware::Vec3::Zero(); }
   // The links of a supply with one unit per link ("x", "y", "z", "relay"); none for one unit.
   virtual std::vector<std::string> supply_links() const { return {}; }
   // Only for a name supply_links() lists.

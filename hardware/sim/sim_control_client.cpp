@@ -228,6 +228,10 @@ std::pair<Vec3, Vec3> SimControlClient::field_ut() {
   return {parse_vec(field_of(reply, "centre_ut"), "centre_ut"), parse_vec(field_of(reply, "sensor_ut"), "sensor_ut")};
 }
 
+Vec3 SimControlClient::field_at_sensor_ut(const std::string& name) {
+  return parse_vec(field_of(command("field? " + name), "fixture_ut"), "fixture_ut");
+}
+
 void SimControlClient::set_modbus_faults(const SimModbusFaults& f) {
   command("fault modbus drop=" + exact_number(f.drop_probability) + " late=" + exact_number(f.late_probability) +
           " late_ms=" + std::to_string(f.late_ms) + " exception=" + exact_number(f.exception_probability));

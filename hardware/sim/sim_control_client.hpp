@@ -71,6 +71,9 @@ class SimControlClient final : public hardware::FixtureControl {
   SimRelayState relay_state();
   // The true field at the coil centre (coil frame) and in the sensor frame, uT.
   std::pair<Vec3, Vec3> field_ut();
+  // The true field at the lab's sensor `name`, where it is, in the fixture frame (before its
+  // mounting and its errors), uT.
+  Vec3 field_at_sensor_ut(const std::string& name);
   void set_modbus_faults(const SimModbusFaults& faults);
   void close_modbus_connections();
   void trip_supply(int fault_bit);

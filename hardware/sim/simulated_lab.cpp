@@ -323,6 +323,10 @@ struct SimulatedLab::Impl : ControlTarget {
   SerialFaultState named_sensor_faults(const std::string& name) const override {
     return to_state(sensor_named(name).faults());
   }
+  Vec3 field_at_sensor_ut(const std::string& name) const override {
+    const SensorDevice& d = sensor_named(name);
+    return world->field_in_sensor_frame_at_ut(d.bridge ? d.bridge->config().position_m : d.line->config().position_m);
+  }
 };
 
 void check_simulated_lab(const hardware::LabConfig& config) { (void)parse_settings(config); }

@@ -129,6 +129,12 @@ TEST_F(TwoSensorLabTest, EachDriverReadsTheFieldAtItsPositionThroughItsDistortio
   const Vec3 boom_truth = sim::sensed_field_ut(world, boom.truth, boom.mounting, boom.position_m, boom.truth_field_ut);
   const Vec3 boom_if_centred = sim::sensed_field_ut(world, boom.truth, boom.mounting, Vec3::Zero(), boom.truth_field_ut);
   ASSERT_GT((boom_truth - boom_if_centred).norm(), 0.04);  // its position is visible
+  // The control tells another process the same field where each sensor is.
+  sim::SimControlClient control(lab->endpoints().control);
+  const Vec3 at_boom = world.field_in_sensor_frame_at_ut(boom.position_m);
+  EXPECT_LT((control.field_at_sensor_ut("boom") - at_boom).norm(), 1e-6);
+  EXPECT_GT((at_boom - world.field_in_sensor_frame_ut()).norm(), 0.04);
+  EXPECT_LT((control.field_at_sensor_ut("adcs") - world.field_in_sensor_frame_ut()).norm(), 1e-6);
   named(drivers, "boom").flush();
   const Vec3 boom_read = mean_field(named(drivers, "boom"), 40);
   EXPECT_LT((boom_read - boom_truth).norm(), 0.02) << boom_read.transpose() << " vs " << boom_truth.transpose();
@@ -161,6 +167,7 @@ TEST_F(TwoSensorLabTest, OneSensorUnplugsWhileTheOtherReads) {
   named(drivers, "boom").open();
   EXPECT_GT(mean_field(named(drivers, "boom"), 4).norm(), 25.0);
   EXPECT_THROW(control.command("fault sensor:nobody unplug"), hardware::HardwareError);
+  EXPECT_THROW(control.field_at_sensor_ut("nobody"), hardware::HardwareError);
   EXPECT_THROW(lab->set_sensor_faults("nobody", {}), JobError);
 }
 
