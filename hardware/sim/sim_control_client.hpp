@@ -71,11 +71,16 @@ class SimControlClient final : public hardware::FixtureControl {
   SimRelayState relay_state();
   // The true field at the coil centre (coil frame) and in the sensor frame, uT.
   std::pair<Vec3, Vec3> field_ut();
+  // The true field at the lab's sensor `name`, where it is, in the fixture frame (before its
+  // mounting and its errors), uT.
+  Vec3 field_at_sensor_ut(const std::string& name);
   void set_modbus_faults(const SimModbusFaults& faults);
   void close_modbus_connections();
   void trip_supply(int fault_bit);
-  // device: "sensor" or "reference"
+  // device: "sensor" (the primary), "sensor:NAME" (a sensor by the lab's name) or "reference"
   void set_serial_faults(const std::string& device, const SimSerialFaults& faults);
+  // The same, for the lab's sensor `name`.
+  void set_sensor_faults(const std::string& name, const SimSerialFaults& faults);
   void clear_faults();
 
   // Sends one request line; returns the text after "ok " or throws HardwareError with the
