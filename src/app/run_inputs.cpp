@@ -8,6 +8,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "app/resume_inputs.hpp"
+#include "calibration/coil_field.hpp"
 #include "session/lab_source.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/run_folder.hpp"
@@ -31,7 +32,17 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
 
 std::vector<runfolder::SensorEntry> sensor_placements(const hardware::LabConfig& config,
                                                       const sequencer::Procedure& procedure) {
-  (void)procedure;
+  // The fixture turns the satellite, and the sensor's place with it: the budget is the worst of
+  // the orientations the procedure sweeps in, at its largest sweep field.
+  std::set<hardware::Orientation> orientations;
+  double field_ut = 0.0;
+  for (const sequencer::Step& step : procedure.steps) {
+    if (const auto* sweep = std::get_if<sequencer::SweepStep>(&step.body)) {
+      orientations.insert(sweep->orientation);
+      field_ut = std::max(field_ut, sweep->field_ut);
+    }
+  }
+  if (orientations.empty()) orientations.insert(hardware::Orientation::initial);
   std::vector<runfolder::SensorEntry> out;
   for (const hardware::LabSensor& sensor : config.sensors) {
     runfolder::SensorEntry e;
@@ -39,12 +50,31 @@ std::vector<runfolder::SensorEntry> sensor_placements(const hardware::LabConfig&
     e.type = hardware::to_string(sensor.kind);
     e.mounting = sensor.mounting;
     e.position_m = sensor.position_m;
+    if (sensor.position_m && config.coils.geometry) {
+      double worst_ppm = 0.0;
+      for (const hardware::Orientation o : orientations) {
+        const hardware::Vec3 coil_frame_m = hardware::rotation(o) * *sensor.position_m;
+        worst_ppm = std::max(worst_ppm, calibration::field_departure_ppm(*config.coils.geometry, coil_frame_m));
+      }
+      e.coil_field_departure = worst_ppm * 1e-6;
+      e.coil_field_error_ut = worst_ppm * 1e-6 * field_ut;
+    }
     out.push_back(e);
   }
   return out;
 }
 
-std::string coil_geometry_text(const hardware::LabConfig&) { return ""; }
+std::string coil_geometry_text(const hardware::LabConfig& config) {
+  if (!config.coils.geometry) return "";
+  std::string text;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const CoilAxisGeometry& a = config.coils.geometry->axes[i];
+    text += fmt::format("{}{}: {} pair, {} {:.3f} m, spacing {:.3f} m", i ? "; " : "", hardware::kAxisNames[i],
+                        a.shape == CoilShape::square ? "square" : "round",
+                        a.shape == CoilShape::square ? "side" : "diameter", a.size_m, a.spacing_m);
+  }
+  return text;
+}
 
 sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
   using hardware::kDefaultLink;
