@@ -47,10 +47,11 @@ struct RigProcedure {
   double sample_timeout_s = 2.0;
 };
 
-inline std::string campaign_procedure_text(const RigProcedure& p = {}) {
+// `sensors`: the procedure's `sensors:` (e.g. "{adcs: {}, boom: {optional: true}}"); empty: the lab's.
+inline std::string campaign_procedure_text(const RigProcedure& p, const std::string& sensors) {
   const std::string sweep = fmt::format("points: {}, samples: {}, settle_s: {}, sample_timeout_s: {}}}\n", p.points,
                                         kSamplesPerPoint, p.settle_s, p.sample_timeout_s);
-  return "metadata: {name: " + p.name + "}\n"
+  return "metadata: {name: " + p.name + "}\n" + (sensors.empty() ? "" : "sensors: " + sensors + "\n") +
          "steps:\n"
          "  - earth_field: {current_a: 0.5, samples: 2, settle_s: 0.05, verify_ut: [[0, 0, 0]], max_error_ut: 5.0,"
          " on_check_failure: warn, matrix: configured}\n"
@@ -59,6 +60,8 @@ inline std::string campaign_procedure_text(const RigProcedure& p = {}) {
          "  - prompt: {message: Turn it 180 deg about z, orientation: z180}\n"
          "  - sweep: {orientation: z180, " + sweep;
 }
+
+inline std::string campaign_procedure_text(const RigProcedure& p = {}) { return campaign_procedure_text(p, ""); }
 
 // The shipped simulated lab, made fast: sensor at 500 Hz, reference at 200 Hz (the Earth-field
 // step reads it 8 times, and each flushed read waits for the samples after a skipped one), a

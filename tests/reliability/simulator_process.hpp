@@ -41,16 +41,28 @@ inline void start_simulate_process(const std::filesystem::path& dir, const std::
 }
 
 // A shipped simulated lab config (config/NAME), its register map made an absolute path (the test
-// writes the config elsewhere) and its instruments made fast: the sensor at 500 Hz, the reference
-// at 50 Hz, and 3 s to open each (a loaded machine starts the simulator slowly).
+// writes the config elsewhere) and its instruments made fast: each sensor at 500 Hz (the lab's
+// and the simulator's rate alike), the reference at 50 Hz, and 3 s to open each (a loaded
+// machine starts the simulator slowly). A lab of several sensors (`sensors: {NAME: ...}`, each
+// simulated under `simulation.sensors.NAME`) has every one of them made fast; only their rates
+// change: their truth, noise, mounting and place stay as shipped.
 inline YAML::Node fast_sim_config(const std::string& name, const std::string& preset) {
   YAML::Node doc = YAML::LoadFile(std::string(HELMCAL_SOURCE_DIR) + "/config/" + name);
   doc["supply"]["register_map"] = std::string(HELMCAL_SOURCE_DIR) + "/config/presets/" + preset;
-  doc["sensor"]["open_timeout_ms"] = 3000;
   doc["reference"]["open_timeout_ms"] = 3000;
-  doc["sensor"]["rate_hz"] = 500;
-  doc["simulation"]["sensor"]["rate_hz"] = 500;
   doc["simulation"]["reference"]["rate_hz"] = 50;
+  if (doc["sensors"]) {
+    for (auto it = doc["sensors"].begin(); it != doc["sensors"].end(); ++it) {
+      const std::string sensor = it->first.as<std::string>();
+      it->second["open_timeout_ms"] = 3000;
+      it->second["rate_hz"] = 500;
+      doc["simulation"]["sensors"][sensor]["rate_hz"] = 500;
+    }
+  } else {
+    doc["sensor"]["open_timeout_ms"] = 3000;
+    doc["sensor"]["rate_hz"] = 500;
+    doc["simulation"]["sensor"]["rate_hz"] = 500;
+  }
   return doc;
 }
 
