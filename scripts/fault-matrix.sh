@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the fault-matrix tests (test_reliability: FaultMatrix.*, ProcessFaults.*, Guardian.*, PerAxis*.* and CoilCommands.*) in BUILD
+# Runs the fault-matrix tests (test_reliability: FaultMatrix.*, ProcessFaults.* and TwoSensorProcessFaults.*, Guardian.*, PerAxis*.* and CoilCommands.*) in BUILD
 # (default build-rel), then writes the table of their results (fault, phase, outcome) between
 # the markers in docs/reliability.md and README.md. Each test case wrote its own row into
 # BUILD/tests/fault_matrix/; a case that did not run leaves no row, so the table shows only what
