@@ -57,7 +57,10 @@ sensors:
     fields: [1, 2, 3]
     field_count: 4
     checksum: true
-    rate_hz: 40
+    # The RM3100 measures three axes at up to about 147 Hz at cycle count 200 (its user manual,
+    # Table 3-1: 440 Hz single-axis): the microcontroller polls it at 100 Hz, so this sensor is
+    # never the slower of the two at a point.
+    rate_hz: 100
     open_timeout_ms: 1000
     position_m: [0.0, 0.0, 0.08]
     mounting: RM3100 on the +Z boom, 8 cm from the centre
@@ -115,7 +118,7 @@ simulation:
       truth_field_ut: 60
       noise_ut: 0.015          # the RM3100's ~15 nT at cycle count 200
       cycle_count: 200
-      rate_hz: 40
+      rate_hz: 100
       seed: 5
       faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false}
   reference:

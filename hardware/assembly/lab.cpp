@@ -9,7 +9,9 @@ namespace helmcal::hardware {
 std::unique_ptr<Magnetometer> make_sensor_driver(const LabSensor& sensor) {
   if (sensor.kind == SensorKind::line) {
     ReferenceConfig line = sensor.line;
-    line.role = "sensor " + sensor.name;
+    const bool one = sensor.name == kSingleSensorName;  // the one-sensor form, `sensor:`
+    line.role = one ? "sensor" : "sensor " + sensor.name;
+    line.section = one ? "sensor" : "sensors." + sensor.name;
     return std::make_unique<ReferenceMagnetometer>(line);
   }
   return std::make_unique<Hmc5883lBridge>(sensor.bridge);

@@ -45,6 +45,7 @@ const char* to_string(FieldUnit unit);
 
 struct ReferenceConfig {
   std::string role = "reference magnetometer";  // what messages call it ("sensor boom" when a sensor)
+  std::string section = "reference";             // its section in the lab config ("sensors.boom"), for hints
   SerialSettings serial;
   // Line format. "fields": split at `separator` (" " means any run of spaces or tabs), the values
   // are at `fields` (0-based, in line order), `tag` if not empty must be field 0, `field_count` if

@@ -110,7 +110,7 @@ std::string ReferenceMagnetometer::open() {
         throw HardwareError(describe() + ": no identification ('" + config_.identify_reply + "...') to '" +
                             config_.identify_command + "' within " + std::to_string(config_.open_timeout.count()) +
                             " ms: check the instrument is on, the baud rate (" + std::to_string(config_.serial.baud) +
-                            ") and reference.identify_command (empty if it has none)");
+                            ") and " + config_.section + ".identify_command (empty if it has none)");
       }
       line_->write(config_.identify_command + "\n");
       const auto ask_until = Steady::now() + std::min(left, milliseconds(300));
@@ -148,7 +148,7 @@ void ReferenceMagnetometer::flush() {
 
 void ReferenceMagnetometer::reopen_after_failure(const std::string& what) {
   reopen_line(*line_, config_.reconnect_attempts, config_.reconnect_delay, [this] { start_device(); }, describe(), what,
-              "check the cable and that the reference is powered");
+              "check the cable and that the " + config_.role + " is powered");
   ++stats_.reconnects;
   consecutive_bad_ = 0;
 }
@@ -214,7 +214,7 @@ MagSample ReferenceMagnetometer::read_sample(std::chrono::milliseconds timeout,
       consecutive_bad_ = 0;
       throw HardwareError(describe() + ": " + std::to_string(config_.max_consecutive_bad_lines + 1) +
                           " bad lines in a row (last: '" + got->substr(0, 60) +
-                          "'): check the baud rate and that reference.format matches what the instrument sends");
+                          "'): check the baud rate and that " + config_.section + ".format matches what the instrument sends");
     }
   }
 }

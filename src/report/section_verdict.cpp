@@ -48,6 +48,24 @@ std::string verdict_section(const RunView& v) {
   if (v.playback && !v.calibration) return playback_verdict(v);
   std::optional<calibration::Verdict> fit;
   if (v.calibration) fit = v.calibration->verdict;
+  // A campaign of several sensors is accepted when every sensor's fit is: the banner must not say
+  // ACCEPTED over a sensor whose constants would mislead the flight software. An optional sensor
+  // left out is said, not judged.
+  if (fit && v.sensors.size() > 1) {
+    for (std::size_t i = 1; i < v.sensors.size(); ++i) {
+      const SensorView& s = v.sensors[i];
+      if (!s.entry.left_out.empty()) continue;
+      if (!s.calibration) {
+        fit->accepted = false;
+        fit->reasons.push_back("sensor " + s.entry.name + ": no calibration (sensors/" + s.entry.name +
+                               "/calibration.json missing)");
+        continue;
+      }
+      if (s.calibration->verdict.accepted) continue;
+      fit->accepted = false;
+      for (const std::string& r : s.calibration->verdict.reasons) fit->reasons.push_back("sensor " + s.entry.name + ": " + r);
+    }
+  }
   const calibration::RunVerdict verdict =
       calibration::judge_run(fit, v.run ? v.run->outcome : "", v.run ? v.run->reason : "",
                              v.earth_field ? v.earth_field->checks : std::vector<calibration::Check>{});
@@ -64,6 +82,18 @@ std::string verdict_section(const RunView& v) {
       h << " · worst heading error " << format_fixed(c.heading_after->max_deg, 2) << "°";
     }
     h << "</div>";
+    for (std::size_t i = 1; i < v.sensors.size(); ++i) {
+      const SensorView& s = v.sensors[i];
+      h << "<div class=\"verdict-figures\">sensor " << esc(s.entry.name) << ": ";
+      if (s.calibration) {
+        h << "std after " << format_fixed(s.calibration->after.std_ut, 3) << " µT (noise floor "
+          << format_fixed(s.calibration->noise_floor_ut, 3) << " µT), "
+          << (s.calibration->verdict.accepted ? "accepted" : "REJECTED");
+      } else {
+        h << (s.entry.left_out.empty() ? "no calibration" : esc(s.entry.left_out));
+      }
+      h << "</div>";
+    }
   }
   if (!verdict.reasons.empty()) {
     h << "<ul class=\"reasons\">";

@@ -201,6 +201,7 @@ void Engine::open_instruments() {
   lab_.supply->configure();
   instruments_.push_back({"supply", lab_.supply->describe(), std::nullopt});
   for (const SensorUnderTest& sensor : lab_.sensors) {
+    if (data_.dropped_sensors.count(sensor.name)) continue;
     const std::string sensor_id = sensor.device->open();
     const std::string role = lab_.sensors.size() == 1 ? "sensor" : "sensor " + sensor.name;
     instruments_.push_back({role, sensor.device->describe(), sensor_id});
@@ -236,6 +237,28 @@ void Engine::restore_from_journal() {
   }
   for (const auto& [index, rec] : resumed_.step_results) {
     if (rec.earth_field_ut && rec.matrix_used_ut_per_a) data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a};
+  }
+  restore_left_out_sensors();
+}
+
+// An optional sensor the interrupted run left out has no rows at points the primary has after it
+// failed: it stays out (it may still be unplugged, and the campaign goes on as it had), so the
+// resumed run neither opens it nor samples it again.
+void Engine::restore_left_out_sensors() {
+  const std::string& primary = lab_.sensors.front().name;
+  std::set<std::pair<Orientation, long>> primary_points;
+  for (const auto& [o, sweep] : data_.sweeps[primary]) {
+    for (const auto& p : sweep.points) primary_points.insert({o, p.point});
+  }
+  for (const SensorUnderTest& sensor : lab_.sensors) {
+    if (sensor.name == primary || !optional(sensor.name)) continue;
+    std::size_t has = 0;
+    for (const auto& [o, sweep] : data_.sweeps[sensor.name]) has += sweep.points.size();
+    if (has >= primary_points.size()) continue;
+    data_.dropped_sensors.insert(sensor.name);
+    log_->warn("sensor {} was left out of this campaign before it was interrupted ({} of the primary's {} points): "
+               "it stays out",
+               sensor.name, has, primary_points.size());
   }
 }
 

@@ -117,6 +117,7 @@ class Engine : private StepControl {
   // The run (engine.cpp).
   void open_instruments();
   void restore_from_journal();
+  void restore_left_out_sensors();
   void write_run_json(bool final_write);
   void write_sensors_json();
   void drop_observer(const char* why) noexcept;
@@ -141,6 +142,7 @@ class Engine : private StepControl {
 
   const Procedure& procedure_;
   EngineLab lab_;
+  EngineLab active_lab_;  // lab_ without the sensors left out: what context() lends the runners
   EngineOptions options_;
   RunObserver* observer_ = nullptr;
   std::shared_ptr<ObserverLogSink> observer_sink_;

@@ -54,9 +54,9 @@ void self_test_one(const SelfTestStep& step, const SensorUnderTest& under_test, 
   out.time = iso_utc_now(ctx.clock);
   write_sensor_file(ctx.run_dir, sensors, under_test.name, runfolder::SelfTestFile::kFileName, runfolder::file_text(out));
   ctx.log.info("{}: {} ({})", who, out.passed ? "passed" : (out.supported ? "FAILED" : "not run"), out.detail);
-  // A sensor with no self test (a line-format magnetometer) cannot fail one; in a one-sensor run
-  // it fails a required step as before, so a lab that expects the bridge learns it has another.
-  if (!out.passed && step.required && (out.supported || sensors.size() == 1)) {
+  // A sensor with no self test (a line-format magnetometer) cannot fail one: it is recorded as
+  // not run, and only a test that ran and failed stops a required step.
+  if (!out.passed && step.required && out.supported) {
     throw hardware::HardwareError(who + " of " + sensor.describe() + " failed: " + out.detail +
                                   ": check the sensor's supply and wiring (or set required: false)");
   }

@@ -36,7 +36,11 @@ std::string step_label(const char* step, const std::vector<SensorUnderTest>& sen
 }  // namespace
 
 StepContext Engine::context() {
-  return StepContext{lab_, *options_.clock, *log_, *progress_, *this,
+  // The runners see the sensors still in the campaign: an optional one left out is not checked,
+  // self-tested or sampled again.
+  active_lab_ = lab_;
+  std::erase_if(active_lab_.sensors, [&](const SensorUnderTest& s) { return data_.dropped_sensors.count(s.name) > 0; });
+  return StepContext{active_lab_, *options_.clock, *log_, *progress_, *this,
                      options_.run_dir, options_.config_path, options_.config_text};
 }
 

@@ -34,6 +34,7 @@ class SimCampaign {
     hardware::Lab lab = sim::make_lab_with_operator(sim_.lab_config());
     sequencer::EngineLab el{lab.supply.get(), &lab.sensor(), lab.reference.get(), lab.fixture.get(),
                             config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
+    for (const auto& s : lab.sensors) el.sensors.push_back({s.name, s.device.get()});
     sequencer::EngineOptions o = test_support::engine_options(dir, op_, irq);
     o.resume = resume;
     o.config_text = "sim-fast";
@@ -41,7 +42,7 @@ class SimCampaign {
     o.after_point = std::move(hook);
     sequencer::Engine engine(p, el, o);
     sequencer::RunSummary s = engine.run();
-    lab.sensor().close();
+    for (const auto& s : lab.sensors) s.device->close();
     if (lab.reference) lab.reference->close();
     return s;
   }

@@ -48,6 +48,29 @@ TEST(TwoSensorRun, SensorsJsonAndEachSensorsFilesReadBackAndTheReportShowsBoth) 
   EXPECT_NE(html.find("<td>boom</td>"), std::string::npos);
 }
 
+TEST(TwoSensorRun, TheBannerIsNotAcceptedWhenAnotherSensorsFitIsRejected) {
+  helmcal::test::FakeCampaign campaign("two-sensor-verdict");
+  helmcal::test::FakeMagnetometer boom{campaign.world, true, Vec3::Zero(), 0.05};
+  campaign.second_sensor = &boom;
+  ASSERT_EQ(campaign.run().outcome, sequencer::RunState::done);
+  const auto banner = [&] {
+    const std::string html = report::render_report(report::load_run_view(campaign.dir)).html;
+    return html.substr(html.find("id=\"verdict\""), html.find("</section>") - html.find("id=\"verdict\""));
+  };
+  EXPECT_EQ(banner().find("REJECTED"), std::string::npos) << banner();
+  EXPECT_NE(banner().find("sensor boom: std after"), std::string::npos) << banner();
+  // boom's fit rejected, as a fit beyond its noise floor would be: the run is not accepted.
+  const fs::path boom_file = fs::path(campaign.dir) / "sensors/boom/calibration.json";
+  std::ifstream in(boom_file);
+  json j = json::parse(in);
+  in.close();
+  j["accepted"] = false;
+  j["reasons"] = json::array({"after std 3.1 x the noise floor"});
+  std::ofstream(boom_file) << j.dump();
+  EXPECT_NE(banner().find("sensor boom: after std 3.1 x the noise floor"), std::string::npos) << banner();
+  EXPECT_NE(banner().find("REJECTED"), std::string::npos) << banner();
+}
+
 TEST(TwoSensorRun, AOneSensorRunWritesNoSensorsJsonAndNoSensorsFolder) {
   helmcal::test::FakeCampaign campaign("one-sensor-files");
   ASSERT_EQ(campaign.run().outcome, sequencer::RunState::done);

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "hardware/hardware_error.hpp"
 #include "sequencer/engine.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/fake_campaign.hpp"
@@ -176,6 +177,48 @@ TEST(Engine, TwoSensorsResumeWithEveryPointOfEverySensorExactlyOnceAndACalibrati
   EXPECT_EQ(text(fs::path(b.dir) / "calibration.json"), text(fs::path(b.dir) / "sensors/adcs/calibration.json"));
   EXPECT_NE(text(fs::path(b.dir) / "sensors/boom/calibration.json"), text(fs::path(b.dir) / "calibration.json"))
       << "boom's own noise gives its own fit";
+}
+
+// A sensor that fails after `good_reads` reads and stays failed, as an unplugged one does.
+class UnpluggedAfter : public FakeMagnetometer {
+ public:
+  UnpluggedAfter(FakeWorld& w, int good_reads) : FakeMagnetometer(w, true), left_(good_reads) {}
+  std::string open() override {
+    ++opens;
+    if (left_ <= 0) throw hardware::HardwareError("fake boom: cannot open (unplugged)");
+    return FakeMagnetometer::open();
+  }
+  hardware::MagSample read(std::chrono::milliseconds timeout) override {
+    if (left_-- <= 0) throw hardware::HardwareError("fake boom: no sample (unplugged)");
+    return FakeMagnetometer::read(timeout);
+  }
+  int opens = 0;
+
+ private:
+  int left_;
+};
+
+TEST(Engine, AnOptionalSensorLeftOutStaysOutWhenTheRunIsResumed) {
+  Bench b("left-out", "metadata: {name: left-out}\nsensors: {adcs: {}, boom: {optional: true}}");
+  UnpluggedAfter boom{b.world, 2 * 10 + 1};  // ten points of the first sweep, then gone
+  b.second_sensor = &boom;
+  int points_in_second_sweep = 0;
+  const RunSummary first = b.run(false, [&](int step, long) {
+    if (step == 6 && ++points_in_second_sweep == 5) b.irq.request_abort();
+  });
+  ASSERT_EQ(first.outcome, RunState::aborted) << first.reason;
+  const int opens_before = boom.opens;
+  const RunSummary second = b.resume();
+  ASSERT_EQ(second.outcome, RunState::done) << second.reason;
+  EXPECT_EQ(boom.opens, opens_before) << "the left-out sensor was opened again";
+  const auto on_disk = b.points_on_disk();
+  EXPECT_EQ(on_disk.at("boom initial").size(), 10u);
+  EXPECT_EQ(on_disk.count("boom z180"), 0u) << "sampled again after it was left out";
+  for (const char* o : {"initial", "z180", "y180", "x180"}) EXPECT_EQ(on_disk.at(std::string("adcs ") + o).size(), 20u) << o;
+  std::ifstream in(fs::path(b.dir) / "sensors.json");
+  const std::string sensors((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(sensors.find("left out"), std::string::npos) << sensors;
+  EXPECT_TRUE(fs::exists(fs::path(b.dir) / "sensors/adcs/calibration.json"));
 }
 
 // A power cut after points were confirmed: the csv (appended without a sync) lost its last
