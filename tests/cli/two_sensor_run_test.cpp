@@ -76,7 +76,7 @@ TEST(TwoSensorRunCli, ASensorTheLabLacksIsRefusedBeforeAnythingOpens) {
   const auto r = run_shell(std::string(HELMCAL_BINARY) + " run " + procedure.string() + " --config " +
                            HELMCAL_SOURCE_DIR + "/config/simulated-two-sensors.yaml --yes --out " + run_dir.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.yaml:2:18: sensor 'mast' is not a sensor of the lab"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:2:17: sensor 'mast' is not a sensor of the lab"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("has: adcs, boom"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(run_dir));
 }

@@ -190,12 +190,12 @@ std::string refusal_of(const std::string& from, const std::string& to) {
 
 TEST(SimulatedTwoSensors, ASimulationEntryMustNameALabSensorOfItsType) {
   EXPECT_EQ(refusal_of("    boom:\n      type: line\n      # A different", "    mast:\n      type: line\n      # A different")
-                .rfind("simulated-two-sensors.yaml:102:5: simulation.sensors.mast names no sensor of the lab (its "
+                .rfind("simulated-two-sensors.yaml:105:5: simulation.sensors.mast names no sensor of the lab (its "
                        "sensors: adcs, boom)", 0),
             0u)
       << refusal_of("    boom:\n      type: line\n      # A different", "    mast:\n      type: line\n      # A different");
   const std::string wrong_type = refusal_of("    boom:\n      type: line\n      # A", "    boom:\n      type: hmc5883l_bridge\n      # A");
-  EXPECT_EQ(wrong_type.rfind("simulated-two-sensors.yaml:103:13: simulation.sensors.boom.type is hmc5883l_bridge but the "
+  EXPECT_EQ(wrong_type.rfind("simulated-two-sensors.yaml:106:13: simulation.sensors.boom.type is hmc5883l_bridge but the "
                              "lab's sensor 'boom' is line", 0),
             0u)
       << wrong_type;

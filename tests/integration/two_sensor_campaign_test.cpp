@@ -35,11 +35,11 @@ steps:
   - earth_field: {current_a: 0.5, samples: 8, settle_s: 0.03}
   - prompt: {message: mount, orientation: initial}
   - self_test
-  - sweep: {orientation: initial, points: 60, samples: 2, settle_s: 0.01}
+  - sweep: {orientation: initial, points: 100, samples: 2, settle_s: 0.01}
   - prompt: {message: turn z, orientation: z180}
-  - sweep: {orientation: z180, flip: [x, y], points: 60, samples: 2, settle_s: 0.01}
+  - sweep: {orientation: z180, flip: [x, y], points: 100, samples: 2, settle_s: 0.01}
   - prompt: {message: turn y, orientation: y180}
-  - sweep: {orientation: y180, flip: [x, z], points: 60, samples: 2, settle_s: 0.01}
+  - sweep: {orientation: y180, flip: [x, z], points: 100, samples: 2, settle_s: 0.01}
   - combine: {use: three_orientation_average, joint_fit: true}
   - calibrate: {method: all}
 )";
@@ -84,7 +84,7 @@ TEST(TwoSensorCampaign, EachSensorGetsItsFitAndTheirRelativeRotationIsTheSimulat
     EXPECT_GT(p.sigma_deg(k), 0.0);
     EXPECT_LT(std::abs(error_deg(k)), 4.0 * p.sigma_deg(k) + 0.005) << "axis " << k;
   }
-  EXPECT_EQ(p.residual_ut.size(), 180u) << "every point both sensors measured";
+  EXPECT_EQ(p.residual_ut.size(), 300u) << "every point both sensors measured";
 
   // What `helmcal run` does after the engine: the report of the run folder and the headers.
   report::write_run_report(dir);
