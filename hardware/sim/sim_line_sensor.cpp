@@ -3,10 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
-#include <sstream>
 
 #include "common/yaml_reader.hpp"
 #include "hardware/serial/line_checksum.hpp"
+#include "hardware/sim/line_commands.hpp"
 #include "hardware/sim/pty_device.hpp"
 #include "hardware/sim/sim_element.hpp"
 #include "hardware/sim/sim_serial_yaml.hpp"
@@ -76,34 +76,7 @@ struct SimLineSensorDevice::Impl {
   }
 
   void on_line(const std::string& line) {
-    std::istringstream in(line);
-    std::string cmd;
-    std::string arg;
-    in >> cmd >> arg;
-    for (char& ch : cmd) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-    for (char& ch : arg) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-    if (cmd == "ID?") {
-      pty.send_line("#ID RM3100-LINE 1.0 SIM CC=" + std::to_string(config.cycle_count));
-    } else if (cmd == "Q") {
-      send_sample();
-    } else if (cmd == "STREAM" && (arg == "ON" || arg == "OFF")) {
-      streaming = arg == "ON";
-      pty.send_line("#OK STREAM " + arg);
-    } else if (cmd == "RATE") {
-      double r = 0;
-      try {
-        r = std::stod(arg);
-      } catch (const std::exception&) {
-      }
-      if (!(r > 0 && r <= 1000)) {
-        pty.send_line("#ERR RATE " + arg + ": use 0.1 to 1000 Hz");
-        return;
-      }
-      pty.set_tick_period(tick_period_of(r));
-      pty.send_line("#OK RATE " + arg);
-    } else if (!cmd.empty()) {
-      pty.send_line("#ERR UNKNOWN " + line.substr(0, 40));
-    }
+    answer_line_command(pty, line, {"RM3100-LINE 1.0 SIM CC=" + std::to_string(config.cycle_count), [this] { send_sample(); }, &streaming});
   }
 
   void on_tick() {
