@@ -138,8 +138,9 @@ TEST(CoilField, CoilMatrixAtTheCentreIsTheCentreMatrixAndElsewhereEachPairsShape
   // With a diagonal centre matrix, column j is pair j's Biot-Savart field scaled to K(j, j).
   const Mat3 diag = k.diagonal().asDiagonal();
   const Mat3 kd = coil_matrix_at(test_cage(), diag, p);
+  const CoilGeometry cage = test_cage();  // a reference into the temporary would dangle
   for (int j = 0; j < 3; ++j) {
-    const auto& pair = test_cage().axes[static_cast<std::size_t>(j)];
+    const CoilAxisGeometry& pair = cage.axes[static_cast<std::size_t>(j)];
     const Vec3 b = pair_field_ut_per_ampere_turn(pair, j, p);
     const double b0 = pair_field_ut_per_ampere_turn(pair, j, Vec3::Zero())[j];
     EXPECT_LT((kd.col(j) - b * (diag(j, j) / b0)).norm(), 1e-12 * diag(j, j));
