@@ -26,6 +26,12 @@ bool complete(const std::vector<const PointSamples*>& row) {
 }
 }  // namespace
 
+Vec3 mean_reading_ut(const PointSamples& point) {
+  Vec3 sum = Vec3::Zero();
+  for (const Vec3& r : point.readings_ut) sum += r;
+  return point.readings_ut.empty() ? sum : Vec3(sum / static_cast<double>(point.readings_ut.size()));
+}
+
 std::vector<CombinedSample> average_orientations(const std::vector<OrientationSweep>& sweeps) {
   std::vector<CombinedSample> out;
   if (sweeps.empty()) return out;

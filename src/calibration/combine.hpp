@@ -23,6 +23,9 @@ struct PointSamples {
   std::vector<Vec3> readings_ut;          // usable samples, in the order taken
 };
 
+// The mean of a point's usable samples (zero when it has none).
+Vec3 mean_reading_ut(const PointSamples& point);
+
 struct OrientationSweep {
   std::string orientation;                // "initial", "z180", ...
   Mat3 rotation = Mat3::Identity();       // R_k, sensor -> coil

@@ -14,11 +14,20 @@
 namespace helmcal::report {
 
 namespace {
-constexpr const char* kAlignmentHeaderFileName = "alignment.h";
+
+namespace fs = std::filesystem;
+
+// calibration.h beside the calibration.json it is made from, in `folder`.
+void write_c_header(const fs::path& folder, const calibration::CalibrationReport& calibration, CHeaderInfo info) {
+  info.source = (folder / runfolder::CalibrationFile::kFileName).string();
+  write_file_atomically(folder / runfolder::kCHeaderFileName,
+                        c_header(calibration.fit.constants, calibration.field_ut, info,
+                                 calibration.vector ? &*calibration.vector : nullptr));
+}
+
 }  // namespace
 
 void write_run_report(const std::string& run_dir) {
-  namespace fs = std::filesystem;
   const RunView view = load_run_view(run_dir);
   const RenderedReport rendered = render_report(view);
   const fs::path dir(run_dir);
@@ -37,10 +46,7 @@ void write_run_report(const std::string& run_dir) {
       info.satellite = view.run->metadata.satellite;
       info.sensor = view.run->metadata.sensor;
     }
-    info.source = (dir / runfolder::CalibrationFile::kFileName).string();
-    write_file_atomically(dir / runfolder::kCHeaderFileName,
-                          c_header(view.calibration->fit.constants, view.calibration->field_ut, info,
-                                   view.calibration->vector ? &*view.calibration->vector : nullptr));
+    write_c_header(dir, *view.calibration, info);
   }
   // A campaign of several sensors: each its header, its identifiers prefixed with its name, so the
   // flight software includes them side by side with alignment.h.
@@ -50,16 +56,12 @@ void write_run_report(const std::string& run_dir) {
       CHeaderInfo info;
       if (view.run) info.satellite = view.run->metadata.satellite;
       info.sensor = s.entry.name + (s.entry.device.empty() ? "" : " (" + s.entry.device + ")");
-      const fs::path own = runfolder::sensor_dir(dir, s.entry.name);
-      info.source = (own / runfolder::CalibrationFile::kFileName).string();
       info.prefix = s.entry.name;
-      write_file_atomically(own / runfolder::kCHeaderFileName,
-                            c_header(s.calibration->fit.constants, s.calibration->field_ut, info,
-                                     s.calibration->vector ? &*s.calibration->vector : nullptr));
+      write_c_header(runfolder::sensor_dir(dir, s.entry.name), *s.calibration, info);
     }
   }
   if (view.alignment) {
-    write_file_atomically(dir / kAlignmentHeaderFileName,
+    write_file_atomically(dir / runfolder::kAlignmentHeaderFileName,
                           alignment_c_header(runfolder::relative_alignments(*view.alignment),
                                              (dir / runfolder::AlignmentFile::kFileName).string()));
   }

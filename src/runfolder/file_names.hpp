@@ -19,6 +19,8 @@ inline constexpr const char* kReportFileName = "report.html";
 inline constexpr const char* kPlaybackProfileFileName = "profile.csv";
 // The C header the flight software includes (src/report writes it from calibration.json).
 inline constexpr const char* kCHeaderFileName = "calibration.h";
+// With two or more sensors' vector fits: their rotations against each other (from alignment.json).
+inline constexpr const char* kAlignmentHeaderFileName = "alignment.h";
 
 // A campaign of several sensors: each sensor's own files (self_test.json, combine.json,
 // dataset.csv, calibration.json, calibration.h) in sensors/NAME/. The primary's are also at the

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "calibration/combine.hpp"
 #include "calibration/relative_alignment.hpp"
 
 namespace helmcal::sequencer {
@@ -15,10 +16,7 @@ std::map<PointKey, Vec3> point_means(const SensorSweeps& sweeps) {
   std::map<PointKey, Vec3> out;
   for (const auto& entry : sweeps) {
     for (const calibration::PointSamples& p : entry.second.points) {
-      if (p.readings_ut.empty()) continue;
-      Vec3 mean = Vec3::Zero();
-      for (const Vec3& r : p.readings_ut) mean += r;
-      out[{entry.first, p.point}] = mean / static_cast<double>(p.readings_ut.size());
+      if (!p.readings_ut.empty()) out[{entry.first, p.point}] = calibration::mean_reading_ut(p);
     }
   }
   return out;

@@ -26,7 +26,6 @@ namespace {
 struct SensorPoint {
   std::vector<runfolder::MeasurementRow> rows;
   calibration::PointSamples point;
-  Vec3 last = Vec3::Zero();
   double rate_hz = 0.0;  // measured over the point's samples (0 when fewer than two)
   std::exception_ptr error;
 };
@@ -36,9 +35,9 @@ struct SensorPoint {
 // one and a half a flush cost (it cut the line on its way, then the next was waited for). The
 // rest follow it.
 SensorPoint sample_sensor(const SensorUnderTest& sensor, const SweepStep& s, Clock::SteadyTime settled,
-                          const runfolder::MeasurementRow& common, const Vec3& target_sensor) {
+                          const runfolder::MeasurementRow& common) {
   SensorPoint out;
-  out.point = {common.point, target_sensor, {}};
+  out.point = {common.point, common.target_sensor_ut, {}};
   try {
     std::chrono::system_clock::time_point first_time{}, last_time{};
     for (int k = 0; k < s.samples; ++k) {
@@ -55,7 +54,6 @@ SensorPoint sample_sensor(const SensorUnderTest& sensor, const SweepStep& s, Clo
       row.time = iso_utc(m.time);
       row.sensor = sensor.name;
       if (!row.overflow && !row.invalid) out.point.readings_ut.push_back(m.field_ut);
-      out.last = m.field_ut;
       out.rows.push_back(row);
     }
     const double span_s = std::chrono::duration<double>(last_time - first_time).count();
@@ -69,15 +67,14 @@ SensorPoint sample_sensor(const SensorUnderTest& sensor, const SweepStep& s, Clo
 // Every sensor in the same settled window: the primary on this thread, each other on its own,
 // so a point takes the slowest sensor's time, not the sum.
 std::vector<SensorPoint> sample_sensors(const std::vector<SensorUnderTest>& sensors, const SweepStep& s,
-                                        Clock::SteadyTime settled, const runfolder::MeasurementRow& common,
-                                        const Vec3& target_sensor) {
+                                        Clock::SteadyTime settled, const runfolder::MeasurementRow& common) {
   std::vector<std::future<SensorPoint>> others;
   for (std::size_t i = 1; i < sensors.size(); ++i) {
     others.push_back(std::async(std::launch::async, sample_sensor, std::cref(sensors[i]), std::cref(s), settled,
-                                std::cref(common), std::cref(target_sensor)));
+                                std::cref(common)));
   }
   std::vector<SensorPoint> out;
-  out.push_back(sample_sensor(sensors.front(), s, settled, common, target_sensor));
+  out.push_back(sample_sensor(sensors.front(), s, settled, common));
   for (auto& f : others) out.push_back(f.get());
   return out;
 }
@@ -107,11 +104,7 @@ PointEvent point_event(const Progress& progress, int index, const std::string& s
   e.campaign_eta_s = static_cast<double>(progress.campaign_eta().count());
   e.target_sensor_ut = target_sensor;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto& readings = points[i].point.readings_ut;
-    Vec3 mean = Vec3::Zero();
-    for (const Vec3& r : readings) mean += r;
-    if (!readings.empty()) mean /= static_cast<double>(readings.size());
-    e.sensors.push_back({sensors[i].name, mean, points[i].rate_hz});
+    e.sensors.push_back({sensors[i].name, calibration::mean_reading_ut(points[i].point), points[i].rate_hz});
   }
   e.measured_ut = e.sensors.front().measured_ut;
   e.sensor_rate_hz = e.sensors.front().rate_hz;
@@ -176,7 +169,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     common.target_coil_ut = target_coil;
     common.target_sensor_ut = target_sensor;
     common.set_a = current;
-    std::vector<SensorPoint> points = sample_sensors(sensors, s, sampling_start, common, target_sensor);
+    std::vector<SensorPoint> points = sample_sensors(sensors, s, sampling_start, common);
     const auto sampling_end = clock.now();
 
     // A sensor that failed: an optional one is left out from here on (its points so far are
@@ -214,7 +207,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     ctx.control.record_point(index, name, p, rows_csv);
     timing.storage += clock.now() - storage_start;
     for (std::size_t i = 0; i < points.size(); ++i) out.sweeps[sensors[i].name].points.push_back(points[i].point);
-    progress.point_done(p, target_sensor, points.front().last);
+    progress.point_done(p, target_sensor, points.front().rows.back().field_ut);
     ctx.control.notify([&](RunObserver& o) {
       o.on_point(point_event(progress, index, name, target_sensor, sensors, points, current, readback));
     });
