@@ -22,7 +22,9 @@
 #include "live/resumed_coverage.hpp"
 #include "report/run_report.hpp"
 #include "sequencer/campaign_log.hpp"
+#include "runfolder/calibration_file.hpp"
 #include "runfolder/file_names.hpp"
+#include "runfolder/measurements_file.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/operator_io.hpp"
@@ -62,7 +64,15 @@ void print_results(const sequencer::RunSummary& s) {
     for (const auto& r : c.verdict.reasons) std::printf("                %s\n", r.c_str());
   }
   if (s.sweep_timing.points > 0) std::printf("  sweeps        %s\n", s.sweep_timing.describe().c_str());
-  std::printf("  results in    %s (report.html, calibration.json, measurements.csv)\n", s.run_dir.c_str());
+  // Only what the folder has: a run that stopped before its calibrate step has no calibration.json,
+  // and one that failed has no report until `helmcal report` is run.
+  std::string files;
+  for (const char* name : {runfolder::kReportFileName, runfolder::CalibrationFile::kFileName,
+                           runfolder::MeasurementsFile::kFileName}) {
+    if (!std::filesystem::exists(std::filesystem::path(s.run_dir) / name)) continue;
+    files += (files.empty() ? "" : ", ") + std::string(name);
+  }
+  std::printf("  results in    %s%s\n", s.run_dir.c_str(), files.empty() ? "" : (" (" + files + ")").c_str());
 }
 
 int run_campaign(const RunArgs& a) {

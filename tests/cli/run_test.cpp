@@ -138,7 +138,7 @@ TEST(RunCli, QuickCheckRunsAndWritesTheRunFolderNeverOverwritingIt) {
                           "/tests/integration/sim-fast.yaml --yes --out " + out;
   const RunResult r = run_shell(cmd);
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("results in"), std::string::npos);
+  EXPECT_NE(r.output.find("(report.html, calibration.json, measurements.csv)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("Earth field"), std::string::npos);
   for (const char* f : {"procedure.yaml", "lab.yaml", "campaign.log", "measurements.csv", "earth_field.json",
                         "dataset.csv", "calibration.json", "combine.json", "journal.jsonl", "run.json"}) {
@@ -179,6 +179,35 @@ std::string run_quick_check(const fs::path& lab, const std::string& out, RunResu
 
 // The quick-check campaign with the supply over Modbus RTU: the simulated supply behind a
 // pseudo-terminal (simulation.supply_link: rtu), the driver on the other end, the whole run.
+TEST(RunCli, AFailedRunsSummaryNamesOnlyTheFilesItsFolderHas) {
+  // The sensor's stream stalled from the start: the check step fails before any point, so the
+  // folder has no calibration.json and no report, and the summary must not send anyone to them.
+  const helmcal::test_support::TempDir scratch("cli-run-failed");
+  const std::string config = (scratch.path() / "stalled.yaml").string();
+  std::string text = helmcal::test_support::read_text(std::string(HELMCAL_SOURCE_DIR) + "/tests/integration/sim-fast.yaml");
+  const std::string healthy = "faults: {garbage_probability: 0, partial_probability: 0, stalled: false, unplugged: false, overflow: false}";
+  const auto at = text.find(healthy);
+  ASSERT_NE(at, std::string::npos) << "the sensor's faults line of sim-fast.yaml moved";
+  text.replace(at, healthy.size(), "faults: {garbage_probability: 0, partial_probability: 0, stalled: true, unplugged: false, overflow: false}");
+  // The copy lives elsewhere, so its preset is named by its absolute path.
+  const std::string relative_presets = "../../config/presets/";
+  const auto preset_at = text.find(relative_presets);
+  ASSERT_NE(preset_at, std::string::npos);
+  text.replace(preset_at, relative_presets.size(), std::string(HELMCAL_SOURCE_DIR) + "/config/presets/");
+  helmcal::test_support::write_text(config, text);
+  const std::string out = (scratch.path() / "run").string();
+  const RunResult r = run_shell(std::string(HELMCAL_BINARY) + " run " + HELMCAL_SOURCE_DIR +
+                                "/procedures/quick-check.yaml --config " + config + " --yes --out " + out);
+  ASSERT_EQ(r.exit_code, 1) << r.output;
+  const auto line_at = r.output.find("results in");
+  ASSERT_NE(line_at, std::string::npos) << r.output;
+  const std::string line = r.output.substr(line_at, r.output.find('\n', line_at) - line_at);
+  EXPECT_FALSE(fs::exists(out + "/calibration.json"));
+  EXPECT_EQ(line.find("calibration.json"), std::string::npos) << line;
+  EXPECT_EQ(line.find("report.html"), std::string::npos) << line;
+  EXPECT_NE(line.find(out), std::string::npos) << line;
+}
+
 TEST(RunCli, QuickCheckRunsWithTheSupplyOverModbusRtu) {
   const helmcal::test_support::TempDir dir_scratch("cli-rtu");
   const std::string dir = dir_scratch.path().string();
