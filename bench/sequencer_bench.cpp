@@ -47,7 +47,7 @@ void BM_SweepPoint(benchmark::State& state) {
     o.interrupts = &irq;
     o.console_log = false;
     sequencer::Engine engine(procedure, {hw.supply.get(), &hw.sensor(), hw.reference.get(), hw.fixture.get(),
-                                         config.coils.matrix_ut_per_a, config.coils.earth_field_max_ut},
+                                         config.coils.matrix_ut_per_a, config.coils.earth_field_max_ut, {}},
                              o);
     const auto summary = engine.run();
     measured += summary.points_measured;

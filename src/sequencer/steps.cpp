@@ -76,7 +76,8 @@ void Engine::run_body(int, const EarthFieldStep& s, runfolder::StepDoneRecord& d
 void Engine::run_body(int, const PromptStep& s, runfolder::StepDoneRecord&) { confirm(s.message, s.orientation); }
 
 void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&) {
-  SweepInputs in{.coils = coils_for("sweep"), .sweeps = {}, .done = {}, .figures = options_.campaign_figures};
+  SweepInputs in{.coils = coils_for("sweep"), .sweeps = {}, .done = {}, .figures = options_.campaign_figures,
+                 .sensors = {}, .optional_sensors = {}};
   for (const SensorUnderTest& sensor : lab_.sensors) {
     if (data_.dropped_sensors.count(sensor.name)) continue;
     in.sensors.push_back(sensor);

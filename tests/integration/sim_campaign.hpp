@@ -33,7 +33,7 @@ class SimCampaign {
                             sequencer::Interrupts& irq, std::function<void(int, long)> hook = {}) {
     hardware::Lab lab = sim::make_lab_with_operator(sim_.lab_config());
     sequencer::EngineLab el{lab.supply.get(), &lab.sensor(), lab.reference.get(), lab.fixture.get(),
-                            config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
+                            config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut, {}};
     for (const auto& s : lab.sensors) el.sensors.push_back({s.name, s.device.get()});
     sequencer::EngineOptions o = test_support::engine_options(dir, op_, irq);
     o.resume = resume;

@@ -59,7 +59,7 @@ TEST(CampaignLog, DriverRetriesUnderInjectedFaultsAreInCampaignLog) {
     o.log = log;
     sequencer::EngineLab engine_lab{drivers.supply.get(), &drivers.sensor(), drivers.reference.get(),
                                     drivers.fixture.get(), driven.coils.matrix_ut_per_a,
-                                    driven.coils.earth_field_max_ut};
+                                    driven.coils.earth_field_max_ut, {}};
     sim::ModbusFaults busy;
     busy.exception_probability = 0.1;
     busy.exception_code = 6;

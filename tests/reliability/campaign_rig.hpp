@@ -113,7 +113,7 @@ inline RunOutcome run_campaign(const sequencer::Procedure& procedure, const hard
   o.config_text = "fault-matrix lab";  // stands for the config file; the same on resume
   o.config_path = "fault-matrix-lab.yaml";
   sequencer::EngineLab lab{instruments.supply, instruments.sensor, instruments.reference, instruments.fixture,
-                           driven.coils.matrix_ut_per_a, driven.coils.earth_field_max_ut};
+                           driven.coils.matrix_ut_per_a, driven.coils.earth_field_max_ut, {}};
   RunOutcome out;
   try {
     out.summary = sequencer::Engine(procedure, lab, o).run();

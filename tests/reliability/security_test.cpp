@@ -141,7 +141,7 @@ TEST(Security, DriverRefusesCurrentsBeyondItsLimitWhenValidationIsBypassed) {
   const sequencer::EngineOptions o = test_support::engine_options(run_dir.path().string(), op, irq);
   sequencer::EngineLab engine_lab{drivers.supply.get(), &drivers.sensor(), drivers.reference.get(),
                                   drivers.fixture.get(), driven.coils.matrix_ut_per_a,
-                                  driven.coils.earth_field_max_ut};
+                                  driven.coils.earth_field_max_ut, {}};
   sequencer::RunSummary summary;
   try {
     summary = sequencer::Engine(p, engine_lab, o).run();

@@ -62,7 +62,7 @@ struct FakeCampaign {
   sequencer::RunSummary run(bool resume = false, std::function<void(int, long)> hook = {}, bool with_fixture = true,
                             sequencer::Interrupts* interrupts = nullptr) {
     sequencer::EngineLab lab{&supply, &sensor, &reference, with_fixture ? &fixture : nullptr,
-                             sequencer::Mat3::Identity() * 40.0, 65.0};
+                             sequencer::Mat3::Identity() * 40.0, 65.0, {}};
     sequencer::EngineOptions o =
         test_support::engine_options(dir, op, interrupts ? *interrupts : irq, *clock);
     o.resume = resume;

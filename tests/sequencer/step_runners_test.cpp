@@ -74,7 +74,7 @@ struct RunnerBench {
   test::FakeSupply supply{world};
   test::FakeMagnetometer sensor{world, true};
   test::FakeMagnetometer reference{world, false, Vec3(0.2, -0.15, 0.1)};
-  EngineLab lab{&supply, &sensor, &reference, nullptr, Mat3::Identity() * 40.0, 100.0};
+  EngineLab lab{&supply, &sensor, &reference, nullptr, Mat3::Identity() * 40.0, 100.0, {}};
   std::shared_ptr<spdlog::logger> log =
       std::make_shared<spdlog::logger>("runners", std::make_shared<spdlog::sinks::null_sink_mt>());
   Progress progress{false, stderr, log};
@@ -122,7 +122,7 @@ TEST(StepRunners, SweepRecordsEveryPointItMeasuresAndKeepsTheRestoredOnes) {
   // A resumed sweep: points 1 and 4 are already on disk.
   calibration::OrientationSweep restored;
   for (long p : {1L, 4L}) restored.points.push_back({p, Vec3(1, 2, 3), {Vec3(1, 2, 3)}});
-  const SweepOutcome out = run_sweep(3, step, SweepInputs{coils, {{"sensor", restored}}, {1, 4}, std::nullopt}, ctx);
+  const SweepOutcome out = run_sweep(3, step, SweepInputs{coils, {{"sensor", restored}}, {1, 4}, std::nullopt, {}, {}}, ctx);
 
   std::vector<long> recorded = b.control.recorded;
   std::sort(recorded.begin(), recorded.end());
@@ -167,7 +167,7 @@ TEST(StepRunners, SweepSamplesEverySensorAtEachPointInOneRecord) {
   step.samples = 3;
   step.settle = Millis(0);
   const SweepOutcome out =
-      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}}, ctx);
+      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}, .done = {}, .figures = {}, .sensors = {}, .optional_sensors = {}}, ctx);
   EXPECT_EQ(b.control.recorded.size(), 5u) << "one record per point, both sensors' rows in it";
   EXPECT_EQ(b.control.rows_recorded, 5 * 3 * 2);
   ASSERT_EQ(out.sweeps.size(), 2u);
@@ -189,7 +189,7 @@ TEST(StepRunners, AFailingSensorStopsTheSweepSayingWhatToDoUnlessItIsOptional) {
     step.points = 6;
     step.samples = 3;
     step.settle = Millis(0);
-    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}};
+    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}, .done = {}, .figures = {}, .sensors = {}, .optional_sensors = {}};
     if (optional) in.optional_sensors = {"boom"};
     if (!optional) {
       try {
