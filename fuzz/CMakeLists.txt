@@ -5,7 +5,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "HELMCAL_FUZZ needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
 endif()
 
-set(HELMCAL_FUZZ_TARGETS bridge_line reference_line register_codec dataset_csv procedure lab_config)
+set(HELMCAL_FUZZ_TARGETS bridge_line reference_line register_codec dataset_csv procedure lab_config hil_message)
 foreach(t IN LISTS HELMCAL_FUZZ_TARGETS)
   add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/${t}_target.cpp)
   target_compile_definitions(fuzz_${t} PRIVATE HELMCAL_LIBFUZZER)

@@ -96,7 +96,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   const std::string& file = source_path;
   const yaml::Section top(file, root, "",
                           {"name", "description", "coils", "supply", "identify", "sensor", "sensors", "reference",
-                           "simulation_control", "simulation"});
+                           "simulation_control", "simulation", "hil"});
   LabConfig config;
   config.source_path = source_path;
   config.document = root;
@@ -110,6 +110,10 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   if (config.coils.geometry) check_sensors_inside_coils(*config.coils.geometry, config.sensors, top, file);
   config.reference =
       parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
+  if (top.has("hil")) {
+    const yaml::Section hil = top.child("hil", {"client_timeout_ms"});
+    if (const auto ms = hil.integer("client_timeout_ms", 1, 60000)) config.hil.client_timeout_ms = static_cast<int>(*ms);
+  }
   if (const auto n = top.get("simulation_control"); n && !n.IsNull()) {
     const std::string endpoint = yaml::as_text(file, n, "simulation_control");
     try {

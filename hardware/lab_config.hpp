@@ -24,6 +24,12 @@ struct CoilConfig {
   std::optional<CoilGeometry> geometry;
 };
 
+// `helmcal hil` (docs/hil.md): how long a client may stay silent before the coils are ramped to
+// zero and the server waits for the next client.
+struct HilConfig {
+  int client_timeout_ms = 500;
+};
+
 struct LabConfig {
   std::string name;
   std::string source_path;          // the file it was read from, for messages and the run folder
@@ -33,6 +39,7 @@ struct LabConfig {
   // primary: its calibration is the run's calibration.json, and playback reads it.
   std::vector<LabSensor> sensors{LabSensor{}};
   ReferenceConfig reference;        // the reference magnetometer at the centre
+  HilConfig hil;
   // Set only for a simulated lab: where its simulation control listens (tcp://127.0.0.1:PORT).
   // The simulated operator turns the fixture through it.
   std::optional<std::string> simulation_control;

@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FUZZ_SECONDS="${FUZZ_SECONDS:-20}"
-ALL_TARGETS=(bridge_line reference_line register_codec dataset_csv procedure lab_config)
+ALL_TARGETS=(bridge_line reference_line register_codec dataset_csv procedure lab_config hil_message)
 [ $# -gt 0 ] && TARGETS=("$@") || TARGETS=("${ALL_TARGETS[@]}")
 
 source scripts/configure-sanitized.sh

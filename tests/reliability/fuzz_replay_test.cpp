@@ -15,6 +15,7 @@
 // The targets, each registering itself by name (fuzz/fuzz_target.hpp).
 #include "fuzz/bridge_line_target.cpp"
 #include "fuzz/dataset_csv_target.cpp"
+#include "fuzz/hil_message_target.cpp"
 #include "fuzz/lab_config_target.cpp"
 #include "fuzz/procedure_target.cpp"
 #include "fuzz/reference_line_target.cpp"
@@ -53,7 +54,7 @@ TEST_P(FuzzReplay, EverySavedInputIsHandled) {
 }
 
 const std::vector<std::string> kReplayedTargets = {"bridge_line", "reference_line", "register_codec",
-                                                   "dataset_csv", "procedure", "lab_config"};
+                                                   "dataset_csv", "procedure", "lab_config", "hil_message"};
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay, ::testing::ValuesIn(kReplayedTargets),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
