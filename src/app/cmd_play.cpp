@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "app/cage_input.hpp"
 #include "app/commands.hpp"
 #include "app/live_view.hpp"
 #include "app/run_inputs.hpp"
@@ -117,29 +118,6 @@ void check_profile_matches_copy(const std::string& profile, const std::string& r
   }
 }
 
-// The cage file, refused (InputError, exit 2) unless it was measured on this lab config's text:
-// E_hat and K belong to the coils and the reference as that config describes them, and a changed
-// config (another supply, another matrix, a moved reference) makes them wrong without a sign. The
-// same text under another path is the same lab: a warning only.
-runfolder::CageFile read_matching_cage(const std::string& path, const std::string& config_path,
-                                       const std::string& config_text) {
-  runfolder::CageFile cage = runfolder::read_cage_file(path);
-  const std::string config_hash = sequencer::text_hash(config_text);
-  if (cage.lab_config_hash != config_hash) {
-    throw InputError(fmt::format("--cage {}: measured with another lab config ({}, hash {}) than {} (hash {}): play "
-                                 "with --config {} or without --cage to measure the Earth field on this one",
-                                 path, cage.lab_config, cage.lab_config_hash, config_path, config_hash,
-                                 cage.lab_config));
-  }
-  std::error_code ec;
-  const auto same_path = [&](const std::string& x) { return std::filesystem::weakly_canonical(x, ec).string(); };
-  if (same_path(cage.lab_config) != same_path(config_path)) {
-    std::cerr << fmt::format("helmcal play: warning: --cage {} was measured with the lab config {}, this run uses {} "
-                             "(same text, so it is used)\n", path, cage.lab_config, config_path);
-  }
-  return cage;
-}
-
 int run_play(const PlayArgs& a) {
   if (a.max_age_h && !(*a.max_age_h > 0.0)) throw InputError(fmt::format("--max-age-h {}: give a positive number of hours", *a.max_age_h));
   if (!(a.speed > 0.0)) throw InputError(fmt::format("--speed {}: give a positive factor", a.speed));
@@ -165,7 +143,7 @@ int run_play(const PlayArgs& a) {
   load_lab_inputs(in, a.config, a.resume ? *a.resume : std::string(), "play");
   sequencer::check_physics(in.procedure, lab_limits(in.config));
   std::optional<runfolder::CageFile> cage;
-  if (cage_path) cage = read_matching_cage(*cage_path, in.recorded_config_path(), in.config_text);
+  if (cage_path) cage = read_matching_cage(*cage_path, in.recorded_config_path(), in.config_text, "play");
 
   // Bound before the run folder exists, so a port in use leaves nothing behind.
   sequencer::Interrupts interrupts;

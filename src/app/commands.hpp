@@ -25,5 +25,6 @@ void add_guard_command(CLI::App& app, Runner& runner);      // cmd_guard.cpp: th
 void add_serve_command(CLI::App& app, Runner& runner);      // cmd_serve.cpp
 void add_orbit_command(CLI::App& app, Runner& runner);      // cmd_orbit.cpp
 void add_play_command(CLI::App& app, Runner& runner);       // cmd_play.cpp
+void add_hil_command(CLI::App& app, Runner& runner);        // cmd_hil.cpp
 
 }  // namespace helmcal::app

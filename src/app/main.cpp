@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   app::add_guard_command(app, runner);
   app::add_orbit_command(app, runner);
   app::add_play_command(app, runner);
+  app::add_hil_command(app, runner);
 
   try {
     app.parse(argc, argv);

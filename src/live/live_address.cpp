@@ -10,8 +10,8 @@
 
 namespace helmcal::live {
 
-LiveAddress parse_live_address(const std::string& text) {
-  const std::string usage = fmt::format("--live {}: give HOST:PORT, e.g. 127.0.0.1:8080 (port 0: a free one)", text);
+LiveAddress parse_live_address(const std::string& text, const char* option) {
+  const std::string usage = fmt::format("{} {}: give HOST:PORT, e.g. 127.0.0.1:8080 (port 0: a free one)", option, text);
   const auto colon = text.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) throw InputError(usage);
   std::string host = text.substr(0, colon);
@@ -20,11 +20,11 @@ LiveAddress parse_live_address(const std::string& text) {
   unsigned port = 0;
   const auto [end, ec] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
   if (ec != std::errc() || end != port_text.data() + port_text.size() || port > 65535) {
-    throw InputError(fmt::format("--live {}: the port '{}' is not a number from 0 to 65535", text, port_text));
+    throw InputError(fmt::format("{} {}: the port '{}' is not a number from 0 to 65535", option, text, port_text));
   }
   boost::system::error_code bad;
   const auto address = boost::asio::ip::make_address(host, bad);
-  if (bad) throw InputError(fmt::format("--live {}: '{}' is not an IP address: give one, e.g. 127.0.0.1:8080", text, host));
+  if (bad) throw InputError(fmt::format("{} {}: '{}' is not an IP address: give one, e.g. 127.0.0.1:8080", option, text, host));
   return {host, static_cast<unsigned short>(port), address.is_loopback()};
 }
 

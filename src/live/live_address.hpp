@@ -13,6 +13,7 @@ struct LiveAddress {
 
 inline constexpr const char* kDefaultLiveAddress = "127.0.0.1:0";
 
-LiveAddress parse_live_address(const std::string& text);
+// `option` names the command-line option in messages ("--live", "--listen").
+LiveAddress parse_live_address(const std::string& text, const char* option = "--live");
 
 }  // namespace helmcal::live

@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/percentile.hpp"
 #include "calibration/earth_field.hpp"
 #include "common/durable_file.hpp"
 #include "common/error.hpp"
@@ -55,13 +56,6 @@ runfolder::PlaybackCalibrationMethod method_record(const std::string& method, co
 
 double seconds_between(std::chrono::system_clock::time_point from, std::chrono::system_clock::time_point to) {
   return std::chrono::duration<double>(to - from).count();
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) - 1;
-  return v[std::min(i, v.size() - 1)];
 }
 
 }  // namespace

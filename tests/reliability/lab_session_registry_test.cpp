@@ -47,7 +47,7 @@ const std::map<std::string, LabUse>& registry() {
       {"identify", LabUse::reads_instruments}, {"relays", LabUse::reads_instruments},
       {"validate", LabUse::none},         {"calibrate", LabUse::none},      {"apply", LabUse::none},
       {"report", LabUse::none},           {"simulate", LabUse::none},       {"serve", LabUse::none},
-      {"ports", LabUse::none},            {"orbit", LabUse::none},
+      {"ports", LabUse::none},            {"orbit", LabUse::none},          {"hil", LabUse::drives_coils},
   };
   return r;
 }
@@ -112,6 +112,8 @@ class LabCommands : public ::testing::Test {
     const std::string out = (dir.path() / (command + "-" + std::to_string(n))).string();
     if (command == "run") return {"run", (dir.path() / "procedure.yaml").string(), "--config", lab, "--yes", "--out", out};
     if (command == "play") return {"play", (dir.path() / "profile.csv").string(), "--config", lab, "--yes", "--out", out};
+    // No client comes: it serves for no time after the Earth-field estimate, and ends.
+    if (command == "hil") return {"hil", "--config", lab, "--yes", "--listen", "127.0.0.1:0", "--wait-s", "0", "--out", out};
     if (command == "field") return {"field", "1", "2", "3", "--config", lab, "--hold-s", "0"};
     if (command == "check") return {"check", "--config", lab, "--samples", "2"};
     if (command == "read") return {"read", "sensor", "--config", lab, "--count", "2"};
@@ -157,7 +159,7 @@ TEST_F(LabCommands, EveryCommandThatOpensTheLabIsRefusedWhileAnotherHoldsIt) {
     EXPECT_EQ(r.output.find("guardian started"), std::string::npos) << command << ":\n" << r.output;
     EXPECT_FALSE(fs::exists(dir.path() / (command + "-1"))) << command << " left a run folder behind";
   }
-  EXPECT_EQ(opened, 7);
+  EXPECT_EQ(opened, 8);
   EXPECT_FALSE(control->supply_state().outputs_on) << "a refused command turned the outputs on";
 }
 

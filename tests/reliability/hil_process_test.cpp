@@ -1,0 +1,141 @@
+// `helmcal hil` as a process, against the simulated lab served by another (`helmcal simulate`),
+// driven by a real TCP client through the protocol (docs/hil.md):
+// - a field set is the field the reference reads; a malformed line, an unknown message and a field
+//   out of reach are each answered with an error naming it, nothing applied, the session going on;
+// - a client that goes silent, or goes, gets the coils ramped to zero and the outputs off, and the
+//   server takes the next client; a wrong token closes the connection;
+// - SIGKILL of `helmcal hil` with a field applied leaves the guardian to bring the supply to zero.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <thread>
+
+#include "hardware/sim/sim_control_client.hpp"
+#include "support/eventually.hpp"
+#include "tests/reliability/hil_rig.hpp"
+#include "tests/reliability/simulator_process.hpp"
+#include "tests/support/subprocess.hpp"
+
+namespace hil_process_test {
+
+using namespace helmcal;
+using namespace helmcal::reliability;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+using nlohmann::json;
+using helmcal::hardware::Vec3;
+
+Vec3 vec_of(const json& j) { return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()); }
+
+TEST_F(HilProcess, AFieldSetIsTheFieldTheReferenceReadsAndBadLinesApplyNothing) {
+  ASSERT_NO_FATAL_FAILURE(start_hil());
+  auto c = client("test");
+  c->send({{"type", "subscribe"}, {"instruments", {"reference"}}});
+  const Vec3 field_ut(10.0, -5.0, 20.0);
+  c->send({{"type", "set"}, {"id", "c-1"}, {"t_s", 0.0}, {"field_ut", {field_ut(0), field_ut(1), field_ut(2)}}});
+  const auto applied = c->reply_of("applied");
+  ASSERT_TRUE(applied.has_value());
+  EXPECT_EQ(applied->at("id"), "c-1");
+  const double applied_t_s = applied->at("applied_t_s").get<double>();
+  // The reference's samples from 0.1 s after the set (the coils' L/R is 5 ms), averaged.
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  while (n < 10) {
+    const auto sample = c->reply_of("sample");
+    ASSERT_TRUE(sample.has_value()) << "the reference's samples stopped after " << n;
+    EXPECT_EQ(sample->at("instrument"), "reference");
+    if (sample->at("t_s").get<double>() < applied_t_s + 0.1) continue;
+    sum += vec_of(sample->at("field_ut"));
+    ++n;
+  }
+  const Vec3 read_ut = sum / n;
+  EXPECT_LT((read_ut - field_ut).cwiseAbs().maxCoeff(), 0.5) << read_ut.transpose();
+  c->send({{"type", "subscribe"}, {"instruments", json::array()}});
+
+  const Vec3 setpoint_a = control->supply_state().setpoint_a;
+  c->send_line("this is not json");
+  auto e = c->reply_of("error");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->at("code"), "malformed");
+  c->send({{"type", "launch"}});
+  e = c->reply_of("error");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->at("code"), "unknown_type");
+  EXPECT_NE(e->at("message").get<std::string>().find("launch"), std::string::npos);
+  c->send({{"type", "set"}, {"id", "c-2"}, {"t_s", 0.1}, {"field_ut", {0.0, 0.0, 400.0}}});
+  e = c->reply_of("error");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->at("code"), "out_of_reach");
+  EXPECT_EQ(e->at("id"), "c-2");
+  EXPECT_NE(e->at("message").get<std::string>().find("max_current_a"), std::string::npos);
+  EXPECT_LT((control->supply_state().setpoint_a - setpoint_a).cwiseAbs().maxCoeff(), 1e-3) << "a refused set moved the coils";
+  c->send({{"type", "status"}});
+  const auto status = c->reply_of("status");
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->at("updates"), 1);
+  EXPECT_EQ(status->at("refused"), 3);
+  EXPECT_EQ(status->at("state"), "applied");
+  EXPECT_NE(status->at("last_error").get<std::string>().find("max_current_a"), std::string::npos);
+}
+
+TEST_F(HilProcess, ASilentOrGoneClientGetsTheCoilsToZeroAndAWrongTokenIsClosed) {
+  ASSERT_NO_FATAL_FAILURE(start_hil());
+  {
+    auto silent = client("silent");
+    silent->send({{"type", "set"}, {"id", "s-1"}, {"t_s", 0.0}, {"field_ut", {-10.0, 5.0, 15.0}}});
+    ASSERT_TRUE(silent->reply_of("applied").has_value());
+    EXPECT_TRUE(control->supply_state().outputs_on);
+    // Then nothing: after hil.client_timeout_ms (500 ms) the server closes it and zeroes the coils.
+    EXPECT_TRUE(coils_at_zero_with_outputs_off(10s)) << control->supply_state().output_a.transpose();
+    EXPECT_FALSE(silent->read_line(5s).has_value());
+    EXPECT_TRUE(silent->closed_by_server());
+  }
+  {
+    auto gone = client("gone");
+    gone->send({{"type", "set"}, {"id", "g-1"}, {"t_s", 0.0}, {"field_ut", {5.0, 5.0, 5.0}}});
+    ASSERT_TRUE(gone->reply_of("applied").has_value());
+    EXPECT_TRUE(control->supply_state().outputs_on);
+    gone->close();
+    EXPECT_TRUE(coils_at_zero_with_outputs_off(10s)) << control->supply_state().output_a.transpose();
+  }
+  {
+    HilLineClient intruder(endpoint);
+    ASSERT_TRUE(intruder.connected());
+    intruder.send({{"type", "hello"}, {"token", std::string(32, '0')}});
+    const auto e = intruder.reply_of("error");
+    ASSERT_TRUE(e.has_value());
+    EXPECT_EQ(e->at("code"), "token");
+    EXPECT_FALSE(intruder.read_line(5s).has_value());
+    EXPECT_TRUE(intruder.closed_by_server());
+  }
+  auto next = client("next");  // the server still serves
+  next->send({{"type", "status"}});
+  const auto status = next->reply_of("status");
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->at("timeouts"), 1);
+  const std::string log = test_support::read_text(run_dir / "campaign.log");
+  EXPECT_NE(log.find("silent for 500 ms"), std::string::npos) << log;
+  EXPECT_EQ(log.find(endpoint.token), std::string::npos) << "the token was logged";
+}
+
+TEST_F(HilProcess, SigkillWithAFieldAppliedLeavesTheGuardianToZeroTheCoils) {
+  ASSERT_NO_FATAL_FAILURE(start_hil());
+  auto c = client("killed");
+  c->send({{"type", "set"}, {"id", "k-1"}, {"t_s", 0.0}, {"field_ut", {20.0, 10.0, -10.0}}});
+  ASSERT_TRUE(c->reply_of("applied").has_value());
+  ASSERT_TRUE(control->supply_state().outputs_on);
+  hil->signal(SIGKILL);
+  EXPECT_EQ(hil->wait(5s).signal, SIGKILL);
+  EXPECT_TRUE(coils_at_zero_with_outputs_off(10s)) << control->supply_state().output_a.transpose();
+  std::string guardian;
+  EXPECT_TRUE(helmcal::testing::eventually(
+      [&] {
+        guardian = fs::exists(run_dir / "guardian.log") ? test_support::read_text(run_dir / "guardian.log") : "";
+        return guardian.find("made safe") != std::string::npos;
+      },
+      20s))
+      << guardian;
+}
+
+}  // namespace hil_process_test
