@@ -70,6 +70,19 @@ void add_playback_figures(const PlaybackView& p, Add& add) {
   }
 }
 
+// A hil run's sets drawn with the playback's figures: the field asked against the reference's
+// reading while it was held, the tracking error, the sensor.
+template <typename Add>
+void add_hil_figures(const HilView& v, Add& add) {
+  add("hil_field.svg", figure_playback_field(v.traces),
+      "Hardware in the loop: the field each client set (solid) and the reference's last reading while it was held "
+      "(dashed), per coil axis, at the time each was applied.");
+  add("hil_tracking.svg", figure_playback_tracking(v.traces),
+      "Tracking error: the reference's reading minus the field asked, per axis, over the applied sets.");
+  add("hil_sensor.svg", figure_playback_sensor(v.traces),
+      "The satellite's magnetometer, raw (solid), against the field asked (dashed): what the client's loop saw.");
+}
+
 }  // namespace
 
 RenderedReport render_report(const RunView& v) {
@@ -81,7 +94,9 @@ RenderedReport render_report(const RunView& v) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
     << "<meta name=\"viewport\" content=\"width=device-width\"><title>helmcal report "
     << esc(name.empty() ? v.run_dir : name) << "</title><style>\n" << report_css() << "</style></head><body>\n";
-  const char* heading = v.playback && !v.calibration ? "Field playback" : "Magnetometer calibration";
+  const char* heading = v.hil && !v.calibration        ? "Hardware in the loop"
+                        : v.playback && !v.calibration ? "Field playback"
+                                                       : "Magnetometer calibration";
   h << "<h1>" << heading << (name.empty() ? "" : ": " + esc(name)) << "</h1>"
     << "<div class=\"sub\">" << esc(satellite.empty() ? "" : satellite + " · ")
     << esc(sensor.empty() ? "" : sensor + " · ") << esc(v.run ? v.run->started : "")
@@ -140,10 +155,11 @@ RenderedReport render_report(const RunView& v) {
       h << "<p class=\"notes\">No per-point data (dataset.csv " << (v.dataset_present ? "unreadable" : "missing")
         << "): the error maps, histogram and heading figures are not drawn.</p>";
     }
-  } else if (!v.playback) {
+  } else if (!v.playback && !v.hil) {
     h << "<p class=\"notes\">No calibration: no figures.</p>";
   }
   if (v.playback && !v.playback->t_s.empty()) add_playback_figures(*v.playback, add);
+  if (v.hil && !v.hil->traces.t_s.empty()) add_hil_figures(*v.hil, add);
 
   // Wide tables (combine.json has many columns) scroll inside their box, not the page.
   auto section = [&](const char* title, const std::string& text) {
@@ -152,6 +168,7 @@ RenderedReport render_report(const RunView& v) {
   if (!v.sensors.empty()) section("Sensors", html::sensors_section(v));
   if (v.alignment) section("Relative alignment of the sensors", html::alignment_section(*v.alignment));
   if (v.playback) section("Field playback", html::playback_section(*v.playback));
+  if (v.hil) section("Hardware in the loop", html::hil_section(*v.hil));
   if (v.earth_field) section("Earth field and coil matrix", html::earth_field_section(*v.earth_field));
   if (v.combine) section("Combining the orientations", html::combine_section(*v.combine));
   if (v.self_test) section("Sensor self-test", html::self_test_section(*v.self_test));

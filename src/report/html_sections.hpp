@@ -28,6 +28,8 @@ std::string combine_section(const runfolder::CombineFile& c);
 std::string self_test_section(const runfolder::SelfTestFile& s);
 // playback.csv and playback.json: the figures over every update and the calibration check.
 std::string playback_section(const PlaybackView& v);
+// hil.csv and hil.json: the session's figures (docs/hil.md).
+std::string hil_section(const HilView& v);
 // sensors.json and sensors/NAME/: each sensor of a campaign of several, its fit and its place.
 std::string sensors_section(const RunView& view);
 // alignment.json: each pair's rotation, its sigma and the residual between their corrected fields.

@@ -9,6 +9,7 @@
 
 #include "calibration/heading.hpp"
 #include "common/csv_reader.hpp"
+#include "common/percentile.hpp"
 #include "common/error.hpp"
 #include "runfolder/playback_rows_file.hpp"
 
@@ -22,13 +23,6 @@ Vec3 rms_of(const std::vector<Vec3>& v) {
   Vec3 sq = Vec3::Zero();
   for (const Vec3& e : v) sq += e.cwiseProduct(e);
   return (sq / static_cast<double>(v.size())).cwiseSqrt();
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::min(i == 0 ? 0 : i - 1, v.size() - 1)];
 }
 
 void read_rows(const fs::path& file, PlaybackView& v) {

@@ -104,8 +104,9 @@ RunView load_run_view(const std::string& run_dir) {
   v.self_test = load_file<runfolder::SelfTestFile>(dir, false, v.notes);
 
   v.playback = load_playback_view(run_dir);
-  // A playback run makes no calibration: its absence is not worth a note there.
-  const bool calibration_expected = !v.playback;
+  v.hil = load_hil_view(run_dir);
+  // A playback or hil run makes no calibration: its absence is not worth a note there.
+  const bool calibration_expected = !v.playback && !v.hil;
   const fs::path calibration_file = dir / runfolder::CalibrationFile::kFileName;
   if (fs::exists(calibration_file)) {
     try {
@@ -143,6 +144,9 @@ RunView load_run_view(const std::string& run_dir) {
   }
   if (v.playback) {
     for (const std::string& n : v.playback->notes) v.notes.push_back(n);
+  }
+  if (v.hil) {
+    for (const std::string& n : v.hil->notes) v.notes.push_back(n);
   }
   load_sensor_views(dir, v);
   return v;

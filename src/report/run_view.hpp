@@ -10,6 +10,7 @@
 
 #include "calibration/result.hpp"
 #include "report/method_points.hpp"
+#include "report/hil_view.hpp"
 #include "report/playback_view.hpp"
 #include "report/point_errors.hpp"
 #include "runfolder/alignment_file.hpp"
@@ -36,6 +37,7 @@ struct RunView {
   std::optional<runfolder::CombineFile> combine;
   std::optional<runfolder::SelfTestFile> self_test;
   std::optional<PlaybackView> playback;        // a playback run (playback.csv)
+  std::optional<HilView> hil;                  // a hil run (hil.csv)
   std::vector<PointError> points;             // from dataset.csv and the constants
   // Every method's errors on the same points; only when calibration.json has vector or ellipsoid.
   std::vector<MethodPoint> method_points;

@@ -42,9 +42,29 @@ std::string playback_verdict(const RunView& v) {
   return h.str();
 }
 
+// A hil run: the Earth-field estimate's outcome (run.json) and the session's figures.
+std::string hil_verdict(const RunView& v) {
+  const HilView& hil = *v.hil;
+  const std::string outcome = v.run ? v.run->outcome : "unknown";
+  const bool done = outcome == "done" && hil.summary.has_value();
+  std::ostringstream h;
+  h << "<section class=\"verdict " << (done ? "ok" : "bad") << "\" id=\"verdict\"><div class=\"verdict-title\">"
+    << "HARDWARE IN THE LOOP " << esc(outcome == "unknown" ? "OUTCOME UNKNOWN (run.json missing)" : outcome) << "</div>"
+    << "<div class=\"verdict-figures\">" << hil.applied << " sets applied, " << hil.refused << " refused · tracking rms "
+    << format_fixed(hil.traces.tracking_rms_norm_ut, 4) << " µT";
+  if (hil.summary) {
+    h << " · latency p99 " << format_fixed(hil.summary->latency_p99_ms, 2) << " ms · " << esc(hil.summary->ended);
+  }
+  h << "</div>";
+  if (outcome != "done" && v.run && !v.run->reason.empty()) h << "<ul class=\"reasons\"><li>" << esc(v.run->reason) << "</li></ul>";
+  h << "</section>\n";
+  return h.str();
+}
+
 }  // namespace
 
 std::string verdict_section(const RunView& v) {
+  if (v.hil && !v.calibration) return hil_verdict(v);
   if (v.playback && !v.calibration) return playback_verdict(v);
   std::optional<calibration::Verdict> fit;
   if (v.calibration) fit = v.calibration->verdict;
