@@ -78,8 +78,11 @@ class ClientSession {
     while (true) {
       if (s_.stop_requested()) return End::stopped;
       for (const std::string& line : c_.read_lines(kPollInterval, hil::kMaxLineBytes)) {
-        last_heard_ = s_.options.clock->now();
+        received_ = s_.options.clock->now();
         if (!handle(line)) return End::refused_token;
+        // Silence counts from the reply: a set the supply takes long over (a ramp from zero, a
+        // polarity flip on a paced link) is not the client's silence.
+        last_heard_ = s_.options.clock->now();
       }
       if (!c_.open()) return End::disconnected;
       push_samples();
@@ -152,7 +155,7 @@ class ClientSession {
 
   void on(const hil::Set& set) {
     Clock& clock = *s_.options.clock;
-    const Clock::SteadyTime received = last_heard_;
+    const Clock::SteadyTime received = received_;
     HilSetEvent event;
     event.client = number_;
     event.id = set.id;
@@ -289,7 +292,8 @@ class ClientSession {
   HilConnection& c_;
   long number_;
   bool hello_done_ = false;
-  Clock::SteadyTime last_heard_{};
+  Clock::SteadyTime received_{};    // when the line being handled was read
+  Clock::SteadyTime last_heard_{};  // when the last line's handling (and its reply) was done
   double period_s_;  // the client's update period, for the slew check
   std::deque<Clock::SteadyTime> recent_;
   std::optional<HilSetEvent> held_;  // the last applied set, its row waiting for the end of its hold
