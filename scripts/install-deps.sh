@@ -26,6 +26,7 @@ packages=(
   gcc-avr avr-libc arduino-core-avr   # the bridge firmware (scripts/firmware.sh)
   simavr libsimavr-dev libelf-dev     # runs that firmware as an ATmega328P in the tests
   avrdude         # flashes the firmware onto a real Arduino (docs/protocols.md)
+  python3         # examples/hil_bdot.py, the hil client the tests run (docs/hil.md)
 )
 
 missing=()
