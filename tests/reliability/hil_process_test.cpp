@@ -4,7 +4,8 @@
 //   out of reach are each answered with an error naming it, nothing applied, the session going on;
 // - a client that goes silent, or goes, gets the coils ramped to zero and the outputs off, and the
 //   server takes the next client; a wrong token closes the connection;
-// - SIGKILL of `helmcal hil` with a field applied leaves the guardian to bring the supply to zero.
+// - SIGKILL of `helmcal hil` with a field applied leaves the guardian to bring the supply to zero;
+// - a supply trip mid-session is a `fault` reply, the coils at zero and exit 1, every set recorded.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -136,6 +137,27 @@ TEST_F(HilProcess, SigkillWithAFieldAppliedLeavesTheGuardianToZeroTheCoils) {
       },
       20s))
       << guardian;
+}
+
+TEST_F(HilProcess, ASupplyTripIsAFaultReplyTheCoilsAtZeroAndExitOne) {
+  ASSERT_NO_FATAL_FAILURE(start_hil());
+  auto c = client("tripped");
+  c->send({{"type", "set"}, {"id", "t-1"}, {"t_s", 0.0}, {"field_ut", {10.0, 10.0, 10.0}}});
+  ASSERT_TRUE(c->reply_of("applied").has_value());
+  control->trip_supply(0);  // over-current trip, status bit 0
+  c->send({{"type", "set"}, {"id", "t-2"}, {"t_s", 0.1}, {"field_ut", {12.0, 10.0, 10.0}}});
+  const auto e = c->reply_of("error");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->at("code"), "fault");
+  EXPECT_EQ(e->at("id"), "t-2");
+  EXPECT_EQ(hil->wait(30s).code, 1) << hil->output();
+  EXPECT_TRUE(coils_at_zero_with_outputs_off(10s)) << control->supply_state().output_a.transpose();
+  const std::string rows = test_support::read_text(run_dir / "hil.csv");
+  EXPECT_NE(rows.find("\n1,t-1,"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("\n1,t-2,0.100000,"), std::string::npos) << rows;
+  EXPECT_NE(rows.find(",fault,"), std::string::npos) << rows;
+  const json summary = json::parse(test_support::read_text(run_dir / "hil.json"));
+  EXPECT_EQ(summary.at("ended").get<std::string>().rfind("failed: ", 0), 0u) << summary.dump();
 }
 
 }  // namespace hil_process_test
