@@ -69,6 +69,10 @@ class CoilSupply {
   // HardwareError if the device fails or reports a fault.
   virtual void set_currents(const Vec3& current_a) = 0;
   virtual Vec3 read_currents() = 0;
+  // The readback with which the last set_currents came within tolerance (the coils settled, the
+  // status read with it), without a request of its own: what a sweep records beside a point
+  // sampled right after the change. A supply that keeps none reads the readback now.
+  virtual Vec3 settled_currents() { return read_currents(); }
   virtual SupplyStatus status() = 0;
   // Per channel with an identify register, what answers on its link (connects if need be; writes
   // nothing). A supply with no identify registers has nothing to say.

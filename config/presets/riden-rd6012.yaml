@@ -24,6 +24,11 @@ links:
       response_timeout_ms: 300, max_requests_per_s: 8}
   # The relay board's own port: set baud and parity to the board's settings.
   relay: {type: rtu, device: /dev/ttyUSB3, baud: 9600, parity: N, data_bits: 8, stop_bits: 1, response_timeout_ms: 300}
+# Block reads: I-OUT (11) and the protection status (16) come in one read of holding 11..16, as
+# the register documentation's own tools poll the unit (Baldanos/rd6006 rd6006.py status() reads
+# registers 0..83 at once; ShayBox/Riden README.md: update() reads 4..41 "to help with performance
+# when polling"). Every register of the span is documented (V-OUT... keypad lock, registers.md).
+block_reads: true
 channel_defaults:
   unit_id: 1
   # Registers 1-2 hold the serial number (high word first) and 3 the firmware version, x 0.01

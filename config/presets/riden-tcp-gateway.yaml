@@ -10,6 +10,11 @@ links:
   y: {type: tcp, host: 192.168.10.20, port: 5022, response_timeout_ms: 400, max_requests_per_s: 8}
   z: {type: tcp, host: 192.168.10.20, port: 5023, response_timeout_ms: 400, max_requests_per_s: 8}
   relay: {type: tcp, host: 192.168.10.20, port: 5024, response_timeout_ms: 400}
+# Block reads: I-OUT (11) and the protection status (16) come in one read of holding 11..16, as
+# the register documentation's own tools poll the unit (Baldanos/rd6006 rd6006.py status() reads
+# registers 0..83 at once; ShayBox/Riden README.md: update() reads 4..41 "to help with performance
+# when polling"). Every register of the span is documented (V-OUT... keypad lock, registers.md).
+block_reads: true
 channel_defaults:
   unit_id: 1
   # Registers 1-2 hold the serial number (high word first) and 3 the firmware version, x 0.01

@@ -3,6 +3,9 @@
 # each coil reversed by a polarity relay on coils 0-2 of the same unit, as a lab of unipolar bench
 # supplies with a relay board has them (presets/riden-rd6006.yaml). Every key: docs/modbus.md.
 description: helmcal simulated supply with polarity relays, unit 1, holding 0-4, input 0-6, coils 0-2, 0.1 mA per count
+# Block reads: the readbacks (input 0-2) and the status bits (input 6) in one read of input 0..6,
+# every register of which the simulated supply documents (docs/modbus.md).
+block_reads: true
 channel_defaults:
   unit_id: 1
   setpoint: {table: holding, type: uint16, scale_a_per_count: 0.0001}   # a magnitude: the relay gives the sign

@@ -1,6 +1,9 @@
 # Register map of the simulated supply served by `helmcal simulate` (hardware/sim/sim_supply.hpp):
 # a bipolar three-channel supply on one Modbus unit. Every key: docs/modbus.md.
 description: helmcal simulated supply, unit 1, holding 0-4, input 0-6, 0.1 mA per count
+# Block reads: the readbacks (input 0-2) and the status bits (input 6) in one read of input 0..6,
+# every register of which the simulated supply documents (docs/modbus.md).
+block_reads: true
 channel_defaults:
   unit_id: 1
   setpoint: {table: holding, type: int16, word_order: high_first, scale_a_per_count: 0.0001}

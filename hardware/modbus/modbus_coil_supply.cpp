@@ -8,13 +8,16 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 #include <tuple>
 
 #include "hardware/hardware_error.hpp"
+#include "hardware/modbus/link_jobs.hpp"
 #include "hardware/modbus/modbus_link.hpp"
+#include "hardware/modbus/read_plan.hpp"
 #include "hardware/modbus/register_codec.hpp"
 
 namespace helmcal::hardware {
@@ -38,7 +41,10 @@ std::string channel_name(int i) { return kAxisNames[static_cast<std::size_t>(i)]
 
 struct ModbusCoilSupply::Impl {
   Impl(SupplyConfig c, Clock& clk, DriverLog log_sink)
-      : config(resolve(std::move(c))), clock(clk), logger(driver_log_or_default(std::move(log_sink))) {
+      : config(resolve_registers(std::move(c))),
+        plan(read_plan(config)),
+        clock(clk),
+        logger(driver_log_or_default(std::move(log_sink))) {
     // One connection per link, each with its own timeouts, retries, reconnect and pacing. Its
     // name in messages says which unit's port failed when there are several.
     const auto used = supply_links(config);
@@ -49,25 +55,8 @@ struct ModbusCoilSupply::Impl {
     }
   }
 
-  // Every register gets its explicit link and unit id, so nothing below has to remember defaults.
-  static SupplyConfig resolve(SupplyConfig c) {
-    validate_supply_config(c);
-    auto fill = [](RegisterRef& r, const std::string& link, int unit) {
-      if (r.link.empty()) r.link = link;
-      if (r.unit_id < 0) r.unit_id = unit;
-    };
-    for (auto& ch : c.channels) {
-      if (ch.link.empty()) ch.link = kDefaultLink;
-      for (RegisterRef* r : {&ch.setpoint.ref, &ch.readback.ref, &ch.output_enable.ref}) fill(*r, ch.link, ch.unit_id);
-      if (ch.polarity) fill(ch.polarity->ref, ch.link, ch.unit_id);
-      if (ch.status) fill(ch.status->ref, ch.link, ch.unit_id);
-      if (ch.identify) fill(ch.identify->ref, ch.link, ch.unit_id);
-    }
-    if (c.watchdog) fill(c.watchdog->ref, c.channels[0].link, c.channels[0].unit_id);
-    return c;
-  }
-
-  const SupplyConfig config;
+  const SupplyConfig config;  // every register's link and unit explicit (resolve_registers)
+  const ReadPlan plan;        // which reads make one poll of the readbacks (and the statuses they hold)
   Clock& clock;  // ramp pacing and the readback settle wait
   const DriverLog logger;  // retries, reconnects, what could not be made safe
   mutable std::mutex mutex;  // one request at a time, on any link, from any thread
@@ -87,6 +76,7 @@ struct ModbusCoilSupply::Impl {
   bool active = false;
   bool ever_active = false;  // this driver turned the outputs on at least once
   Vec3 setpoint_a = Vec3::Zero();
+  Vec3 settled_a = Vec3::Zero();  // the readback that ended the last set_currents
   std::array<int, 3> polarity_sign{1, 1, 1};
 
   // Keep-alive for the device watchdog.
@@ -115,13 +105,16 @@ struct ModbusCoilSupply::Impl {
   }
 
   // Output enables, deduplicated: a supply with one enable for all channels gets one write.
+  // Each link's on its own strand (all at once).
   void write_outputs(const std::set<int>& channels, bool on) {
     std::set<Key> done;
+    LinkJobs jobs;
     for (int i : channels) {
       const auto& sw = config.channels[i].output_enable;
       if (!done.insert(key_of(sw.ref)).second) continue;
-      write_switch(sw, on, channel_name(i) + " output enable");
+      jobs.add(sw.ref.link, [this, &sw, on, i] { write_switch(sw, on, channel_name(i) + " output enable"); });
     }
+    jobs.run();
   }
 
   void write_setpoint(int i, double signed_a) {
@@ -140,40 +133,97 @@ struct ModbusCoilSupply::Impl {
                          ch.setpoint.write_multiple, channel_name(i) + " setpoint");
   }
 
-  double read_readback(int i) {
+  double readback_amps(int i, std::span<const std::uint16_t> words) const {
     const auto& rb = config.channels[i].readback;
-    const auto words = link(rb.ref).read_registers(rb.ref.unit_id, rb.ref.table, rb.ref.address, register_count(rb.type),
-                                           channel_name(i) + " readback");
     const double a = decode_counts(words, rb.type, rb.word_order) * rb.scale_a_per_count;
     return config.channels[i].polarity ? std::abs(a) * polarity_sign[i] : a;
   }
 
+  double read_readback(int i) {
+    const auto& rb = config.channels[i].readback;
+    const auto words = link(rb.ref).read_registers(rb.ref.unit_id, rb.ref.table, rb.ref.address, register_count(rb.type),
+                                                   channel_name(i) + " readback");
+    return readback_amps(i, words);
+  }
+
+  // The named fault bits set in one status register's value.
+  void add_faults(const StatusRegister& st, std::uint16_t bits, std::vector<std::string>& faults) const {
+    for (const auto& f : st.faults) {
+      if (bits & (1u << f.bit)) {
+        faults.push_back(f.name + " (unit " + std::to_string(st.ref.unit_id) +
+                         (links.size() > 1 ? ", " + link(st.ref).describe() : std::string()) + ")");
+      }
+    }
+  }
+
+  // One poll: the blocks of the plan that hold the readback of a channel in `channels`, each link's
+  // on its own strand (all at once). Fills rb(i) for every channel those blocks hold, and `faults`
+  // from the status registers they hold; returns those status registers (checked by this poll).
+  std::set<Key> poll(const std::set<int>& channels, Vec3& rb, std::vector<std::string>& faults) {
+    std::set<int> wanted;
+    for (int i : channels) wanted.insert(plan.block_of[static_cast<std::size_t>(i)]);
+    std::vector<std::vector<std::uint16_t>> words(plan.blocks.size());
+    LinkJobs jobs;
+    for (int b : wanted) {
+      const ReadBlock& block = plan.blocks[static_cast<std::size_t>(b)];
+      std::string what;
+      for (int i : block.readbacks) what += (what.empty() ? "" : ", ") + channel_name(i) + " readback";
+      for (int i : block.statuses) what += ", " + channel_name(i) + " status";
+      jobs.add(block.start.link, [this, &block, &out = words[static_cast<std::size_t>(b)], what] {
+        const auto& r = block.start;
+        out = link(r).read_registers(r.unit_id, r.table, r.address, block.count, what);
+      });
+    }
+    jobs.run();
+    std::set<Key> checked;
+    for (int b : wanted) {
+      const ReadBlock& block = plan.blocks[static_cast<std::size_t>(b)];
+      const auto& w = words[static_cast<std::size_t>(b)];
+      auto at = [&](const RegisterRef& r, int count) {
+        return std::span<const std::uint16_t>(w.data() + (r.address - block.start.address), static_cast<std::size_t>(count));
+      };
+      for (int i : block.readbacks) {
+        const auto& reg = config.channels[i].readback;
+        rb(i) = readback_amps(i, at(reg.ref, register_count(reg.type)));
+      }
+      for (int i : block.statuses) {
+        const auto& st = *config.channels[i].status;
+        add_faults(st, at(st.ref, 1)[0], faults);
+        checked.insert(key_of(st.ref));
+      }
+    }
+    return checked;
+  }
+
   Vec3 read_all() {
-    Vec3 v;
-    for (int i = 0; i < 3; ++i) v(i) = read_readback(i);
+    Vec3 v = Vec3::Zero();
+    std::vector<std::string> ignored;  // the caller reads the faults if it needs them
+    (void)poll({0, 1, 2}, v, ignored);
     return v;
   }
 
-  std::vector<std::string> read_faults() {
-    std::vector<std::string> faults;
-    std::set<Key> done;
-    for (int i = 0; i < 3; ++i) {
+  // The status registers of `channels` not in `checked`, each read on its own, each link's at once.
+  std::vector<std::string> read_faults(const std::set<Key>& checked = {}, const std::set<int>& channels = {0, 1, 2}) {
+    std::set<Key> done = checked;
+    std::array<std::optional<std::uint16_t>, 3> bits;
+    LinkJobs jobs;
+    for (int i : channels) {
       const auto& st = config.channels[i].status;
       if (!st || !done.insert(key_of(st->ref)).second) continue;
-      const std::uint16_t bits =
-          link(st->ref).read_registers(st->ref.unit_id, st->ref.table, st->ref.address, 1, channel_name(i) + " status")[0];
-      for (const auto& f : st->faults) {
-        if (bits & (1u << f.bit)) {
-          faults.push_back(f.name + " (unit " + std::to_string(st->ref.unit_id) +
-                           (links.size() > 1 ? ", " + link(st->ref).describe() : std::string()) + ")");
-        }
-      }
+      jobs.add(st->ref.link, [this, &st, &out = bits[static_cast<std::size_t>(i)], i] {
+        out = link(st->ref).read_registers(st->ref.unit_id, st->ref.table, st->ref.address, 1,
+                                           channel_name(i) + " status")[0];
+      });
+    }
+    jobs.run();
+    std::vector<std::string> faults;
+    for (int i = 0; i < 3; ++i) {
+      if (bits[static_cast<std::size_t>(i)]) add_faults(*config.channels[i].status, *bits[static_cast<std::size_t>(i)], faults);
     }
     return faults;
   }
 
-  void throw_if_faulted(const std::string& when) {
-    const auto faults = read_faults();
+  void throw_faults(const std::vector<std::string>& faults, const std::string& when) const {
     if (faults.empty()) return;
     std::string list;
     for (const auto& f : faults) list += (list.empty() ? "" : ", ") + f;
@@ -181,18 +231,43 @@ struct ModbusCoilSupply::Impl {
                         ": check the coils, the interlock and the supply's front panel, then run again");
   }
 
+  // Reads the status registers of `channels` a poll has not just read (`checked`) and throws if a
+  // fault is set.
+  void throw_if_faulted(const std::string& when, const std::set<Key>& checked = {},
+                        const std::set<int>& channels = {0, 1, 2}) {
+    throw_faults(read_faults(checked, channels), when);
+  }
+
+  // How long one ramp step takes at least: supply.ramp_step_ms, or the pace of the slowest link a
+  // setpoint of `changing` is written on. A step cannot be written sooner than its link allows,
+  // so sizing it for ramp_step_ms alone would only make the first step small (at 8 requests per
+  // second and 20 ms steps, 16 % of what the slew limit allows in the time the write takes).
+  Clock::Duration ramp_step(const std::array<bool, 3>& changing) const {
+    Clock::Duration step = config.ramp_step;
+    for (int i = 0; i < 3; ++i) {
+      if (!changing[static_cast<std::size_t>(i)]) continue;
+      const double rate = link(config.channels[i].setpoint.ref).config().max_requests_per_s;
+      if (rate > 0) {
+        step = std::max(step, std::chrono::duration_cast<Clock::Duration>(std::chrono::duration<double>(1.0 / rate)));
+      }
+    }
+    return step;
+  }
+
   // Steps the setpoints from where they are to `to_a` at the slew limit. Each step goes as far as
-  // the time elapsed since the ramp began allows (plus one ramp_step, the first step's own
-  // share), so the limit holds however long the writes take: a paced link (max_requests_per_s)
-  // makes fewer, larger steps, never a faster ramp. Channels whose value does not change are not
-  // written. With `unreachable`, a channel whose write fails is recorded there and left out of
-  // the rest of the ramp instead of ending it (the way down when one unit of several is gone).
+  // the time elapsed since the ramp began allows (plus one step, the first step's own share), so
+  // the limit holds however long the writes take. A step is ramp_step_ms or, on a paced link
+  // (max_requests_per_s), the link's interval, whichever is longer. The writes of one step go out
+  // on every link at once. Channels whose value does not change are not written. With
+  // `unreachable`, a channel whose write fails is recorded there and left out of the rest of the
+  // ramp instead of ending it (the way down when one unit of several is gone).
   void ramp(const Vec3& to_a, std::set<int>* unreachable = nullptr) {
     const Vec3 from = setpoint_a;
     const double span_a = (to_a - from).cwiseAbs().maxCoeff();
     if (span_a == 0) return;
     const double slew = config.limits.max_slew_a_per_s;
-    const double step_s = std::chrono::duration<double>(config.ramp_step).count();
+    const Clock::Duration step = ramp_step({to_a(0) != from(0), to_a(1) != from(1), to_a(2) != from(2)});
+    const double step_s = std::chrono::duration<double>(step).count();
     const auto start = clock.now();
     // Step k (1-based) of the count-based ramp ends exactly at k * step; rounding down the
     // fraction to a whole step keeps the writes on that grid when the writes take no time.
@@ -202,44 +277,66 @@ struct ModbusCoilSupply::Impl {
       const double elapsed_s = std::chrono::duration<double>(clock.now() - start).count();
       k = std::clamp(static_cast<int>(std::floor(elapsed_s / step_s + 1e-9)) + 1, k + 1, steps);
       const Vec3 s = k == steps ? to_a : Vec3(from + (to_a - from) * (static_cast<double>(k) / steps));
+      std::array<std::string, 3> failed;  // each strand writes its own channel's entry
+      LinkJobs jobs;
       for (int i = 0; i < 3; ++i) {
         if (s(i) == setpoint_a(i) || (unreachable && unreachable->count(i))) continue;
-        try {
-          write_setpoint(i, s(i));
-          setpoint_a(i) = s(i);
-        } catch (const std::exception& e) {
-          if (!unreachable) throw;
-          unreachable->insert(i);
-          logger->error("{}: could not zero channel {} ({}); the other channels ramp on", config.name, channel_name(i),
-                        e.what());
-        }
+        jobs.add(config.channels[i].setpoint.ref.link, [this, i, &s, &failed, unreachable] {
+          try {
+            write_setpoint(i, s(i));
+            setpoint_a(i) = s(i);
+          } catch (const std::exception& e) {
+            if (!unreachable) throw;
+            failed[static_cast<std::size_t>(i)] = e.what();
+          }
+        });
       }
-      if (k < steps) clock.sleep_for(config.ramp_step);
+      jobs.run();
+      for (int i = 0; i < 3; ++i) {
+        if (failed[static_cast<std::size_t>(i)].empty()) continue;
+        unreachable->insert(i);
+        logger->error("{}: could not zero channel {} ({}); the other channels ramp on", config.name, channel_name(i),
+                      failed[static_cast<std::size_t>(i)]);
+      }
+      if (k < steps) clock.sleep_for(step);
     }
   }
 
-  // Reads the readback of every channel in `channels` until `ok(channel, reading)` holds for all
+  // Polls the readback of every channel in `channels` until `ok(channel, reading)` holds for all
   // of them (true), or supply.settle_timeout_ms has passed (false); `rb` keeps the last readings.
+  // With `when`, a fault bit set in a status register the poll reads ends it at once (the blocks
+  // of supply.block_reads carry the status with the readback); `checked` gets those registers.
   template <typename Ok>
-  bool poll_readback(const std::set<int>& channels, Ok ok, Vec3& rb) {
+  bool poll_readback(const std::set<int>& channels, Ok ok, Vec3& rb, const std::string* when = nullptr,
+                     std::set<Key>* checked = nullptr) {
     const auto deadline = clock.now() + config.settle_timeout;
     while (true) {
+      std::vector<std::string> faults;
+      const std::set<Key> read = poll(channels, rb, faults);
+      if (when) throw_faults(faults, *when);
+      if (checked) *checked = read;
       bool all = true;
-      for (int i : channels) {
-        rb(i) = read_readback(i);
-        all = all && ok(i, rb(i));
-      }
+      for (int i : channels) all = all && ok(i, rb(i));
       if (all) return true;
       if (clock.now() >= deadline) return false;
       clock.sleep_for(config.poll_interval);
     }
   }
 
-  // Polls the readback until every channel in `channels` is within tolerance of its setpoint.
-  void settle(const std::set<int>& channels, const std::string& when) {
+  // Polls the readback until every channel in `channels` is within tolerance of its setpoint; a
+  // fault the polled status registers show ends it at once, unless `check_faults` is false
+  // (activation, which acknowledges faults latched before it). Returns the status registers the
+  // last poll read (checked) and the readings.
+  std::set<Key> settle(const std::set<int>& channels, const std::string& when, Vec3* readings = nullptr,
+                       bool check_faults = true) {
     Vec3 rb = Vec3::Zero();
+    std::set<Key> checked;
     const double tolerance_a = config.limits.readback_tolerance_a;
-    if (poll_readback(channels, [&](int i, double r) { return std::abs(r - setpoint_a(i)) <= tolerance_a; }, rb)) return;
+    if (poll_readback(channels, [&](int i, double r) { return std::abs(r - setpoint_a(i)) <= tolerance_a; }, rb,
+                      check_faults ? &when : nullptr, &checked)) {
+      if (readings) *readings = rb;
+      return checked;
+    }
     throw_if_faulted(when);
     std::string detail;
     for (int i : channels) {
@@ -261,10 +358,14 @@ struct ModbusCoilSupply::Impl {
   // may still carry 10.2 mA (the simulated relay board, which logs every switch above its 10 mA
   // threshold, caught exactly that). With the output off the coil's current decays to zero, so
   // wait for a reading under half the tolerance: the other half is the reading's own error.
-  void wait_for_zero_current(const std::set<int>& channels, const std::string& when) {
+  std::set<Key> wait_for_zero_current(const std::set<int>& channels, const std::string& when, bool check_faults = true) {
     const double zero_a = 0.5 * config.limits.readback_tolerance_a;
     Vec3 rb = Vec3::Zero();
-    if (poll_readback(channels, [&](int, double r) { return std::abs(r) <= zero_a; }, rb)) return;
+    std::set<Key> checked;
+    if (poll_readback(channels, [&](int, double r) { return std::abs(r) <= zero_a; }, rb,
+                      check_faults ? &when : nullptr, &checked)) {
+      return checked;
+    }
     throw_if_faulted(when);
     std::string detail;
     for (int i : channels) {
@@ -302,7 +403,11 @@ struct ModbusCoilSupply::Impl {
     if (!active) {
       throw HardwareError(config.name + ": outputs are not active: activate() the supply before setting currents");
     }
-    throw_if_faulted("before the change");
+    // No status read before the change: a fault latched since the last change shows in the first
+    // poll after this one's writes (the status registers in its blocks, the others read after the
+    // ramp), and a protection trip also turns the output off, which the readback shows (the Riden:
+    // register 16 OVP/OCP with 18 output enable off and 11 I-OUT at zero; docs/modbus.md). Until
+    // then nothing is written but setpoints; no output goes on again before the statuses are read.
     // Polarity relays are switched only at zero current with the output off: find the channels
     // that must change direction, and those sharing an output enable with them (the same register
     // of the same unit on the same link: three Riden units each have their own register 18).
@@ -327,17 +432,20 @@ struct ModbusCoilSupply::Impl {
       ramp(intermediate);
       settle(zeroed, "before switching polarity");
       write_outputs(zeroed, false);
-      wait_for_zero_current(flip, "before switching polarity");
+      const std::set<Key> checked = wait_for_zero_current(flip, "before switching polarity");
       for (int i : flip) {
         const int sign = target_a(i) > 0 ? 1 : -1;
         write_switch(*config.channels[i].polarity, sign < 0, channel_name(i) + " polarity");
         polarity_sign[i] = sign;
       }
+      // Switching an output on acknowledges a latched trip on some devices (the simulated supply,
+      // the Riden): every status is read first, or the trip would pass unseen.
+      throw_if_faulted("before switching the outputs on again", checked, zeroed);
       write_outputs(zeroed, true);
     }
     ramp(target_a);
-    settle(all, "after the ramp");
-    throw_if_faulted("after the change");
+    const std::set<Key> checked = settle(all, "after the ramp", &settled_a);
+    throw_if_faulted("after the change", checked);
   }
 
   void activate() {
@@ -356,13 +464,17 @@ struct ModbusCoilSupply::Impl {
       }
     }
     ramp(Vec3::Zero());
+    LinkJobs zero;
     for (int i = 0; i < 3; ++i) {
-      write_setpoint(i, 0.0);
-      setpoint_a(i) = 0.0;
+      zero.add(config.channels[i].setpoint.ref.link, [this, i] {
+        write_setpoint(i, 0.0);
+        setpoint_a(i) = 0.0;
+      });
     }
+    zero.run();
     active = false;
     write_outputs({0, 1, 2}, false);
-    settle({0, 1, 2}, "with the outputs off, before activation");
+    settle({0, 1, 2}, "with the outputs off, before activation", nullptr, false);
     if (config.watchdog) {
       const auto& w = *config.watchdog;
       const std::uint16_t v[1] = {static_cast<std::uint16_t>(std::lround(w.timeout.count() / w.ms_per_count))};
@@ -372,7 +484,7 @@ struct ModbusCoilSupply::Impl {
     for (int i = 0; i < 3; ++i) {
       if (config.channels[i].polarity) with_relay.insert(i);
     }
-    if (!with_relay.empty()) wait_for_zero_current(with_relay, "before resetting the polarity relays");
+    if (!with_relay.empty()) wait_for_zero_current(with_relay, "before resetting the polarity relays", false);
     for (int i : with_relay) {
       write_switch(*config.channels[i].polarity, false, channel_name(i) + " polarity");
       polarity_sign[i] = 1;
@@ -380,6 +492,7 @@ struct ModbusCoilSupply::Impl {
     write_outputs({0, 1, 2}, true);
     active = true;
     ever_active = true;
+    settled_a = Vec3::Zero();
     try {
       throw_if_faulted("after turning the outputs on");
     } catch (...) {
@@ -662,6 +775,11 @@ void ModbusCoilSupply::set_currents(const Vec3& current_a) {
 Vec3 ModbusCoilSupply::read_currents() {
   std::lock_guard lock(impl_->mutex);
   return impl_->read_all();
+}
+
+Vec3 ModbusCoilSupply::settled_currents() {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->settled_a;
 }
 
 SupplyStatus ModbusCoilSupply::status() {

@@ -176,12 +176,12 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
   const yaml::Section f = inline_section
                               ? yaml::Section(file, node, "supply",
                                               {"name", "link", "links", "limits", "ramp_step_ms", "settle_timeout_ms",
-                                               "poll_interval_ms", "readback_settle_ms", "register_map", "channel_defaults", "channels",
-                                               "watchdog", "guardian"})
+                                               "poll_interval_ms", "readback_settle_ms", "block_reads", "register_map", "channel_defaults",
+                                               "channels", "watchdog", "guardian"})
                               : yaml::Section(file, node, "supply",
                                               {"description", "name", "link", "links", "limits", "ramp_step_ms",
                                                "settle_timeout_ms", "poll_interval_ms", "readback_settle_ms",
-                                               "channel_defaults",
+                                               "block_reads", "channel_defaults",
                                                "channels", "watchdog"});
   f.read("name", c.name);
   if (inline_section) {
@@ -203,6 +203,7 @@ void parse_layer(const YAML::Node& node, SupplyConfig& c, const std::string& fil
   read_ms(f, "settle_timeout_ms", c.settle_timeout);
   read_ms(f, "poll_interval_ms", c.poll_interval);
   read_ms(f, "readback_settle_ms", c.readback_settle);
+  f.read("block_reads", c.block_reads);
   if (f.has("channel_defaults")) {
     for (auto& ch : c.channels) parse_channel(f.child("channel_defaults"), ch);
   }
@@ -538,6 +539,23 @@ void validate_supply_config(const SupplyConfig& config) {
   if (auto problem = find_problem(config)) {
     throw InputError((config.source.empty() ? std::string("supply config") : config.source) + ": " + *problem);
   }
+}
+
+SupplyConfig resolve_registers(SupplyConfig c) {
+  validate_supply_config(c);
+  auto fill = [](RegisterRef& r, const std::string& link, int unit) {
+    if (r.link.empty()) r.link = link;
+    if (r.unit_id < 0) r.unit_id = unit;
+  };
+  for (auto& ch : c.channels) {
+    if (ch.link.empty()) ch.link = kDefaultLink;
+    for (RegisterRef* r : {&ch.setpoint.ref, &ch.readback.ref, &ch.output_enable.ref}) fill(*r, ch.link, ch.unit_id);
+    if (ch.polarity) fill(ch.polarity->ref, ch.link, ch.unit_id);
+    if (ch.status) fill(ch.status->ref, ch.link, ch.unit_id);
+    if (ch.identify) fill(ch.identify->ref, ch.link, ch.unit_id);
+  }
+  if (c.watchdog) fill(c.watchdog->ref, c.channels[0].link, c.channels[0].unit_id);
+  return c;
 }
 
 }  // namespace helmcal::hardware

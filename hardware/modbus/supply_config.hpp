@@ -152,6 +152,11 @@ struct SupplyConfig {
   // How long the readback usually takes to come within tolerance after the ramp's last write (the
   // supply's own slew and the coils' L/R). Only the campaign-time prediction uses it; 0: at once.
   std::chrono::milliseconds readback_settle{0};
+  // The device answers one read of several consecutive registers of a table (function 3 or 4 with
+  // a count), the unmapped ones between them included: a channel's readback and status (on one
+  // unit, link and table, at most kMaxBlockWords apart) are then read in one request. Only for
+  // maps whose device documents every register of the span (the Riden's 11..16).
+  bool block_reads = false;
   std::array<ChannelMap, 3> channels;             // x, y, z
   std::optional<SupplyWatchdog> watchdog;
   GuardianPolicy guardian = GuardianPolicy::automatic;  // supply.guardian: auto, always, never
@@ -192,5 +197,10 @@ SupplyConfig parse_supply_config(const YAML::Node& node, const std::string& file
 
 // The checks parse_supply_config applies, for configs built in code. Throws InputError.
 void validate_supply_config(const SupplyConfig& config);
+
+// The config validated, with every register's link and unit id explicit (a channel's own where
+// the register names none; the watchdog's channel x's), so that code reading it need not know the
+// defaults. Throws InputError as validate_supply_config.
+SupplyConfig resolve_registers(SupplyConfig config);
 
 }  // namespace helmcal::hardware

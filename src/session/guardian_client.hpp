@@ -65,6 +65,7 @@ class GuardedSupply final : public hardware::CoilSupply {
   void deactivate() override;
   void set_currents(const hardware::Vec3& current_a) override;
   hardware::Vec3 read_currents() override { return inner_->read_currents(); }
+  hardware::Vec3 settled_currents() override { return inner_->settled_currents(); }
   hardware::SupplyStatus status() override { return inner_->status(); }
   std::vector<hardware::UnitIdentity> identify_units() override { return inner_->identify_units(); }
   std::vector<hardware::RelayAtRest> polarity_relays() override { return inner_->polarity_relays(); }

@@ -27,6 +27,7 @@ class ProbeSupply final : public hardware::CoilSupply {
     hook_(false, current_a);
   }
   hardware::Vec3 read_currents() override { return inner_.read_currents(); }
+  hardware::Vec3 settled_currents() override { return inner_.settled_currents(); }
   hardware::SupplyStatus status() override { return inner_.status(); }
 
  private:
