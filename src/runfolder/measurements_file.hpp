@@ -24,7 +24,7 @@ struct MeasurementRow {
   Eigen::Vector3d target_coil_ut = Eigen::Vector3d::Zero();    // R b: commanded at the centre, coil frame
   Eigen::Vector3d target_sensor_ut = Eigen::Vector3d::Zero();  // b: what the sensor should see
   Eigen::Vector3d set_a = Eigen::Vector3d::Zero();             // currents commanded
-  Eigen::Vector3d readback_a = Eigen::Vector3d::Zero();        // currents the supply measured after sampling
+  Eigen::Vector3d readback_a = Eigen::Vector3d::Zero();        // currents the supply measured once settled, before sampling
   std::array<std::int32_t, 3> raw{0, 0, 0};
   Eigen::Vector3d field_ut = Eigen::Vector3d::Zero();          // sensor frame, uT
   bool overflow = false;

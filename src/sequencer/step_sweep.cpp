@@ -194,7 +194,10 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     timing.ramp += settle_start - ramp_start;
     timing.settle += sampling_start - settle_start;
     timing.sampling += sampling_end - sampling_start;
-    const Vec3 readback = lab.supply->read_currents();
+    // The readback that ended the change (the coils settled, the status read with it): nothing
+    // the driver does changes the current between it and the samples, and a request after them
+    // would cost as much as the setpoint on a paced link (docs/modbus.md, requests per point).
+    const Vec3 readback = lab.supply->settled_currents();
     std::string rows_csv;
     for (SensorPoint& sp : points) {
       for (auto& row : sp.rows) row.readback_a = readback;
