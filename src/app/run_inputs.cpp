@@ -10,6 +10,7 @@
 #include "app/resume_inputs.hpp"
 #include "calibration/coil_field.hpp"
 #include "session/lab_source.hpp"
+#include "hardware/modbus/read_plan.hpp"
 #include "hardware/sim/simulated_lab.hpp"
 #include "sequencer/run_folder.hpp"
 
@@ -105,7 +106,6 @@ sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
                           ".max_requests_per_s");
     return index[name] = static_cast<int>(s.link_min_interval_s.size()) - 1;
   };
-  std::set<std::tuple<std::string, int, int, int>> statuses;
   std::map<std::tuple<std::string, int, int, int>, int> enables;  // one physical register: its group
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& ch = supply.channels[i];
@@ -120,14 +120,19 @@ sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config) {
     if (ch.polarity) s.polarity_link[i] = link_index(std::get<0>(effective(ch.polarity->ref)));
     const std::string& rb_link = ch.readback.ref.link.empty() ? ch.link : ch.readback.ref.link;
     s.channel_link[i] = link_index(rb_link);
-    if (ch.status) {
-      const auto& r = ch.status->ref;
-      const std::string link = r.link.empty() ? ch.link : r.link;
-      const int unit = r.unit_id < 0 ? ch.unit_id : r.unit_id;
-      if (statuses.insert({link, unit, static_cast<int>(r.table), r.address}).second) {
-        s.status_links.push_back(link_index(link));
-      }
-    }
+  }
+  // The reads of one poll and the statuses read on their own, as the driver plans them.
+  const hardware::SupplyConfig resolved = hardware::resolve_registers(supply);
+  const hardware::ReadPlan plan = hardware::read_plan(resolved);
+  for (const hardware::ReadBlock& b : plan.blocks) {
+    sequencer::SupplyFigures::ReadBlock rb;
+    rb.link = link_index(b.start.link);
+    for (int i : b.readbacks) rb.channels[static_cast<std::size_t>(i)] = true;
+    rb.statuses = static_cast<int>(b.statuses.size());
+    s.readback_blocks.push_back(rb);
+  }
+  for (int i : plan.separate_statuses) {
+    s.status_links.push_back(link_index(resolved.channels[static_cast<std::size_t>(i)].status->ref.link));
   }
   return f;
 }

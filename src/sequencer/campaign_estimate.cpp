@@ -65,7 +65,7 @@ void model_sweep(StepClock clock, const SweepStep& s, const CampaignFigures& f) 
     supply.set_currents(k_inv * (r * (s.field_ut * directions[static_cast<std::size_t>(p)])));
     clock.settle(seconds(s.settle));
     clock.sampling(sampling_s(s.samples, f.sensor_rate_hz));
-    supply.read_currents();
+    // The point's readback is the one that ended the change (CoilSupply::settled_currents): no request.
     clock.other(f.overhead_s_per_point);
   }
 }
@@ -144,8 +144,8 @@ CampaignEstimate estimate_campaign(const Procedure& procedure, const CampaignFig
           } else if constexpr (std::is_same_v<T, PlaybackStep>) {
             model_playback_step(clock, body, figures);
           } else if constexpr (std::is_same_v<T, PromptStep>) {
-            ++out.prompts;  // the outputs go off for the operator: the next change ramps from zero
-            supply.set_currents(Vec3::Zero());
+            ++out.prompts;  // the outputs go off for the operator: the next change activates again
+            supply.deactivate();
           }
           // combine and calibrate are computation: milliseconds.
         },

@@ -4,9 +4,10 @@
 // polling, the procedures' settle times, the sensor's and the reference's sample rates and the
 // number of samples; a playback by its profile's schedule, or by what the supply needs where it
 // cannot keep that (sequencer/playback_pace.hpp). Operator prompts are excluded (they take what the operator takes). The
-// model replays what the driver does per point (modbus_coil_supply.cpp: status read, the ramp
-// sized by elapsed time, readback, status read; then settle, sampling, readback) on a clock of
-// its own, so a paced link costs what it costs there. Pure: no hardware, no real time.
+// model replays what the driver does per point (modbus_coil_supply.cpp: the ramp sized by elapsed
+// time and the links' pace, the readback polled with the statuses its blocks hold, the other
+// statuses; then settle and sampling) on a clock of its own, the links at once, so a paced link
+// costs what it costs there. Pure: no hardware, no real time.
 #include <array>
 #include <optional>
 #include <string>

@@ -20,8 +20,17 @@ struct SupplyFigures {
   // Per link: the key of its pace in the lab config ("supply.links.x.max_requests_per_s"), for
   // messages. May be shorter than link_min_interval_s (then "supply.link.max_requests_per_s").
   std::vector<std::string> link_keys;
-  // One entry per distinct status register (read before and after every change): its link.
+  // One entry per distinct status register read on its own, not in a readback block (after every
+  // change, and before outputs go on again after a polarity flip): its link.
   std::vector<int> status_links;
+  // The reads of one poll of the readbacks (hardware/modbus/read_plan.hpp): per block its link and
+  // the channels whose readback it holds. Empty: one read per channel on its channel_link.
+  struct ReadBlock {
+    int link = 0;
+    std::array<bool, 3> channels{};
+    int statuses = 0;  // status registers it holds (read with the readbacks)
+  };
+  std::vector<ReadBlock> readback_blocks;
   // Unipolar channels reversed by polarity relays: per channel the link of its relay (-1: none),
   // the link of its output enable, and which enable it is (channels with the same number share
   // one register, and a flip of one zeroes them all, as the driver does).

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sequencer/campaign_estimate.hpp"
+#include "sequencer/supply_model.hpp"
 
 namespace helmcal::sequencer {
 namespace {
@@ -58,8 +59,9 @@ TEST(CampaignEstimate, APacedLinkCostsItsIntervalPerRequest) {
   const double unpaced = estimate_sweep_s(sweep(20, 1, 0), f);
   f.supply.link_min_interval_s = {1.0 / 8};
   const double paced = estimate_sweep_s(sweep(20, 1, 0), f);
-  // Per point at least the three readbacks after the ramp and the three after sampling, 1/8 s each.
-  EXPECT_GT(paced - unpaced, 20 * 6 / 8.0 * 0.9);
+  // Per point at least the three readbacks after the ramp, 1/8 s each (the point's readback is
+  // the one that ended the change: none after sampling).
+  EXPECT_GT(paced - unpaced, 20 * 3 / 8.0 * 0.9);
   // Three links at 8 requests/s each go three times as fast as one link at 8/s for the same
   // requests (each channel has its own budget).
   f.supply.link_min_interval_s = {1.0 / 8, 1.0 / 8, 1.0 / 8};
@@ -68,13 +70,60 @@ TEST(CampaignEstimate, APacedLinkCostsItsIntervalPerRequest) {
   EXPECT_LT(per_axis, paced * 0.6);
 }
 
-TEST(CampaignEstimate, StatusRegistersAreReadBeforeAndAfterEachChange) {
+// A status register no readback block holds is read once per change, after it.
+TEST(CampaignEstimate, AStatusReadOnItsOwnIsReadAfterEachChange) {
   CampaignFigures f;
   f.supply.link_min_interval_s = {0.1};
   const double none = estimate_sweep_s(sweep(10, 1, 0), f);
   f.supply.status_links = {0};
   const double one = estimate_sweep_s(sweep(10, 1, 0), f);
-  EXPECT_NEAR(one - none, 10 * 2 * 0.1, 0.1 * 10 * 0.5);
+  EXPECT_NEAR(one - none, 10 * 1 * 0.1, 0.1 * 10 * 0.5);
+}
+
+// Three Riden units, each on its own link at 8 requests/s, each readback and status in one block:
+// a change is one setpoint write and one read per link, the three links at once, and a move
+// larger than one ramp_step at the slew limit (0.4 A) but within one link interval (2.5 A) is one
+// write.
+TEST(CampaignEstimate, ThreeLinksGoAtOnceAndABlockReadCarriesTheStatus) {
+  SupplyFigures s;
+  s.max_slew_a_per_s = 20.0;
+  s.ramp_step_s = 0.020;
+  s.link_min_interval_s = {0.125, 0.125, 0.125};
+  s.channel_link = {0, 1, 2};
+  s.enable_link = {0, 1, 2};
+  for (int i = 0; i < 3; ++i) {
+    SupplyFigures::ReadBlock b;
+    b.link = i;
+    b.channels[static_cast<std::size_t>(i)] = true;
+    b.statuses = 1;
+    s.readback_blocks.push_back(b);
+  }
+  SupplyModel m(s);
+  m.activate();
+  m.wait(1.0);  // the links idle: no request waits for the one before
+  const std::vector<long> before = m.requests();
+  const auto kinds_before = m.requests_by_kind();
+  const double start_s = m.now_s();
+  m.set_currents({1.0, 0.7, 1.0});
+  for (std::size_t l = 0; l < 3; ++l) EXPECT_EQ(m.requests()[l] - before[l], 2) << "link " << l;
+  const auto kind = [&](RequestKind k) {
+    const auto i = static_cast<std::size_t>(k);
+    return m.requests_by_kind()[i] - kinds_before[i];
+  };
+  EXPECT_EQ(kind(RequestKind::setpoint), 3);
+  EXPECT_EQ(kind(RequestKind::readback), 3);
+  EXPECT_EQ(kind(RequestKind::status), 0) << "read with the readback";
+  // The writes at once, then each link's read one interval later: one link's time, not three.
+  EXPECT_NEAR(m.now_s() - start_s, 0.125 + s.request_s, 1e-9);
+  // The same status read on its own costs one request per link after the change.
+  for (auto& b : s.readback_blocks) b.statuses = 0;
+  s.status_links = {0, 1, 2};
+  SupplyModel separate(s);
+  separate.activate();
+  separate.wait(1.0);
+  const std::vector<long> separate_before = separate.requests();
+  separate.set_currents({1.0, 0.7, 1.0});
+  for (std::size_t l = 0; l < 3; ++l) EXPECT_EQ(separate.requests()[l] - separate_before[l], 3) << "link " << l;
 }
 
 TEST(CampaignEstimate, TheReadbackIsPolledForItsSettleTime) {
@@ -117,11 +166,12 @@ TEST(CampaignEstimate, ASweepsTimeSplitsIntoSettleSamplingAndTheSupplysShare) {
   EXPECT_EQ(sweep.requests.size(), 1u);
   EXPECT_GE(sweep.seconds, (requests - 1) / 8.0);
   EXPECT_GT(sweep.supply_s(), 0.0);
-  // Per point: the status read before and after the change, a readback of each channel after the
-  // ramp and after the samples; no relays on this lab.
+  // Per point: the status read after the change and a readback of each channel after the ramp
+  // (the point's readback is that one); no relays on this lab. The outputs going on after the
+  // prompt (activation) read the status twice and every readback twice.
   const auto kind = [&](RequestKind k) { return sweep.requests_by_kind[static_cast<std::size_t>(k)]; };
-  EXPECT_EQ(kind(RequestKind::status), 30 * 2);
-  EXPECT_EQ(kind(RequestKind::readback), 30 * 6);
+  EXPECT_EQ(kind(RequestKind::status), 30 * 1 + 2);
+  EXPECT_EQ(kind(RequestKind::readback), 30 * 3 + 2 * 3);
   EXPECT_GE(kind(RequestKind::setpoint), 30);
   EXPECT_EQ(kind(RequestKind::relay), 0);
   EXPECT_EQ(sweep.flips, 0);
@@ -140,8 +190,10 @@ TEST(CampaignEstimate, RelayFlipsAreCountedWithTheirRequests) {
   const StepEstimate& sweep = e.steps[3];
   // Directions over the whole sphere reverse every channel somewhere.
   EXPECT_GE(sweep.flips, 3);
-  EXPECT_EQ(sweep.requests_by_kind[static_cast<std::size_t>(RequestKind::relay)], sweep.flips);
-  EXPECT_EQ(sweep.requests.at(1), sweep.flips);  // the relay board's link carries only the relays
+  // Each flip is one relay request; the outputs going on after the prompt (activation) reset the
+  // three relays to normal first.
+  EXPECT_EQ(sweep.requests_by_kind[static_cast<std::size_t>(RequestKind::relay)], sweep.flips + 3);
+  EXPECT_EQ(sweep.requests.at(1), sweep.flips + 3);  // the relay board's link carries only the relays
   EXPECT_GE(sweep.requests_by_kind[static_cast<std::size_t>(RequestKind::enable)], 2);
 }
 

@@ -15,7 +15,7 @@ namespace helmcal::sequencer {
 namespace {
 
 // A Riden lab as the presets describe it: one unit per link (x, y, z) paced at 8 requests per
-// second, each unit's status read before and after a change, a relay board on a fourth link
+// second, each unit's status read on its own after a change, a relay board on a fourth link
 // (unpaced) reversing each coil, each unit its own output enable.
 SupplyFigures riden_lab() {
   SupplyFigures s;
@@ -54,17 +54,18 @@ std::string refusal(const PlaybackPlan& plan, const SupplyFigures& s, double ref
 }
 
 TEST(PlaybackPace, EveryRequestOfAnUpdateIsCountedOnItsLink) {
-  // bx rises, by and bz stay: per update on link x a status read before and after, the setpoint
-  // write, the readback the settle polls once, the readback the engine reads after: 5.
+  // bx rises, by and bz stay: per update on link x the setpoint write, the readback the settle
+  // polls once, the status read after the change, the readback the engine reads after: 4.
   const PlaybackPace pace = pace_playback(plan_of(profile(10, 1.0, [](int i) { return 1.0 + i; }), 1.0), riden_lab(), 10.0);
   ASSERT_EQ(pace.worst_requests.size(), 4u);
-  EXPECT_EQ(pace.worst_requests[0], 5);
-  EXPECT_EQ(pace.worst_requests[1], 4) << "y does not change: no setpoint write";
+  EXPECT_EQ(pace.worst_requests[0], 4);
+  EXPECT_EQ(pace.worst_requests[1], 3) << "y does not change: no setpoint write";
   EXPECT_EQ(pace.worst_requests[3], 0) << "no flip, no relay";
   EXPECT_EQ(pace.flips, 0);
-  // 5 requests at 8 per second, then a 10 Hz reference reading: well within 1 s, not within 0.5 s.
+  // 4 requests at 8 per second (the links at once), then a 10 Hz reference reading: well within
+  // 1 s, not within the three intervals between them.
   EXPECT_LT(pace.worst_needed_s, 1.0);
-  EXPECT_GT(pace.worst_needed_s, 0.5);
+  EXPECT_GT(pace.worst_needed_s, 3 / 8.0);
   EXPECT_GT(pace.holdable_speed, 1.0);
   EXPECT_EQ(refusal(plan_of(profile(10, 1.0, [](int i) { return 1.0 + i; }), 1.0), riden_lab()), "");
 }
