@@ -1,6 +1,7 @@
 // `helmcal validate` and `helmcal run` as a user calls them.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -86,8 +87,9 @@ TEST(RunCli, ASupplyLimitOverTheSimulatedDevicesIsBadInputBeforeAnythingMoves) {
   EXPECT_FALSE(fs::exists(run_dir)) << "a refused run created " << run_dir;
 }
 
-// The predicted campaign time follows the lab's request budget: the same procedure at 8 requests
-// per second is predicted in minutes, not seconds (every ramp step's three writes take 375 ms).
+// The predicted campaign time follows the lab's request budget: the same procedure with its one
+// link at 8 requests per second is predicted several times as long (each point's three setpoint
+// writes, one readback read and one status read take 625 ms there).
 TEST(RunCli, ValidatePrintsThePredictedCampaignTimeFromTheLabsFigures) {
   const helmcal::test_support::TempDir out_scratch("cli-predict");
   const std::string out = out_scratch.path().string();
@@ -104,9 +106,20 @@ TEST(RunCli, ValidatePrintsThePredictedCampaignTimeFromTheLabsFigures) {
     const auto at = text.find("campaign time predicted ");
     return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
   };
+  // "9.0 s" or "1 min 05 s", as duration_text writes it.
+  const auto seconds = [&](const std::string& text) {
+    const std::string line = predicted(text).substr(std::string("campaign time predicted ").size());
+    double minutes = 0, secs = 0;
+    if (line.find(" min ") != std::string::npos) {
+      std::sscanf(line.c_str(), "%lf min %lf s", &minutes, &secs);
+    } else {
+      std::sscanf(line.c_str(), "%lf s", &secs);
+    }
+    return 60 * minutes + secs;
+  };
   EXPECT_NE(predicted(f.output).find(" s (operator prompts excluded: 4)"), std::string::npos) << f.output;
-  EXPECT_EQ(predicted(f.output).find("min"), std::string::npos) << f.output;
-  EXPECT_NE(predicted(p.output).find(" min "), std::string::npos) << p.output;
+  EXPECT_GT(seconds(f.output), 0.0) << f.output;
+  EXPECT_GT(seconds(p.output), 4 * seconds(f.output)) << f.output << p.output;
 }
 
 // `validate --explain` says where that time goes, per step, on a shipped relay lab: each sweep's

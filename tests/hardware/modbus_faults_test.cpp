@@ -106,7 +106,8 @@ TEST(ModbusFaults, PersistentDropsEndInAClearError) {
     const std::string m = e.what();
     EXPECT_NE(m.find("test supply"), std::string::npos) << m;
     EXPECT_NE(m.find("unit 1"), std::string::npos) << m;
-    EXPECT_NE(m.find("input 6"), std::string::npos) << m;  // the first request: the status check
+    // The first request: the ramp's first write (there is no status read before a change).
+    EXPECT_NE(m.find("holding 0 (x setpoint)"), std::string::npos) << m;
     EXPECT_NE(m.find("no valid reply after 7 attempt(s)"), std::string::npos) << m;
     EXPECT_NE(m.find("check"), std::string::npos) << m;
   }
@@ -124,7 +125,9 @@ TEST(ModbusFaults, PersistentExceptionsEndInAClearError) {
     supply.read_currents();
     FAIL() << "no error";
   } catch (const HardwareError& e) {
-    EXPECT_NE(std::string(e.what()).find("input 0 (x readback)"), std::string::npos) << e.what();
+    // One read of input 0..6: the three readbacks and the status (block_reads).
+    EXPECT_NE(std::string(e.what()).find("input 0 (x readback, y readback, z readback, x status)"), std::string::npos)
+        << e.what();
   }
 }
 
