@@ -91,6 +91,7 @@ std::vector<NamedPort> named_ports(const LabConfig& config, const YAML::Node& ro
     }
   }
   serial({"reference"}, "reference", config.reference.serial);
+  if (config.monitor) serial({"monitor"}, "monitor", config.monitor->line.serial);
   for (auto& p : out) p.identity = port_identity(p.path);
   return out;
 }

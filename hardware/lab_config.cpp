@@ -96,7 +96,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   const std::string& file = source_path;
   const yaml::Section top(file, root, "",
                           {"name", "description", "coils", "supply", "identify", "sensor", "sensors", "reference",
-                           "simulation_control", "simulation"});
+                           "monitor", "simulation_control", "simulation"});
   LabConfig config;
   config.source_path = source_path;
   config.document = root;
@@ -110,6 +110,7 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   if (config.coils.geometry) check_sensors_inside_coils(*config.coils.geometry, config.sensors, top, file);
   config.reference =
       parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
+  config.monitor = parse_lab_monitor(top, file);
   if (const auto n = top.get("simulation_control"); n && !n.IsNull()) {
     const std::string endpoint = yaml::as_text(file, n, "simulation_control");
     try {

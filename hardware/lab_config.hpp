@@ -9,6 +9,7 @@
 
 #include "common/coil_geometry.hpp"
 #include "common/lab_defaults.hpp"
+#include "hardware/lab_monitor.hpp"
 #include "hardware/lab_sensors.hpp"
 #include "hardware/modbus/supply_config.hpp"
 #include "hardware/serial/magnetometer_config.hpp"
@@ -33,6 +34,8 @@ struct LabConfig {
   // primary: its calibration is the run's calibration.json, and playback reads it.
   std::vector<LabSensor> sensors{LabSensor{}};
   ReferenceConfig reference;        // the reference magnetometer at the centre
+  // The monitor magnetometer at its own place in the cage, watching the ambient field; optional.
+  std::optional<LabMonitor> monitor;
   // Set only for a simulated lab: where its simulation control listens (tcp://127.0.0.1:PORT).
   // The simulated operator turns the fixture through it.
   std::optional<std::string> simulation_control;

@@ -22,6 +22,7 @@ struct Lab {
   std::unique_ptr<CoilSupply> supply;
   std::vector<NamedMagnetometer> sensors;   // the lab config's order; the first is the primary
   std::unique_ptr<Magnetometer> reference;
+  std::unique_ptr<Magnetometer> monitor;    // null unless the lab config has a monitor: section
   std::unique_ptr<FixtureControl> fixture;  // null unless the simulator supplies its operator
 
   Magnetometer& sensor() const { return *sensors.front().device; }

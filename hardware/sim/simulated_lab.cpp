@@ -18,6 +18,7 @@
 #include "hardware/sim/modbus_rtu_server.hpp"
 #include "hardware/sim/per_axis_links.hpp"
 #include "hardware/sim/sim_line_sensor.hpp"
+#include "hardware/sim/sim_monitor.hpp"
 #include "hardware/sim/sim_sensor_slots.hpp"
 #include "hardware/sim/sim_reference.hpp"
 #include "hardware/sim/sim_sensor.hpp"
@@ -39,8 +40,22 @@ struct Settings {
   // One per lab sensor, in the lab's order (the first is the primary).
   std::vector<SimSensorSlot> sensors;
   SimReferenceConfig reference;
+  std::optional<SimMonitorConfig> monitor;  // when the lab has a monitor: section
   ModbusFaults modbus_faults;
 };
+
+// The lab's monitor section must read what the simulated fluxgate writes, or every read would
+// time out in the middle of the campaign: refused when the lab starts, at the lab's section.
+void check_reads_monitor(const hardware::LabConfig& config) {
+  const hardware::ReferenceConfig& r = config.monitor->line;
+  const bool reads = r.format == "fields" && r.separator == "," && r.tag == "F" && r.fields == std::array<int, 3>{1, 2, 3} &&
+                     (r.field_count == 4 || r.field_count == 0) && r.unit == hardware::FieldUnit::nT && r.checksum;
+  if (reads) return;
+  throw yaml::error(config.source_path, config.document["monitor"],
+                    "monitor cannot read the simulated monitor, a fluxgate streaming 'F,x,y,z*HH' in nT "
+                    "(docs/simulation.md): give it tag: F, unit: nT, fields: [1, 2, 3], field_count: 4, checksum: true "
+                    "and the default separator and format");
+}
 
 Settings parse_settings(const hardware::LabConfig& config) {
   Settings s;
@@ -52,7 +67,7 @@ Settings parse_settings(const hardware::LabConfig& config) {
   }
   const yaml::Section f(file, node, "simulation",
                         {"bind", "modbus_port", "control_port", "supply_link", "world", "supply", "sensor", "sensors",
-                         "reference", "faults"});
+                         "reference", "monitor", "ambient", "faults"});
   f.read("bind", s.bind);
   {
     in6_addr scratch{};
@@ -67,9 +82,19 @@ Settings parse_settings(const hardware::LabConfig& config) {
   if (auto v = f.choice("supply_link", {"tcp", "rtu"})) s.supply_rtu = *v == "rtu";
   s.world = parse_world_config(f.get("world"), file);
   if (!s.world.geometry) s.world.geometry = config.coils.geometry;  // the lab's measured cage is the truth
+  s.world.ambient = parse_ambient_disturbance(f.get("ambient"), file);
   s.supply = parse_sim_supply_config(f.get("supply"), file);
   s.sensors = parse_sensor_slots(config, f);
   s.reference = parse_sim_reference_config(f.get("reference"), file);
+  if (config.monitor) {
+    s.monitor = parse_sim_monitor_config(f.get("monitor"), file);
+    // The lab says where its monitor stands; the simulation may put the true one elsewhere.
+    if (!s.monitor->position_m) s.monitor->position_m = config.monitor->position_m;
+    check_reads_monitor(config);
+  } else if (f.has("monitor")) {
+    throw f.error_at(f.get("monitor"), "simulation.monitor describes a monitor the lab does not have: add a monitor: "
+                                       "section (docs/lab-config.md) or remove simulation.monitor");
+  }
   const yaml::Section faults = f.child("faults", {"modbus"});
   s.modbus_faults = parse_modbus_faults(faults.get("modbus"), file);
   // The drivers trust supply.limits.max_current_a; a simulated device that allows less would
@@ -207,6 +232,7 @@ struct SimulatedLab::Impl : ControlTarget {
   };
   std::vector<SensorDevice> sensors;
   std::unique_ptr<SimReferenceDevice> reference;
+  std::unique_ptr<SimMonitorDevice> monitor;  // when the lab has a monitor: section
 
   SensorDevice& sensor_named(const std::string& name) {
     for (SensorDevice& d : sensors) {
@@ -345,6 +371,7 @@ SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_
     if (slot.line.link_path.empty()) slot.line.link_path = link;
   }
   if (m.settings.reference.link_path.empty()) m.settings.reference.link_path = m.link_dir + "/reference";
+  if (m.settings.monitor && m.settings.monitor->link_path.empty()) m.settings.monitor->link_path = m.link_dir + "/monitor";
   m.world = std::make_unique<World>(m.settings.world);
   const SimSupplyConfig& sc = m.settings.supply;
   if (sc.topology == SimSupplyConfig::Topology::per_axis) {
@@ -379,6 +406,7 @@ SimulatedLab::SimulatedLab(const hardware::LabConfig& config) : impl_(std::make_
     m.sensors.push_back(std::move(d));
   }
   m.reference = std::make_unique<SimReferenceDevice>(*m.world, m.settings.reference);
+  if (m.settings.monitor) m.monitor = std::make_unique<SimMonitorDevice>(*m.world, *m.settings.monitor);
   Impl* target = impl_.get();
   m.control = std::make_unique<ControlServer>(
       [target](std::string_view line) { return handle_control_line(*target, line); }, m.settings.bind,
@@ -400,6 +428,7 @@ void SimulatedLab::start() {
     if (m.modbus_rtu) m.modbus_rtu->start();
     for (auto& d : m.sensors) d.start();
     m.reference->start();
+    if (m.monitor) m.monitor->start();
     m.control->start();
   } catch (...) {
     stop();
@@ -422,6 +451,7 @@ void SimulatedLab::stop() {
   if (m.modbus_rtu) m.modbus_rtu->stop();
   for (auto& d : m.sensors) d.stop();
   if (m.reference) m.reference->stop();
+  if (m.monitor) m.monitor->stop();
   m.running = false;
 }
 
@@ -439,6 +469,7 @@ Endpoints SimulatedLab::endpoints() const {
   e.sensor = m.sensors.front().path();
   for (const auto& d : m.sensors) e.sensors[d.name] = d.path();
   e.reference = m.reference->path();
+  if (m.monitor) e.monitor = m.monitor->path();
   e.control = "tcp://" + connect_host(m.settings.bind) + ":" + std::to_string(m.control->port());
   return e;
 }
@@ -491,6 +522,10 @@ hardware::LabConfig SimulatedLab::lab_config() const {
   }
   c.reference.serial.path = e.reference;
   c.reference.serial.backend = "auto";
+  if (c.monitor) {
+    c.monitor->line.serial.path = e.monitor;
+    c.monitor->line.serial.backend = "auto";
+  }
   c.simulation_control = e.control;
   return c;
 }
@@ -539,6 +574,7 @@ void SimulatedLab::write_lab_config(const std::string& path) const {
     point_serial(doc["sensor"], e.sensor);
   }
   point_serial(doc["reference"], e.reference);
+  if (!e.monitor.empty()) point_serial(doc["monitor"], e.monitor);
   YAML::Emitter out;
   out << doc;
   const std::string header = "# Written by `helmcal simulate` for the simulated lab now running; valid while it runs.\n"
@@ -551,6 +587,7 @@ void SimulatedLab::write_endpoints_json(const std::string& path) const {
   nlohmann::json j = {{"sensor", e.sensor}, {"reference", e.reference}, {"control", e.control}};
   const auto& sensors = impl_->config.sensors;
   if (sensors.size() > 1 || sensors.front().name != hardware::kSingleSensorName) j["sensors"] = e.sensors;
+  if (!e.monitor.empty()) j["monitor"] = e.monitor;
   if (!e.modbus.empty()) j["modbus"] = e.modbus;
   if (!e.modbus_rtu.empty()) j["modbus_rtu"] = e.modbus_rtu;
   if (!e.modbus_links.empty()) j["modbus_links"] = e.modbus_links;
@@ -602,6 +639,11 @@ void SimulatedLab::set_sensor_faults(const std::string& name, const SerialFaults
 SerialFaults SimulatedLab::sensor_faults(const std::string& name) const { return impl_->sensor_named(name).faults(); }
 std::vector<std::string> SimulatedLab::sensor_names() const { return impl_->sensor_names(); }
 void SimulatedLab::set_reference_faults(const SerialFaults& faults) { impl_->reference->set_faults(faults); }
+bool SimulatedLab::has_monitor() const { return impl_->monitor != nullptr; }
+const SimMonitorConfig& SimulatedLab::monitor_config() const {
+  if (!impl_->monitor) throw JobError("simulated lab: it has no monitor; the lab config needs a monitor: section");
+  return impl_->monitor->config();
+}
 SerialFaults SimulatedLab::sensor_faults() const { return impl_->sensors.front().faults(); }
 SerialFaults SimulatedLab::reference_faults() const { return impl_->reference->faults(); }
 

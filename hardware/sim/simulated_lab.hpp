@@ -13,6 +13,7 @@
 #include "hardware/sim/modbus_server.hpp"
 #include "hardware/sim/per_axis_supply.hpp"
 #include "hardware/sim/serial_faults.hpp"
+#include "hardware/sim/sim_monitor.hpp"
 #include "hardware/sim/sim_supply.hpp"
 #include "hardware/sim/world.hpp"
 
@@ -27,6 +28,7 @@ struct Endpoints {
   std::string sensor;     // the primary sensor's pseudo-terminal (a stable symlink to it)
   std::map<std::string, std::string> sensors;  // every sensor's, by the lab's names (link_dir/NAME)
   std::string reference;  // pseudo-terminal (a stable symlink to it)
+  std::string monitor;    // the monitor's, when the lab has one (a stable symlink to it); else empty
   std::string control;    // "tcp://127.0.0.1:PORT"
 };
 
@@ -57,7 +59,7 @@ class SimulatedLab {
   // section: that process drives a running lab, it does not start one).
   void write_lab_config(const std::string& path) const;
   // {"modbus": "127.0.0.1:PORT", "sensor": "/...", "reference": "/...", "control": "tcp://..."},
-  // plus "modbus_rtu": "/dev/pts/N" when the supply is also served over RTU; with topology:
+  // plus "monitor": "/..." with a monitor, "modbus_rtu": "/dev/pts/N" when the supply is also served over RTU; with topology:
   // per_axis "modbus_links": {"x": ..., "y": ..., "z": ..., "relay": ...} instead of "modbus";
   // "sensors": {NAME: "/...", ...} unless the lab has only the one sensor named "sensor".
   void write_endpoints_json(const std::string& path) const;
@@ -84,6 +86,9 @@ class SimulatedLab {
   SerialFaults sensor_faults(const std::string& name) const;
   std::vector<std::string> sensor_names() const;  // the lab's order
   void set_reference_faults(const SerialFaults& faults);
+  // The monitor (a lab with a monitor: section): its simulated config, position filled in.
+  bool has_monitor() const;
+  const SimMonitorConfig& monitor_config() const;  // throws JobError without a monitor
   SerialFaults reference_faults() const;
 
  private:

@@ -8,7 +8,7 @@
 namespace helmcal::sim {
 
 World::World(WorldConfig config, Clock& clock)
-    : config_(std::move(config)), clock_(clock), changed_at_(clock.now()), orientation_(config_.orientation) {}
+    : config_(std::move(config)), clock_(clock), changed_at_(clock.now()), started_at_(changed_at_), orientation_(config_.orientation) {}
 
 Vec3 World::coil_current_locked(Clock::SteadyTime now) const {
   const double tau = config_.coil_time_constant_s;
@@ -38,8 +38,15 @@ Vec3 World::coil_current_a() const {
   return coil_current_locked(clock_.now());
 }
 
+double World::elapsed_s() const { return std::chrono::duration<double>(clock_.now() - started_at_).count(); }
+
+Vec3 World::ambient_change_ut() const {
+  if (config_.ambient.none()) return Vec3::Zero();
+  return sim::ambient_change_ut(config_.ambient, elapsed_s());
+}
+
 Vec3 World::field_at_centre_ut() const {
-  return config_.earth_field_ut + config_.coil_matrix_ut_per_a * coil_current_a();
+  return config_.earth_field_ut + ambient_change_ut() + config_.coil_matrix_ut_per_a * coil_current_a();
 }
 
 Vec3 World::field_in_sensor_frame_ut() const {
@@ -52,7 +59,13 @@ Vec3 World::field_in_sensor_frame_at_ut(const Vec3& position_fixture_m) const {
   if (!config_.geometry || position_fixture_m.isZero(0.0)) return field_in_sensor_frame_ut();
   const Mat3 r = hardware::rotation(orientation());
   const Mat3 k = calibration::coil_matrix_at(*config_.geometry, config_.coil_matrix_ut_per_a, r * position_fixture_m);
-  return r.transpose() * (config_.earth_field_ut + k * coil_current_a());
+  return r.transpose() * (config_.earth_field_ut + ambient_change_ut() + k * coil_current_a());
+}
+
+Vec3 World::field_at_cage_point_ut(const Vec3& position_coil_m) const {
+  if (!config_.geometry || position_coil_m.isZero(0.0)) return field_at_centre_ut();
+  const Mat3 k = calibration::coil_matrix_at(*config_.geometry, config_.coil_matrix_ut_per_a, position_coil_m);
+  return config_.earth_field_ut + ambient_change_ut() + k * coil_current_a();
 }
 
 void World::set_orientation(Orientation o) {

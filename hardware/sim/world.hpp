@@ -11,6 +11,7 @@
 #include "common/coil_geometry.hpp"
 #include "common/lab_defaults.hpp"
 #include "common/clock.hpp"
+#include "hardware/sim/ambient_disturbance.hpp"
 #include "hardware/orientation.hpp"
 #include "hardware/units.hpp"
 
@@ -29,6 +30,8 @@ struct WorldConfig {
   // The true shapes of the coil pairs: the field off the centre follows Biot-Savart
   // (calibration/coil_field). Without it the field is the centre field everywhere.
   std::optional<CoilGeometry> geometry;
+  // How the ambient field moves from the world's start on (simulation.ambient); none by default.
+  AmbientDisturbance ambient;
 };
 
 class World {
@@ -48,14 +51,22 @@ class World {
   Vec3 drive_current_a() const;
   // The coil current at this moment.
   Vec3 coil_current_a() const;
-  // E + K I at the coil centre, coil frame (what the reference sees, before its own errors).
+  // The ambient field's change d(t) now (uT, coil frame), uniform over the cage.
+  Vec3 ambient_change_ut() const;
+  // Seconds since the world started (the time simulation.ambient counts in).
+  double elapsed_s() const;
+  // E + d(t) + K I at the coil centre, coil frame (what the reference sees, before its own errors).
   Vec3 field_at_centre_ut() const;
-  // The same field in the frame of the satellite's sensor: R^T (E + K I).
+  // The same field in the frame of the satellite's sensor: R^T (E + d(t) + K I).
   Vec3 field_in_sensor_frame_ut() const;
   // The field at a point of the fixture (metres from the coil centre, fixture frame, so it turns
-  // with the fixture), in the fixture frame: R^T (E + K(R p) I). The Earth field is uniform over
-  // the cage. Without a geometry, or at p = 0, exactly field_in_sensor_frame_ut().
+  // with the fixture), in the fixture frame: R^T (E + d(t) + K(R p) I). The Earth field and its
+  // change are uniform over the cage. Without a geometry, or at p = 0, exactly
+  // field_in_sensor_frame_ut().
   Vec3 field_in_sensor_frame_at_ut(const Vec3& position_fixture_m) const;
+  // The field at a point fixed in the cage (metres from the coil centre, coil frame: it does not
+  // turn with the fixture), in the coil frame: E + d(t) + K(p) I. What a monitor there sees.
+  Vec3 field_at_cage_point_ut(const Vec3& position_coil_m) const;
 
   void set_orientation(Orientation o);
   Orientation orientation() const;
@@ -69,6 +80,7 @@ class World {
   Vec3 drive_a_ = Vec3::Zero();
   Vec3 current_at_change_a_ = Vec3::Zero();  // coil current when the drive last changed
   Clock::SteadyTime changed_at_;
+  const Clock::SteadyTime started_at_;
   Orientation orientation_;
 };
 

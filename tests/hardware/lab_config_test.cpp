@@ -102,7 +102,7 @@ TEST(LabConfig, FullCoilMatrixAndSimulationControl) {
 TEST(LabConfig, UnknownTopLevelKeyListsTheAllowedOnes) {
   EXPECT_EQ(error_of(minimal_lab("coil:\n  matrix_ut_per_a: [40, 40, 40]\n")),
             "test.yaml:9:1: unknown key 'coil' in the top level; allowed: name, description, coils, supply, identify, "
-            "sensor, sensors, reference, simulation_control, simulation");
+            "sensor, sensors, reference, monitor, simulation_control, simulation");
 }
 
 TEST(LabConfig, ErrorsInsideSectionsAreLocated) {
