@@ -1,18 +1,60 @@
 #include "runfolder/earth_field_file.hpp"
 
+#include <algorithm>
+
 namespace helmcal::runfolder {
 
 using nlohmann::json;
 
-void to_json(json& j, const EarthFieldFile& f) {
+namespace {
+
+json reversals_json(const std::vector<ReversalRecord>& records, const char* reading_key) {
   json reversals = json::array();
-  for (const ReversalRecord& r : f.reversals) {
+  for (const ReversalRecord& r : records) {
     reversals.push_back({{"axis", r.axis},
                          {"current_a", number_json(r.current_a)},
-                         {"reference_ut", vec3_json(r.reference_ut)},
+                         {reading_key, vec3_json(r.reference_ut)},
                          {"sem_ut", vec3_json(r.sem_ut)},
                          {"samples", r.samples}});
   }
+  return reversals;
+}
+
+std::vector<ReversalRecord> reversals_from(const json& j, const char* reading_key) {
+  std::vector<ReversalRecord> out;
+  for (const json& r : array_at(j, "reversals")) {
+    out.push_back({r.at("axis").get<std::string>(), number_from(r.at("current_a")), vec3_from(r.at(reading_key)),
+                   vec3_from(r.at("sem_ut")), r.at("samples").get<int>()});
+  }
+  return out;
+}
+
+json monitor_json(const MonitorBaselineRecord& m) {
+  return {{"position_m", vec3_json(m.position_m)},
+          {"earth_field_ut", vec3_json(m.earth_field_ut)},
+          {"earth_field_sigma_ut", vec3_json(m.earth_field_sigma_ut)},
+          {"coil_matrix_ut_per_a", mat3_json(m.coil_matrix_ut_per_a)},
+          {"coil_matrix_sigma_ut_per_a", mat3_json(m.coil_matrix_sigma_ut_per_a)},
+          {"samples", m.samples},
+          {"reversals", reversals_json(m.reversals, "monitor_ut")}};
+}
+
+MonitorBaselineRecord monitor_from(const json& j) {
+  MonitorBaselineRecord m;
+  m.position_m = vec3_from(j.at("position_m"));
+  m.earth_field_ut = vec3_from(j.at("earth_field_ut"));
+  m.earth_field_sigma_ut = vec3_from(j.at("earth_field_sigma_ut"));
+  m.coil_matrix_ut_per_a = mat3_from(j.at("coil_matrix_ut_per_a"));
+  m.coil_matrix_sigma_ut_per_a = mat3_from(j.at("coil_matrix_sigma_ut_per_a"));
+  m.samples = j.at("samples").get<int>();
+  m.reversals = reversals_from(j, "monitor_ut");
+  return m;
+}
+
+}  // namespace
+
+void to_json(json& j, const EarthFieldFile& f) {
+  const json reversals = reversals_json(f.reversals, "reference_ut");
   json verification = json::array();
   for (const VerificationRecord& v : f.verification) {
     verification.push_back({{"target_ut", vec3_json(v.target_ut)},
@@ -40,10 +82,14 @@ void to_json(json& j, const EarthFieldFile& f) {
       {"checks", checks},
       {"time", f.time},
   };
+  if (f.monitor) {
+    j["monitor"] = monitor_json(*f.monitor);
+    j["schema_version"] = std::max(f.schema_version, EarthFieldFile::kSchemaWithMonitor);
+  }
 }
 
 void from_json(const json& j, EarthFieldFile& f) {
-  f.schema_version = read_schema_version(j, EarthFieldFile::kFileName);
+  f.schema_version = read_schema_version(j, EarthFieldFile::kFileName, EarthFieldFile::kSchemaWithMonitor);
   f.earth_field_ut = vec3_from(j.at("earth_field_ut"));
   f.earth_field_sigma_ut = vec3_from(j.at("earth_field_sigma_ut"));
   f.coil_matrix_ut_per_a = mat3_from(j.at("coil_matrix_ut_per_a"));
@@ -52,11 +98,7 @@ void from_json(const json& j, EarthFieldFile& f) {
   f.reversal_current_a = number_from(j.at("reversal_current_a"));
   f.samples = j.at("samples").get<int>();
   f.settle_s = number_from(j.at("settle_s"));
-  f.reversals.clear();
-  for (const json& r : array_at(j, "reversals")) {
-    f.reversals.push_back({r.at("axis").get<std::string>(), number_from(r.at("current_a")),
-                           vec3_from(r.at("reference_ut")), vec3_from(r.at("sem_ut")), r.at("samples").get<int>()});
-  }
+  f.reversals = reversals_from(j, "reference_ut");
   f.verification.clear();
   for (const json& v : array_at(j, "verification")) {
     f.verification.push_back({vec3_from(v.at("target_ut")), vec3_from(v.at("measured_ut")),
@@ -68,6 +110,8 @@ void from_json(const json& j, EarthFieldFile& f) {
     f.checks.push_back({c.at("name").get<std::string>(), c.at("passed").get<bool>(), c.at("detail").get<std::string>()});
   }
   f.time = j.at("time").get<std::string>();
+  f.monitor.reset();
+  if (j.contains("monitor")) f.monitor = monitor_from(j.at("monitor"));
 }
 
 }  // namespace helmcal::runfolder

@@ -3,6 +3,7 @@
 // readings it came from, the verification of the compensation and the checks (step earth_field).
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,23 @@ struct VerificationRecord {
   Vec3 current_a = Vec3::Zero();
 };
 
+// The monitor magnetometer's part (a lab with a monitor): its baseline E_m and coil matrix K_m at
+// its own place, by the same reversals, read in the same settled windows as the reference. The
+// ambient change is then d(t) = m(t) - K_m I(t) - E_m (docs/ambient.md).
+struct MonitorBaselineRecord {
+  Vec3 position_m = Vec3::Zero();                  // coil frame, as the lab config notes it
+  Vec3 earth_field_ut = Vec3::Zero();              // E_m: E + d at the estimate + the monitor's offset
+  Vec3 earth_field_sigma_ut = Vec3::Zero();
+  Mat3 coil_matrix_ut_per_a = Mat3::Identity();    // K_m
+  Mat3 coil_matrix_sigma_ut_per_a = Mat3::Zero();
+  int samples = 0;                                 // per reading
+  std::vector<ReversalRecord> reversals;           // reference_ut holds the monitor's mean
+};
+
 struct EarthFieldFile {
   static constexpr const char* kFileName = "earth_field.json";
+  // Version 2 added the monitor's part; a file without one is still written as version 1.
+  static constexpr int kSchemaWithMonitor = 2;
 
   int schema_version = kSchemaVersion;
   Vec3 earth_field_ut = Vec3::Zero();
@@ -46,6 +62,7 @@ struct EarthFieldFile {
   double max_verification_error_ut = 0.0;
   std::vector<calibration::Check> checks;
   std::string time;                                    // ISO 8601 UTC, when written
+  std::optional<MonitorBaselineRecord> monitor;        // a lab with a monitor
 };
 
 void to_json(nlohmann::json& j, const EarthFieldFile& f);

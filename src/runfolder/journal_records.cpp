@@ -34,6 +34,8 @@ json keys(const StepDoneRecord& r) {
   json j = {{"event", "step_done"}, {"step", r.step}, {"kind", r.kind}};
   if (r.earth_field_ut) j["earth_field_ut"] = vec3_json(*r.earth_field_ut);
   if (r.matrix_used_ut_per_a) j["matrix_used_ut_per_a"] = mat3_json(*r.matrix_used_ut_per_a);
+  if (r.monitor_earth_field_ut) j["monitor_earth_field_ut"] = vec3_json(*r.monitor_earth_field_ut);
+  if (r.monitor_matrix_ut_per_a) j["monitor_matrix_ut_per_a"] = mat3_json(*r.monitor_matrix_ut_per_a);
   j["time"] = r.time;
   return j;
 }
@@ -72,6 +74,8 @@ JournalRecord journal_record_from_json(const json& j) {
     StepDoneRecord r{j.at("step").get<int>(), j.at("kind").get<std::string>(), j.value("time", ""), {}, {}};
     if (j.contains("earth_field_ut")) r.earth_field_ut = vec3_from(j["earth_field_ut"]);
     if (j.contains("matrix_used_ut_per_a")) r.matrix_used_ut_per_a = mat3_from(j["matrix_used_ut_per_a"]);
+    if (j.contains("monitor_earth_field_ut")) r.monitor_earth_field_ut = vec3_from(j["monitor_earth_field_ut"]);
+    if (j.contains("monitor_matrix_ut_per_a")) r.monitor_matrix_ut_per_a = mat3_from(j["monitor_matrix_ut_per_a"]);
     return r;
   }
   if (event == "end") {

@@ -55,6 +55,9 @@ struct StepDoneRecord {
   // earth_field steps: the estimate and the coil matrix the sweeps use.
   std::optional<Vec3> earth_field_ut;
   std::optional<Mat3> matrix_used_ut_per_a;
+  // With a monitor: its baseline E_m and K_m, so a resumed run's d(t) is the unbroken one's.
+  std::optional<Vec3> monitor_earth_field_ut;
+  std::optional<Mat3> monitor_matrix_ut_per_a;
 };
 
 struct EndRecord {

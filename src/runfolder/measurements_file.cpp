@@ -1,5 +1,6 @@
 #include "runfolder/measurements_file.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 
@@ -13,19 +14,25 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 
 // The one list of columns, in file order.
-constexpr std::array<const char*, 25> kColumns{
+constexpr std::array<const char*, 29> kColumns{
     "orientation",        "point",        "sample",       "target_coil_x_ut",   "target_coil_y_ut",
     "target_coil_z_ut",   "target_sensor_x_ut", "target_sensor_y_ut", "target_sensor_z_ut", "set_x_a",
     "set_y_a",            "set_z_a",      "readback_x_a", "readback_y_a",       "readback_z_a",
     "raw_0",              "raw_1",        "raw_2",        "x_ut",               "y_ut",
-    "z_ut",               "overflow",     "invalid",      "time",               "sensor"};
-// Files and journal records written before the sensor column: the same columns less the last.
-constexpr std::size_t kColumnsBeforeSensor = kColumns.size() - 1;
+    "z_ut",               "overflow",     "invalid",      "time",               "sensor",
+    "ambient_x_ut",       "ambient_y_ut", "ambient_z_ut", "ambient_spread_ut"};
+// Files and journal records written before the ambient columns, and before the sensor column.
+constexpr std::size_t kColumnsBeforeAmbient = 25;
+constexpr std::size_t kColumnsBeforeSensor = kColumnsBeforeAmbient - 1;
+constexpr std::size_t kAmbientAt = kColumnsBeforeAmbient;
 
 std::string column_line() { return csv_header(kColumns); }
-std::string column_line_before_sensor() {
-  const std::string all = column_line();
-  return all.substr(0, all.rfind(','));
+// The first `n` column names, as a file of that older form has them.
+std::string column_line_of(std::size_t n) {
+  std::string all = column_line();
+  std::size_t cut = 0;
+  for (std::size_t i = 0; i < n; ++i) cut = all.find(',', cut) + 1;
+  return all.substr(0, cut - 1);
 }
 
 void put(std::string& out, const Vec3& v) {
@@ -45,6 +52,8 @@ std::string measurements_header(const std::vector<std::pair<std::string, std::st
   h +=
       "# units: target_* uT (coil frame = commanded R b, sensor frame = b); set_*/readback_* A (coil frame);\n"
       "#   raw_0..2 counts in the order the device sent them; x_ut..z_ut sensor frame uT; time ISO-8601 UTC\n"
+      "#   ambient_*_ut: the monitor's ambient change d = m - K_m I - E_m over the point, coil frame uT;\n"
+      "#   ambient_spread_ut: how far d moved within the point (uT); both empty without a monitor\n"
       "# flags: overflow = an axis at the device's overflow mark; invalid = unusable sample\n";
   h += column_line();
   h += "\n";
@@ -61,7 +70,14 @@ std::string to_csv(const MeasurementRow& r) {
   put(out, r.field_ut);
   out += r.overflow ? ",1" : ",0";
   out += r.invalid ? ",1" : ",0";
-  out += "," + r.time + "," + r.sensor + "\n";
+  out += "," + r.time + "," + r.sensor;
+  if (r.ambient_ut && r.ambient_spread_ut) {
+    put(out, *r.ambient_ut);
+    append_exact_number(out, *r.ambient_spread_ut);
+  } else {
+    out += ",,,,";
+  }
+  out += "\n";
   return out;
 }
 
@@ -79,7 +95,10 @@ std::optional<MeasurementRow> parse_measurement_row(std::string_view line) {
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
-  if ((f.size() != kColumns.size() && f.size() != kColumnsBeforeSensor) || f.back().empty()) return std::nullopt;
+  const bool known = f.size() == kColumns.size() || f.size() == kColumnsBeforeAmbient || f.size() == kColumnsBeforeSensor;
+  // The sensor's name (or, in the oldest form, the time) cannot be empty: a row cut short there.
+  const std::size_t last_text = std::min(f.size(), kColumnsBeforeAmbient) - 1;
+  if (!known || f[last_text].empty()) return std::nullopt;
   MeasurementRow r;
   r.orientation = std::string(f[0]);
   bool ok = parse_number(f[1], r.point) && parse_number(f[2], r.sample);
@@ -97,7 +116,20 @@ std::optional<MeasurementRow> parse_measurement_row(std::string_view line) {
   r.overflow = f[21] == "1";
   r.invalid = f[22] == "1";
   r.time = std::string(f[23]);
-  if (f.size() == kColumns.size()) r.sensor = std::string(f[24]);
+  if (f.size() >= kColumnsBeforeAmbient) r.sensor = std::string(f[24]);
+  if (f.size() == kColumns.size()) {
+    const bool none = f[kAmbientAt].empty() && f[kAmbientAt + 1].empty() && f[kAmbientAt + 2].empty() &&
+                      f[kAmbientAt + 3].empty();
+    if (!none) {
+      Vec3 d;
+      double spread = 0;
+      vec(kAmbientAt, d);
+      ok = ok && parse_number(f[kAmbientAt + 3], spread);
+      if (!ok) return std::nullopt;
+      r.ambient_ut = d;
+      r.ambient_spread_ut = spread;
+    }
+  }
   return r;
 }
 
@@ -113,6 +145,11 @@ std::vector<MeasurementRow> read_measurements(const std::string& path) {
   std::array<std::size_t, kColumns.size()> at{};
   for (std::size_t i = 0; i < kColumnsBeforeSensor; ++i) at[i] = csv.column(kColumns[i], kDamaged);
   const std::optional<std::size_t> sensor_at = csv.find_column("sensor");
+  std::optional<std::array<std::size_t, 4>> ambient_at;
+  if (csv.find_column(kColumns[kAmbientAt])) {
+    ambient_at = std::array<std::size_t, 4>{};
+    for (std::size_t k = 0; k < 4; ++k) (*ambient_at)[k] = csv.column(kColumns[kAmbientAt + k], kDamaged);
+  }
 
   std::vector<MeasurementRow> rows;
   while (csv.next_row()) {
@@ -133,6 +170,11 @@ std::vector<MeasurementRow> read_measurements(const std::string& path) {
     r.invalid = csv.field(at[22]) == "1";
     r.time = std::string(csv.field(at[23]));
     if (sensor_at) r.sensor = std::string(csv.field(*sensor_at));
+    if (ambient_at && !csv.field((*ambient_at)[0]).empty()) {
+      const auto& a = *ambient_at;
+      r.ambient_ut = Vec3(csv.number(a[0]), csv.number(a[1]), csv.number(a[2]));
+      r.ambient_spread_ut = csv.number(a[3]);
+    }
     rows.push_back(r);
   }
   return rows;
@@ -148,7 +190,10 @@ std::vector<MeasurementRow> read_measurements_so_far(const std::string& path) {
     if (in.eof()) break;
     if (line.empty() || line[0] == '#') continue;
     if (!columns_seen) {
-      if (line != column_line() && line != column_line_before_sensor()) return {};
+      if (line != column_line() && line != column_line_of(kColumnsBeforeAmbient) &&
+          line != column_line_of(kColumnsBeforeSensor)) {
+        return {};
+      }
       columns_seen = true;
       continue;
     }

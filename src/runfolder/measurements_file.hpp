@@ -33,6 +33,11 @@ struct MeasurementRow {
   // Which magnetometer (its name in the lab config; "sensor" in a one-sensor run). The last
   // column, so files written before it had one read as they were.
   std::string sensor = "sensor";
+  // With a monitor: the ambient change d = m - K_m I - E_m over the point (coil frame, uT), and
+  // how far d moved within it. After the sensor column, so older files read as they were; empty
+  // in the file for a lab without a monitor.
+  std::optional<Eigen::Vector3d> ambient_ut;
+  std::optional<double> ambient_spread_ut;
 
   bool usable() const { return !overflow && !invalid; }
 };

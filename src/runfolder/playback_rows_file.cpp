@@ -53,7 +53,7 @@ struct PlaybackRowColumns {
 using PlaybackCheckColumns = std::vector<std::pair<PlaybackColumns3, PlaybackColumns3>>;
 
 void read_playback_row_lines(CsvReader& csv, const PlaybackRowColumns& c, const PlaybackCheckColumns& checks,
-                             std::vector<PlaybackRow>& rows) {
+                             const std::optional<PlaybackColumns3>& ambient, std::vector<PlaybackRow>& rows) {
   while (csv.next_row()) {
     PlaybackRow r;
     r.update = csv.integer(c.update);
@@ -69,16 +69,19 @@ void read_playback_row_lines(CsvReader& csv, const PlaybackRowColumns& c, const 
     r.loop = csv.integer(c.loop);
     r.profile_line = csv.integer(c.profile_line);
     for (const auto& [corrected, error] : checks) r.checks.push_back({corrected.read(csv), error.read(csv)});
+    if (ambient) r.ambient_ut = ambient->read(csv);
     rows.push_back(std::move(r));
   }
 }
 
 }  // namespace
 
-std::string playback_rows_header(const std::vector<std::string>& methods) {
+std::string playback_rows_header(const std::vector<std::string>& methods, bool with_ambient) {
   std::string h = csv_header(PlaybackRowsFile::kColumns);
   for (const std::string& m : methods)
     for (const char* suffix : PlaybackRowsFile::kCheckSuffixes) h += "," + m + suffix;
+  if (with_ambient)
+    for (const char* c : PlaybackRowsFile::kAmbientColumns) h += std::string(",") + c;
   return h + "\n";
 }
 
@@ -88,6 +91,8 @@ std::string to_csv(const PlaybackRow& r) {
     for (int i = 0; i < 3; ++i) checks += "," + check_number_text(c.corrected_ut(i));
     for (int i = 0; i < 3; ++i) checks += "," + check_number_text(c.error_ut(i));
   }
+  if (r.ambient_ut)
+    for (int i = 0; i < 3; ++i) checks += fmt::format(",{:.5f}", (*r.ambient_ut)(i));
   return fmt::format(
       "{},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.5f},{:.5f},{:.5f},"
       "{:.6f},{:.5f},{:.5f},{:.5f},{},{}{}\n",
@@ -136,8 +141,14 @@ PlaybackRows read_playback_rows(const std::string& path) {
     out.methods.emplace_back(method);
     checks.emplace_back(check_columns3(csv, method, 0), check_columns3(csv, method, 3));
   }
+  std::optional<PlaybackColumns3> ambient;  // files before the monitor have none
+  if (csv.find_column(PlaybackRowsFile::kAmbientColumns[0])) {
+    PlaybackColumns3 a{};
+    for (std::size_t i = 0; i < 3; ++i) a.c[i] = csv.column(PlaybackRowsFile::kAmbientColumns[i], "as the playback step writes it");
+    ambient = a;
+  }
   try {
-    read_playback_row_lines(csv, columns, checks, out.rows);
+    read_playback_row_lines(csv, columns, checks, ambient, out.rows);
   } catch (const InputError& e) {
     out.bad_row = e.what();
   }

@@ -8,6 +8,7 @@
 // Numbers keep the fixed decimals the files have always had (times 6, fields 5, currents 6): far
 // below what the instruments resolve, and the rows stay the width and text scripts know.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,8 @@ struct PlaybackRowsFile {
                                                              "_error_x_ut", "_error_y_ut", "_error_z_ut"};
   // The models a calibration check can have (playback::SensorModel::method).
   static constexpr std::array<const char*, 2> kCheckMethods{"scalar", "vector"};
+  // With a monitor, last: the ambient change d = m - K_m I - E_m at the update, coil frame.
+  static constexpr std::array<const char*, 3> kAmbientColumns{"ambient_x_ut", "ambient_y_ut", "ambient_z_ut"};
 };
 
 struct PlaybackSamplesFile {
@@ -56,6 +59,7 @@ struct PlaybackRow {
   long loop = 0;
   long profile_line = 0;
   std::vector<PlaybackCheckValues> checks;                 // one per model, in header order
+  std::optional<Eigen::Vector3d> ambient_ut;               // with a monitor (a header with its columns)
 };
 
 struct PlaybackSampleRow {
@@ -66,9 +70,11 @@ struct PlaybackSampleRow {
   bool invalid = false;
 };
 
-// The header line of playback.csv with the check columns of `methods` (in that order).
-std::string playback_rows_header(const std::vector<std::string>& methods);
-// One row, one line. Its checks must be as many as the header's methods.
+// The header line of playback.csv with the check columns of `methods` (in that order), and the
+// ambient columns last when the lab has a monitor.
+std::string playback_rows_header(const std::vector<std::string>& methods, bool with_ambient = false);
+// One row, one line. Its checks must be as many as the header's methods, its ambient_ut set
+// exactly when the header has the ambient columns.
 std::string to_csv(const PlaybackRow& row);
 
 std::string playback_samples_header();

@@ -15,6 +15,8 @@ inline constexpr int kSchemaVersion = 1;
 // The file's schema_version (1 when absent). Throws InputError naming `file_name` when it is not a
 // whole number or newer than kSchemaVersion.
 int read_schema_version(const nlohmann::json& j, const char* file_name);
+// The same for a file whose own shape has changed since: it reads up to `newest`.
+int read_schema_version(const nlohmann::json& j, const char* file_name, int newest);
 
 // The text a run-folder file holds: indented JSON, keys sorted, a final newline.
 template <typename File>

@@ -89,7 +89,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
   if (options_.cage) {
     // The state the earth_field step leaves behind, so the steps after it cannot tell the difference.
-    data_.coils = CoilModel{options_.cage->earth_field_ut, options_.cage->matrix_used_ut_per_a};
+    data_.coils = CoilModel{options_.cage->earth_field_ut, options_.cage->matrix_used_ut_per_a, std::nullopt};
   }
 }
 
@@ -210,6 +210,10 @@ void Engine::open_instruments() {
     const std::string ref_id = lab_.reference->open();
     instruments_.push_back({"reference", lab_.reference->describe(), ref_id});
   }
+  if (lab_.monitor) {
+    const std::string monitor_id = lab_.monitor->open();
+    instruments_.push_back({"monitor", lab_.monitor->describe(), monitor_id});
+  }
   for (const auto& i : instruments_) {
     log_->info("instrument {}: {}", i.role, i.device + (i.identification ? ", " + *i.identification : ""));
   }
@@ -236,7 +240,11 @@ void Engine::restore_from_journal() {
     }
   }
   for (const auto& [index, rec] : resumed_.step_results) {
-    if (rec.earth_field_ut && rec.matrix_used_ut_per_a) data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a};
+    if (!rec.earth_field_ut || !rec.matrix_used_ut_per_a) continue;
+    data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a, std::nullopt};
+    if (rec.monitor_earth_field_ut && rec.monitor_matrix_ut_per_a) {
+      data_.coils->monitor = MonitorBaseline{*rec.monitor_earth_field_ut, *rec.monitor_matrix_ut_per_a};
+    }
   }
   restore_left_out_sensors();
 }

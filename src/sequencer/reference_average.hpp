@@ -15,4 +15,16 @@ struct ReferenceAverage {
 // the settle. Throws HardwareError when too many samples are unusable.
 ReferenceAverage read_reference(StepContext& ctx, int samples, Millis settle);
 
+// The same with the monitor (the lab has one) in the same settled window, on its own thread: its
+// `monitor_samples` take about as long as the reference's.
+struct ReferenceAndMonitor {
+  ReferenceAverage reference;
+  ReferenceAverage monitor;
+};
+ReferenceAndMonitor read_reference_and_monitor(StepContext& ctx, int samples, int monitor_samples, Millis settle);
+
+// `samples` usable samples of `device` from the first whose line began after `settled`; no
+// observer, no engine: safe on another thread. Throws HardwareError as read_reference.
+ReferenceAverage average_after(hardware::Magnetometer& device, Clock::SteadyTime settled, int samples);
+
 }  // namespace helmcal::sequencer

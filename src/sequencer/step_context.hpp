@@ -44,6 +44,9 @@ struct EngineLab {
   double earth_field_max_ut = kDefaultEarthFieldMaxUt;
   // Every sensor a sweep samples, the primary first; empty: `sensor` alone, named "sensor".
   std::vector<SensorUnderTest> sensors;
+  // The monitor magnetometer at its own place in the cage (lab config monitor:), or null.
+  hardware::Magnetometer* monitor = nullptr;
+  Vec3 monitor_position_m = Vec3::Zero();         // coil frame
 
   std::vector<SensorUnderTest> all_sensors() const {
     if (!sensors.empty()) return sensors;
@@ -94,9 +97,17 @@ struct StepContext {
 
 // E_hat and the coil matrix K the currents are computed with: from an earth_field step, a cage
 // file (`helmcal play --cage`) or, on resume, the journal.
+// The monitor's baseline by the earth_field reversals: the ambient change it sees is
+// d(t) = m(t) - K_m I(t) - E_m (docs/ambient.md).
+struct MonitorBaseline {
+  Vec3 earth_field_ut = Vec3::Zero();       // E_m
+  Mat3 coil_matrix_ut_per_a = Mat3::Identity();  // K_m
+};
+
 struct CoilModel {
   Vec3 earth_field_ut = Vec3::Zero();
   Mat3 matrix_used_ut_per_a = Mat3::Identity();
+  std::optional<MonitorBaseline> monitor;   // a lab with a monitor, once earth_field measured it
 };
 
 // One sensor's sweeps, by the fixture orientation they were measured in.

@@ -1,7 +1,10 @@
 // earth_field: the reversed-current estimate of E and K with the reference at the centre, its
-// checks, and a verification of the compensation with a few test vectors (zero among them).
+// checks, and a verification of the compensation with a few test vectors (zero among them). With
+// a monitor, the same reversals give its baseline E_m and coil matrix K_m at its own place: read
+// in the same settled windows as the reference, so d(t) = m(t) - K_m I(t) - E_m is zero then.
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -21,6 +24,16 @@ namespace helmcal::sequencer {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+namespace {
+// The monitor's samples per reading: as many as it gives in the time the reference's take, at
+// least three for a standard error.
+int monitor_samples_for(int reference_samples, const hardware::Magnetometer& reference,
+                        const hardware::Magnetometer& monitor) {
+  const double ratio = reference.rate_hz() > 0 ? monitor.rate_hz() / reference.rate_hz() : 1.0;
+  return std::max(3, static_cast<int>(std::lround(reference_samples * ratio)));
+}
+}  // namespace
+
 EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
   const EngineLab& lab = ctx.lab;
   if (!lab.reference) {
@@ -29,7 +42,10 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
   }
   ctx.control.outputs_on();
   std::array<calibration::ReversalReading, 3> axes;
+  std::array<calibration::ReversalReading, 3> monitor_axes;
   runfolder::EarthFieldFile file;
+  runfolder::MonitorBaselineRecord monitor_file;
+  const int monitor_samples = lab.monitor ? monitor_samples_for(s.samples, *lab.reference, *lab.monitor) : 0;
   for (int j = 0; j < 3; ++j) {
     auto& r = axes[j];
     r.current_a = s.current_a;
@@ -38,7 +54,19 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
       Vec3 current = Vec3::Zero();
       current(j) = sign * s.current_a;
       lab.supply->set_currents(current);
-      const ReferenceAverage a = read_reference(ctx, s.samples, s.settle);
+      ReferenceAverage a;
+      if (lab.monitor) {
+        const ReferenceAndMonitor both = read_reference_and_monitor(ctx, s.samples, monitor_samples, s.settle);
+        a = both.reference;
+        auto& m = monitor_axes[j];
+        m.current_a = s.current_a;
+        (sign > 0 ? m.plus_ut : m.minus_ut) = both.monitor.mean_ut;
+        (sign > 0 ? m.plus_sem_ut : m.minus_sem_ut) = both.monitor.sem_ut;
+        monitor_file.reversals.push_back(
+            {hardware::kAxisNames[j], current(j), both.monitor.mean_ut, both.monitor.sem_ut, both.monitor.used});
+      } else {
+        a = read_reference(ctx, s.samples, s.settle);
+      }
       (sign > 0 ? r.plus_ut : r.minus_ut) = a.mean_ut;
       (sign > 0 ? r.plus_sem_ut : r.minus_sem_ut) = a.sem_ut;
       file.reversals.push_back({hardware::kAxisNames[j], current(j), a.mean_ut, a.sem_ut, a.used});
@@ -55,6 +83,22 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
 
   EarthFieldOutcome outcome;
   outcome.estimate = est;
+  if (lab.monitor) {
+    const calibration::EarthFieldEstimate m = calibration::estimate_earth_field(monitor_axes);
+    outcome.coils.monitor = MonitorBaseline{m.earth_field_ut, m.coil_matrix_ut_per_a};
+    monitor_file.position_m = lab.monitor_position_m;
+    monitor_file.earth_field_ut = m.earth_field_ut;
+    monitor_file.earth_field_sigma_ut = m.earth_field_sigma_ut;
+    monitor_file.coil_matrix_ut_per_a = m.coil_matrix_ut_per_a;
+    monitor_file.coil_matrix_sigma_ut_per_a = m.coil_matrix_sigma_ut_per_a;
+    monitor_file.samples = monitor_samples;
+    file.monitor = monitor_file;
+    ctx.log.info("earth_field: monitor E_m = ({:.3f}, {:.3f}, {:.3f}) +- ({:.4f}, {:.4f}, {:.4f}) uT, K_m diagonal "
+                 "({:.3f}, {:.3f}, {:.3f}) uT/A",
+                 m.earth_field_ut(0), m.earth_field_ut(1), m.earth_field_ut(2), m.earth_field_sigma_ut(0),
+                 m.earth_field_sigma_ut(1), m.earth_field_sigma_ut(2), m.coil_matrix_ut_per_a(0, 0),
+                 m.coil_matrix_ut_per_a(1, 1), m.coil_matrix_ut_per_a(2, 2));
+  }
   outcome.coils.earth_field_ut = est.earth_field_ut;
   outcome.coils.matrix_used_ut_per_a = s.use_estimated_matrix ? est.coil_matrix_ut_per_a : lab.configured_matrix_ut_per_a;
   const CoilModel& coils = outcome.coils;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <future>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -22,6 +23,7 @@
 #include "runfolder/cage_age.hpp"
 #include "runfolder/playback_file.hpp"
 #include "runfolder/playback_rows_file.hpp"
+#include "sequencer/ambient_change.hpp"
 #include "sequencer/campaign_estimate.hpp"
 #include "sequencer/reference_average.hpp"
 #include "sequencer/step_runners.hpp"
@@ -36,10 +38,11 @@ namespace fs = std::filesystem;
 
 // With a calibration to check, each model adds its corrected reading and its error against the
 // target (fixture frame) after the fixed columns: scalar_x_ut,...,scalar_error_x_ut,...
-std::string header_text(const std::vector<playback::SensorModel>& models) {
+// With a monitor, the ambient change at each update comes last.
+std::string header_text(const std::vector<playback::SensorModel>& models, bool with_ambient) {
   std::vector<std::string> methods;
   for (const auto& m : models) methods.push_back(m.method);
-  return runfolder::playback_rows_header(methods);
+  return runfolder::playback_rows_header(methods, with_ambient);
 }
 
 runfolder::PlaybackCalibrationMethod method_record(const std::string& method, const playback::CheckStats& st) {
@@ -146,7 +149,8 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
 
   AppendFile rows_file(rows_path);
   AppendFile samples_file(samples_path);
-  if (rows_file.size() == 0) rows_file.append_synced(header_text(check.models));
+  const bool with_ambient = lab.monitor && coils.monitor;
+  if (rows_file.size() == 0) rows_file.append_synced(header_text(check.models, with_ambient));
   if (samples_file.size() == 0) samples_file.append_unsynced(runfolder::playback_samples_header());
 
   Clock& clock = ctx.clock;
@@ -216,8 +220,15 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     // ambient field before the first update (a 38 uT error in the calibration check when read
     // as new), is never taken for this update's, and nothing is flushed at any update.
     const auto settled = clock.now();
+    // The monitor on its own thread, so its slower stream does not hold up the update.
+    std::future<hardware::MagSample> monitor_sample;
+    if (with_ambient) {
+      monitor_sample = std::async(std::launch::async, [&, settled] { return lab.monitor->read_after(settled, s.sample_timeout); });
+    }
     const hardware::MagSample ref = lab.reference->read_after(settled, s.sample_timeout);
     const hardware::MagSample sensor = lab.sensor->read_after(settled, s.sample_timeout);
+    std::optional<Vec3> ambient;
+    if (with_ambient) ambient = ambient_change_ut(*coils.monitor, monitor_sample.get().field_ut, current);
     log_sample(u, sensor);
 
     // The calibration check: a reading the chip flagged (overflow, invalid) says nothing of the
@@ -235,7 +246,7 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     rows_file.append_synced(runfolder::to_csv(runfolder::PlaybackRow{
         u, scheduled_s(u), t_actual_s, sample.field_ut, current, readback, seconds_between(wall_origin, ref.time),
         ref.field_ut, seconds_between(wall_origin, sensor.time), sensor.field_ut, u / per_loop, sample.line,
-        check_columns}));
+        check_columns, ambient}));
     lateness_s.push_back(t_actual_s - scheduled_s(u));
     const double tracking_sq = (ref.field_ut - target_coil).squaredNorm();
     tracking_sum_sq += tracking_sq;

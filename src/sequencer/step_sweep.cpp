@@ -13,6 +13,7 @@
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
 #include "runfolder/measurements_file.hpp"
+#include "sequencer/ambient_change.hpp"
 #include "sequencer/progress.hpp"
 #include "sequencer/step_runners.hpp"
 #include "sequencer/sweep_order.hpp"
@@ -169,7 +170,12 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     common.target_coil_ut = target_coil;
     common.target_sensor_ut = target_sensor;
     common.set_a = current;
+    // The monitor beside the sensors, over the same window: the ambient change during the point.
+    std::optional<MonitorSampler> monitor;
+    if (lab.monitor && in.coils.monitor) monitor.emplace(*lab.monitor, *in.coils.monitor, current, sampling_start, s.sample_timeout);
     std::vector<SensorPoint> points = sample_sensors(sensors, s, sampling_start, common);
+    std::optional<AmbientPoint> ambient;
+    if (monitor) ambient = monitor->finish();
     const auto sampling_end = clock.now();
 
     // A sensor that failed: an optional one is left out from here on (its points so far are
@@ -197,7 +203,13 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     const Vec3 readback = lab.supply->read_currents();
     std::string rows_csv;
     for (SensorPoint& sp : points) {
-      for (auto& row : sp.rows) row.readback_a = readback;
+      for (auto& row : sp.rows) {
+        row.readback_a = readback;
+        if (ambient) {
+          row.ambient_ut = ambient->change_ut;
+          row.ambient_spread_ut = ambient->spread_ut;
+        }
+      }
       rows_csv += runfolder::to_csv(sp.rows);
     }
 

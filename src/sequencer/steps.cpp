@@ -70,6 +70,10 @@ void Engine::run_body(int, const EarthFieldStep& s, runfolder::StepDoneRecord& d
   summary_.max_verification_error_ut = out.max_verification_error_ut;
   done.earth_field_ut = out.coils.earth_field_ut;
   done.matrix_used_ut_per_a = out.coils.matrix_used_ut_per_a;
+  if (out.coils.monitor) {
+    done.monitor_earth_field_ut = out.coils.monitor->earth_field_ut;
+    done.monitor_matrix_ut_per_a = out.coils.monitor->coil_matrix_ut_per_a;
+  }
   enforce_earth_field_checks(s, out, *log_);
 }
 

@@ -79,6 +79,8 @@ sequencer::EngineLab CoilSession::engine_lab() {
   lab.sensor = &lab_->sensor();
   for (const auto& s : lab_->sensors) lab.sensors.push_back({s.name, s.device.get()});
   lab.reference = lab_->reference.get();
+  lab.monitor = lab_->monitor.get();
+  if (config().monitor) lab.monitor_position_m = config().monitor->position_m;
   lab.fixture = lab_->fixture.get();
   lab.configured_matrix_ut_per_a = config().coils.matrix_ut_per_a;
   lab.earth_field_max_ut = config().coils.earth_field_max_ut;

@@ -35,6 +35,8 @@ class SimCampaign {
     sequencer::EngineLab el{lab.supply.get(), &lab.sensor(), lab.reference.get(), lab.fixture.get(),
                             config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut};
     for (const auto& s : lab.sensors) el.sensors.push_back({s.name, s.device.get()});
+    el.monitor = lab.monitor.get();
+    if (config_.monitor) el.monitor_position_m = config_.monitor->position_m;
     sequencer::EngineOptions o = test_support::engine_options(dir, op_, irq);
     o.resume = resume;
     o.config_text = "sim-fast";
@@ -44,6 +46,7 @@ class SimCampaign {
     sequencer::RunSummary s = engine.run();
     for (const auto& s : lab.sensors) s.device->close();
     if (lab.reference) lab.reference->close();
+    if (lab.monitor) lab.monitor->close();
     return s;
   }
 

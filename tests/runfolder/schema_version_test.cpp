@@ -29,13 +29,13 @@ TEST(SchemaVersion, AFileFromBeforeTheKeyReadsAsVersionOne) {
 
 TEST(SchemaVersion, ANewerFileIsRefusedSayingWhatToDo) {
   json j = test::sample_earth_field();
-  j["schema_version"] = kSchemaVersion + 1;
+  j["schema_version"] = EarthFieldFile::kSchemaWithMonitor + 1;
   try {
     (void)j.get<EarthFieldFile>();
     FAIL() << "a newer schema_version was read";
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("earth_field.json: schema_version 2 is newer"), std::string::npos) << what;
+    EXPECT_NE(what.find("earth_field.json: schema_version 3 is newer"), std::string::npos) << what;
     EXPECT_NE(what.find("newer one"), std::string::npos) << what;
   }
   j["schema_version"] = "one";

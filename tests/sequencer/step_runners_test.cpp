@@ -167,7 +167,7 @@ TEST(StepRunners, SweepSamplesEverySensorAtEachPointInOneRecord) {
   step.samples = 3;
   step.settle = Millis(0);
   const SweepOutcome out =
-      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}}, ctx);
+      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k, std::nullopt}, .sweeps = {}}, ctx);
   EXPECT_EQ(b.control.recorded.size(), 5u) << "one record per point, both sensors' rows in it";
   EXPECT_EQ(b.control.rows_recorded, 5 * 3 * 2);
   ASSERT_EQ(out.sweeps.size(), 2u);
@@ -189,7 +189,7 @@ TEST(StepRunners, AFailingSensorStopsTheSweepSayingWhatToDoUnlessItIsOptional) {
     step.points = 6;
     step.samples = 3;
     step.settle = Millis(0);
-    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}};
+    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k, std::nullopt}, .sweeps = {}};
     if (optional) in.optional_sensors = {"boom"};
     if (!optional) {
       try {
