@@ -24,6 +24,7 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.config_path = config.source_path.empty() ? "the lab config" : config.source_path;
   l.sensor_names.clear();
   for (const hardware::LabSensor& sensor : config.sensors) l.sensor_names.push_back(sensor.name);
+  l.has_monitor = config.monitor.has_value();
   const sequencer::CampaignFigures figures = campaign_figures(config);
   l.supply = figures.supply;
   l.reference_rate_hz = figures.reference_rate_hz;

@@ -5,6 +5,7 @@
 
 #include "calibration/paper.hpp"
 #include "report/figures.hpp"
+#include "report/figure_ambient.hpp"
 #include "report/figures_playback.hpp"
 #include "report/html_sections.hpp"
 #include "report/html_text.hpp"
@@ -144,6 +145,12 @@ RenderedReport render_report(const RunView& v) {
     h << "<p class=\"notes\">No calibration: no figures.</p>";
   }
   if (v.playback && !v.playback->t_s.empty()) add_playback_figures(*v.playback, add);
+  if (!v.ambient.t_s.empty()) {
+    add("ambient.svg", figure_ambient(v.ambient, std::nullopt),
+        "The ambient change the monitor saw beside every point, d = m − K_m I − E_m (coil frame), against the time "
+        "since the campaign's first point: zero at the earth_field estimate; what it is not is what the field did "
+        "during the campaign (docs/ambient.md).");
+  }
 
   // Wide tables (combine.json has many columns) scroll inside their box, not the page.
   auto section = [&](const char* title, const std::string& text) {

@@ -9,6 +9,7 @@
 #include "runfolder/calibration_file.hpp"
 #include "runfolder/dataset_file.hpp"
 #include "runfolder/file_names.hpp"
+#include "runfolder/measurements_file.hpp"
 
 namespace helmcal::report {
 namespace {
@@ -104,6 +105,13 @@ RunView load_run_view(const std::string& run_dir) {
   v.self_test = load_file<runfolder::SelfTestFile>(dir, false, v.notes);
 
   v.playback = load_playback_view(run_dir);
+  if (const fs::path m = dir / runfolder::MeasurementsFile::kFileName; fs::exists(m)) {
+    try {
+      v.ambient = load_ambient_series(m.string());
+    } catch (const std::exception& e) {
+      v.notes.push_back(std::string("measurements.csv is unreadable, so the ambient change is not drawn: ") + e.what());
+    }
+  }
   // A playback run makes no calibration: its absence is not worth a note there.
   const bool calibration_expected = !v.playback;
   const fs::path calibration_file = dir / runfolder::CalibrationFile::kFileName;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "calibration/result.hpp"
+#include "report/figure_ambient.hpp"
 #include "report/method_points.hpp"
 #include "report/playback_view.hpp"
 #include "report/point_errors.hpp"
@@ -45,6 +46,7 @@ struct RunView {
   std::vector<SensorView> sensors;
   std::string coil_geometry;
   std::optional<runfolder::AlignmentFile> alignment;  // alignment.json: two or more vector fits
+  AmbientSeries ambient;                      // measurements.csv's ambient change (with a monitor)
   std::vector<std::string> notes;             // what is missing or unreadable, for the reader
 };
 

@@ -237,6 +237,13 @@ void Engine::restore_from_journal() {
         sweep.points.push_back({row.point, row.target_sensor_ut, {}});
       }
       if (!row.overflow && !row.invalid) sweep.points.back().readings_ut.push_back(row.field_ut);
+      // The primary's rows carry each point's ambient change once per sample: keep one.
+      const bool primary = row.sensor == lab_.all_sensors().front().name;
+      const bool new_point = data_.ambient.empty() || data_.ambient.back().point != row.point ||
+                             data_.ambient.back().orientation != row.orientation;
+      if (primary && row.ambient_ut && row.ambient_spread_ut && new_point) {
+        data_.ambient.push_back({row.orientation, row.point, *row.ambient_ut, *row.ambient_spread_ut});
+      }
     }
   }
   for (const auto& [index, rec] : resumed_.step_results) {

@@ -139,6 +139,8 @@ class Engine : private StepControl {
   const CoilModel& coils_for(const char* step) const;
   bool optional(const std::string& sensor) const;
   bool skipped_optional(const std::string& sensor, const std::string& label);
+  // A watched campaign with points taken while the ambient field moved: the verdict says so.
+  void reject_if_ambient_moved(calibration::CalibrationReport& report) const;
 
   const Procedure& procedure_;
   EngineLab lab_;

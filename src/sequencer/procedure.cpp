@@ -169,7 +169,7 @@ Procedure parse_procedure_fields(const std::string& text, const std::string& fil
   p.source_path = file;
   p.text = text;
   if (!root.IsMap()) throw InputError(file + ": a procedure is a mapping with 'metadata' and 'steps'");
-  const yaml::Section top(file, root, "", {"metadata", "sensors", "steps"});
+  const yaml::Section top(file, root, "", {"metadata", "sensors", "ambient", "steps"});
   const yaml::Section meta(file, top.get("metadata"), "metadata", {"name", "satellite", "sensor", "operator"});
   auto name = meta.text("name");
   if (!name || name->empty()) {
@@ -187,6 +187,10 @@ Procedure parse_procedure_fields(const std::string& text, const std::string& fil
   p.metadata.sensor = meta.text("sensor").value_or("");
   p.metadata.operator_name = meta.text("operator").value_or("");
   if (top.has("sensors")) p.sensors = parse_procedure_sensors(file, top.get("sensors"));
+  if (top.has("ambient")) {
+    p.ambient = parse_ambient_policy(file, top.get("ambient"));
+    p.ambient_location = yaml::location(file, top.get("ambient"));
+  }
 
   const YAML::Node steps = top.get("steps");
   if (!steps || steps.IsNull()) throw InputError(file + ": missing 'steps' (the list of steps to run)");
@@ -220,6 +224,10 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
     for (const std::string& n : limits.sensor_names) names += (names.empty() ? "" : ", ") + n;
     throw InputError(s.location + ": sensor '" + s.name + "' is not a sensor of the lab (" + limits.config_path +
                      " has: " + names + "); name one of those, or add it to the lab config's sensors:");
+  }
+  if (p.ambient.mode == AmbientPolicy::Mode::watch && !p.ambient_location.empty() && !limits.has_monitor) {
+    throw InputError(p.ambient_location + ": ambient: watch needs a monitor magnetometer, and " + limits.config_path +
+                     " has none: add its monitor: section (docs/lab-config.md), or remove ambient:");
   }
   const Mat3 inv = k.inverse();
   auto over = [&](const Step& step, const std::string& what, const Vec3& need_a) {

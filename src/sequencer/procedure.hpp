@@ -10,6 +10,7 @@
 #include <variant>
 #include <vector>
 
+#include "sequencer/ambient_watch.hpp"
 #include "common/lab_defaults.hpp"
 #include "sequencer/supply_figures.hpp"
 #include "hardware/orientation.hpp"
@@ -167,6 +168,10 @@ struct Procedure {
   // Empty: every sensor of the lab, none optional. The first is the primary (calibration.json).
   std::vector<ProcedureSensor> sensors;
   std::vector<Step> steps;
+  // What the campaign does with its monitor's ambient change (docs/ambient.md). Watch by
+  // default: without a monitor there is nothing to watch.
+  AmbientPolicy ambient{AmbientPolicy::Mode::watch};
+  std::string ambient_location;  // "file:line:col" of an `ambient:` key, empty when absent
 };
 
 // Throws InputError "file:line:column: what, and what to do".
@@ -187,6 +192,7 @@ struct LabLimits {
   double reference_rate_hz = 20.0;                  // the engine waits for a reading per update
   std::string config_path;                          // for messages
   std::vector<std::string> sensor_names{"sensor"};  // the lab's sensors: those a procedure may name
+  bool has_monitor = false;                         // the lab config has a monitor: section
 };
 
 // Every current any step can command must be within max_current_a (and a playback's current steps

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sequencer/ambient_watch.hpp"
 #include "calibration/combine.hpp"
 #include "common/clock.hpp"
 #include "common/lab_defaults.hpp"
@@ -121,6 +122,8 @@ struct CampaignData {
   std::map<std::string, std::vector<calibration::CombinedSample>> datasets;
   // Optional sensors that failed: the rest of the campaign goes on without them.
   std::set<std::string> dropped_sensors;
+  // With a monitor: every point's ambient change, in the order measured (restored on resume).
+  std::vector<AmbientPointRecord> ambient;
 };
 
 }  // namespace helmcal::sequencer

@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "sequencer/ambient_watch.hpp"
 #include "calibration/combine.hpp"
 #include "calibration/earth_field.hpp"
 #include "runfolder/cage_file.hpp"
@@ -49,6 +50,7 @@ struct SweepOutcome {
   std::map<std::string, calibration::OrientationSweep> sweeps;  // by sensor name
   std::vector<std::string> dropped;  // optional sensors that failed in this sweep (left out after)
   SweepTiming timing;
+  std::vector<AmbientPointRecord> ambient;  // with a monitor: each point's ambient change
 };
 struct SweepInputs {
   const CoilModel& coils;
@@ -57,6 +59,7 @@ struct SweepInputs {
   std::optional<CampaignFigures> figures;  // for the predicted-against-actual log line
   std::vector<SensorUnderTest> sensors;    // those to sample, the primary first
   std::set<std::string> optional_sensors;  // may be left out when they fail
+  AmbientPolicy ambient;                   // flags the points taken while the field moved
 };
 SweepOutcome run_sweep(int index, const SweepStep& step, SweepInputs in, StepContext& ctx);
 

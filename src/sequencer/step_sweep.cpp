@@ -202,6 +202,15 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     timing.sampling += sampling_end - sampling_start;
     const Vec3 readback = lab.supply->read_currents();
     std::string rows_csv;
+    if (ambient) {
+      const AmbientPointRecord record{name, p, ambient->change_ut, ambient->spread_ut};
+      if (in.ambient.mode == AmbientPolicy::Mode::watch && ambient_flagged(record, in.ambient.threshold_ut)) {
+        ctx.log.warn("sweep {} point {}: the ambient field moved: |d| {:.3f} uT from the baseline, {:.3f} uT within the "
+                     "point, beyond ambient.threshold_ut {:.3f} uT (flagged)",
+                     name, p, ambient->change_ut.norm(), ambient->spread_ut, in.ambient.threshold_ut);
+      }
+      out.ambient.push_back(record);
+    }
     for (SensorPoint& sp : points) {
       for (auto& row : sp.rows) {
         row.readback_a = readback;

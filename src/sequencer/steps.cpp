@@ -81,6 +81,7 @@ void Engine::run_body(int, const PromptStep& s, runfolder::StepDoneRecord&) { co
 
 void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&) {
   SweepInputs in{.coils = coils_for("sweep"), .sweeps = {}, .done = {}, .figures = options_.campaign_figures};
+  in.ambient = procedure_.ambient;
   for (const SensorUnderTest& sensor : lab_.sensors) {
     if (data_.dropped_sensors.count(sensor.name)) continue;
     in.sensors.push_back(sensor);
@@ -95,6 +96,7 @@ void Engine::run_body(int index, const SweepStep& s, runfolder::StepDoneRecord&)
   SweepOutcome out = run_sweep(index, s, std::move(in), ctx);
   for (auto& [sensor, sweep] : out.sweeps) data_.sweeps[sensor][s.orientation] = std::move(sweep);
   for (const std::string& sensor : out.dropped) data_.dropped_sensors.insert(sensor);
+  data_.ambient.insert(data_.ambient.end(), out.ambient.begin(), out.ambient.end());
   summary_.sweep_timing += out.timing;
 }
 
@@ -143,6 +145,19 @@ void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord
   }
 }
 
+void Engine::reject_if_ambient_moved(calibration::CalibrationReport& report) const {
+  if (procedure_.ambient.mode != AmbientPolicy::Mode::watch || data_.ambient.empty()) return;
+  const double threshold_ut = procedure_.ambient.threshold_ut;
+  const std::string reason = ambient_reason(summarize_ambient(data_.ambient, threshold_ut), threshold_ut);
+  if (reason.empty()) return;
+  report.verdict.accepted = false;
+  report.verdict.reasons.push_back(reason);
+  if (report.vector) {
+    report.vector->verdict.accepted = false;
+    report.vector->verdict.reasons.push_back(reason);
+  }
+}
+
 void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneRecord&) {
   std::vector<std::pair<std::string, calibration::CalibrationReport>> reports;
   for (const SensorUnderTest& sensor : lab_.sensors) {
@@ -164,6 +179,7 @@ void Engine::run_body(int index, const CalibrateStep& s, runfolder::StepDoneReco
       data_.dropped_sensors.insert(sensor.name);
       continue;
     }
+    reject_if_ambient_moved(out.report);
     const calibration::CalibrationReport& rep = out.report;
     if (rep.vector) {
       const auto& v = *rep.vector;
