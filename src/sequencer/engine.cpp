@@ -89,7 +89,7 @@ Engine::Engine(const Procedure& procedure, EngineLab lab, EngineOptions options)
   progress_ = std::make_unique<Progress>(options_.tty_progress, stderr, log_);
   if (options_.cage) {
     // The state the earth_field step leaves behind, so the steps after it cannot tell the difference.
-    data_.coils = CoilModel{options_.cage->earth_field_ut, options_.cage->matrix_used_ut_per_a};
+    data_.coils = CoilModel{options_.cage->earth_field_ut, options_.cage->matrix_used_ut_per_a, std::nullopt};
   }
 }
 
@@ -210,6 +210,10 @@ void Engine::open_instruments() {
     const std::string ref_id = lab_.reference->open();
     instruments_.push_back({"reference", lab_.reference->describe(), ref_id});
   }
+  if (lab_.monitor) {
+    const std::string monitor_id = lab_.monitor->open();
+    instruments_.push_back({"monitor", lab_.monitor->describe(), monitor_id});
+  }
   for (const auto& i : instruments_) {
     log_->info("instrument {}: {}", i.role, i.device + (i.identification ? ", " + *i.identification : ""));
   }
@@ -233,10 +237,21 @@ void Engine::restore_from_journal() {
         sweep.points.push_back({row.point, row.target_sensor_ut, {}});
       }
       if (!row.overflow && !row.invalid) sweep.points.back().readings_ut.push_back(row.field_ut);
+      // The primary's rows carry each point's ambient change once per sample: keep one.
+      const bool primary = row.sensor == lab_.all_sensors().front().name;
+      const bool new_point = data_.ambient.empty() || data_.ambient.back().point != row.point ||
+                             data_.ambient.back().orientation != row.orientation;
+      if (primary && row.ambient_ut && row.ambient_spread_ut && new_point) {
+        data_.ambient.push_back({row.orientation, row.point, *row.ambient_ut, *row.ambient_spread_ut});
+      }
     }
   }
   for (const auto& [index, rec] : resumed_.step_results) {
-    if (rec.earth_field_ut && rec.matrix_used_ut_per_a) data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a};
+    if (!rec.earth_field_ut || !rec.matrix_used_ut_per_a) continue;
+    data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a, std::nullopt};
+    if (rec.monitor_earth_field_ut && rec.monitor_matrix_ut_per_a) {
+      data_.coils->monitor = MonitorBaseline{*rec.monitor_earth_field_ut, *rec.monitor_matrix_ut_per_a};
+    }
   }
   restore_left_out_sensors();
 }

@@ -122,7 +122,7 @@ TEST(StepRunners, SweepRecordsEveryPointItMeasuresAndKeepsTheRestoredOnes) {
   // A resumed sweep: points 1 and 4 are already on disk.
   calibration::OrientationSweep restored;
   for (long p : {1L, 4L}) restored.points.push_back({p, Vec3(1, 2, 3), {Vec3(1, 2, 3)}});
-  const SweepOutcome out = run_sweep(3, step, SweepInputs{coils, {{"sensor", restored}}, {1, 4}, std::nullopt, {}, {}}, ctx);
+  const SweepOutcome out = run_sweep(3, step, SweepInputs{coils, {{"sensor", restored}}, {1, 4}, std::nullopt, {}, {}, {}}, ctx);
 
   std::vector<long> recorded = b.control.recorded;
   std::sort(recorded.begin(), recorded.end());
@@ -167,7 +167,7 @@ TEST(StepRunners, SweepSamplesEverySensorAtEachPointInOneRecord) {
   step.samples = 3;
   step.settle = Millis(0);
   const SweepOutcome out =
-      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}, .done = {}, .figures = {}, .sensors = {}, .optional_sensors = {}}, ctx);
+      run_sweep(1, step, SweepInputs{.coils = CoilModel{b.world.earth_ut, b.world.k, std::nullopt}, .sweeps = {}, .done = {}, .figures = {}, .sensors = {}, .optional_sensors = {}, .ambient = {}}, ctx);
   EXPECT_EQ(b.control.recorded.size(), 5u) << "one record per point, both sensors' rows in it";
   EXPECT_EQ(b.control.rows_recorded, 5 * 3 * 2);
   ASSERT_EQ(out.sweeps.size(), 2u);
@@ -189,7 +189,7 @@ TEST(StepRunners, AFailingSensorStopsTheSweepSayingWhatToDoUnlessItIsOptional) {
     step.points = 6;
     step.samples = 3;
     step.settle = Millis(0);
-    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k}, .sweeps = {}, .done = {}, .figures = {}, .sensors = {}, .optional_sensors = {}};
+    SweepInputs in{.coils = CoilModel{b.world.earth_ut, b.world.k, std::nullopt}, .sweeps = {}, .done = {}, .figures = {}, .sensors = {}, .optional_sensors = {}, .ambient = {}};
     if (optional) in.optional_sensors = {"boom"};
     if (!optional) {
       try {
