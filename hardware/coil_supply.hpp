@@ -73,6 +73,15 @@ class CoilSupply {
   // status read with it), without a request of its own: what a sweep records beside a point
   // sampled right after the change. A supply that keeps none reads the readback now.
   virtual Vec3 settled_currents() { return read_currents(); }
+  // For a stream of small changes, one each period (hardware in the loop): writes the setpoints
+  // at the slew limit and returns the readback and the statuses read once right after the writes,
+  // without polling until the coils settle (their L/R does that within the period; the next call's
+  // read sees it). A fault the statuses show throws as set_currents does. A change that reverses a
+  // polarity relay takes set_currents' whole path. A supply that has no such path settles.
+  virtual Vec3 command_currents(const Vec3& current_a) {
+    set_currents(current_a);
+    return settled_currents();
+  }
   virtual SupplyStatus status() = 0;
   // Per channel with an identify register, what answers on its link (connects if need be; writes
   // nothing). A supply with no identify registers has nothing to say.

@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # The figures of docs/hil.md, on the default simulated lab (Modbus TCP on loopback, started in the
 # `helmcal hil` process):
-#  - the B-dot example (examples/hil_bdot.py) at RATE_HZ (default 25) through the cage: its loop
+#  - the B-dot example (examples/hil_bdot.py) at RATE_HZ (default 50) through the cage: its loop
 #    rate and detumble, and from hil.json the latency from a set received to the supply's last
-#    write done (p50, p99, max) and the tracking of the reference against the field asked;
+#    write done and its statuses read (p50, p99, max) and the tracking of the reference against the field asked;
 #  - a client that sets a field and goes silent: from hil.json, how long after its last message the
 #    coils were at zero (hil.client_timeout_ms included).
 #   scripts/hil-figures.sh [OUT_DIR]        (HELMCAL=path/to/helmcal to choose the binary; CONFIG=lab.yaml)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 helmcal=${HELMCAL:-build/src/app/helmcal}
-rate_hz=${RATE_HZ:-25}
+rate_hz=${RATE_HZ:-50}
 out=${1:-$(mktemp -d /tmp/hil-figures-XXXXXX)}
 mkdir -p "$out"
 config_args=()

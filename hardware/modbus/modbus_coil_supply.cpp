@@ -398,6 +398,30 @@ struct ModbusCoilSupply::Impl {
     }
   }
 
+  bool needs_flip(const Vec3& target_a) const {
+    for (int i = 0; i < 3; ++i) {
+      if (config.channels[i].polarity && target_a(i) != 0 && (target_a(i) > 0 ? 1 : -1) != polarity_sign[i]) return true;
+    }
+    return false;
+  }
+
+  Vec3 command_currents(const Vec3& target_a) {
+    if (!active || needs_flip(target_a)) {
+      set_currents(target_a);
+      return settled_a;
+    }
+    check_request(target_a);
+    ramp(target_a);
+    // One poll, not a wait: the readback blocks with the statuses they hold, then the statuses no
+    // block holds. A fault shows here as it would in set_currents' first poll.
+    Vec3 rb = Vec3::Zero();
+    std::vector<std::string> faults;
+    const std::set<Key> checked = poll({0, 1, 2}, rb, faults);
+    throw_faults(faults, "after the change");
+    throw_if_faulted("after the change", checked);
+    return rb;
+  }
+
   void set_currents(const Vec3& target_a) {
     check_request(target_a);
     if (!active) {
@@ -770,6 +794,11 @@ void ModbusCoilSupply::deactivate() noexcept {
 void ModbusCoilSupply::set_currents(const Vec3& current_a) {
   std::lock_guard lock(impl_->mutex);
   impl_->set_currents(current_a);
+}
+
+Vec3 ModbusCoilSupply::command_currents(const Vec3& current_a) {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->command_currents(current_a);
 }
 
 Vec3 ModbusCoilSupply::read_currents() {

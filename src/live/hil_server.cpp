@@ -194,10 +194,19 @@ class ClientSession {
         s_.lab.supply->activate();
         s_.outputs_on = true;
       }
-      s_.lab.supply->set_currents(reach.current_a);
+      // The first field of a connection ramps from where the coils are and waits for them to
+      // settle; each later one is a step the reach check kept within one period's slew, so it is
+      // written and its readback and statuses read once, and the coils' L/R settles within the
+      // period (docs/hil.md, "The update budget").
+      Vec3 read_a;
+      if (s_.applied_a) {
+        read_a = s_.lab.supply->command_currents(reach.current_a);
+      } else {
+        s_.lab.supply->set_currents(reach.current_a);
+        read_a = s_.lab.supply->settled_currents();
+      }
       const Clock::SteadyTime applied = clock.now();
       s_.applied_a = reach.current_a;
-      const Vec3 read_a = s_.lab.supply->read_currents();
       event.applied = true;
       event.result = "applied";
       event.applied_t_s = s_.t_s(applied);

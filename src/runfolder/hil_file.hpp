@@ -1,7 +1,7 @@
 #pragma once
 // hil.json: the summary of a `helmcal hil` session (docs/hil.md), written when serving ends:
 // the clients, the sets applied and refused, the latency from a set received to the supply's last
-// write done, the tracking of the reference against the fields asked, the loop rate sustained,
+// write done and the read of its statuses after it, the tracking of the reference against the fields asked, the loop rate sustained,
 // and each client dropped for its silence with how long after its last message the coils were at
 // zero. The rows behind it are hil.csv (hil_rows_file.hpp).
 #include <nlohmann/json.hpp>
@@ -29,7 +29,7 @@ struct HilFile {
   long clients = 0;
   long updates = 0;           // sets applied
   long refused = 0;           // lines refused (sets and others)
-  double latency_p50_ms = 0.0;  // set received -> the supply's last write done (NaN: no set)
+  double latency_p50_ms = 0.0;  // set received -> written and its statuses read (NaN: no set)
   double latency_p99_ms = 0.0;
   double latency_max_ms = 0.0;
   double rate_hz = 0.0;         // sets applied per s while a client kept sending (NaN: fewer than 2)

@@ -43,11 +43,9 @@ ReachCheck check_reach(const Reach& reach, const Vec3& field_ut, const std::opti
 double update_budget_hz(const SupplyFigures& supply, double step_a) {
   SupplyModel model(supply);
   const Vec3 start_a = Vec3::Constant(0.1);  // positive: no polarity relay moves from rest
-  model.set_currents(start_a);
-  model.read_currents();
+  model.set_currents(start_a);  // the first set of a connection, which settles
   const double from_s = model.now_s();
-  model.set_currents(start_a + Vec3::Constant(step_a));
-  model.read_currents();
+  model.command_currents(start_a + Vec3::Constant(step_a));
   const double needed_s = model.now_s() - from_s;
   return needed_s > 0 ? 1.0 / needed_s : std::numeric_limits<double>::infinity();
 }

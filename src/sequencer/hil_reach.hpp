@@ -32,8 +32,10 @@ struct ReachCheck {
 ReachCheck check_reach(const Reach& reach, const Vec3& field_ut, const std::optional<Vec3>& from_a, double period_s);
 
 // The update rate the lab sustains for a set that moves each channel by `step_a` (no polarity
-// flip): one over the time of the driver's requests for it (status, setpoint, readback polled
-// until settled, status, the readback after).
+// flip) after the first: one over the time of the driver's requests for it
+// (CoilSupply::command_currents: the setpoint writes, one readback poll with the statuses). The
+// coils' own settling is not in it: a step the slew check allows settles within a few L/R times,
+// which the session's tracking figure (reference against the field asked) shows.
 double update_budget_hz(const SupplyFigures& supply, double step_a = 0.01);
 
 }  // namespace helmcal::sequencer::hil

@@ -112,6 +112,20 @@ void SupplyModel::set_currents(const Vec3& to_a) {
   read_status(settle({0, 1, 2}, ramp(to_a)));
 }
 
+void SupplyModel::command_currents(const Vec3& to_a) {
+  bool flip = false;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t c = static_cast<std::size_t>(i);
+    flip = flip || (f_.polarity_link[c] >= 0 && to_a(i) != 0 && (to_a(i) > 0 ? 1 : -1) != sign_[c]);
+  }
+  if (!active_ || flip) {
+    set_currents(to_a);
+    return;
+  }
+  ramp(to_a);
+  read_status(read_currents({0, 1, 2}));
+}
+
 std::set<std::size_t> SupplyModel::read_currents(const std::set<int>& channels) {
   std::set<std::size_t> polled;
   std::vector<std::pair<int, RequestKind>> reads;

@@ -42,6 +42,9 @@ class SupplyModel {
   // readback block holds.
   // Activates first when the outputs are off (as the engine does before a change).
   void set_currents(const Vec3& to_a);
+  // CoilSupply::command_currents: the ramp, one poll of the readback blocks and the statuses no
+  // block holds; set_currents' whole path when a polarity relay must change or the outputs are off.
+  void command_currents(const Vec3& to_a);
   void read_currents() { read_currents({0, 1, 2}); }
   // CoilSupply::activate: every status, the readbacks, the setpoints written to zero, the outputs
   // off, the readback polled at zero, the polarity relays reset to normal, the outputs on, every

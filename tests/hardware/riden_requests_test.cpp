@@ -4,7 +4,11 @@
 // is switched on again; and, where the map has no block reads, the status read after the error.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <string>
+
+#include <yaml-cpp/yaml.h>
 
 #include "hardware/hardware_error.hpp"
 #include "hardware/lab_config.hpp"
@@ -133,6 +137,60 @@ TEST(RidenRequests, WithoutBlockReadsTheStatusIsReadAfterTheError) {
     EXPECT_NE(std::string(e.what()).find("over-current protection"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(lab.per_axis_supply().unit(2).output_on());
+  supply.deactivate();
+}
+
+// Hardware in the loop: a command is the setpoint write and one read per unit, with no wait for
+// the coils to settle (no second poll however far the readback still is); a trip since the last
+// command is named by that read; a command that reverses a polarity takes set_currents' path.
+TEST(RidenRequests, ACommandIsOneWriteAndOneReadPerUnitAndATripStillThrows) {
+  sim::SimulatedLab lab(hardware::load_lab_config(kRidenLab));
+  lab.start();
+  hardware::ModbusCoilSupply supply(lab.lab_config().supply);
+  supply.activate();
+  supply.set_currents({0.5, 0.3, 0.2});
+  const auto before = received(lab);
+  const Vec3 target(0.6, 0.4, 0.3);
+  (void)supply.command_currents(target);
+  const auto after = received(lab);
+  for (int l = 0; l < 3; ++l) {
+    EXPECT_EQ(after[static_cast<std::size_t>(l)] - before[static_cast<std::size_t>(l)], 2u)
+        << "link " << "xyz"[l] << ": one I-SET write and one read of 11..16, no settle poll";
+    EXPECT_NEAR(lab.per_axis_supply().unit(l).i_set_a(), target(l), 1e-9);
+  }
+  EXPECT_EQ(after[3], before[3]) << "no relay changes";
+
+  const int flips_before = lab.relay_state().switches;
+  (void)supply.command_currents({0.6, -0.4, 0.3});  // y reverses: the whole path, relay included
+  EXPECT_GT(lab.relay_state().switches, flips_before);
+  EXPECT_EQ(lab.relay_state().under_current, 0);
+
+  lab.per_axis_supply().unit(0).trip();
+  EXPECT_THROW((void)supply.command_currents({0.7, -0.4, 0.3}), hardware::HardwareError);
+  supply.deactivate();
+}
+
+// On coils slow to follow (an L/R of 0.2 s), set_currents waits until the readback is within
+// tolerance; a command returns the readback of the one read right after its write, the coils still
+// on their way, and the supply has made no second poll.
+TEST(RidenRequests, ACommandDoesNotWaitForTheCoilsToSettle) {
+  const std::string path = std::string(HELMCAL_SOURCE_DIR) + "/config/simulated.yaml";
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string fast = "coil_time_constant_s: 0.005";
+  const auto at = text.find(fast);
+  ASSERT_NE(at, std::string::npos) << "config/simulated.yaml's L/R line moved";
+  text.replace(at, fast.size(), "coil_time_constant_s: 0.2");
+  sim::SimulatedLab lab(hardware::parse_lab_config(YAML::Load(text), path));
+  lab.start();
+  hardware::LabConfig c = lab.lab_config();
+  c.supply.limits.max_slew_a_per_s = 1000.0;  // one write per change: the slew is not under test here
+  hardware::ModbusCoilSupply supply(c.supply);
+  supply.activate();
+  supply.set_currents({0.5, 0.5, 0.5});
+  EXPECT_LT((supply.settled_currents() - Vec3(0.5, 0.5, 0.5)).cwiseAbs().maxCoeff(), c.supply.limits.readback_tolerance_a);
+  const Vec3 read = supply.command_currents({1.0, 1.0, 1.0});
+  EXPECT_GT((Vec3(1.0, 1.0, 1.0) - read).minCoeff(), 0.2) << "the coils had settled: the command waited " << read.transpose();
   supply.deactivate();
 }
 

@@ -52,13 +52,17 @@ class HilProcess : public ::testing::Test {
   }
 
   // A client past its hello.
-  std::unique_ptr<HilLineClient> client(const std::string& name) {
+  // A client that says it updates at `rate_hz`: the server's slew check allows one period of it
+  // per set (an undeclared rate gets the budget's period, hundreds of a second on this lab).
+  std::unique_ptr<HilLineClient> client(const std::string& name, double rate_hz = 10.0) {
     auto c = std::make_unique<HilLineClient>(endpoint);
     EXPECT_TRUE(c->connected());
-    c->send(nlohmann::json{{"type", "hello"}, {"token", endpoint.token}, {"client", name}});
+    c->send(nlohmann::json{{"type", "hello"}, {"token", endpoint.token}, {"client", name}, {"rate_hz", rate_hz}});
     const auto hello = c->reply_of("hello");
     EXPECT_TRUE(hello.has_value()) << "no hello reply";
-    if (hello) EXPECT_GT(hello->at("budget_hz").get<double>(), 0.0);
+    if (hello) {
+      EXPECT_GT(hello->at("budget_hz").get<double>(), 0.0);
+    }
     return c;
   }
 
