@@ -10,10 +10,15 @@ Vec3 ambient_change_ut(const MonitorBaseline& baseline, const Vec3& monitor_ut, 
   return monitor_ut - baseline.coil_matrix_ut_per_a * current_a - baseline.earth_field_ut;
 }
 
+double filter_time_s(const hardware::MagSample& s) {
+  return std::chrono::duration<double>(s.time.time_since_epoch()).count();
+}
+
 namespace {
 
 AmbientPoint sample_monitor(hardware::Magnetometer& monitor, MonitorBaseline baseline, Vec3 current_a,
-                            Clock::SteadyTime settled, Millis timeout, const std::atomic<bool>& stop) {
+                            Clock::SteadyTime settled, Millis timeout, AmbientFilter filter,
+                            const std::atomic<bool>& stop) {
   std::vector<Vec3> changes;
   int unusable = 0;
   bool first = true;
@@ -31,8 +36,10 @@ AmbientPoint sample_monitor(hardware::Magnetometer& monitor, MonitorBaseline bas
       continue;
     }
     changes.push_back(ambient_change_ut(baseline, s.field_ut, current_a));
+    filter.add(changes.back(), filter_time_s(s));
   }
   AmbientPoint out;
+  out.filter = filter;
   out.samples = static_cast<int>(changes.size());
   for (const Vec3& d : changes) out.change_ut += d / out.samples;
   for (std::size_t i = 0; i < changes.size(); ++i) {
@@ -46,9 +53,9 @@ AmbientPoint sample_monitor(hardware::Magnetometer& monitor, MonitorBaseline bas
 }  // namespace
 
 MonitorSampler::MonitorSampler(hardware::Magnetometer& monitor, const MonitorBaseline& baseline, const Vec3& current_a,
-                               Clock::SteadyTime settled, Millis timeout)
+                               Clock::SteadyTime settled, Millis timeout, AmbientFilter filter)
     : result_(std::async(std::launch::async, sample_monitor, std::ref(monitor), baseline, current_a, settled, timeout,
-                         std::cref(stop_))) {}
+                         filter, std::cref(stop_))) {}
 
 MonitorSampler::~MonitorSampler() {
   stop_ = true;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hardware/magnetometer.hpp"
+#include "sequencer/ambient_filter.hpp"
 #include "sequencer/step_context.hpp"
 
 namespace helmcal::sequencer {
@@ -19,14 +20,19 @@ struct AmbientPoint {
   Vec3 change_ut = Vec3::Zero();  // mean d over the point's monitor samples
   double spread_ut = 0.0;         // the largest |d_i - d_j| within the point: how far d moved in it
   int samples = 0;
+  AmbientFilter filter;           // the filter given, with every sample of the point added
 };
 
+// A sample's time for the filter: seconds of its wall time.
+double filter_time_s(const hardware::MagSample& s);
+
 // The monitor read from the first sample whose line began after `settled` until finish() is
-// called, and one sample more, so the window covers the sensors' whole sampling.
+// called, and one sample more, so the window covers the sensors' whole sampling. Each sample also
+// goes through `filter` (a copy; finish() returns it).
 class MonitorSampler {
  public:
   MonitorSampler(hardware::Magnetometer& monitor, const MonitorBaseline& baseline, const Vec3& current_a,
-                 Clock::SteadyTime settled, Millis timeout);
+                 Clock::SteadyTime settled, Millis timeout, AmbientFilter filter = {});
   ~MonitorSampler();  // waits for the thread
   MonitorSampler(const MonitorSampler&) = delete;
   MonitorSampler& operator=(const MonitorSampler&) = delete;

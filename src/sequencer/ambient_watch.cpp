@@ -14,22 +14,28 @@ AmbientPolicy parse_ambient_policy(const std::string& file, const YAML::Node& no
   const auto mode_of = [&](const std::string& text, const YAML::Node& at) {
     if (text == "off") return AmbientPolicy::Mode::off;
     if (text == "watch") return AmbientPolicy::Mode::watch;
-    throw yaml::error(file, at, "ambient must be watch or off (got '" + text + "'): watch flags the points taken while "
-                                "the monitor saw the ambient field move (docs/ambient.md)");
+    if (text == "cancel") return AmbientPolicy::Mode::cancel;
+    throw yaml::error(file, at, "ambient must be watch, cancel or off (got '" + text + "'): watch flags the points "
+                                "taken while the monitor saw the ambient field move, cancel also takes that change "
+                                "out of every set-point (docs/ambient.md)");
   };
   if (node.IsScalar()) {
     p.mode = mode_of(node.Scalar(), node);
     return p;
   }
-  const yaml::Section f(file, node, "ambient", {"mode", "threshold_ut"});
-  if (!f.has("mode")) f.fail("mode", "is missing: give mode: watch (or off)");
+  const yaml::Section f(file, node, "ambient", {"mode", "threshold_ut", "filter_s"});
+  if (!f.has("mode")) f.fail("mode", "is missing: give mode: watch (or cancel, or off)");
   p.mode = mode_of(yaml::as_text(file, f.get("mode"), "ambient.mode"), f.get("mode"));
   if (auto t = f.positive("threshold_ut")) p.threshold_ut = *t;
+  if (f.has("filter_s")) {
+    if (p.mode != AmbientPolicy::Mode::cancel) f.fail("filter_s", "is the filter of mode: cancel: remove it, or cancel");
+    if (auto t = f.positive("filter_s")) p.filter_s = *t;
+  }
   return p;
 }
 
 bool ambient_flagged(const AmbientPointRecord& r, double threshold_ut) {
-  return r.change_ut.norm() > threshold_ut || r.spread_ut > threshold_ut;
+  return (r.change_ut - r.cancelled_ut).norm() > threshold_ut || r.spread_ut > threshold_ut;
 }
 
 AmbientSummary summarize_ambient(const std::vector<AmbientPointRecord>& records, double threshold_ut) {
@@ -37,14 +43,20 @@ AmbientSummary summarize_ambient(const std::vector<AmbientPointRecord>& records,
   for (const AmbientPointRecord& r : records) {
     ++s.points;
     if (ambient_flagged(r, threshold_ut)) ++s.flagged;
-    s.largest_change_ut = std::max(s.largest_change_ut, r.change_ut.norm());
+    s.largest_change_ut = std::max(s.largest_change_ut, (r.change_ut - r.cancelled_ut).norm());
     s.largest_spread_ut = std::max(s.largest_spread_ut, r.spread_ut);
   }
   return s;
 }
 
-std::string ambient_reason(const AmbientSummary& s, double threshold_ut) {
+std::string ambient_reason(const AmbientSummary& s, double threshold_ut, bool cancelled) {
   if (s.flagged == 0) return "";
+  if (cancelled) {
+    return fmt::format("the ambient field moved beyond ambient.threshold_ut {:.3f} uT at {} of {} points even with "
+                       "ambient: cancel (the set-points left |d| up to {:.3f} uT uncancelled, and d moved up to "
+                       "{:.3f} uT within a point): measure again when the field is quieter, or see docs/ambient.md",
+                       threshold_ut, s.flagged, s.points, s.largest_change_ut, s.largest_spread_ut);
+  }
   return fmt::format("the ambient field moved beyond ambient.threshold_ut {:.3f} uT at {} of {} points (the monitor saw "
                      "|d| up to {:.3f} uT from the earth_field baseline, {:.3f} uT within a point) and the campaign "
                      "did not cancel it: measure again when the field is quiet, or see docs/ambient.md",

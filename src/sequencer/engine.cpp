@@ -226,6 +226,7 @@ void Engine::restore_from_journal() {
   // Rows of a point the journal never confirmed go, so that point is measured again exactly
   // once; confirmed rows the csv lost come back from the journal.
   repair_measurements(csv, resumed_);
+  std::vector<std::pair<Vec3, Vec3>> commanded;  // per restored ambient record: target (coil frame), set current
   if (fs::exists(csv) && resumed_.csv_bytes > 0) {
     for (const runfolder::MeasurementRow& row : runfolder::read_measurements(csv)) {
       const auto o = hardware::parse_orientation(row.orientation);
@@ -243,6 +244,7 @@ void Engine::restore_from_journal() {
                              data_.ambient.back().orientation != row.orientation;
       if (primary && row.ambient_ut && row.ambient_spread_ut && new_point) {
         data_.ambient.push_back({row.orientation, row.point, *row.ambient_ut, *row.ambient_spread_ut});
+        commanded.push_back({row.target_coil_ut, row.set_a});
       }
     }
   }
@@ -251,6 +253,14 @@ void Engine::restore_from_journal() {
     data_.coils = CoilModel{*rec.earth_field_ut, *rec.matrix_used_ut_per_a, std::nullopt};
     if (rec.monitor_earth_field_ut && rec.monitor_matrix_ut_per_a) {
       data_.coils->monitor = MonitorBaseline{*rec.monitor_earth_field_ut, *rec.monitor_matrix_ut_per_a};
+    }
+  }
+  // The d each restored point's set-point cancelled is what its commanded current left of the
+  // target: b - E - K I (zero, to the csv's digits, where nothing was cancelled).
+  if (data_.coils) {
+    for (std::size_t i = 0; i < commanded.size(); ++i) {
+      data_.ambient[i].cancelled_ut =
+          commanded[i].first - data_.coils->earth_field_ut - data_.coils->matrix_used_ut_per_a * commanded[i].second;
     }
   }
   restore_left_out_sensors();

@@ -225,8 +225,9 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
     throw InputError(s.location + ": sensor '" + s.name + "' is not a sensor of the lab (" + limits.config_path +
                      " has: " + names + "); name one of those, or add it to the lab config's sensors:");
   }
-  if (p.ambient.mode == AmbientPolicy::Mode::watch && !p.ambient_location.empty() && !limits.has_monitor) {
-    throw InputError(p.ambient_location + ": ambient: watch needs a monitor magnetometer, and " + limits.config_path +
+  if (p.ambient.mode != AmbientPolicy::Mode::off && !p.ambient_location.empty() && !limits.has_monitor) {
+    const std::string mode = p.ambient.mode == AmbientPolicy::Mode::cancel ? "cancel" : "watch";
+    throw InputError(p.ambient_location + ": ambient: " + mode + " needs a monitor magnetometer, and " + limits.config_path +
                      " has none: add its monitor: section (docs/lab-config.md), or remove ambient:");
   }
   const Mat3 inv = k.inverse();

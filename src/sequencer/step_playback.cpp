@@ -150,6 +150,8 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
   AppendFile rows_file(rows_path);
   AppendFile samples_file(samples_path);
   const bool with_ambient = lab.monitor && coils.monitor;
+  const bool cancel = with_ambient && in.ambient.mode == AmbientPolicy::Mode::cancel;
+  AmbientFilter filter(in.ambient.filter_s);
   if (rows_file.size() == 0) rows_file.append_synced(header_text(check.models, with_ambient));
   if (samples_file.size() == 0) samples_file.append_unsynced(runfolder::playback_samples_header());
 
@@ -211,7 +213,11 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     ctx.control.outputs_on();
     const double t_actual_s = since_origin_s(clock.now());
     const Vec3 target_coil = r * sample.field_ut;
-    const Vec3 current = calibration::compensation_currents_a(coils.matrix_used_ut_per_a, coils.earth_field_ut, target_coil);
+    // ambient: cancel: each update takes out the filtered d of the monitor's samples so far, the
+    // last of them taken at the update before.
+    const Vec3 cancelled_ut = cancel ? filter.value_ut() : Vec3::Zero();
+    const Vec3 current = calibration::compensation_currents_a(coils.matrix_used_ut_per_a,
+                                                              coils.earth_field_ut + cancelled_ut, target_coil);
     lab.supply->set_currents(current);
     const Vec3 readback = lab.supply->read_currents();
     // The readings of the update: of each instrument the first sample whose line began after the
@@ -228,7 +234,11 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     const hardware::MagSample ref = lab.reference->read_after(settled, s.sample_timeout);
     const hardware::MagSample sensor = lab.sensor->read_after(settled, s.sample_timeout);
     std::optional<Vec3> ambient;
-    if (with_ambient) ambient = ambient_change_ut(*coils.monitor, monitor_sample.get().field_ut, current);
+    if (with_ambient) {
+      const hardware::MagSample m = monitor_sample.get();
+      ambient = ambient_change_ut(*coils.monitor, m.field_ut, current);
+      filter.add(*ambient, filter_time_s(m));
+    }
     log_sample(u, sensor);
 
     // The calibration check: a reading the chip flagged (overflow, invalid) says nothing of the

@@ -70,6 +70,7 @@ struct PlaybackInputs {
   const runfolder::CageFile* cage = nullptr;  // `helmcal play --cage`: its drift is reported
   std::string cage_path;
   std::optional<CampaignFigures> figures;     // the pace check against the driver's requests
+  AmbientPolicy ambient;                      // cancel: every update takes the monitor's d out
 };
 void run_playback(int index, const PlaybackStep& step, const PlaybackInputs& in, StepContext& ctx);
 

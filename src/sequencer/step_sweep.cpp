@@ -145,37 +145,63 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
                         in.figures ? relayed_channels(in.figures->supply) : std::array<bool, 3>{});
   Clock& clock = ctx.clock;
   SweepTiming timing;
+  AmbientFilter filter(in.ambient.filter_s);
   for (const long p : order) {
     if (done.count(p)) continue;
     const auto point_start = clock.now();
     ctx.control.safe_point("in sweep " + name + " before point " + std::to_string(p));
     const Vec3 target_sensor = s.field_ut * directions[static_cast<std::size_t>(p)];
     const Vec3 target_coil = r * target_sensor;
-    const Vec3 current = calibration::compensation_currents_a(in.coils.matrix_used_ut_per_a, in.coils.earth_field_ut, target_coil);
-    if (current.cwiseAbs().maxCoeff() > max_a) {
-      throw JobError("sweep " + name + " point " + std::to_string(p) + " needs more than the supply's " +
-                     std::to_string(max_a) + " A: the measured Earth field is larger than the config's "
-                     "coils.earth_field_max_ut allows; lower field_ut or check the estimate");
-    }
-    ctx.control.outputs_on();
-    const auto ramp_start = clock.now();
-    lab.supply->set_currents(current);
-    const auto settle_start = clock.now();
-    ctx.control.sleep(s.settle);
-    const auto sampling_start = clock.now();
-
+    // ambient: cancel takes the latest filtered d out of the set-point. A point it did not cancel
+    // well (no d yet at a sweep's first point, a step's edge between the d and the sampling, d
+    // moving within it) is measured again once, with the d just measured; what is left then is
+    // flagged as watch flags it.
+    const bool cancel = in.ambient.mode == AmbientPolicy::Mode::cancel && lab.monitor && in.coils.monitor;
+    Vec3 current, cancelled_ut = Vec3::Zero();
+    Clock::SteadyTime ramp_start{}, settle_start{}, sampling_start{};
     runfolder::MeasurementRow common;
-    common.orientation = name;
-    common.point = p;
-    common.target_coil_ut = target_coil;
-    common.target_sensor_ut = target_sensor;
-    common.set_a = current;
-    // The monitor beside the sensors, over the same window: the ambient change during the point.
-    std::optional<MonitorSampler> monitor;
-    if (lab.monitor && in.coils.monitor) monitor.emplace(*lab.monitor, *in.coils.monitor, current, sampling_start, s.sample_timeout);
-    std::vector<SensorPoint> points = sample_sensors(sensors, s, sampling_start, common);
+    std::vector<SensorPoint> points;
     std::optional<AmbientPoint> ambient;
-    if (monitor) ambient = monitor->finish();
+    for (int attempt = 0;; ++attempt) {
+      const bool had_d = !filter.empty();
+      cancelled_ut = cancel ? filter.value_ut() : Vec3::Zero();
+      current = calibration::compensation_currents_a(in.coils.matrix_used_ut_per_a,
+                                                     in.coils.earth_field_ut + cancelled_ut, target_coil);
+      if (current.cwiseAbs().maxCoeff() > max_a) {
+        throw JobError("sweep " + name + " point " + std::to_string(p) + " needs more than the supply's " +
+                       std::to_string(max_a) + " A: the measured Earth field is larger than the config's "
+                       "coils.earth_field_max_ut allows; lower field_ut or check the estimate");
+      }
+      ctx.control.outputs_on();
+      ramp_start = clock.now();
+      lab.supply->set_currents(current);
+      settle_start = clock.now();
+      ctx.control.sleep(s.settle);
+      sampling_start = clock.now();
+
+      common.orientation = name;
+      common.point = p;
+      common.target_coil_ut = target_coil;
+      common.target_sensor_ut = target_sensor;
+      common.set_a = current;
+      // The monitor beside the sensors, over the same window: the ambient change during the point.
+      std::optional<MonitorSampler> monitor;
+      if (lab.monitor && in.coils.monitor) {
+        monitor.emplace(*lab.monitor, *in.coils.monitor, current, sampling_start, s.sample_timeout, filter);
+      }
+      points = sample_sensors(sensors, s, sampling_start, common);
+      ambient.reset();
+      if (monitor) {
+        ambient = monitor->finish();
+        filter = ambient->filter;
+      }
+      const bool again = cancel && attempt == 0 &&
+                         (!had_d || ambient_flagged({name, p, ambient->change_ut, ambient->spread_ut, cancelled_ut},
+                                                    in.ambient.threshold_ut));
+      if (!again) break;
+      ctx.log.debug("sweep {} point {}: measured again with the ambient change just measured ({})", name, p,
+                    had_d ? "the first left it uncancelled" : "the sweep's first point");
+    }
     const auto sampling_end = clock.now();
 
     // A sensor that failed: an optional one is left out from here on (its points so far are
@@ -203,11 +229,13 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     const Vec3 readback = lab.supply->read_currents();
     std::string rows_csv;
     if (ambient) {
-      const AmbientPointRecord record{name, p, ambient->change_ut, ambient->spread_ut};
-      if (in.ambient.mode == AmbientPolicy::Mode::watch && ambient_flagged(record, in.ambient.threshold_ut)) {
-        ctx.log.warn("sweep {} point {}: the ambient field moved: |d| {:.3f} uT from the baseline, {:.3f} uT within the "
-                     "point, beyond ambient.threshold_ut {:.3f} uT (flagged)",
-                     name, p, ambient->change_ut.norm(), ambient->spread_ut, in.ambient.threshold_ut);
+      const AmbientPointRecord record{name, p, ambient->change_ut, ambient->spread_ut, cancelled_ut};
+      if (in.ambient.mode != AmbientPolicy::Mode::off && ambient_flagged(record, in.ambient.threshold_ut)) {
+        ctx.log.warn("sweep {} point {}: the ambient field moved: |d| {:.3f} uT from the baseline{}, {:.3f} uT within "
+                     "the point, beyond ambient.threshold_ut {:.3f} uT (flagged)",
+                     name, p, ambient->change_ut.norm(),
+                     cancel ? fmt::format(", {:.3f} uT from the d cancelled", (ambient->change_ut - cancelled_ut).norm()) : "",
+                     ambient->spread_ut, in.ambient.threshold_ut);
       }
       out.ambient.push_back(record);
     }

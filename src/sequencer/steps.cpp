@@ -146,9 +146,10 @@ void Engine::run_body(int index, const CombineStep& s, runfolder::StepDoneRecord
 }
 
 void Engine::reject_if_ambient_moved(calibration::CalibrationReport& report) const {
-  if (procedure_.ambient.mode != AmbientPolicy::Mode::watch || data_.ambient.empty()) return;
+  if (procedure_.ambient.mode == AmbientPolicy::Mode::off || data_.ambient.empty()) return;
   const double threshold_ut = procedure_.ambient.threshold_ut;
-  const std::string reason = ambient_reason(summarize_ambient(data_.ambient, threshold_ut), threshold_ut);
+  const std::string reason = ambient_reason(summarize_ambient(data_.ambient, threshold_ut), threshold_ut,
+                                            procedure_.ambient.mode == AmbientPolicy::Mode::cancel);
   if (reason.empty()) return;
   report.verdict.accepted = false;
   report.verdict.reasons.push_back(reason);
@@ -226,7 +227,8 @@ void Engine::run_body(int index, const PlaybackStep& s, runfolder::StepDoneRecor
   const PlaybackInputs in{.coils = coils_for("playback"),
                           .cage = options_.cage ? &*options_.cage : nullptr,
                           .cage_path = options_.cage_path,
-                          .figures = options_.campaign_figures};
+                          .figures = options_.campaign_figures,
+                          .ambient = procedure_.ambient};
   StepContext ctx = context();
   run_playback(index, s, in, ctx);
 }

@@ -25,7 +25,7 @@ TEST(AmbientWatch, BothFormsReadAndMistakesAreLocated) {
   EXPECT_EQ(p.mode, AmbientPolicy::Mode::watch);
   EXPECT_DOUBLE_EQ(p.threshold_ut, 0.25);
   EXPECT_DOUBLE_EQ(parse_ambient_policy("p.yaml", YAML::Load("{mode: watch}")).threshold_ut, AmbientPolicy{}.threshold_ut);
-  EXPECT_NE(policy_error_of("wach").find("p.yaml:1:1: ambient must be watch or off (got 'wach')"), std::string::npos);
+  EXPECT_NE(policy_error_of("wach").find("p.yaml:1:1: ambient must be watch, cancel or off (got 'wach')"), std::string::npos);
   EXPECT_NE(policy_error_of("mode: watch\nthreshold_ut: -1\n").find("p.yaml:2:15"), std::string::npos);
   EXPECT_NE(policy_error_of("{threshold_ut: 0.2}").find("ambient.mode is missing"), std::string::npos);
   EXPECT_NE(policy_error_of("{mode: watch, limit_ut: 1}").find("unknown key 'limit_ut' in ambient"), std::string::npos);

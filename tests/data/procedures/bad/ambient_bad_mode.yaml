@@ -1,4 +1,4 @@
 metadata: {name: bad}
-ambient: {mode: cancel}
+ambient: {mode: correct}
 steps:
   - earth_field: {samples: 2}
