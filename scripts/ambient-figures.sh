@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The figures of docs/ambient.md: the four-orientation campaign on the quiet simulated lab, and on
 # the drifting one (config/simulated-drifting.yaml: 0.1 uT/min, a 0.45 uT step for 30 s of every
-# 90 s) with `ambient: off` (recorded, not judged) and with `ambient: watch` (the default there):
-# each one's after std over its noise floor, its verdict, its constants against the quiet run's
-# (scripts/compare-calibrations.py), and what the monitor recorded (d over the campaign, the
-# points the watch flagged).
+# 90 s) with `ambient: off` (recorded, not judged), with `ambient: watch` (the default there) and
+# with `ambient: cancel`: each one's after std over its noise floor, its verdict, its constants
+# against the quiet run's (scripts/compare-calibrations.py), what the monitor recorded (d over the
+# campaign, the points the watch flagged), and the points cancel measured again.
 #   scripts/ambient-figures.sh [OUT_DIR]        (HELMCAL=path/to/helmcal to choose the binary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,12 +40,18 @@ PY
 }
 
 procedure_with off > "$out/off.yaml"
+procedure_with cancel > "$out/cancel.yaml"
 run quiet config/simulated.yaml procedures/four-orientation.yaml
 run off config/simulated-drifting.yaml "$out/off.yaml"
 run watch config/simulated-drifting.yaml procedures/four-orientation.yaml
+run cancel config/simulated-drifting.yaml "$out/cancel.yaml"
 
 echo "drifting (ambient: off) against quiet:"
 python3 scripts/compare-calibrations.py "$out/run-quiet/calibration.json" "$out/run-off/calibration.json" || true
+
+echo "drifting (ambient: cancel) against quiet:"
+python3 scripts/compare-calibrations.py "$out/run-quiet/calibration.json" "$out/run-cancel/calibration.json" || true
+echo "points cancel measured again: $(grep -c 'measured again with the ambient change' "$out/run-cancel/campaign.log" || true)"
 
 echo "what the monitor recorded (watch run):"
 python3 - "$out/run-watch/measurements.csv" <<'PY'

@@ -214,30 +214,41 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
     const double t_actual_s = since_origin_s(clock.now());
     const Vec3 target_coil = r * sample.field_ut;
     // ambient: cancel: each update takes out the filtered d of the monitor's samples so far, the
-    // last of them taken at the update before.
-    const Vec3 cancelled_ut = cancel ? filter.value_ut() : Vec3::Zero();
-    const Vec3 current = calibration::compensation_currents_a(coils.matrix_used_ut_per_a,
-                                                              coils.earth_field_ut + cancelled_ut, target_coil);
-    lab.supply->set_currents(current);
-    const Vec3 readback = lab.supply->read_currents();
-    // The readings of the update: of each instrument the first sample whose line began after the
-    // update settled, those before it passed over (MagSample::arrived_after, on this clock). So
-    // a sample that waited in the line's buffer, like those measured with the coils off for the
-    // ambient field before the first update (a 38 uT error in the calibration check when read
-    // as new), is never taken for this update's, and nothing is flushed at any update.
-    const auto settled = clock.now();
-    // The monitor on its own thread, so its slower stream does not hold up the update.
-    std::future<hardware::MagSample> monitor_sample;
-    if (with_ambient) {
-      monitor_sample = std::async(std::launch::async, [&, settled] { return lab.monitor->read_after(settled, s.sample_timeout); });
-    }
-    const hardware::MagSample ref = lab.reference->read_after(settled, s.sample_timeout);
-    const hardware::MagSample sensor = lab.sensor->read_after(settled, s.sample_timeout);
+    // last of them taken at the update before. When the monitor's sample at this update shows d
+    // more than the threshold from what was cancelled (a step's edge since the update before),
+    // the update is set once more with it, and its readings are taken again.
+    Vec3 current, readback;
+    hardware::MagSample ref, sensor;
     std::optional<Vec3> ambient;
-    if (with_ambient) {
-      const hardware::MagSample m = monitor_sample.get();
-      ambient = ambient_change_ut(*coils.monitor, m.field_ut, current);
-      filter.add(*ambient, filter_time_s(m));
+    for (int attempt = 0;; ++attempt) {
+      const Vec3 cancelled_ut = cancel ? filter.value_ut() : Vec3::Zero();
+      current = calibration::compensation_currents_a(coils.matrix_used_ut_per_a, coils.earth_field_ut + cancelled_ut,
+                                                     target_coil);
+      lab.supply->set_currents(current);
+      readback = lab.supply->read_currents();
+      // The readings of the update: of each instrument the first sample whose line began after the
+      // update settled, those before it passed over (MagSample::arrived_after, on this clock). So
+      // a sample that waited in the line's buffer, like those measured with the coils off for the
+      // ambient field before the first update (a 38 uT error in the calibration check when read
+      // as new), is never taken for this update's, and nothing is flushed at any update.
+      const auto settled = clock.now();
+      // The monitor on its own thread, so its slower stream does not hold up the update.
+      std::future<hardware::MagSample> monitor_sample;
+      if (with_ambient) {
+        monitor_sample =
+            std::async(std::launch::async, [&, settled] { return lab.monitor->read_after(settled, s.sample_timeout); });
+      }
+      ref = lab.reference->read_after(settled, s.sample_timeout);
+      sensor = lab.sensor->read_after(settled, s.sample_timeout);
+      if (with_ambient) {
+        const hardware::MagSample m = monitor_sample.get();
+        ambient = ambient_change_ut(*coils.monitor, m.field_ut, current);
+        filter.add(*ambient, filter_time_s(m));
+      }
+      if (!cancel || attempt > 0 || (*ambient - cancelled_ut).norm() <= in.ambient.threshold_ut) break;
+      ctx.log.info("playback update {}: set again with the ambient change just measured (|d| moved {:.3f} uT since "
+                   "the update before)",
+                   u, (*ambient - cancelled_ut).norm());
     }
     log_sample(u, sensor);
 

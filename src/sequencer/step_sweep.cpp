@@ -199,7 +199,7 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
                          (!had_d || ambient_flagged({name, p, ambient->change_ut, ambient->spread_ut, cancelled_ut},
                                                     in.ambient.threshold_ut));
       if (!again) break;
-      ctx.log.debug("sweep {} point {}: measured again with the ambient change just measured ({})", name, p,
+      ctx.log.info("sweep {} point {}: measured again with the ambient change just measured ({})", name, p,
                     had_d ? "the first left it uncancelled" : "the sweep's first point");
     }
     const auto sampling_end = clock.now();
