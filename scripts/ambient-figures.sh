@@ -5,12 +5,16 @@
 # with `ambient: cancel`: each one's after std over its noise floor, its verdict, its constants
 # against the quiet run's (scripts/compare-calibrations.py), what the monitor recorded (d over the
 # campaign, the points the watch flagged), and the points cancel measured again.
-#   scripts/ambient-figures.sh [OUT_DIR]        (HELMCAL=path/to/helmcal to choose the binary)
+# `playback`: a 10-minute orbit (ISS, 1 Hz, LVLH) played on the drifting lab with `ambient: off`
+# and with `ambient: cancel`, both at once, and the tracking rms of each (playback.json).
+#   scripts/ambient-figures.sh [OUT_DIR] [campaigns|playback|all]   (default campaigns;
+#                                             HELMCAL=path/to/helmcal to choose the binary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 helmcal=${HELMCAL:-build/src/app/helmcal}
 out=${1:-$(mktemp -d /tmp/ambient-XXXXXX)}
 mkdir -p "$out"
+what=${2:-campaigns}
 
 # four-orientation.yaml with an ambient: key and its own name.
 procedure_with() {
@@ -39,6 +43,7 @@ for r in c["reasons"]:
 PY
 }
 
+campaigns() {
 procedure_with off > "$out/off.yaml"
 procedure_with cancel > "$out/cancel.yaml"
 run quiet config/simulated.yaml procedures/four-orientation.yaml
@@ -70,4 +75,47 @@ print(f"{len(d)} points; |d| up to {max(d):.3f} uT, within a point up to {max(sp
       f"{flagged} flagged at 0.3 uT ({sum(1 for a in d if a > 0.3)} by |d|, {sum(1 for s in spread if s > 0.3)} by "
       f"movement)")
 PY
+}
+
+playback() {
+# The playback: a 10-minute orbit (ISS, 1 Hz, LVLH) on the drifting lab, with `ambient: off` and
+# with `ambient: cancel`; the tracking rms (reference at the centre less the target) of each.
+playback_with() {  # mode
+  cat <<YAML
+metadata: {name: orbit-ambient-$1}
+ambient: $1
+steps:
+  - check
+  - earth_field
+  - playback: {profile: "$out/orbit10.csv"}
+YAML
+}
+printf '%s\n%s\n' "1 25544U 98067A   18304.35926896  .00001207  00000-0  25703-4 0  9995" \
+  "2 25544  51.6420  60.1332 0004268 356.0118  61.1534 15.53880871139693" > "$out/iss.tle"
+"$helmcal" orbit --tle "$out/iss.tle" --start 2018-10-31T09:00:00Z --duration-s 600 --step-s 1 --attitude lvlh \
+  --out "$out/orbit10.csv" > /dev/null
+for mode in off cancel; do
+  playback_with $mode > "$out/playback-$mode.yaml"
+  "$helmcal" run "$out/playback-$mode.yaml" --config config/simulated-drifting.yaml --yes --out "$out/run-playback-$mode" \
+    > "$out/playback-$mode.log" 2>&1 &
+done
+wait
+for mode in off cancel; do
+  python3 - "$mode" "$out/run-playback-$mode" <<'PY'
+import json, sys
+mode, run = sys.argv[1], sys.argv[2]
+p = json.load(open(run + "/playback.json"))
+print(f"playback, ambient: {mode:6s} tracking rms {p['tracking_rms_ut']:.4f} uT; "
+      f"ambient drift over it {p['ambient_drift_norm_ut']:.3f} uT")
+PY
+  echo "  updates set again: $(grep -c 'set again with the ambient change' "$out/run-playback-$mode/campaign.log" || true)"
+done
+}
+
+case "$what" in
+  campaigns) campaigns ;;
+  playback) playback ;;
+  all) campaigns; playback ;;
+  *) echo "ambient-figures.sh: the second argument is campaigns, playback or all (got $what)" >&2; exit 2 ;;
+esac
 echo "folders in $out"
