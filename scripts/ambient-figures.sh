@@ -13,8 +13,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 helmcal=${HELMCAL:-build/src/app/helmcal}
 out=${1:-$(mktemp -d /tmp/ambient-XXXXXX)}
-mkdir -p "$out"
 what=${2:-campaigns}
+case "$what" in campaigns|playback|all) ;; *)
+  echo "ambient-figures.sh: the second argument is campaigns, playback or all (got $what)" >&2; exit 2 ;;
+esac
+mkdir -p "$out"
 
 # four-orientation.yaml with an ambient: key and its own name.
 procedure_with() {
@@ -116,6 +119,5 @@ case "$what" in
   campaigns) campaigns ;;
   playback) playback ;;
   all) campaigns; playback ;;
-  *) echo "ambient-figures.sh: the second argument is campaigns, playback or all (got $what)" >&2; exit 2 ;;
 esac
 echo "folders in $out"
