@@ -45,7 +45,7 @@ StepContext Engine::context() {
 }
 
 void Engine::run_step(int index, const Step& step) {
-  runfolder::StepDoneRecord done{index, std::string(step.kind()), "", {}, {}};
+  runfolder::StepDoneRecord done{index, std::string(step.kind()), "", {}, {}, {}, {}};
   // One run_body per step type: a step without one does not compile.
   std::visit([&](const auto& body) { run_body(index, body, done); }, step.body);
   done.time = iso_utc_now(*options_.clock);

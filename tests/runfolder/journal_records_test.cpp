@@ -71,14 +71,14 @@ TEST(JournalRecords, PointCarriesItsRowsExactly) {
 }
 
 TEST(JournalRecords, StepDoneKeepsTheEarthFieldForResume) {
-  StepDoneRecord r{1, "earth_field", "t", Vec3(20.0, 1.5, 43.5), Mat3::Identity() * 40.0};
+  StepDoneRecord r{1, "earth_field", "t", Vec3(20.0, 1.5, 43.5), Mat3::Identity() * 40.0, {}, {}};
   (*r.matrix_used_ut_per_a)(0, 2) = 0.25;
   const auto back = round_trip(r, {"event", "step", "kind", "time", "earth_field_ut", "matrix_used_ut_per_a"});
   EXPECT_EQ(back.kind, "earth_field");
   ASSERT_TRUE(back.earth_field_ut && back.matrix_used_ut_per_a);
   EXPECT_EQ(*back.earth_field_ut, *r.earth_field_ut);
   EXPECT_EQ(*back.matrix_used_ut_per_a, *r.matrix_used_ut_per_a);
-  const auto plain = round_trip(StepDoneRecord{3, "sweep", "t", {}, {}}, {"event", "step", "kind", "time"});
+  const auto plain = round_trip(StepDoneRecord{3, "sweep", "t", {}, {}, {}, {}}, {"event", "step", "kind", "time"});
   EXPECT_FALSE(plain.earth_field_ut);
 }
 

@@ -114,7 +114,7 @@ TEST(StepRunners, EarthFieldChecksFailTheStepOnlyWhenItSaysSo) {
 TEST(StepRunners, SweepRecordsEveryPointItMeasuresAndKeepsTheRestoredOnes) {
   RunnerBench b;
   StepContext ctx = b.context();
-  const CoilModel coils{b.world.earth_ut, b.world.k};
+  const CoilModel coils{b.world.earth_ut, b.world.k, std::nullopt};
   SweepStep step;
   step.points = 6;
   step.samples = 2;
