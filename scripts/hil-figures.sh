@@ -47,4 +47,19 @@ print("budget %.1f per s; latency p50 %.2f ms, p99 %.2f ms, max %.2f ms; B-dot l
 for t in h["timeouts"]:
     print("client %d silent: coils at zero %.3f s after its last message (timeout %d ms)" % (t["client"], t["zero_after_s"], h["client_timeout_ms"]))
 PY
+# The tracking again over the reference samples that began at least one coil L/R (5 ms on the
+# default simulated lab) after their set was written: a sample sooner than that was measured under
+# the field before it, the coils still on their way.
+python3 - "$out/run/hil.csv" <<'PY'
+import csv, math, sys
+squares = []
+for r in csv.DictReader(open(sys.argv[1])):
+    if r["result"] != "applied" or r["reference_t_s"] == "nan":
+        continue
+    if float(r["reference_t_s"]) - float(r["applied_t_s"]) < 0.005:
+        continue
+    squares.append(sum((float(r["reference_%s_ut" % a]) - float(r["field_%s_ut" % a])) ** 2 for a in "xyz"))
+if squares:
+    print("tracking over samples 5 ms or more after their set: |%.4f| uT rms over %d sets" % (math.sqrt(sum(squares) / len(squares)), len(squares)))
+PY
 echo "run folder: $out/run"
