@@ -32,6 +32,14 @@ endif()
 set(CMAKE_OPTIMIZE_DEPENDENCIES ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# RelWithDebInfo keeps line tables and function names (-g1: every backtrace, sanitizer report and
+# profile names file:line), not the variables' full debug information: -g cost 45 % more compile
+# time for the helmcal target (docs/architecture.md, "The build"). -DHELMCAL_FULL_DEBUG_INFO=ON
+# for a debugger that shows locals.
+option(HELMCAL_FULL_DEBUG_INFO "RelWithDebInfo with full debug information (-g), not line tables only" OFF)
+if(NOT HELMCAL_FULL_DEBUG_INFO)
+  add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
+endif()
 if(HELMCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
