@@ -18,6 +18,7 @@
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal::sequencer {
@@ -34,17 +35,6 @@ steps:
   - earth_field: {current_a: 0.5, samples: 8, settle_s: 0.03}
   - sweep: {orientation: initial, points: 160, samples: 5, settle_s: 0.01}
 )";
-
-// "2026-12-25T00:40:12.345Z" as a wall time.
-std::chrono::system_clock::time_point parse_iso(const std::string& text) {
-  std::tm tm{};
-  int ms = 0;
-  std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%d.%dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour, &tm.tm_min,
-              &tm.tm_sec, &ms);
-  tm.tm_year -= 1900;
-  tm.tm_mon -= 1;
-  return std::chrono::system_clock::from_time_t(timegm(&tm)) + std::chrono::milliseconds(ms);
-}
 
 TEST(AmbientCampaign, TheMonitorsBaselineIsMeasuredAndItsStepShowsInDAtTheRightTimesAndSize) {
   const helmcal::test_support::TempDir scratch("ambient");
@@ -80,7 +70,7 @@ TEST(AmbientCampaign, TheMonitorsBaselineIsMeasuredAndItsStepShowsInDAtTheRightT
     ASSERT_TRUE(row.ambient_ut.has_value()) << "point " << row.point;
     if (row.point == last_point) continue;  // one value per point
     last_point = row.point;
-    const double t_s = std::chrono::duration<double>(parse_iso(row.time) - wall_start).count();
+    const double t_s = std::chrono::duration<double>(test_support::parse_iso_ms(row.time) - wall_start).count();
     // Away from the step's edges by more than a point lasts and the clocks' disagreement.
     const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
     if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15 || t_s < step.at_s - 0.15) {

@@ -14,6 +14,7 @@
 #include "hardware/sim/ambient_disturbance.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal::sequencer {
@@ -30,16 +31,6 @@ steps:
   - sweep: {orientation: initial, points: 160, samples: 5, settle_s: 0.01}
   - calibrate: {method: scalar}
 )";
-}
-
-std::chrono::system_clock::time_point parse_iso(const std::string& text) {
-  std::tm tm{};
-  int ms = 0;
-  std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%d.%dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour, &tm.tm_min,
-              &tm.tm_sec, &ms);
-  tm.tm_year -= 1900;
-  tm.tm_mon -= 1;
-  return std::chrono::system_clock::from_time_t(timegm(&tm)) + std::chrono::milliseconds(ms);
 }
 
 // Per point, the simulator's true field at the centre less the target (coil frame), inside and
@@ -70,7 +61,7 @@ TruthErrors run_campaign(const std::string& mode) {
   for (const runfolder::MeasurementRow& row : runfolder::read_measurements(dir + "/measurements.csv")) {
     if (row.point == last_point) continue;
     last_point = row.point;
-    const double t_s = std::chrono::duration<double>(parse_iso(row.time) - wall_start).count();
+    const double t_s = std::chrono::duration<double>(test_support::parse_iso_ms(row.time) - wall_start).count();
     const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
     if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15) continue;
     const Vec3 truth_ut =

@@ -18,6 +18,7 @@
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/ambient_watch.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace helmcal::sequencer {
@@ -35,16 +36,6 @@ steps:
   - sweep: {orientation: initial, points: 160, samples: 5, settle_s: 0.01}
   - calibrate: {method: scalar}
 )";
-
-std::chrono::system_clock::time_point parse_iso(const std::string& text) {
-  std::tm tm{};
-  int ms = 0;
-  std::sscanf(text.c_str(), "%d-%d-%dT%d:%d:%d.%dZ", &tm.tm_year, &tm.tm_mon, &tm.tm_mday, &tm.tm_hour, &tm.tm_min,
-              &tm.tm_sec, &ms);
-  tm.tm_year -= 1900;
-  tm.tm_mon -= 1;
-  return std::chrono::system_clock::from_time_t(timegm(&tm)) + std::chrono::milliseconds(ms);
-}
 
 TEST(AmbientWatchCampaign, TheFlaggedPointsAreThoseInsideTheStepsAndTheVerdictSaysSo) {
   const helmcal::test_support::TempDir scratch("ambient-watch");
@@ -65,7 +56,7 @@ TEST(AmbientWatchCampaign, TheFlaggedPointsAreThoseInsideTheStepsAndTheVerdictSa
     last_point = row.point;
     ASSERT_TRUE(row.ambient_ut.has_value());
     const bool is_flagged = ambient_flagged({row.orientation, row.point, *row.ambient_ut, *row.ambient_spread_ut}, 0.2);
-    points.emplace_back(std::chrono::duration<double>(parse_iso(row.time) - wall_start).count(), is_flagged);
+    points.emplace_back(std::chrono::duration<double>(test_support::parse_iso_ms(row.time) - wall_start).count(), is_flagged);
   }
   // The baseline (the earth_field step, before every point) is quiet when the points clearly outside
   // the step are quiet; the lab's step starts at 3 s, after it.
