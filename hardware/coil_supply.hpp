@@ -5,9 +5,11 @@
 // device answers; activate() turns the outputs on at zero current; deactivate() ramps to zero and
 // turns the outputs off. deactivate() is the safe state and must be callable at any time, from
 // any state, more than once. Limits are enforced here, whatever a caller asks.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "common/clock.hpp"
 #include "hardware/units.hpp"
 
 namespace helmcal::hardware {
@@ -16,6 +18,14 @@ struct SupplyLimits {
   double max_current_a = 0.0;         // per channel, absolute
   double max_slew_a_per_s = 0.0;      // coils are inductive: every change is ramped
   double readback_tolerance_a = 0.0;  // |readback - setpoint| allowed once settled
+};
+
+// What a command (CoilSupply::command_currents) did: the readback read once after the writes, and
+// when the last setpoint write was answered, on the supply's injected clock (none when the supply
+// cannot tell: the caller takes the moment the command returned).
+struct CommandedCurrents {
+  Vec3 read_a = Vec3::Zero();
+  std::optional<Clock::SteadyTime> written;
 };
 
 struct SupplyStatus {
@@ -78,9 +88,9 @@ class CoilSupply {
   // without polling until the coils settle (their L/R does that within the period; the next call's
   // read sees it). A fault the statuses show throws as set_currents does. A change that reverses a
   // polarity relay takes set_currents' whole path. A supply that has no such path settles.
-  virtual Vec3 command_currents(const Vec3& current_a) {
+  virtual CommandedCurrents command_currents(const Vec3& current_a) {
     set_currents(current_a);
-    return settled_currents();
+    return {settled_currents(), std::nullopt};
   }
   virtual SupplyStatus status() = 0;
   // Per channel with an identify register, what answers on its link (connects if need be; writes

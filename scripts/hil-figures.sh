@@ -41,9 +41,10 @@ trap - EXIT
 python3 - "$out/run/hil.json" <<'PY'
 import json, sys
 h = json.load(open(sys.argv[1]))
-print("budget %.1f per s; latency p50 %.2f ms, p99 %.2f ms, max %.2f ms; B-dot loop %.1f sets per s; tracking rms "
+print("budget %.1f per s; latency p50 %.2f ms, p99 %.2f ms, max %.2f ms (to the last write; %.2f ms p99 to the reply); "
+      "%d settled sets, at most %.2f ms; B-dot loop %.1f sets per s; tracking rms "
       "%s uT, |%.4f| uT over %d sets" % (h["budget_hz"], h["latency_p50_ms"], h["latency_p99_ms"], h["latency_max_ms"],
-      h["rate_hz"], ", ".join("%.4f" % v for v in h["tracking_rms_ut"]), h["tracking_rms_norm_ut"], h["tracked"]))
+      h["reply_p99_ms"], h["settled_sets"], h["settled_max_ms"], h["rate_hz"], ", ".join("%.4f" % v for v in h["tracking_rms_ut"]), h["tracking_rms_norm_ut"], h["tracked"]))
 for t in h["timeouts"]:
     print("client %d silent: coils at zero %.3f s after its last message (timeout %d ms)" % (t["client"], t["zero_after_s"], h["client_timeout_ms"]))
 PY

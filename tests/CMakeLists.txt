@@ -49,7 +49,7 @@ helmcal_tests(test_runfolder ${CMAKE_CURRENT_SOURCE_DIR}/runfolder helmcal_runfo
 # -0.005 alone), the systematic docs/reliability.md names under known gaps. It runs alone.
 set(test_integration_SERIAL "Campaign.PaperCampaignRecoversTableIAndTheEarthFieldAndShowsTheResidual")
 helmcal_tests(test_integration ${CMAKE_CURRENT_SOURCE_DIR}/integration helmcal_sequencer helmcal_lab_assembly helmcal_report)
-helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_lab_assembly helmcal_report
+helmcal_tests(test_reliability ${CMAKE_CURRENT_SOURCE_DIR}/reliability helmcal_sequencer helmcal_lab_assembly helmcal_report helmcal_session
   helmcal_fuzz_root)
 helmcal_tests(test_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli helmcal_sequencer helmcal_lab_assembly helmcal_report)
 # The bridge firmware in simavr (hardware/sim_avr): where the AVR packages are installed.

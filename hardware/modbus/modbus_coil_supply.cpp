@@ -405,13 +405,14 @@ struct ModbusCoilSupply::Impl {
     return false;
   }
 
-  Vec3 command_currents(const Vec3& target_a) {
+  CommandedCurrents command_currents(const Vec3& target_a) {
     if (!active || needs_flip(target_a)) {
       set_currents(target_a);
-      return settled_a;
+      return {settled_a, std::nullopt};
     }
     check_request(target_a);
     ramp(target_a);
+    const Clock::SteadyTime written = clock.now();
     // One poll, not a wait: the readback blocks with the statuses they hold, then the statuses no
     // block holds. A fault shows here as it would in set_currents' first poll.
     Vec3 rb = Vec3::Zero();
@@ -419,7 +420,7 @@ struct ModbusCoilSupply::Impl {
     const std::set<Key> checked = poll({0, 1, 2}, rb, faults);
     throw_faults(faults, "after the change");
     throw_if_faulted("after the change", checked);
-    return rb;
+    return {rb, written};
   }
 
   void set_currents(const Vec3& target_a) {
@@ -796,7 +797,7 @@ void ModbusCoilSupply::set_currents(const Vec3& current_a) {
   impl_->set_currents(current_a);
 }
 
-Vec3 ModbusCoilSupply::command_currents(const Vec3& current_a) {
+CommandedCurrents ModbusCoilSupply::command_currents(const Vec3& current_a) {
   std::lock_guard lock(impl_->mutex);
   return impl_->command_currents(current_a);
 }

@@ -33,7 +33,7 @@ class ModbusCoilSupply final : public CoilSupply {
   void set_currents(const Vec3& current_a) override;
   Vec3 read_currents() override;
   Vec3 settled_currents() override;
-  Vec3 command_currents(const Vec3& current_a) override;
+  CommandedCurrents command_currents(const Vec3& current_a) override;
   SupplyStatus status() override;
   std::vector<UnitIdentity> identify_units() override;
   std::vector<RelayAtRest> polarity_relays() override;

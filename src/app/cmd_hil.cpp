@@ -157,16 +157,21 @@ int run_hil(const HilArgs& a) {
   }
   const runfolder::HilFile figures_out = record.finish(outcome, sequencer::iso_utc_now());
   log->info("hil: {}; {} client(s), {} updates at {:.1f} per s, {} refused, {} timeout(s); latency p50 {:.2f} ms, p99 "
-            "{:.2f} ms; tracking (reference - field) {:.4f} uT rms over {} updates",
+            "{:.2f} ms, to the reply p99 {:.2f} ms; {} settled set(s), at most {:.2f} ms; tracking (reference - field) "
+            "{:.4f} uT rms over {} updates",
             outcome.ended, outcome.clients, outcome.updates, figures_out.rate_hz, outcome.refused, outcome.timeouts,
-            figures_out.latency_p50_ms, figures_out.latency_p99_ms, figures_out.tracking_rms_norm_ut, figures_out.tracked);
+            figures_out.latency_p50_ms, figures_out.latency_p99_ms, figures_out.reply_p99_ms, figures_out.settled_sets,
+            figures_out.settled_max_ms, figures_out.tracking_rms_norm_ut, figures_out.tracked);
   std::printf("\nhil %s: %s\n  clients %ld, updates %ld (%.1f per s), refused %ld, timeouts %ld\n"
               "  latency       p50 %.2f ms, p99 %.2f ms, max %.2f ms (set received -> supply's last write done)\n"
+              "                p99 %.2f ms to the reply (the statuses read after the write)\n"
+              "  settled sets  %ld, at most %.2f ms (a connection's first set and polarity reversals wait for the coils)\n"
               "  tracking      %.4f uT rms (reference - field asked, %ld updates)\n"
               "  results in    %s (hil.csv, hil.json)\n",
               run_dir.c_str(), outcome.ended.c_str(), outcome.clients, outcome.updates, figures_out.rate_hz,
               outcome.refused, outcome.timeouts, figures_out.latency_p50_ms, figures_out.latency_p99_ms,
-              figures_out.latency_max_ms, figures_out.tracking_rms_norm_ut, figures_out.tracked, run_dir.c_str());
+              figures_out.latency_max_ms, figures_out.reply_p99_ms, figures_out.settled_sets, figures_out.settled_max_ms,
+              figures_out.tracking_rms_norm_ut, figures_out.tracked, run_dir.c_str());
   return kExitDone;
 }
 

@@ -31,9 +31,15 @@ void HilRecord::on_set(const HilSetEvent& e) {
       .reference_ut = e.reference_ut,
       .sensor_t_s = e.sensor_t_s,
       .sensor_ut = e.sensor_ut,
-      .held_until_t_s = e.held_until_t_s}));
+      .held_until_t_s = e.held_until_t_s,
+      .written_t_s = e.written_t_s}));
   if (!e.applied) return;
-  latency_ms_.push_back(1000.0 * (e.applied_t_s - e.received_t_s));
+  if (std::isfinite(e.written_t_s)) {
+    latency_ms_.push_back(1000.0 * (e.written_t_s - e.received_t_s));
+    reply_ms_.push_back(1000.0 * (e.applied_t_s - e.received_t_s));
+  } else {
+    settled_ms_.push_back(1000.0 * (e.applied_t_s - e.received_t_s));
+  }
   ClientSpan& span = spans_[e.client];
   if (span.applied == 0) span.first_received_t_s = e.received_t_s;
   span.last_received_t_s = e.received_t_s;
@@ -58,6 +64,9 @@ runfolder::HilFile HilRecord::finish(const HilOutcome& outcome, const std::strin
   file_.latency_p50_ms = latency_ms_.empty() ? nan : percentile(latency_ms_, 0.50);
   file_.latency_p99_ms = latency_ms_.empty() ? nan : percentile(latency_ms_, 0.99);
   file_.latency_max_ms = latency_ms_.empty() ? nan : percentile(latency_ms_, 1.0);
+  file_.reply_p99_ms = reply_ms_.empty() ? nan : percentile(reply_ms_, 0.99);
+  file_.settled_sets = static_cast<long>(settled_ms_.size());
+  file_.settled_max_ms = settled_ms_.empty() ? nan : percentile(settled_ms_, 1.0);
   // Over each client's sets, first to last: the pace it kept, not the waits between clients.
   double intervals = 0.0;
   double span_s = 0.0;

@@ -31,7 +31,9 @@ class HilRecord {
   std::string run_dir_;
   AppendFile rows_;
   runfolder::HilFile file_;
-  std::vector<double> latency_ms_;
+  std::vector<double> latency_ms_;  // commanded sets: received -> last write answered
+  std::vector<double> reply_ms_;    // the same sets: received -> statuses read, the reply's moment
+  std::vector<double> settled_ms_;  // sets that waited for the coils to settle: received -> settled
   std::map<long, ClientSpan> spans_;
   Eigen::Vector3d tracking_sum_sq_ = Eigen::Vector3d::Zero();
   double tracking_norm_sum_sq_ = 0.0;

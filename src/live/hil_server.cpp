@@ -163,7 +163,7 @@ class ClientSession {
     event.received_t_s = s_.t_s(received);
     event.field_ut = set.field_ut;
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    event.applied_t_s = nan;
+    event.written_t_s = event.applied_t_s = nan;
     event.set_a = event.read_a = Vec3::Constant(nan);
     const auto refuse_set = [&](hil::ErrorCode code, const std::string& why) {
       refuse({code, why, set.id});
@@ -188,7 +188,10 @@ class ClientSession {
       refuse_set(hil::ErrorCode::out_of_reach, reach.refusal + "; nothing applied");
       return;
     }
-    end_hold();
+    // The held field's hold ends here, but its row is written only once this set is applied and
+    // answered: the recorder syncs every row to disk, and that sync inside the set's path was the
+    // tail of the set's latency (docs/hil.md, "Latency").
+    const std::optional<HilSetEvent> ended = take_hold();
     try {
       if (!s_.outputs_on) {
         s_.lab.supply->activate();
@@ -198,21 +201,23 @@ class ClientSession {
       // settle; each later one is a step the reach check kept within one period's slew, so it is
       // written and its readback and statuses read once, and the coils' L/R settles within the
       // period (docs/hil.md, "The update budget").
-      Vec3 read_a;
+      hardware::CommandedCurrents done;
       if (s_.applied_a) {
-        read_a = s_.lab.supply->command_currents(reach.current_a);
+        done = s_.lab.supply->command_currents(reach.current_a);
       } else {
         s_.lab.supply->set_currents(reach.current_a);
-        read_a = s_.lab.supply->settled_currents();
+        done.read_a = s_.lab.supply->settled_currents();
       }
       const Clock::SteadyTime applied = clock.now();
+      if (done.written) event.written_t_s = s_.t_s(*done.written);
       s_.applied_a = reach.current_a;
       event.applied = true;
       event.result = "applied";
       event.applied_t_s = s_.t_s(applied);
       event.set_a = reach.current_a;
-      event.read_a = read_a;
+      event.read_a = done.read_a;
     } catch (const hardware::HardwareError& e) {
+      if (ended) record(*ended);
       refuse_set(hil::ErrorCode::fault, fmt::format("the supply failed: {}", e.what()));
       throw;
     }
@@ -220,14 +225,21 @@ class ClientSession {
     recent_.push_back(received);
     if (recent_.size() > kRateWindow) recent_.pop_front();
     reply(hil::applied_reply(set.id, event.received_t_s, event.applied_t_s, set.field_ut, event.set_a, event.read_a));
+    if (ended) record(*ended);
     held_ = event;
   }
 
  public:
-  // The field applied last is no longer held (a new one is about to be, or the client ended): its
-  // row gets the last samples that came after it was applied.
+  // The field applied last is no longer held (the client ended): its row is written.
   void end_hold() {
-    if (!held_) return;
+    if (const std::optional<HilSetEvent> ended = take_hold()) record(*ended);
+  }
+
+ private:
+  // The field applied last is no longer held (a new one is about to be, or the client ended): its
+  // row gets the last samples that came after it was applied, to be recorded by the caller.
+  std::optional<HilSetEvent> take_hold() {
+    if (!held_) return std::nullopt;
     HilSetEvent event = *held_;
     held_.reset();
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -244,10 +256,9 @@ class ClientSession {
     };
     last_after(s_.reference, event.reference_t_s, event.reference_ut);
     last_after(s_.sensor, event.sensor_t_s, event.sensor_ut);
-    record(event);
+    return event;
   }
 
- private:
   void on(const hil::Read&) {
     bool any = false;
     for (const auto& [name, feed] : feeds()) {

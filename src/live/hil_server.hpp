@@ -26,7 +26,10 @@ struct HilSetEvent {
   std::string id;            // the client's command id
   double client_t_s = 0.0;   // the client's own time of the field
   double received_t_s = 0.0;
-  double applied_t_s = 0.0;  // the supply's last write done (set_currents returned)
+  // The supply's last setpoint write answered (NaN: the set waited for the coils to settle, as a
+  // connection's first does, or was refused), then its statuses read after it (the reply goes out).
+  double written_t_s = 0.0;
+  double applied_t_s = 0.0;
   hardware::Vec3 field_ut = hardware::Vec3::Zero();
   hardware::Vec3 set_a = hardware::Vec3::Zero();
   hardware::Vec3 read_a = hardware::Vec3::Zero();

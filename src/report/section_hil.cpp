@@ -20,7 +20,11 @@ std::string hil_section(const HilView& v) {
       << kv_row("loop rate kept by the clients", format_fixed(s.rate_hz, 1) + " sets per s")
       << kv_row("latency, set received → the supply's last write done",
                 "p50 " + format_fixed(s.latency_p50_ms, 2) + " ms, p99 " + format_fixed(s.latency_p99_ms, 2) +
-                    " ms, max " + format_fixed(s.latency_max_ms, 2) + " ms")
+                    " ms, max " + format_fixed(s.latency_max_ms, 2) + " ms (the loop's sets); p99 " +
+                    format_fixed(s.reply_p99_ms, 2) + " ms to the reply, the statuses read")
+      << kv_row("sets that waited for the coils to settle",
+                fmt::format("{} (a connection's first, polarity reversals), at most ", s.settled_sets) +
+                    format_fixed(s.settled_max_ms, 2) + " ms")
       << kv_row("client timeout", std::to_string(s.client_timeout_ms) + " ms")
       << kv_row("ended", esc(s.ended));
     for (const auto& t : s.timeouts) {

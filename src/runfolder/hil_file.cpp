@@ -1,5 +1,7 @@
 #include "runfolder/hil_file.hpp"
 
+#include <cmath>
+
 namespace helmcal::runfolder {
 
 using nlohmann::json;
@@ -19,6 +21,9 @@ void to_json(json& j, const HilFile& f) {
       {"latency_p50_ms", number_json(f.latency_p50_ms)},
       {"latency_p99_ms", number_json(f.latency_p99_ms)},
       {"latency_max_ms", number_json(f.latency_max_ms)},
+      {"reply_p99_ms", number_json(f.reply_p99_ms)},
+      {"settled_sets", f.settled_sets},
+      {"settled_max_ms", number_json(f.settled_max_ms)},
       {"rate_hz", number_json(f.rate_hz)},
       {"tracked", f.tracked},
       {"tracking_rms_ut", vec3_json(f.tracking_rms_ut)},
@@ -39,6 +44,10 @@ void from_json(const json& j, HilFile& f) {
   f.latency_p50_ms = number_from(j.at("latency_p50_ms"));
   f.latency_p99_ms = number_from(j.at("latency_p99_ms"));
   f.latency_max_ms = number_from(j.at("latency_max_ms"));
+  // Absent from a file written before the loop's sets and the settled ones were told apart.
+  f.reply_p99_ms = j.contains("reply_p99_ms") ? number_from(j.at("reply_p99_ms")) : std::nan("");
+  f.settled_sets = j.value("settled_sets", 0L);
+  f.settled_max_ms = j.contains("settled_max_ms") ? number_from(j.at("settled_max_ms")) : std::nan("");
   f.rate_hz = number_from(j.at("rate_hz"));
   f.tracked = j.at("tracked").get<long>();
   f.tracking_rms_ut = vec3_from(j.at("tracking_rms_ut"));

@@ -29,9 +29,17 @@ struct HilFile {
   long clients = 0;
   long updates = 0;           // sets applied
   long refused = 0;           // lines refused (sets and others)
-  double latency_p50_ms = 0.0;  // set received -> written and its statuses read (NaN: no set)
+  // The loop's sets (those commanded without waiting for the coils to settle, every set of a
+  // connection after its first): from a set received to the supply's last setpoint write answered
+  // (NaN: none), and to its statuses read after that write, when the reply goes out.
+  double latency_p50_ms = 0.0;
   double latency_p99_ms = 0.0;
   double latency_max_ms = 0.0;
+  double reply_p99_ms = 0.0;
+  // The sets that ramped and waited for the coils to settle (a connection's first, a polarity
+  // reversal): how many, and the longest from received to settled (NaN: none).
+  long settled_sets = 0;
+  double settled_max_ms = 0.0;
   double rate_hz = 0.0;         // sets applied per s while a client kept sending (NaN: fewer than 2)
   long tracked = 0;             // applied sets with a reference sample while held
   Vec3 tracking_rms_ut = Vec3::Zero();  // reference - field asked, per axis

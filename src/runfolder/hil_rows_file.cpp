@@ -4,6 +4,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "common/csv_reader.hpp"
 #include "common/error.hpp"
@@ -40,11 +42,11 @@ struct Columns3 {
 std::string hil_rows_header() { return csv_header(HilRowsFile::kColumns) + "\n"; }
 
 std::string to_csv(const HilRow& r) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.client, id_field(r.id), number_text(r.client_t_s, 6),
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.client, id_field(r.id), number_text(r.client_t_s, 6),
                      number_text(r.received_t_s, 6), number_text(r.applied_t_s, 6), r.result, vec_text(r.field_ut, 5),
                      vec_text(r.set_a, 6), vec_text(r.read_a, 6), number_text(r.reference_t_s, 6),
                      vec_text(r.reference_ut, 5), number_text(r.sensor_t_s, 6), vec_text(r.sensor_ut, 5),
-                     number_text(r.held_until_t_s, 6));
+                     number_text(r.held_until_t_s, 6), number_text(r.written_t_s, 6));
 }
 
 HilRows read_hil_rows(const std::string& path) {
@@ -60,6 +62,7 @@ HilRows read_hil_rows(const std::string& path) {
   const std::size_t sensor_t = column(19);
   const Columns3 sensor = column3(20);
   const std::size_t held_until = column(23);
+  const std::optional<std::size_t> written_t = csv.find_column(HilRowsFile::kColumns[24]);  // absent before it was added
   HilRows out;
   try {
     while (csv.next_row()) {
@@ -78,6 +81,7 @@ HilRows read_hil_rows(const std::string& path) {
       r.sensor_t_s = csv.number(sensor_t);
       r.sensor_ut = sensor.read(csv);
       r.held_until_t_s = csv.number(held_until);
+      r.written_t_s = written_t ? csv.number(*written_t) : std::numeric_limits<double>::quiet_NaN();
       out.rows.push_back(std::move(r));
     }
   } catch (const InputError& e) {

@@ -14,11 +14,12 @@ namespace helmcal::runfolder {
 
 struct HilRowsFile {
   static constexpr const char* kFileName = "hil.csv";
-  static constexpr std::array<const char*, 24> kColumns{
+  static constexpr std::array<const char*, 25> kColumns{
       "client",        "id",           "client_t_s",     "received_t_s",   "applied_t_s",    "result",
       "field_x_ut",    "field_y_ut",   "field_z_ut",     "set_x_a",        "set_y_a",        "set_z_a",
       "read_x_a",      "read_y_a",     "read_z_a",       "reference_t_s",  "reference_x_ut", "reference_y_ut",
-      "reference_z_ut", "sensor_t_s",  "sensor_x_ut",    "sensor_y_ut",    "sensor_z_ut",    "held_until_t_s"};
+      "reference_z_ut", "sensor_t_s",  "sensor_x_ut",    "sensor_y_ut",    "sensor_z_ut",    "held_until_t_s",
+      "written_t_s"};
   // "applied", or the error code of the refusal (sequencer/hil_protocol.hpp).
   static constexpr const char* kApplied = "applied";
 };
@@ -40,6 +41,10 @@ struct HilRow {
   double sensor_t_s = 0.0;
   Eigen::Vector3d sensor_ut = Eigen::Vector3d::Zero();     // raw, sensor frame
   double held_until_t_s = 0.0;    // the next set came, or the client ended
+  // The supply's last setpoint write answered, before the read of its statuses that applied_t_s
+  // ends with; NaN for a set that waited for the coils to settle (a connection's first, a polarity
+  // reversal), for a refused one, and in a file written before this column.
+  double written_t_s = 0.0;
 };
 
 std::string hil_rows_header();

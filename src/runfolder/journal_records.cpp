@@ -71,7 +71,7 @@ JournalRecord journal_record_from_json(const json& j) {
     return r;
   }
   if (event == "step_done") {
-    StepDoneRecord r{j.at("step").get<int>(), j.at("kind").get<std::string>(), j.value("time", ""), {}, {}};
+    StepDoneRecord r{j.at("step").get<int>(), j.at("kind").get<std::string>(), j.value("time", ""), {}, {}, {}, {}};
     if (j.contains("earth_field_ut")) r.earth_field_ut = vec3_from(j["earth_field_ut"]);
     if (j.contains("matrix_used_ut_per_a")) r.matrix_used_ut_per_a = mat3_from(j["matrix_used_ut_per_a"]);
     if (j.contains("monitor_earth_field_ut")) r.monitor_earth_field_ut = vec3_from(j["monitor_earth_field_ut"]);

@@ -208,4 +208,11 @@ void GuardedSupply::set_currents(const hardware::Vec3& current_a) {
   inner_->set_currents(current_a);
 }
 
+hardware::CommandedCurrents GuardedSupply::command_currents(const hardware::Vec3& current_a) {
+  if (guardian_) {
+    guardian_->report(fmt::format("currents {:.4f} {:.4f} {:.4f} A", current_a(0), current_a(1), current_a(2)));
+  }
+  return inner_->command_currents(current_a);
+}
+
 }  // namespace helmcal::session

@@ -64,6 +64,9 @@ class GuardedSupply final : public hardware::CoilSupply {
   void activate() override;
   void deactivate() override;
   void set_currents(const hardware::Vec3& current_a) override;
+  // Forwarded, not left to the base class: its fallback settles, which would cap a guarded lab's
+  // hardware-in-the-loop rate at the settling time instead of the link's.
+  hardware::CommandedCurrents command_currents(const hardware::Vec3& current_a) override;
   hardware::Vec3 read_currents() override { return inner_->read_currents(); }
   hardware::Vec3 settled_currents() override { return inner_->settled_currents(); }
   hardware::SupplyStatus status() override { return inner_->status(); }

@@ -151,8 +151,12 @@ TEST(RidenRequests, ACommandIsOneWriteAndOneReadPerUnitAndATripStillThrows) {
   supply.set_currents({0.5, 0.3, 0.2});
   const auto before = received(lab);
   const Vec3 target(0.6, 0.4, 0.3);
-  (void)supply.command_currents(target);
+  const Clock::SteadyTime asked = real_clock().now();
+  const hardware::CommandedCurrents commanded = supply.command_currents(target);
   const auto after = received(lab);
+  ASSERT_TRUE(commanded.written.has_value()) << "a command says when its last write was answered";
+  EXPECT_GE(*commanded.written, asked);
+  EXPECT_LE(*commanded.written, real_clock().now());
   for (int l = 0; l < 3; ++l) {
     EXPECT_EQ(after[static_cast<std::size_t>(l)] - before[static_cast<std::size_t>(l)], 2u)
         << "link " << "xyz"[l] << ": one I-SET write and one read of 11..16, no settle poll";
@@ -161,7 +165,8 @@ TEST(RidenRequests, ACommandIsOneWriteAndOneReadPerUnitAndATripStillThrows) {
   EXPECT_EQ(after[3], before[3]) << "no relay changes";
 
   const int flips_before = lab.relay_state().switches;
-  (void)supply.command_currents({0.6, -0.4, 0.3});  // y reverses: the whole path, relay included
+  // y reverses: the whole path, relay included, which settles and so tells no moment of its own
+  EXPECT_FALSE(supply.command_currents({0.6, -0.4, 0.3}).written.has_value());
   EXPECT_GT(lab.relay_state().switches, flips_before);
   EXPECT_EQ(lab.relay_state().under_current, 0);
 
@@ -189,7 +194,7 @@ TEST(RidenRequests, ACommandDoesNotWaitForTheCoilsToSettle) {
   supply.activate();
   supply.set_currents({0.5, 0.5, 0.5});
   EXPECT_LT((supply.settled_currents() - Vec3(0.5, 0.5, 0.5)).cwiseAbs().maxCoeff(), c.supply.limits.readback_tolerance_a);
-  const Vec3 read = supply.command_currents({1.0, 1.0, 1.0});
+  const Vec3 read = supply.command_currents({1.0, 1.0, 1.0}).read_a;
   EXPECT_GT((Vec3(1.0, 1.0, 1.0) - read).minCoeff(), 0.2) << "the coils had settled: the command waited " << read.transpose();
   supply.deactivate();
 }

@@ -14,6 +14,7 @@
 
 #include "hardware/sim/sim_control_client.hpp"
 #include "support/eventually.hpp"
+#include "tests/reliability/campaign_rig.hpp"
 #include "tests/reliability/hil_rig.hpp"
 #include "tests/reliability/simulator_process.hpp"
 #include "tests/support/subprocess.hpp"
@@ -81,6 +82,14 @@ TEST_F(HilProcess, AFieldSetIsTheFieldTheReferenceReadsAndBadLinesApplyNothing) 
 }
 
 TEST_F(HilProcess, ASilentOrGoneClientGetsTheCoilsToZeroAndAWrongTokenIsClosed) {
+  row_file = "hil_client";
+  rows = {"| hil_client_silent | `helmcal hil` serving, a field applied | the client sends nothing for "
+          "hil.client_timeout_ms (500 ms) | the connection closed, the coils ramped to zero, outputs off; the next "
+          "client served | closed; coils at zero | the next client served | ",
+          "| hil_client_gone | `helmcal hil` serving, a field applied | the client closes its connection | the coils "
+          "ramped to zero, outputs off; the next client served | coils at zero | the next client served | ",
+          "| hil_wrong_token | `helmcal hil` serving | a client's hello with a wrong token | the connection closed, "
+          "nothing applied, the token not logged | closed | the next client served | "};
   ASSERT_NO_FATAL_FAILURE(start_hil());
   {
     auto silent = client("silent");
@@ -121,6 +130,10 @@ TEST_F(HilProcess, ASilentOrGoneClientGetsTheCoilsToZeroAndAWrongTokenIsClosed) 
 }
 
 TEST_F(HilProcess, SigkillWithAFieldAppliedLeavesTheGuardianToZeroTheCoils) {
+  row_file = "hil_sigkill";
+  rows = {"| sigkill_no_watchdog | `helmcal hil` serving, a field applied | SIGKILL of `helmcal hil` (the simulated "
+          "supply, `guardian: always`) | the guardian brings the coils to zero, outputs off | killed; guardian made "
+          "safe | a new session (hil keeps no state to resume) | "};
   ASSERT_NO_FATAL_FAILURE(start_hil());
   auto c = client("killed");
   c->send({{"type", "set"}, {"id", "k-1"}, {"t_s", 0.0}, {"field_ut", {20.0, 10.0, -10.0}}});
@@ -140,6 +153,10 @@ TEST_F(HilProcess, SigkillWithAFieldAppliedLeavesTheGuardianToZeroTheCoils) {
 }
 
 TEST_F(HilProcess, ASupplyTripIsAFaultReplyTheCoilsAtZeroAndExitOne) {
+  row_file = "hil_supply_trip";
+  rows = {"| supply_trip | `helmcal hil` serving, a field applied | over-current trip (status bit 0) before the next "
+          "set | stopped safely: a `fault` reply naming the supply, the coils at zero, exit 1, every set in hil.csv | "
+          "failed: the supply failed | a new session | "};
   ASSERT_NO_FATAL_FAILURE(start_hil());
   auto c = client("tripped");
   c->send({{"type", "set"}, {"id", "t-1"}, {"t_s", 0.0}, {"field_ut", {10.0, 10.0, 10.0}}});
@@ -158,6 +175,38 @@ TEST_F(HilProcess, ASupplyTripIsAFaultReplyTheCoilsAtZeroAndExitOne) {
   EXPECT_NE(rows.find(",fault,"), std::string::npos) << rows;
   const json summary = json::parse(test_support::read_text(run_dir / "hil.json"));
   EXPECT_EQ(summary.at("ended").get<std::string>().rfind("failed: ", 0), 0u) << summary.dump();
+}
+
+TEST_F(HilProcess, ASecondCommandIsRefusedWhileHilServesAndTheSessionGoesOn) {
+  row_file = "second_command__hil";
+  rows = {"| second_command | `helmcal hil` serving, a field applied | `helmcal field` and `helmcal run` on the same "
+          "lab while `helmcal hil` serves | refused, exit 1, naming pid and command | serving, unaffected | - | "};
+  ASSERT_NO_FATAL_FAILURE(start_hil());
+  auto c = client("holder");
+  c->send({{"type", "set"}, {"id", "h-1"}, {"t_s", 0.0}, {"field_ut", {5.0, -5.0, 10.0}}});
+  ASSERT_TRUE(c->reply_of("applied").has_value());
+  const Vec3 setpoint_a = control->supply_state().setpoint_a;
+  std::ofstream(dir.path() / "procedure.yaml") << campaign_procedure_text({"refused", 3, 0.02, 2.0});
+  const std::vector<std::vector<std::string>> seconds{
+      {"field", "1", "2", "3", "--config", (dir.path() / "lab.yaml").string(), "--hold-s", "0"},
+      {"run", (dir.path() / "procedure.yaml").string(), "--config", (dir.path() / "lab.yaml").string(), "--yes",
+       "--out", (dir.path() / "refused-run").string()}};
+  for (const auto& args : seconds) {
+    std::vector<std::string> argv{HELMCAL_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    test_support::BackgroundProcess second(argv, dir.path(), dir.path() / (args[0] + "-refused.log"));
+    const auto st = second.wait(60s);
+    const std::string out = second.output();
+    EXPECT_EQ(st.code, 1) << out;
+    EXPECT_NE(out.find("in use"), std::string::npos) << out;
+    EXPECT_NE(out.find("pid " + std::to_string(hil->pid())), std::string::npos) << out;
+    EXPECT_NE(out.find("helmcal hil"), std::string::npos) << out;
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "refused-run")) << "a refused command left its run folder";
+  EXPECT_LT((control->supply_state().setpoint_a - setpoint_a).cwiseAbs().maxCoeff(), 1e-3) << "a refused command moved the coils";
+  // The session goes on: the next set is applied.
+  c->send({{"type", "set"}, {"id", "h-2"}, {"t_s", 0.1}, {"field_ut", {5.5, -5.0, 10.0}}});
+  EXPECT_TRUE(c->reply_of("applied").has_value());
 }
 
 }  // namespace hil_process_test

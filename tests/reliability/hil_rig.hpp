@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
 #include "hardware/sim/sim_control_client.hpp"
 #include "support/eventually.hpp"
 #include "tests/reliability/hil_line_client.hpp"
@@ -28,6 +33,11 @@ class HilProcess : public ::testing::Test {
     control = std::make_unique<sim::SimControlClient>(endpoints.at("control").get<std::string>());
   }
   void TearDown() override {
+    if (!rows.empty()) {  // this case's rows of the fault matrix (scripts/fault-matrix.sh)
+      std::filesystem::create_directories("fault_matrix");
+      std::ofstream out("fault_matrix/" + row_file + ".md");
+      for (const std::string& row : rows) out << row << (HasFailure() ? "FAIL" : "pass") << " |\n";
+    }
     if (hil && !hil->exited()) {
       hil->signal(SIGTERM);
       hil->wait(20s);
@@ -81,6 +91,9 @@ class HilProcess : public ::testing::Test {
   std::unique_ptr<test_support::BackgroundProcess> hil;
   std::unique_ptr<sim::SimControlClient> control;
   HilEndpoint endpoint;
+  // The fault-matrix rows this case stands for, each without its result (TearDown adds it).
+  std::string row_file;
+  std::vector<std::string> rows;
 };
 
 }  // namespace helmcal::reliability

@@ -32,6 +32,7 @@ HilRow applied_row() {
   r.sensor_t_s = 12.53;
   r.sensor_ut = Vec3(33.5, -11.0, 40.0);
   r.held_until_t_s = 12.54;
+  r.written_t_s = 12.501;
   return r;
 }
 
@@ -40,7 +41,20 @@ TEST(HilRowsFile, GoldenColumns) {
   EXPECT_EQ(hil_rows_header(),
             "client,id,client_t_s,received_t_s,applied_t_s,result,field_x_ut,field_y_ut,field_z_ut,set_x_a,set_y_a,"
             "set_z_a,read_x_a,read_y_a,read_z_a,reference_t_s,reference_x_ut,reference_y_ut,reference_z_ut,"
-            "sensor_t_s,sensor_x_ut,sensor_y_ut,sensor_z_ut,held_until_t_s\n");
+            "sensor_t_s,sensor_x_ut,sensor_y_ut,sensor_z_ut,held_until_t_s,written_t_s\n");
+}
+
+TEST(HilRowsFile, AFileWrittenBeforeTheWriteTimeColumnStillReads) {
+  helmcal::test_support::TempDir dir("hil-rows-older");
+  const fs::path p = dir.path() / HilRowsFile::kFileName;
+  const std::string header = hil_rows_header();
+  const std::string row = to_csv(applied_row());
+  std::ofstream(p) << header.substr(0, header.rfind(",written_t_s")) << "\n" << row.substr(0, row.rfind(',')) << "\n";
+  const HilRows back = read_hil_rows(p.string());
+  EXPECT_TRUE(back.bad_row.empty()) << back.bad_row;
+  ASSERT_EQ(back.rows.size(), 1u);
+  EXPECT_DOUBLE_EQ(back.rows[0].held_until_t_s, applied_row().held_until_t_s);
+  EXPECT_TRUE(std::isnan(back.rows[0].written_t_s));
 }
 
 TEST(HilRowsFile, RowsReadBackAndARefusedSetIsNan) {
@@ -66,6 +80,7 @@ TEST(HilRowsFile, RowsReadBackAndARefusedSetIsNan) {
   EXPECT_EQ(got.reference_ut, want.reference_ut);
   EXPECT_EQ(got.sensor_ut, want.sensor_ut);
   EXPECT_DOUBLE_EQ(got.held_until_t_s, want.held_until_t_s);
+  EXPECT_DOUBLE_EQ(got.written_t_s, want.written_t_s);
   const HilRow& no = back.rows[1];
   EXPECT_EQ(no.result, "out_of_reach");
   EXPECT_EQ(no.id, "bad_id__x_");  // one field, whatever the client sent
@@ -84,6 +99,9 @@ TEST(HilFile, RoundTripAndGoldenKeys) {
   a.latency_p50_ms = 0.75;
   a.latency_p99_ms = 1.5;
   a.latency_max_ms = 3.25;
+  a.reply_p99_ms = 1.75;
+  a.settled_sets = 2;
+  a.settled_max_ms = 31.5;
   a.rate_hz = 24.5;
   a.tracked = 1100;
   a.tracking_rms_ut = Vec3(0.0125, 0.025, 0.03125);
@@ -95,13 +113,16 @@ TEST(HilFile, RoundTripAndGoldenKeys) {
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   EXPECT_EQ(keys, (std::vector<std::string>{"budget_hz", "client_timeout_ms", "clients", "ended", "latency_max_ms",
-                                            "latency_p50_ms", "latency_p99_ms", "rate_hz", "refused", "schema_version",
-                                            "time", "timeouts", "tracked", "tracking_rms_norm_ut", "tracking_rms_ut",
+                                            "latency_p50_ms", "latency_p99_ms", "rate_hz", "refused", "reply_p99_ms",
+                                            "schema_version", "settled_max_ms", "settled_sets", "time", "timeouts", "tracked", "tracking_rms_norm_ut", "tracking_rms_ut",
                                             "updates"}));
   const HilFile b = nlohmann::json::parse(file_text(a)).get<HilFile>();
   EXPECT_DOUBLE_EQ(b.budget_hz, a.budget_hz);
   EXPECT_EQ(b.updates, a.updates);
   EXPECT_DOUBLE_EQ(b.latency_p99_ms, a.latency_p99_ms);
+  EXPECT_DOUBLE_EQ(b.reply_p99_ms, a.reply_p99_ms);
+  EXPECT_EQ(b.settled_sets, a.settled_sets);
+  EXPECT_DOUBLE_EQ(b.settled_max_ms, a.settled_max_ms);
   EXPECT_EQ(b.tracking_rms_ut, a.tracking_rms_ut);
   ASSERT_EQ(b.timeouts.size(), 1u);
   EXPECT_EQ(b.timeouts[0].client, 2);
@@ -110,6 +131,15 @@ TEST(HilFile, RoundTripAndGoldenKeys) {
   // No set: the latency is NaN, written null and read back NaN.
   a.latency_p99_ms = std::nan("");
   EXPECT_TRUE(std::isnan(nlohmann::json::parse(file_text(a)).get<HilFile>().latency_p99_ms));
+  // A file from before the loop's sets and the settled ones were told apart still reads.
+  nlohmann::json older = a;
+  older.erase("reply_p99_ms");
+  older.erase("settled_sets");
+  older.erase("settled_max_ms");
+  const HilFile c = older.get<HilFile>();
+  EXPECT_TRUE(std::isnan(c.reply_p99_ms));
+  EXPECT_EQ(c.settled_sets, 0);
+  EXPECT_DOUBLE_EQ(c.updates, a.updates);
 }
 
 }  // namespace hil_file_test
