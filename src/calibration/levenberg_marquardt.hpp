@@ -5,7 +5,6 @@
 //
 // Marquardt's scaling (damping lambda * diag(J^T W J)) makes the step independent of the units
 // of each constant, which matters here: the cubic and scale columns differ by a factor of ~3.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/dense_solve.hpp"
 #include "calibration/result.hpp"
 
 namespace helmcal::calibration {
@@ -106,7 +106,7 @@ LmOutcome<N> levenberg_marquardt_on(const AccumulateFn& accumulate, Eigen::Matri
     while (lambda < 1e12) {
       Mat damped = current.jtj;
       damped.diagonal() += lambda * current.jtj.diagonal().cwiseMax(1e-30);
-      const Vec step = damped.ldlt().solve(-current.jtr);
+      const Vec step = solve_symmetric(damped, -current.jtr);
       const Vec trial = p + step;
       NormalEquations<N> next = accumulate(trial);
       if (step.allFinite() && std::isfinite(next.weighted_ssr) &&

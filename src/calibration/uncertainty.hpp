@@ -4,8 +4,9 @@
 // the residuals are independent and of one variance; the honesty test checks it against the
 // spread of estimates over many noise draws.
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <cmath>
+
+#include "calibration/dense_solve.hpp"
 
 namespace helmcal::calibration {
 
@@ -26,14 +27,14 @@ Uncertainty<N> uncertainty(const Eigen::Matrix<double, N, N>& jtj, double weight
   u.residual_sigma = std::sqrt(variance);
   // Full-pivot LU: a singular J^T J (constants the data cannot see) shows as non-finite sigma
   // rather than as a silently wrong number.
-  const Eigen::FullPivLU<Eigen::Matrix<double, N, N>> lu(jtj);
-  if (!lu.isInvertible()) {
+  const std::optional<Eigen::MatrixXd> inverse = full_pivot_inverse(jtj);
+  if (!inverse) {
     u.covariance.setConstant(std::numeric_limits<double>::quiet_NaN());
     u.correlation = u.covariance;
     u.sigma.setConstant(std::numeric_limits<double>::quiet_NaN());
     return u;
   }
-  u.covariance = variance * lu.inverse();
+  u.covariance = variance * *inverse;
   u.sigma = u.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (int i = 0; i < N; ++i)
     for (int j = 0; j < N; ++j) {
