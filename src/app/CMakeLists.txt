@@ -1,6 +1,6 @@
 # The commands (helmcal_commands, "app/..."): one file per subcommand. They open labs only through
 # the lab session (src/session) and do not see the lab assembly (tests/layering). The executable
-# is main() alone.
+# is main() alone (app/entry.hpp: the command line lives in the library, compiled beside the others).
 file(GLOB _app CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM _app ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(helmcal_commands STATIC ${_app})
