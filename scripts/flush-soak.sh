@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # The flush-and-read soak docs/reliability.md quotes: through the project's driver, again and
 # again, take the sensor's next sample after a moment at a random phase of its stream, on the
-# simulated bridge (SOAK_SIM_CYCLES, default 100000, at SOAK_SIM_RATE_HZ, default 200 Hz: the
-# simulator takes up to 1000 Hz, the chip 75 Hz) and on the bridge firmware in simavr
-# (SOAK_AVR_CYCLES, default 10000, at the chip's 75 Hz), through each serial backend (asio,
-# serialport). SOAK_SELECT: after (default: the first sample whose line began after that moment,
-# what sweeps and playback do) or flush (discard the input, then read). Prints one line per run:
-# the reads longer than two sample periods, the timeouts, and the latency (mean, median, p99,
-# max). Exit 1 if any run had a read over two periods or a timeout. SOAK_SIM_FIFO=N runs the
+# simulated bridge (SOAK_SIM_CYCLES, default 100000, at SOAK_SIM_RATE_HZ, default the chip's own
+# 75 Hz: the simulator takes up to 1000 Hz) and on the bridge firmware in simavr (SOAK_AVR_CYCLES,
+# default 10000, at the chip's 75 Hz), through each serial backend (asio, serialport). SOAK_SELECT:
+# after (default: the first sample whose line began after that moment, what sweeps and playback
+# do) or flush (discard the input, then read). Prints two lines per run: the reads longer than two
+# sample periods, the timeouts, and the latency (mean, median, p99, max); then how many of the
+# slow reads the stall canary (hardware/sim_avr/tool/stall_canary.hpp) puts on the machine, and
+# the worst read it does not. Exit 1 if any run had a timeout or a read over two periods that was
+# not the machine's. SOAK_SIM_FIFO=N runs the
 # simulated-sensor runs at real-time priority N (`chrt -f N`, root), so that other work on the
 # machine weighs less in their figures (the emulator's runs stay at normal priority: it can take
 # a whole core).
@@ -16,7 +18,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD="${1:-build}"
 SIM_CYCLES="${SOAK_SIM_CYCLES:-100000}"
-SIM_RATE="${SOAK_SIM_RATE_HZ:-200}"
+SIM_RATE="${SOAK_SIM_RATE_HZ:-75}"
 AVR_CYCLES="${SOAK_AVR_CYCLES:-10000}"
 SELECT="${SOAK_SELECT:-after}"
 SIM_PREFIX=()

@@ -48,6 +48,12 @@ void BufferedLine::discard_input() {
   //   passed the drain and reached the reader afterwards as if new. read_ready() now says
   //   "nothing" only when the worker has run (a tty's poll and read wait for it), so draining
   //   drops them as well as a flush did, and nothing is cut.
+  // A flush before every playback update once left the simulated stream silent for the whole 2 s
+  // sample timeout. The flush of that time (tcflush, the FIONREAD drain, the maybe-tail skip), the
+  // asio backend's cancelled reads and the simulator's writer were read for a path that swallows
+  // a flowing stream for that long and soaked on the playback's own sequence: none was found, and
+  // the silence did not recur. Its cause is not established; what was ruled out, and how, is in
+  // docs/reliability.md ("Flush and read").
   std::array<char, 512> buffer{};
   // Bounded: a device that streams faster than we drain must not keep us here. 128 kB is more
   // than a tty holds (4 kB in the line discipline, 64 kB of flip buffers).

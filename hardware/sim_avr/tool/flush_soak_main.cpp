@@ -1,6 +1,11 @@
 // helmcal-flush-soak: flush the sensor's input, read one sample, again and again, through the
 // project's driver (Hmc5883lBridge) and one serial backend, and report how long each read took.
-// A read longer than twice the sample period is a silence; the program exits 1 if there was one.
+// A read longer than twice the sample period is a silence. A stall canary (stall_canary.hpp), a
+// thread of this process that every 1 ms wakes on the same clock and sends a byte through a pty of
+// its own, tells the machine's stalls from the line's: a slow read during which the canary was
+// overdue (late to wake, or its byte late out of the pty) for at least the read's excess over two
+// periods would not have been slow without the stall, and is reported as the machine's. The
+// program exits 1 if there was a timeout or a slow read that was not the machine's.
 //   helmcal-flush-soak --device sim|avr --backend asio|serialport [--cycles N] [--rate-hz R]
 //                      [--drain-ms D] [--idle-ms I] [--seed S] [--select flush|after]
 // sim: the simulated bridge (hardware/sim/sim_sensor) on a pty, R up to 1000 Hz (default 1000).
@@ -28,6 +33,7 @@
 #include "hardware/sim/sim_sensor.hpp"
 #include "hardware/sim/world.hpp"
 #include "hardware/sim_avr/emulated_bridge.hpp"
+#include "stall_canary.hpp"
 
 namespace {
 
@@ -122,7 +128,11 @@ int main(int argc, char** argv) {
   std::vector<double> latency_ms;
   latency_ms.reserve(static_cast<std::size_t>(o.cycles));
   long silences = 0;
+  long machine_silences = 0;  // of the silences, those the canary's stall explains
+  long wake_silences = 0;     // of those, the ones its late wakes alone explain
+  double worst_line_ms = 0;    // the worst read that was not the machine's
   long timeouts = 0;
+  const helmcal::soak::StallCanary canary(1ms, 500us);
   const auto soak_start = steady_clock::now();
   for (long k = 0; k < o.cycles; ++k) {
     if (o.drain_ms > 0) {
@@ -150,12 +160,21 @@ int main(int argc, char** argv) {
       ++timeouts;
       fmt::print(stderr, "cycle {}: {}\n", k, e.what());
     }
-    const double ms = ms_between(t0, steady_clock::now());
+    const auto t1 = steady_clock::now();
+    const double ms = ms_between(t0, t1);
     latency_ms.push_back(ms);
+    bool machines = false;
     if (ms > 2 * period_ms) {
       ++silences;
-      fmt::print(stderr, "cycle {}: read took {:.1f} ms (period {:.2f} ms)\n", k, ms, period_ms);
+      const double overdue_ms = canary.overdue_within(t0, t1).count();
+      const double waking_ms = canary.overdue_waking_within(t0, t1).count();
+      machines = helmcal::soak::slow_because_of_the_machine(ms, overdue_ms, 2 * period_ms);
+      if (machines) ++machine_silences;
+      if (helmcal::soak::slow_because_of_the_machine(ms, waking_ms, 2 * period_ms)) ++wake_silences;
+      fmt::print(stderr, "cycle {}: read took {:.1f} ms (period {:.2f} ms), canary overdue {:.1f} ms in it ({:.1f} of it late to wake): {}\n",
+                 k, ms, period_ms, overdue_ms, waking_ms, machines ? "the machine's" : "the line's");
     }
+    if (!machines) worst_line_ms = std::max(worst_line_ms, ms);
   }
   const double soak_s = ms_between(soak_start, steady_clock::now()) / 1000.0;
   std::vector<double> sorted = latency_ms;
@@ -170,6 +189,12 @@ int main(int argc, char** argv) {
       o.device, o.backend, o.select, o.rate_hz, period_ms, o.cycles, soak_s, silences, timeouts, o.select == "flush" ? "flush" : "moment",
       sum / static_cast<double>(sorted.size()),
       at(0.5), at(0.99), sorted.back(), sorted.back() / period_ms, stats.garbage_lines);
+  fmt::print(
+      "  of the {} over 2 periods: {} the machine's (the canary overdue for the excess; {} by its late wakes alone), {} the "
+      "line's; worst read not the machine's {:.2f} ms ({:.2f} periods); canary{}: {} ticks over 0.5 ms late, worst wake "
+      "{:.1f} ms late, worst byte through its pty {:.1f} ms\n",
+      silences, machine_silences, wake_silences, silences - machine_silences, worst_line_ms, worst_line_ms / period_ms,
+      canary.has_pty() ? "" : " (no pty: wakes only)", canary.stalls(), canary.worst_wake().count(), canary.worst_pty().count());
   sensor.close();
-  return silences == 0 && timeouts == 0 ? 0 : 1;
+  return silences == machine_silences && timeouts == 0 ? 0 : 1;
 }
