@@ -111,8 +111,9 @@ LabConfig parse_lab_config(const YAML::Node& root, const std::string& source_pat
   config.reference =
       parse_reference_config(required(top, "reference", file, "the reference magnetometer, docs/serial.md"), file);
   if (top.has("hil")) {
-    const yaml::Section hil = top.child("hil", {"client_timeout_ms"});
+    const yaml::Section hil = top.child("hil", {"client_timeout_ms", "monitor_settle_ms"});
     if (const auto ms = hil.integer("client_timeout_ms", 1, 60000)) config.hil.client_timeout_ms = static_cast<int>(*ms);
+    if (const auto ms = hil.integer("monitor_settle_ms", 0, 10000)) config.hil.monitor_settle_ms = static_cast<int>(*ms);
   }
   config.monitor = parse_lab_monitor(top, file);
   if (const auto n = top.get("simulation_control"); n && !n.IsNull()) {

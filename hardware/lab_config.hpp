@@ -26,9 +26,13 @@ struct CoilConfig {
 };
 
 // `helmcal hil` (docs/hil.md): how long a client may stay silent before the coils are ramped to
-// zero and the server waits for the next client.
+// zero and the server waits for the next client; and, with a monitor, how long after a set its
+// samples are passed over for the ambient change (the coils' settling and the monitor's own
+// reading time).
 struct HilConfig {
   int client_timeout_ms = 500;
+  // Four L/R of the simulated coils (5 ms): a step's field is then within 2 % of its end.
+  int monitor_settle_ms = 20;
 };
 
 struct LabConfig {

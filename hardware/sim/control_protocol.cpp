@@ -14,7 +14,7 @@ namespace {
 
 const char* kHelp =
     "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | relays? | field? [NAME] | "
-    "faults? "
+    "ambient? | faults? "
     "| fault modbus [drop=P] [late=P] [late_ms=N] [exception=P] | fault modbus close "
     "| fault supply trip=BIT | fault sensor|sensor:NAME|reference [garbage=P] [partial=P] [stall=on|off] "
     "[unplug|replug] [overflow=on|off] | links? | fault link NAME [drop=P] [late=P] [late_ms=N] [exception=P] "
@@ -187,6 +187,12 @@ std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
       throw Refusal{"no sensor named '" + w[1] + "'; field? alone gives the centre field"};
     }
     return "ok sensor:" + w[1] + " fixture_ut=" + vec(t.field_at_sensor_ut(w[1]));
+  }
+  if (verb == "ambient?" && w.size() == 1) {
+    std::ostringstream elapsed;
+    elapsed.precision(9);
+    elapsed << t.elapsed_s();
+    return "ok t_s=" + elapsed.str() + " ambient_ut=" + vec(t.ambient_change_ut());
   }
   if (verb == "links?" && w.size() == 1) {
     std::string out;

@@ -42,6 +42,10 @@ class ControlTarget {
   virtual sim::SimRelayState relay_state() const { return {}; }
   virtual hardware::Vec3 field_at_centre_ut() const = 0;
   virtual hardware::Vec3 field_in_sensor_frame_ut() const = 0;
+  // The world's clock (s since it started) and its ambient change d(t) now (simulation.ambient;
+  // zero without one), for the tests that set a run's record against the truth.
+  virtual double elapsed_s() const { return 0.0; }
+  virtual hardware::Vec3 ambient_change_ut() const { return hardware::Vec3::Zero(); }
   virtual void set_modbus_faults(const sim::SimModbusFaults& faults) = 0;
   virtual sim::SimModbusFaults modbus_faults() const = 0;
   virtual void close_modbus_connections() = 0;

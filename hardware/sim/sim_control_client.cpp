@@ -228,6 +228,11 @@ std::pair<Vec3, Vec3> SimControlClient::field_ut() {
   return {parse_vec(field_of(reply, "centre_ut"), "centre_ut"), parse_vec(field_of(reply, "sensor_ut"), "sensor_ut")};
 }
 
+std::pair<double, Vec3> SimControlClient::ambient() {
+  const std::string reply = command("ambient?");
+  return {std::stod(field_of(reply, "t_s")), parse_vec(field_of(reply, "ambient_ut"), "ambient_ut")};
+}
+
 Vec3 SimControlClient::field_at_sensor_ut(const std::string& name) {
   return parse_vec(field_of(command("field? " + name), "fixture_ut"), "fixture_ut");
 }

@@ -74,6 +74,8 @@ class SimControlClient final : public hardware::FixtureControl {
   // The true field at the lab's sensor `name`, where it is, in the fixture frame (before its
   // mounting and its errors), uT.
   Vec3 field_at_sensor_ut(const std::string& name);
+  // The world's clock (s since it started) and its ambient change d(t) now, coil frame, uT.
+  std::pair<double, Vec3> ambient();
   void set_modbus_faults(const SimModbusFaults& faults);
   void close_modbus_connections();
   void trip_supply(int fault_bit);

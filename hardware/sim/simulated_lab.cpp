@@ -276,6 +276,8 @@ struct SimulatedLab::Impl : ControlTarget {
   }
   Vec3 field_at_centre_ut() const override { return world->field_at_centre_ut(); }
   Vec3 field_in_sensor_frame_ut() const override { return world->field_in_sensor_frame_ut(); }
+  double elapsed_s() const override { return world->elapsed_s(); }
+  Vec3 ambient_change_ut() const override { return world->ambient_change_ut(); }
   void set_modbus_faults(const sim::SimModbusFaults& f) override {
     std::lock_guard lock(faults_mutex);
     ModbusFaults next = current_modbus_faults;

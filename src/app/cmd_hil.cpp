@@ -1,9 +1,10 @@
-// `helmcal hil [--config LAB] [--cage FILE] --listen HOST:PORT [--out DIR] [--yes]`: hardware in
+// `helmcal hil [--config LAB] [--cage FILE] [--ambient MODE] --listen HOST:PORT [--out DIR] [--yes]`: hardware in
 // the loop (docs/hil.md). Another program (an attitude simulator, flight software) commands the
 // field over TCP and reads the sensor and the reference back. The lab is opened as `play` opens
 // it (the lock, the guardian); the Earth-field estimate runs first through the engine (a procedure
 // made on the spot: check, earth_field), or E_hat and K come from an unexpired cage.json; then the
-// server takes one client at a time until Ctrl-C, SIGTERM or --clients / --wait-s.
+// server takes one client at a time until Ctrl-C, SIGTERM or --clients / --wait-s. With a monitor
+// and `--ambient cancel`, every set also takes out the monitor's filtered ambient change.
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -26,6 +27,7 @@
 #include "live/token.hpp"
 #include "runfolder/cage_age.hpp"
 #include "runfolder/cage_file.hpp"
+#include "runfolder/earth_field_file.hpp"
 #include "sequencer/campaign_log.hpp"
 #include "sequencer/engine.hpp"
 #include "sequencer/hil_reach.hpp"
@@ -46,6 +48,7 @@ struct HilArgs {
   bool yes = false;
   std::optional<long> clients;
   std::optional<double> wait_s;
+  std::optional<std::string> ambient;  // the made procedure's ambient: (cancel, watch, off)
 };
 
 std::string procedure_text(const HilArgs& a) {
@@ -54,7 +57,9 @@ std::string procedure_text(const HilArgs& a) {
       a.cage ? fmt::format("# Made by `helmcal hil --cage`: E_hat and K from {}, then the clients.\n",
                            std::filesystem::absolute(*a.cage, ec).lexically_normal().string())
              : "# Made by `helmcal hil`: the Earth-field estimate with its defaults, then the clients.\n";
-  return fmt::format("{}metadata:\n  name: hil\n\nsteps:\n  - check\n{}", made_by, a.cage ? "" : "  - earth_field\n");
+  const std::string ambient = a.ambient ? fmt::format("ambient: {}\n", *a.ambient) : "";
+  return fmt::format("{}metadata:\n  name: hil\n{}\nsteps:\n  - check\n{}", made_by, ambient,
+                     a.cage ? "" : "  - earth_field\n");
 }
 
 int run_hil(const HilArgs& a) {
@@ -65,6 +70,15 @@ int run_hil(const HilArgs& a) {
   RunInputs in;
   in.procedure = sequencer::parse_procedure(procedure_text(a), "helmcal hil", a.cage.has_value());
   load_lab_inputs(in, a.config, "", "hil");
+  if (a.ambient && *a.ambient != "off" && !in.config.monitor) {
+    throw InputError(fmt::format("--ambient {} needs a monitor magnetometer, and {} has none: add its monitor: "
+                                 "section (docs/lab-config.md), or leave --ambient out",
+                                 *a.ambient, in.recorded_config_path()));
+  }
+  if (a.ambient && *a.ambient == "cancel" && a.cage) {
+    throw InputError("--ambient cancel with --cage: the cage file holds no monitor baseline (E_m and K_m come from "
+                     "the earth_field step's reversals): leave --cage out, so the estimate runs and measures them");
+  }
   sequencer::check_physics(in.procedure, lab_limits(in.config));
   std::optional<runfolder::CageFile> cage;
   if (a.cage) {
@@ -126,6 +140,14 @@ int run_hil(const HilArgs& a) {
   const runfolder::CageFile coils =
       cage ? *cage : runfolder::read_cage_file((std::filesystem::path(run_dir) / runfolder::CageFile::kFileName).string());
 
+  // The monitor's baseline, from the earth_field step just run (a cage file has none).
+  std::optional<sequencer::MonitorBaseline> monitor_baseline;
+  if (!cage && engine_lab.monitor) {
+    const runfolder::EarthFieldFile ef = runfolder::read_earth_field_file(
+        (std::filesystem::path(run_dir) / runfolder::EarthFieldFile::kFileName).string());
+    if (ef.monitor) monitor_baseline = sequencer::MonitorBaseline{ef.monitor->earth_field_ut, ef.monitor->coil_matrix_ut_per_a};
+  }
+
   live::HilServeOptions serve;
   serve.token = token;
   serve.run_dir = run_dir;
@@ -137,12 +159,22 @@ int run_hil(const HilArgs& a) {
                  .earth_field_ut = coils.earth_field_ut,
                  .max_current_a = engine_lab.supply->limits().max_current_a,
                  .max_slew_a_per_s = engine_lab.supply->limits().max_slew_a_per_s};
+  serve.ambient = {.policy = in.procedure.ambient,
+                   .baseline = monitor_baseline,
+                   .settle = std::chrono::milliseconds(in.config.hil.monitor_settle_ms)};
   serve.log = log.get();
   serve.interrupts = &interrupts;
   log->info("hil: serving on {}, E_hat ({:.3f}, {:.3f}, {:.3f}) uT, update budget {:.1f} per s, client timeout {} ms",
             listener.address(), coils.earth_field_ut(0), coils.earth_field_ut(1), coils.earth_field_ut(2), budget_hz,
             serve.client_timeout_ms);
-  live::HilRecord record(run_dir, budget_hz, serve.client_timeout_ms);
+  if (monitor_baseline) {
+    log->info("hil: the monitor reads the ambient change d; ambient: {}{}", sequencer::to_string(serve.ambient.policy.mode),
+              serve.ambient.policy.mode == sequencer::AmbientPolicy::Mode::cancel
+                  ? fmt::format(" (every set takes out d through a {:g} s low-pass; samples within {} ms of a set passed "
+                                "over)", serve.ambient.policy.filter_s, in.config.hil.monitor_settle_ms)
+                  : std::string());
+  }
+  live::HilRecord record(run_dir, budget_hz, serve.client_timeout_ms, monitor_baseline.has_value());
   serve.on_set = [&](const live::HilSetEvent& e) { record.on_set(e); };
   serve.on_timeout = [&](long client, double t_s, double zero_after_s) { record.on_timeout(client, t_s, zero_after_s); };
   std::cerr << "helmcal hil: serving on " << listener.address() << "\n" << std::flush;
@@ -189,6 +221,10 @@ void add_hil_command(CLI::App& app, Runner& runner) {
   cmd->add_flag("--yes", args->yes, "confirm operator prompts without asking");
   cmd->add_option("--clients", args->clients, "end after this many clients have come and gone (default: serve until "
                                               "Ctrl-C or SIGTERM)");
+  cmd->add_option("--ambient", args->ambient,
+                  "with a monitor magnetometer: cancel (every set also takes out the ambient change it measures), "
+                  "watch (the default: recorded, and said in the log when beyond the threshold) or off (docs/ambient.md)")
+      ->check(CLI::IsMember({"cancel", "watch", "off"}));
   cmd->add_option("--wait-s", args->wait_s, "end when no client connects within this many seconds (default: wait "
                                             "for ever)");
   cmd->callback([&runner, args] { runner.run = [args]() -> int { return run_hil(*args); }; });

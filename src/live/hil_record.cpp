@@ -9,14 +9,18 @@
 
 namespace helmcal::live {
 
-HilRecord::HilRecord(const std::string& run_dir, double budget_hz, int client_timeout_ms)
-    : run_dir_(run_dir), rows_((std::filesystem::path(run_dir) / runfolder::HilRowsFile::kFileName).string()) {
-  if (rows_.size() == 0) rows_.append_synced(runfolder::hil_rows_header());
+HilRecord::HilRecord(const std::string& run_dir, double budget_hz, int client_timeout_ms, bool with_ambient)
+    : run_dir_(run_dir),
+      with_ambient_(with_ambient),
+      rows_((std::filesystem::path(run_dir) / runfolder::HilRowsFile::kFileName).string()) {
+  if (rows_.size() == 0) rows_.append_synced(runfolder::hil_rows_header(with_ambient));
   file_.budget_hz = budget_hz;
   file_.client_timeout_ms = client_timeout_ms;
 }
 
 void HilRecord::on_set(const HilSetEvent& e) {
+  std::optional<Eigen::Vector3d> ambient;
+  if (with_ambient_) ambient = e.ambient_ut.value_or(Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   rows_.append_synced(runfolder::to_csv(runfolder::HilRow{
       .client = e.client,
       .id = e.id,
@@ -31,7 +35,8 @@ void HilRecord::on_set(const HilSetEvent& e) {
       .reference_ut = e.reference_ut,
       .sensor_t_s = e.sensor_t_s,
       .sensor_ut = e.sensor_ut,
-      .held_until_t_s = e.held_until_t_s}));
+      .held_until_t_s = e.held_until_t_s,
+      .ambient_ut = ambient}));
   if (!e.applied) return;
   latency_ms_.push_back(1000.0 * (e.applied_t_s - e.received_t_s));
   ClientSpan& span = spans_[e.client];

@@ -14,7 +14,8 @@ namespace helmcal::live {
 
 class HilRecord {
  public:
-  HilRecord(const std::string& run_dir, double budget_hz, int client_timeout_ms);
+  // with_ambient: the session reads a monitor, and hil.csv has the ambient columns.
+  HilRecord(const std::string& run_dir, double budget_hz, int client_timeout_ms, bool with_ambient = false);
 
   void on_set(const HilSetEvent& event);
   void on_timeout(long client, double t_s, double zero_after_s);
@@ -29,6 +30,7 @@ class HilRecord {
   };
 
   std::string run_dir_;
+  bool with_ambient_;
   AppendFile rows_;
   runfolder::HilFile file_;
   std::vector<double> latency_ms_;

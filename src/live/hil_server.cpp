@@ -5,9 +5,11 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <memory>
 #include <set>
 
 #include "hardware/hardware_error.hpp"
+#include "live/hil_ambient.hpp"
 #include "live/hil_feed.hpp"
 #include "live/token.hpp"
 #include "sequencer/hil_protocol.hpp"
@@ -28,6 +30,8 @@ constexpr std::chrono::milliseconds kPollInterval{2};
 // refusal; one that keeps above it is refused.
 constexpr std::size_t kRateWindow = 16;
 constexpr double kRateTolerance = 0.05;
+// Under cancel, a held field whose d has not been renewed for this long is said so once in the log.
+constexpr std::chrono::seconds kAmbientStale{1};
 
 // What one serving run knows across its clients.
 struct Serving {
@@ -42,10 +46,64 @@ struct Serving {
   std::string last_error;
   bool outputs_on = false;
   std::optional<Vec3> applied_a;  // the currents of the last applied set; none at zero
+  // The monitor, with a baseline to make d of its samples (docs/hil.md, "The ambient field").
+  std::unique_ptr<InstrumentFeed> monitor;
+  std::optional<HilAmbient> ambient;
+  long monitor_seen = -1;
+  bool beyond_threshold = false;  // watch: said once per excursion
+  bool stale_said = false;        // cancel: said once per stretch without a usable sample
 
   Serving(const sequencer::EngineLab& l, const HilServeOptions& o)
       : lab(l), options(o), log(*o.log), sensor(*l.sensor), reference(*l.reference), origin(o.clock->now()),
-        wall_origin(o.clock->wall_now()) {}
+        wall_origin(o.clock->wall_now()) {
+    if (l.monitor && o.ambient.baseline) {
+      monitor = std::make_unique<InstrumentFeed>(*l.monitor);
+      ambient.emplace(*o.ambient.baseline, o.ambient.policy.filter_s, o.ambient.settle);
+      ambient->coils_commanded(o.clock->now(), Vec3::Zero());
+    }
+  }
+
+  bool cancelling() const { return ambient && options.ambient.policy.mode == sequencer::AmbientPolicy::Mode::cancel; }
+
+  // The monitor's samples so far into d. Called at every poll and before the coils are commanded,
+  // so that each sample is made with the currents it was taken at.
+  void take_monitor() {
+    if (!ambient) return;
+    for (const FeedSample& f : monitor->take_after(monitor_seen)) {
+      monitor_seen = f.number;
+      if (ambient->add(f.sample)) stale_said = false;
+    }
+    if (ambient->empty()) return;
+    const double d_ut = ambient->value_ut().norm();
+    const double threshold_ut = options.ambient.policy.threshold_ut;
+    if (options.ambient.policy.mode == sequencer::AmbientPolicy::Mode::watch && d_ut > threshold_ut &&
+        !beyond_threshold) {
+      log.warn("hil: the ambient field moved {:.3f} uT from the earth_field baseline, beyond ambient.threshold_ut "
+               "{:.3f} uT, and the sets do not cancel it: `helmcal hil --ambient cancel` would (docs/ambient.md)",
+               d_ut, threshold_ut);
+    }
+    beyond_threshold = d_ut > threshold_ut;
+  }
+
+  // The d a set takes out: the filtered one under cancel, zero otherwise.
+  Vec3 cancelled_ut() {
+    if (!cancelling() || ambient->empty()) return Vec3::Zero();
+    const Clock::SteadyTime now = options.clock->now();
+    if (applied_a && now - ambient->last_used() > kAmbientStale && !stale_said) {
+      log.warn("hil: no monitor sample usable for the ambient change for {:.1f} s (the monitor's {}, or sets come "
+               "faster than hil.monitor_settle_ms {} ms lets the coils settle): the sets cancel the d of then",
+               seconds_of(now - ambient->last_used()),
+               monitor->last_error().empty() ? "samples came during the coils' moves" : monitor->last_error(),
+               options.ambient.settle.count());
+      stale_said = true;
+    }
+    return ambient->value_ut();
+  }
+
+  std::optional<Vec3> ambient_now() const {
+    if (!ambient) return std::nullopt;
+    return ambient->empty() ? Vec3::Constant(std::numeric_limits<double>::quiet_NaN()) : ambient->value_ut();
+  }
 
   double t_s(Clock::SteadyTime t) const { return seconds_of(t - origin); }
   double sample_t_s(const hardware::MagSample& m) const {
@@ -57,7 +115,9 @@ struct Serving {
 
   // Coils to zero, outputs off. deactivate() may be called in any state; it is the safe state.
   void zero(const std::string& why) {
+    take_monitor();
     lab.supply->deactivate();
+    if (ambient) ambient->coils_commanded(options.clock->now(), Vec3::Zero());
     if (outputs_on) log.info("hil: coils ramped to zero, outputs off ({})", why);
     outputs_on = false;
     applied_a.reset();
@@ -86,6 +146,7 @@ class ClientSession {
       }
       if (!c_.open()) return End::disconnected;
       push_samples();
+      s_.take_monitor();
       if (!c_.open()) return End::disconnected;
       if (s_.options.clock->now() - last_heard_ > timeout) return End::timed_out;
     }
@@ -165,6 +226,8 @@ class ClientSession {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     event.applied_t_s = nan;
     event.set_a = event.read_a = Vec3::Constant(nan);
+    s_.take_monitor();
+    event.ambient_ut = s_.ambient_now();
     const auto refuse_set = [&](hil::ErrorCode code, const std::string& why) {
       refuse({code, why, set.id});
       event.result = hil::to_string(code);
@@ -183,7 +246,9 @@ class ClientSession {
                              rate_hz, s_.options.budget_hz, s_.options.budget_hz));
       return;
     }
-    const hil::ReachCheck reach = hil::check_reach(s_.options.reach, set.field_ut, s_.applied_a, period_s_);
+    // ambient: cancel takes the monitor's filtered d out too: I = K^-1 (b - E_hat - d).
+    const hil::ReachCheck reach =
+        hil::check_reach(s_.options.reach, set.field_ut, s_.applied_a, period_s_, s_.cancelled_ut());
     if (!reach.refusal.empty()) {
       refuse_set(hil::ErrorCode::out_of_reach, reach.refusal + "; nothing applied");
       return;
@@ -206,6 +271,7 @@ class ClientSession {
         read_a = s_.lab.supply->settled_currents();
       }
       const Clock::SteadyTime applied = clock.now();
+      if (s_.ambient) s_.ambient->coils_commanded(applied, reach.current_a);
       s_.applied_a = reach.current_a;
       event.applied = true;
       event.result = "applied";

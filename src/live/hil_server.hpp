@@ -12,6 +12,7 @@
 
 #include "common/clock.hpp"
 #include "live/hil_socket.hpp"
+#include "sequencer/ambient_watch.hpp"
 #include "sequencer/hil_reach.hpp"
 #include "sequencer/interrupts.hpp"
 #include "sequencer/step_context.hpp"
@@ -41,6 +42,17 @@ struct HilSetEvent {
   hardware::Vec3 reference_ut = hardware::Vec3::Zero();
   double sensor_t_s = 0.0;
   hardware::Vec3 sensor_ut = hardware::Vec3::Zero();
+  // With a monitor: the filtered ambient change d when the set was decided (what `ambient: cancel`
+  // took out of it); NaN before the monitor's first usable sample.
+  std::optional<hardware::Vec3> ambient_ut;
+};
+
+// The monitor during serving (docs/hil.md, "The ambient field"): without a baseline (no monitor,
+// or E_hat and K from a cage file) nothing is read.
+struct HilAmbientOptions {
+  sequencer::AmbientPolicy policy;                    // off, watch or cancel, and its threshold and filter
+  std::optional<sequencer::MonitorBaseline> baseline;  // E_m and K_m by the earth_field step
+  std::chrono::milliseconds settle{20};               // hil.monitor_settle_ms
 };
 
 struct HilServeOptions {
@@ -51,6 +63,7 @@ struct HilServeOptions {
   std::optional<long> max_clients;   // end once this many clients have come and gone
   std::optional<double> wait_s;      // end when no client connects within this (after the last one)
   sequencer::hil::Reach reach;
+  HilAmbientOptions ambient;
   Clock* clock = &real_clock();
   spdlog::logger* log = nullptr;
   sequencer::Interrupts* interrupts = nullptr;  // Ctrl-C or SIGTERM: stop serving

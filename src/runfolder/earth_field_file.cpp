@@ -1,6 +1,12 @@
 #include "runfolder/earth_field_file.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.hpp"
 
 namespace helmcal::runfolder {
 
@@ -112,6 +118,21 @@ void from_json(const json& j, EarthFieldFile& f) {
   f.time = j.at("time").get<std::string>();
   f.monitor.reset();
   if (j.contains("monitor")) f.monitor = monitor_from(j.at("monitor"));
+}
+
+EarthFieldFile read_earth_field_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot read it: give the earth_field.json of a run folder whose earth_field step ran", path));
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return nlohmann::json::parse(text.str()).get<EarthFieldFile>();
+  } catch (const InputError& e) {  // a schema_version this helmcal does not read
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(fmt::format("{}: not a readable earth_field.json ({}): give the one an earth_field step wrote", path,
+                                 e.what()));
+  }
 }
 
 }  // namespace helmcal::runfolder

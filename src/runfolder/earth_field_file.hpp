@@ -70,4 +70,8 @@ void to_json(nlohmann::json& j, const EarthFieldFile& f);
 // schema_version this helmcal does not read.
 void from_json(const nlohmann::json& j, EarthFieldFile& f);
 
+// The file at path; InputError (saying what to give instead) when it is missing, not JSON, lacks a
+// key or has a newer schema_version.
+EarthFieldFile read_earth_field_file(const std::string& path);
+
 }  // namespace helmcal::runfolder

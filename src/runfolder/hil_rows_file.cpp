@@ -37,14 +37,19 @@ struct Columns3 {
 
 }  // namespace
 
-std::string hil_rows_header() { return csv_header(HilRowsFile::kColumns) + "\n"; }
+std::string hil_rows_header(bool with_ambient) {
+  std::string text = csv_header(HilRowsFile::kColumns);
+  if (with_ambient) text += "," + csv_header(HilRowsFile::kAmbientColumns);
+  return text + "\n";
+}
 
 std::string to_csv(const HilRow& r) {
-  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.client, id_field(r.id), number_text(r.client_t_s, 6),
+  const std::string ambient = r.ambient_ut ? "," + vec_text(*r.ambient_ut, 5) : "";
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}{}\n", r.client, id_field(r.id), number_text(r.client_t_s, 6),
                      number_text(r.received_t_s, 6), number_text(r.applied_t_s, 6), r.result, vec_text(r.field_ut, 5),
                      vec_text(r.set_a, 6), vec_text(r.read_a, 6), number_text(r.reference_t_s, 6),
                      vec_text(r.reference_ut, 5), number_text(r.sensor_t_s, 6), vec_text(r.sensor_ut, 5),
-                     number_text(r.held_until_t_s, 6));
+                     number_text(r.held_until_t_s, 6), ambient);
 }
 
 HilRows read_hil_rows(const std::string& path) {
@@ -60,6 +65,11 @@ HilRows read_hil_rows(const std::string& path) {
   const std::size_t sensor_t = column(19);
   const Columns3 sensor = column3(20);
   const std::size_t held_until = column(23);
+  std::optional<Columns3> ambient;  // a session without a monitor, or a file from before it, has none
+  if (csv.find_column(HilRowsFile::kAmbientColumns[0])) {
+    const auto a = [&](std::size_t i) { return csv.column(HilRowsFile::kAmbientColumns[i], "as `helmcal hil` writes it"); };
+    ambient = Columns3{{a(0), a(1), a(2)}};
+  }
   HilRows out;
   try {
     while (csv.next_row()) {
@@ -78,6 +88,7 @@ HilRows read_hil_rows(const std::string& path) {
       r.sensor_t_s = csv.number(sensor_t);
       r.sensor_ut = sensor.read(csv);
       r.held_until_t_s = csv.number(held_until);
+      if (ambient) r.ambient_ut = ambient->read(csv);
       out.rows.push_back(std::move(r));
     }
   } catch (const InputError& e) {

@@ -5,6 +5,7 @@
 // was held (before the next set, or the client's end), so the row says what the cage made of it.
 // This file owns its columns: `helmcal hil` writes rows through it and the report reads them.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct HilRowsFile {
       "field_x_ut",    "field_y_ut",   "field_z_ut",     "set_x_a",        "set_y_a",        "set_z_a",
       "read_x_a",      "read_y_a",     "read_z_a",       "reference_t_s",  "reference_x_ut", "reference_y_ut",
       "reference_z_ut", "sensor_t_s",  "sensor_x_ut",    "sensor_y_ut",    "sensor_z_ut",    "held_until_t_s"};
+  // With a monitor, last: the filtered ambient change d when the set was decided, coil frame
+  // (docs/hil.md); files of a session without one, and those written before it, have none.
+  static constexpr std::array<const char*, 3> kAmbientColumns{"ambient_x_ut", "ambient_y_ut", "ambient_z_ut"};
   // "applied", or the error code of the refusal (sequencer/hil_protocol.hpp).
   static constexpr const char* kApplied = "applied";
 };
@@ -40,9 +44,14 @@ struct HilRow {
   double sensor_t_s = 0.0;
   Eigen::Vector3d sensor_ut = Eigen::Vector3d::Zero();     // raw, sensor frame
   double held_until_t_s = 0.0;    // the next set came, or the client ended
+  // With a monitor (a header with its columns): d when the set was decided, what `ambient: cancel`
+  // took out of it; NaN before the monitor's first usable sample.
+  std::optional<Eigen::Vector3d> ambient_ut;
 };
 
-std::string hil_rows_header();
+// The ambient columns last when the session has a monitor.
+std::string hil_rows_header(bool with_ambient = false);
+// One row, one line; its ambient_ut set exactly when the header has the ambient columns.
 std::string to_csv(const HilRow& row);
 
 struct HilRows {

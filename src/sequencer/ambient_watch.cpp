@@ -8,6 +8,18 @@
 
 namespace helmcal::sequencer {
 
+const char* to_string(AmbientPolicy::Mode mode) {
+  switch (mode) {
+    case AmbientPolicy::Mode::off:
+      return "off";
+    case AmbientPolicy::Mode::watch:
+      return "watch";
+    case AmbientPolicy::Mode::cancel:
+      return "cancel";
+  }
+  return "off";
+}
+
 AmbientPolicy parse_ambient_policy(const std::string& file, const YAML::Node& node) {
   AmbientPolicy p;
   if (!node || node.IsNull()) return p;

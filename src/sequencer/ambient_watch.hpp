@@ -28,6 +28,9 @@ struct AmbientPolicy {
   double filter_s = 0.02;
 };
 
+// "off", "watch", "cancel": the key's words.
+const char* to_string(AmbientPolicy::Mode mode);
+
 // `ambient: watch` (or cancel) or `ambient: {mode: cancel, threshold_ut: 0.3, filter_s: 0.02}`;
 // `off` or absent: no watch.
 // Throws InputError naming file:line:column.

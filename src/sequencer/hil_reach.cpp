@@ -10,16 +10,18 @@
 
 namespace helmcal::sequencer::hil {
 
-ReachCheck check_reach(const Reach& reach, const Vec3& field_ut, const std::optional<Vec3>& from_a, double period_s) {
+ReachCheck check_reach(const Reach& reach, const Vec3& field_ut, const std::optional<Vec3>& from_a, double period_s,
+                       const Vec3& ambient_change_ut) {
   ReachCheck out;
-  out.current_a = calibration::compensation_currents_a(reach.coil_matrix_ut_per_a, reach.earth_field_ut, field_ut);
+  const Vec3 ambient_ut = reach.earth_field_ut + ambient_change_ut;
+  out.current_a = calibration::compensation_currents_a(reach.coil_matrix_ut_per_a, ambient_ut, field_ut);
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(out.current_a(i)) || std::abs(out.current_a(i)) > reach.max_current_a) {
       out.refusal = fmt::format(
           "field ({:g}, {:g}, {:g}) uT needs {:.3f} A on {}, beyond supply.limits.max_current_a {:g} A (with the "
           "ambient field ({:.2f}, {:.2f}, {:.2f}) uT cancelled): ask for a smaller field",
           field_ut(0), field_ut(1), field_ut(2), out.current_a(i), hardware::kAxisNames[static_cast<std::size_t>(i)],
-          reach.max_current_a, reach.earth_field_ut(0), reach.earth_field_ut(1), reach.earth_field_ut(2));
+          reach.max_current_a, ambient_ut(0), ambient_ut(1), ambient_ut(2));
       return out;
     }
   }

@@ -23,13 +23,16 @@ struct Reach {
 };
 
 struct ReachCheck {
-  Vec3 current_a = Vec3::Zero();  // I = K^-1 (b - E_hat)
+  Vec3 current_a = Vec3::Zero();  // I = K^-1 (b - E_hat - d)
   std::string refusal;            // why the field is out of reach; empty when it is within
 };
 
 // `from_a`: the currents applied now, or nullopt when none is (the first set of a session ramps
 // from zero at the slew limit, however long that takes). `period_s`: the client's update period.
-ReachCheck check_reach(const Reach& reach, const Vec3& field_ut, const std::optional<Vec3>& from_a, double period_s);
+// `ambient_change_ut`: the monitor's filtered ambient change d that `ambient: cancel` also takes
+// out (docs/ambient.md); zero otherwise.
+ReachCheck check_reach(const Reach& reach, const Vec3& field_ut, const std::optional<Vec3>& from_a, double period_s,
+                       const Vec3& ambient_change_ut = Vec3::Zero());
 
 // The update rate the lab sustains for a set that moves each channel by `step_a` (no polarity
 // flip) after the first: one over the time of the driver's requests for it

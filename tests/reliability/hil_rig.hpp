@@ -20,7 +20,7 @@ class HilProcess : public ::testing::Test {
  protected:
   void SetUp() override {
     ::setenv("HELMCAL_RUNTIME_DIR", (dir.path() / "locks").c_str(), 1);  // this test's own locks
-    YAML::Node doc = fast_sim_config("simulated.yaml", "simulated-supply.yaml");
+    YAML::Node doc = sim_config();
     doc["supply"]["guardian"] = "always";  // as a supply without a device watchdog gets it
     write_yaml(dir.path() / "sim.yaml", doc);
     nlohmann::json endpoints;
@@ -39,12 +39,15 @@ class HilProcess : public ::testing::Test {
     ::unsetenv("HELMCAL_RUNTIME_DIR");
   }
 
-  // `helmcal hil` on the lab, once it serves (the Earth-field estimate done).
-  void start_hil() {
-    hil = std::make_unique<test_support::BackgroundProcess>(
-        std::vector<std::string>{HELMCAL_BINARY, "hil", "--config", (dir.path() / "lab.yaml").string(), "--listen",
-                                 "127.0.0.1:0", "--yes", "--out", run_dir.string()},
-        dir.path(), dir.path() / "hil.log");
+  // The lab the simulator serves (before the guardian is asked for): the default simulated one.
+  virtual YAML::Node sim_config() { return fast_sim_config("simulated.yaml", "simulated-supply.yaml"); }
+
+  // `helmcal hil` on the lab, once it serves (the Earth-field estimate done); `extra`: more options.
+  void start_hil(const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args{HELMCAL_BINARY, "hil", "--config", (dir.path() / "lab.yaml").string(), "--listen",
+                                  "127.0.0.1:0", "--yes", "--out", run_dir.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    hil = std::make_unique<test_support::BackgroundProcess>(args, dir.path(), dir.path() / "hil.log");
     ASSERT_TRUE(hil->wait_for_output("helmcal hil: serving on", 120s)) << hil->output();
     const auto at = hil_endpoint_in(hil->output());
     ASSERT_TRUE(at.has_value()) << hil->output();
