@@ -244,7 +244,16 @@ struct ReadOptions {
 
 int run_read(const ReadOptions& o) {
   session::InstrumentSession lab(optional_path(o.config), {"read", ""});
-  hardware::Magnetometer& m = o.which == "reference" ? lab.reference() : lab.sensor(o.which);
+  // "monitor": the lab's monitor magnetometer, when it has one (a sensor may not be named so then).
+  const bool monitor = o.which == "monitor" && lab.monitor() != nullptr;
+  if (o.which == "monitor" && !monitor) {
+    const auto names = lab.sensor_names();
+    if (std::find(names.begin(), names.end(), "monitor") == names.end()) {
+      throw InputError("the lab " + lab.describe() + " has no monitor magnetometer: add its monitor: section "
+                       "(docs/lab-config.md), or read the reference or a sensor");
+    }
+  }
+  hardware::Magnetometer& m = o.which == "reference" ? lab.reference() : monitor ? *lab.monitor() : lab.sensor(o.which);
   const std::string id = m.open();
   std::cout << "# " << m.describe() << ": " << id << "\n"
             << "# t_s,raw_0,raw_1,raw_2,bx_ut,by_ut,bz_ut,b_ut,flags\n";
@@ -302,7 +311,7 @@ void add_bringup_commands(CLI::App& app, Runner& runner) {
   auto read_opts = std::make_shared<ReadOptions>();
   auto* read = app.add_subcommand("read", "Print samples of one magnetometer as CSV (fields in uT).");
   read->add_option("--config", read_opts->config, kConfigHelp);
-  read->add_option("instrument", read_opts->which, "reference, sensor (the primary) or a sensor's name in the lab config")
+  read->add_option("instrument", read_opts->which, "reference, monitor (the lab's monitor: section), sensor (the primary) or a sensor's name in the lab config")
       ->required();
   read->add_option("--count", read_opts->count, "Samples to print (count)")->check(CLI::Range(1, 10000000));
   read->add_option("--timeout-ms", read_opts->timeout_ms, "Longest wait for one sample (ms)")

@@ -35,13 +35,20 @@ AmbientPolicy parse_ambient_policy(const std::string& file, const YAML::Node& no
     p.mode = mode_of(node.Scalar(), node);
     return p;
   }
-  const yaml::Section f(file, node, "ambient", {"mode", "threshold_ut", "filter_s"});
+  const yaml::Section f(file, node, "ambient", {"mode", "threshold_ut", "filter_s", "remeasure"});
   if (!f.has("mode")) f.fail("mode", "is missing: give mode: watch (or cancel, or off)");
   p.mode = mode_of(yaml::as_text(file, f.get("mode"), "ambient.mode"), f.get("mode"));
   if (auto t = f.positive("threshold_ut")) p.threshold_ut = *t;
   if (f.has("filter_s")) {
     if (p.mode != AmbientPolicy::Mode::cancel) f.fail("filter_s", "is the filter of mode: cancel: remove it, or cancel");
     if (auto t = f.positive("filter_s")) p.filter_s = *t;
+  }
+  if (f.has("remeasure")) {
+    if (p.mode != AmbientPolicy::Mode::watch) {
+      f.fail("remeasure", "is for mode: watch (cancel measures a point it missed again once already): remove it, "
+                          "or watch");
+    }
+    if (auto n = f.integer("remeasure", 0, 10)) p.remeasure = static_cast<int>(*n);
   }
   return p;
 }

@@ -26,12 +26,17 @@ struct AmbientPolicy {
   // monitor: a fluxgate's noise (1 nT) is far below a sensor's (~40 nT), so smoothing buys little,
   // while each time constant of lag leaves 1/e of a lift's step uncancelled (docs/ambient.md).
   double filter_s = 0.02;
+  // watch: a flagged point is measured again up to this many times, right away, and the last
+  // attempt is the one recorded and judged. It repairs a passing movement (a step's edge within
+  // the point); a lasting change stays flagged, and refuses the calibration as before.
+  int remeasure = 0;
 };
 
 // "off", "watch", "cancel": the key's words.
 const char* to_string(AmbientPolicy::Mode mode);
 
-// `ambient: watch` (or cancel) or `ambient: {mode: cancel, threshold_ut: 0.3, filter_s: 0.02}`;
+// `ambient: watch` (or cancel) or `ambient: {mode: cancel, threshold_ut: 0.3, filter_s: 0.02}`
+// (or `{mode: watch, remeasure: 2}`);
 // `off` or absent: no watch.
 // Throws InputError naming file:line:column.
 AmbientPolicy parse_ambient_policy(const std::string& file, const YAML::Node& node);

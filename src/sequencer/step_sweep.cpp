@@ -155,8 +155,10 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
     // ambient: cancel takes the latest filtered d out of the set-point. A point it did not cancel
     // well (no d yet at a sweep's first point, a step's edge between the d and the sampling, d
     // moving within it) is measured again once, with the d just measured; what is left then is
-    // flagged as watch flags it.
+    // flagged as watch flags it. Under watch with `remeasure`, a flagged point is measured again
+    // up to that many times.
     const bool cancel = in.ambient.mode == AmbientPolicy::Mode::cancel && lab.monitor && in.coils.monitor;
+    const bool watch = in.ambient.mode == AmbientPolicy::Mode::watch && lab.monitor && in.coils.monitor;
     Vec3 current, cancelled_ut = Vec3::Zero();
     Clock::SteadyTime ramp_start{}, settle_start{}, sampling_start{};
     runfolder::MeasurementRow common;
@@ -195,9 +197,15 @@ SweepOutcome run_sweep(int index, const SweepStep& s, SweepInputs in, StepContex
         ambient = monitor->finish();
         filter = ambient->filter;
       }
-      const bool again = cancel && attempt == 0 &&
-                         (!had_d || ambient_flagged({name, p, ambient->change_ut, ambient->spread_ut, cancelled_ut},
-                                                    in.ambient.threshold_ut));
+      const bool flagged = ambient && ambient_flagged({name, p, ambient->change_ut, ambient->spread_ut, cancelled_ut},
+                                                      in.ambient.threshold_ut);
+      if (watch && flagged && attempt < in.ambient.remeasure) {
+        ctx.log.info("sweep {} point {}: the ambient field moved (|d| {:.3f} uT, {:.3f} uT within the point): measured "
+                     "again ({} of ambient.remeasure {})",
+                     name, p, ambient->change_ut.norm(), ambient->spread_ut, attempt + 1, in.ambient.remeasure);
+        continue;
+      }
+      const bool again = cancel && attempt == 0 && (!had_d || flagged);
       if (!again) break;
       ctx.log.info("sweep {} point {}: measured again with the ambient change just measured ({})", name, p,
                     had_d ? "the first left it uncancelled" : "the sweep's first point");

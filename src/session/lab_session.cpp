@@ -51,6 +51,7 @@ std::vector<std::string> LabSession::sensor_names() const {
   return out;
 }
 hardware::Magnetometer& LabSession::reference() { return *lab_->reference; }
+hardware::Magnetometer* LabSession::monitor() { return lab_->monitor.get(); }
 hardware::FixtureControl* LabSession::fixture() { return lab_->fixture.get(); }
 
 InstrumentSession::InstrumentSession(const std::optional<std::string>& config_path, const LabUser& user)

@@ -72,6 +72,8 @@ class LabSession {
   hardware::Magnetometer& sensor(const std::string& name);
   std::vector<std::string> sensor_names() const;
   hardware::Magnetometer& reference();
+  // The monitor magnetometer (`monitor:` of the lab config), or null when the lab has none.
+  hardware::Magnetometer* monitor();
   hardware::FixtureControl* fixture();  // null unless a simulated operator turns it
 
  protected:

@@ -90,6 +90,14 @@ TEST(LabConfig, MinimalLabKeepsDefaults) {
   EXPECT_EQ(c.reference.serial.baud, 9600);
 }
 
+TEST(LabConfig, TheHilSectionsMonitorSettleIsReadAndBoundedWhereItIs) {
+  EXPECT_EQ(parse(minimal_lab("")).hil.monitor_settle_ms, 20);
+  EXPECT_EQ(parse(minimal_lab("hil: {monitor_settle_ms: 45}\n")).hil.monitor_settle_ms, 45);
+  const std::string e = error_of(minimal_lab("hil: {monitor_settle_ms: -1}\n"));
+  EXPECT_NE(e.find("monitor_settle_ms"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.yaml:9"), std::string::npos) << e;
+}
+
 TEST(LabConfig, FullCoilMatrixAndSimulationControl) {
   const auto c = parse(minimal_lab("coils:\n  matrix_ut_per_a: [[40, 0.5, 0], [0, 39, 0], [0.25, 0, 41]]\n"
                                    "simulation_control: tcp://127.0.0.1:5555\n"));

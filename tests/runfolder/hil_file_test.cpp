@@ -74,6 +74,34 @@ TEST(HilRowsFile, RowsReadBackAndARefusedSetIsNan) {
   EXPECT_EQ(no.field_ut, want.field_ut);
 }
 
+TEST(HilRowsFile, AmbientColumnsComeLastAndReadBackAndAFileWithoutThemReadsAsBefore) {
+  EXPECT_EQ(hil_rows_header(true), hil_rows_header().substr(0, hil_rows_header().size() - 1) +
+                                       ",ambient_x_ut,ambient_y_ut,ambient_z_ut\n");
+  helmcal::test_support::TempDir dir("hil-rows-ambient");
+  const fs::path with = dir.path() / "with.csv";
+  HilRow row = applied_row();
+  row.ambient_ut = Vec3(0.125, 0.25, -0.375);
+  HilRow before = applied_row();
+  before.ambient_ut = Vec3::Constant(std::nan(""));  // before the monitor's first usable sample
+  std::ofstream(with) << hil_rows_header(true) << to_csv(before) << to_csv(row);
+  const HilRows back = read_hil_rows(with.string());
+  EXPECT_TRUE(back.bad_row.empty()) << back.bad_row;
+  ASSERT_EQ(back.rows.size(), 2u);
+  ASSERT_TRUE(back.rows[0].ambient_ut.has_value());
+  EXPECT_FALSE(back.rows[0].ambient_ut->allFinite());
+  ASSERT_TRUE(back.rows[1].ambient_ut.has_value());
+  EXPECT_EQ(*back.rows[1].ambient_ut, *row.ambient_ut);
+  EXPECT_EQ(back.rows[1].held_until_t_s, row.held_until_t_s);
+
+  const fs::path without = dir.path() / "without.csv";
+  std::ofstream(without) << hil_rows_header() << to_csv(applied_row());
+  const HilRows old = read_hil_rows(without.string());
+  EXPECT_TRUE(old.bad_row.empty()) << old.bad_row;
+  ASSERT_EQ(old.rows.size(), 1u);
+  EXPECT_FALSE(old.rows[0].ambient_ut.has_value());
+  EXPECT_EQ(old.rows[0].set_a, applied_row().set_a);
+}
+
 TEST(HilFile, RoundTripAndGoldenKeys) {
   HilFile a;
   a.budget_hz = 36.5;

@@ -31,6 +31,14 @@ TEST(AmbientWatch, BothFormsReadAndMistakesAreLocated) {
   EXPECT_NE(policy_error_of("{mode: watch, limit_ut: 1}").find("unknown key 'limit_ut' in ambient"), std::string::npos);
 }
 
+TEST(AmbientWatch, RemeasureIsReadForWatchAndRefusedElsewhere) {
+  EXPECT_EQ(parse_ambient_policy("p.yaml", YAML::Load("watch")).remeasure, 0);
+  EXPECT_EQ(parse_ambient_policy("p.yaml", YAML::Load("{mode: watch, remeasure: 2}")).remeasure, 2);
+  EXPECT_NE(policy_error_of("{mode: cancel, remeasure: 1}").find("remeasure is for mode: watch"), std::string::npos)
+      << policy_error_of("{mode: cancel, remeasure: 1}");
+  EXPECT_NE(policy_error_of("{mode: watch, remeasure: 11}").find("p.yaml:1:"), std::string::npos);
+}
+
 TEST(AmbientWatch, APointIsFlaggedByItsChangeOrByItsMovement) {
   EXPECT_FALSE(ambient_flagged({"initial", 1, Vec3(0.1, 0.1, 0.1), 0.05}, 0.3));
   EXPECT_TRUE(ambient_flagged({"initial", 2, Vec3(0.0, 0.27, 0.36), 0.0}, 0.3));  // inside a 0.45 uT step

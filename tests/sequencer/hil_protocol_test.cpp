@@ -129,6 +129,14 @@ TEST(HilReach, AStepBeyondTheSlewOfOnePeriodIsRefusedOnceAFieldIsApplied) {
   EXPECT_TRUE(check_reach(simple_reach(), Vec3(32.0, 0.0, 0.0), from_a, 0.02).refusal.empty());  // 0.3 A
 }
 
+TEST(HilReach, TheAmbientChangeCancelledIsTakenOutWithTheEarthField) {
+  // d = (4, 0, -8) uT cancelled too: I = K^-1 (b - E_hat - d), (60 - 20 - 4) / 40 and (0 - 40 + 8) / 40.
+  const ReachCheck c = check_reach(simple_reach(), Vec3(60.0, 0.0, 0.0), std::nullopt, 0.02, Vec3(4.0, 0.0, -8.0));
+  EXPECT_TRUE(c.refusal.empty()) << c.refusal;
+  EXPECT_NEAR(c.current_a(0), 0.9, 1e-12);
+  EXPECT_NEAR(c.current_a(2), -0.8, 1e-12);
+}
+
 TEST(HilReach, TheBudgetFollowsTheLinksPace) {
   SupplyFigures unpaced;
   SupplyFigures paced = unpaced;
