@@ -90,11 +90,14 @@ struct Serving {
     if (!cancelling() || ambient->empty()) return Vec3::Zero();
     const Clock::SteadyTime now = options.clock->now();
     if (applied_a && now - ambient->last_used() > kAmbientStale && !stale_said) {
-      log.warn("hil: no monitor sample usable for the ambient change for {:.1f} s (the monitor's {}, or sets come "
-               "faster than hil.monitor_settle_ms {} ms lets the coils settle): the sets cancel the d of then",
-               seconds_of(now - ambient->last_used()),
-               monitor->last_error().empty() ? "samples came during the coils' moves" : monitor->last_error(),
-               options.ambient.settle.count());
+      const std::string why =
+          monitor->last_error().empty()
+              ? fmt::format("each came within hil.monitor_settle_ms {} ms of a set: the sets come faster than that",
+                            options.ambient.settle.count())
+              : "the monitor: " + monitor->last_error();
+      log.warn("hil: no monitor sample usable for the ambient change for {:.1f} s ({}): the sets cancel the d of "
+               "then",
+               seconds_of(now - ambient->last_used()), why);
       stale_said = true;
     }
     return ambient->value_ut();

@@ -1,12 +1,18 @@
-// `ambient: cancel` in a playback on the simulated lab with a known ambient step (tests/integration/
-// sim-fast-ambient.yaml: 0.45 uT for 1 s of every 2 s from 3 s on): the reference at the centre
-// tracks the profile within the bound docs/ambient.md states for the orbit (0.05 uT rms), while
-// with `ambient: off` the step is in the tracking.
+// `ambient: cancel` in a playback on the drifting simulated lab (config/simulated-drifting.yaml, its
+// lift's 0.45 uT step made to come for 1 s of every 2 s from 3 s on, so that an 8 s playback sees
+// four): the reference at the centre tracks the profile within the bound docs/ambient.md holds the
+// orbit's playback to (0.05 uT rms), while with `ambient: off` the step is in the tracking. The
+// shipped lab, not sim-fast-ambient.yaml: its supply.readback_settle_ms (25 ms) lets the coils
+// settle before an update's readings, as the orbit's figure had them; without it the monitor's d
+// is read while the coils still move and carries that into the next update (0.063 uT rms measured
+// so at 10 updates per second).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <iostream>
+
+#include <yaml-cpp/yaml.h>
 
 #include "runfolder/playback_rows_file.hpp"
 #include "tests/integration/sim_campaign.hpp"
@@ -17,7 +23,21 @@ namespace ambient_playback_test {
 
 using test::SimCampaign;
 
-const std::string kLab = std::string(HELMCAL_SOURCE_DIR) + "/tests/integration/sim-fast-ambient.yaml";
+// config/simulated-drifting.yaml with its step faster, written into `dir`.
+std::string drifting_lab(const std::string& dir) {
+  const std::string source = std::string(HELMCAL_SOURCE_DIR) + "/config/";
+  YAML::Node doc = YAML::LoadFile(source + "simulated-drifting.yaml");
+  doc["supply"]["register_map"] = source + doc["supply"]["register_map"].as<std::string>();
+  YAML::Node step = doc["simulation"]["ambient"]["steps"][0];
+  step["at_s"] = 3.0;
+  step["for_s"] = 1.0;
+  step["every_s"] = 2.0;
+  YAML::Emitter out;
+  out << doc;
+  const std::string path = dir + "/drifting-fast.yaml";
+  std::ofstream(path) << out.c_str() << "\n";
+  return path;
+}
 
 // A field turning slowly about (15, -5, 25) uT, 10 updates per second for 8 s: four of the steps.
 void write_profile(const std::string& path) {
@@ -41,7 +61,7 @@ Tracking play(const std::string& mode) {
   const std::string dir = scratch.path().string();
   const std::string profile = dir + "/profile.csv";
   write_profile(profile);
-  SimCampaign lab(kLab);
+  SimCampaign lab(drifting_lab(dir));
   Interrupts irq;
   Tracking out;
   out.summary = lab.run(parse_procedure("metadata: {name: it-ambient-playback-" + mode + "}\nambient: " + mode +
