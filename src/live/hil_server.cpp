@@ -447,6 +447,11 @@ HilOutcome serve_hil(HilListener& listener, const sequencer::EngineLab& lab, con
     throw;
   }
   s.zero("the hil session ended");
+  if (s.ambient) {
+    options.log->info("hil: the monitor's samples: {} made into the ambient change, {} passed over (taken while the "
+                      "coils moved, or unusable)",
+                      s.ambient->used(), s.ambient->passed_over());
+  }
   return s.outcome;
 }
 
