@@ -162,7 +162,11 @@ RenderedReport render_report(const RunView& v) {
   if (v.playback && !v.playback->t_s.empty()) add_playback_figures(*v.playback, add);
   if (v.hil && !v.hil->traces.t_s.empty()) add_hil_figures(*v.hil, add);
   if (!v.ambient.t_s.empty()) {
-    add("ambient.svg", figure_ambient(v.ambient, std::nullopt),
+    // Under watch a point is judged by |d| against the threshold, which the figure can show; under
+    // cancel by d against the d its set-point cancelled, which it does not draw.
+    std::optional<double> threshold_ut;
+    if (v.run && v.run->ambient && v.run->ambient->mode == "watch") threshold_ut = v.run->ambient->threshold_ut;
+    add("ambient.svg", figure_ambient(v.ambient, threshold_ut),
         "The ambient change the monitor saw beside every point, d = m − K_m I − E_m (coil frame), against the time "
         "since the campaign's first point: zero at the earth_field estimate; what it is not is what the field did "
         "during the campaign (docs/ambient.md).");

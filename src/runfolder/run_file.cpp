@@ -31,6 +31,7 @@ void to_json(json& j, const RunFile& f) {
       {"simulated", f.simulated},
       {"software", {{"name", f.software.name}, {"version", f.software.version}}},
   };
+  if (f.ambient) j["ambient"] = {{"mode", f.ambient->mode}, {"threshold_ut", number_json(f.ambient->threshold_ut)}};
 }
 
 void from_json(const json& j, RunFile& f) {
@@ -57,6 +58,11 @@ void from_json(const json& j, RunFile& f) {
   f.simulated = j.at("simulated").get<bool>();
   const json& s = j.at("software");
   f.software = {s.at("name").get<std::string>(), s.at("version").get<std::string>()};
+  f.ambient.reset();  // a run without a monitor, or one from before the key, has none
+  if (j.contains("ambient")) {
+    const json& a = j.at("ambient");
+    f.ambient = AmbientRef{a.at("mode").get<std::string>(), a.at("threshold_ut").get<double>()};
+  }
 }
 
 }  // namespace helmcal::runfolder

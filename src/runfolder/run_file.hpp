@@ -36,6 +36,14 @@ struct Instrument {
   std::optional<std::string> identification;  // what the instrument said it is, when it says
 };
 
+// What the campaign did with its monitor's ambient change (the procedure's `ambient:`,
+// docs/ambient.md): written only for a lab with a monitor, so that the report can draw the
+// threshold the points were judged against.
+struct AmbientRef {
+  std::string mode;           // "off", "watch" or "cancel"
+  double threshold_ut = 0.0;
+};
+
 struct SoftwareRef {
   std::string name = "helmcal";
   std::string version;
@@ -56,6 +64,7 @@ struct RunFile {
   bool resumed = false;
   bool simulated = false;
   SoftwareRef software;
+  std::optional<AmbientRef> ambient;  // key "ambient", only with a monitor
 };
 
 void to_json(nlohmann::json& j, const RunFile& f);

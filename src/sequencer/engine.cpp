@@ -323,6 +323,7 @@ void Engine::write_run_json(bool final_write) {
   run.resumed = options_.resume;
   run.simulated = lab_.fixture != nullptr;
   run.software.version = helmcal::version();
+  if (lab_.monitor) run.ambient = runfolder::AmbientRef{to_string(procedure_.ambient.mode), procedure_.ambient.threshold_ut};
   write_file_atomically((fs::path(options_.run_dir) / runfolder::RunFile::kFileName).string(),
                                 runfolder::file_text(run));
 }

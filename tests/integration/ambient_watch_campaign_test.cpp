@@ -93,6 +93,11 @@ TEST(AmbientWatchCampaign, TheFlaggedPointsAreThoseInsideTheStepsAndTheVerdictSa
   std::stringstream html;
   html << in.rdbuf();
   EXPECT_NE(html.str().find("Ambient change at the monitor"), std::string::npos);
+  // The threshold the points were judged against, from run.json's ambient (the procedure's 0.2 uT).
+  std::ifstream svg(figure);
+  std::stringstream svg_text;
+  svg_text << svg.rdbuf();
+  EXPECT_NE(svg_text.str().find("ambient.threshold_ut 0.200"), std::string::npos) << "no threshold line";
   EXPECT_NE(html.str().find("ambient field moved beyond"), std::string::npos) << "the verdict's reason";
 }
 

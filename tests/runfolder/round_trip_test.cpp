@@ -178,6 +178,17 @@ TEST(RoundTrip, RunKeepsEveryField) {
   EXPECT_EQ(json(b), json(a));
 }
 
+TEST(RoundTrip, RunKeepsItsAmbientPolicyAndOneWithoutItReadsAsBefore) {
+  RunFile a = test::sample_run();
+  EXPECT_FALSE(json(a).contains("ambient"));  // no monitor: no key, as before it existed
+  EXPECT_FALSE(through_text(a).ambient.has_value());
+  a.ambient = AmbientRef{"watch", 0.25};
+  const RunFile b = through_text(a);
+  ASSERT_TRUE(b.ambient.has_value());
+  EXPECT_EQ(b.ambient->mode, "watch");
+  EXPECT_DOUBLE_EQ(b.ambient->threshold_ut, 0.25);
+}
+
 TEST(RoundTrip, RunStillRunningHasEndedNull) {
   RunFile a = test::sample_run();
   a.ended.reset();
