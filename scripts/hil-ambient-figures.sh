@@ -14,21 +14,17 @@ duration_s=${DURATION_S:-160}
 out=${1:-$(mktemp -d /tmp/hil-ambient-XXXXXX)}
 mkdir -p "$out"
 
+source scripts/hil-session.sh
 pids=()
 trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done' EXIT
 for mode in off cancel; do
-  "$helmcal" hil --config config/simulated-drifting.yaml --ambient "$mode" --listen 127.0.0.1:0 --yes \
-    --out "$out/run-$mode" --clients 1 > "$out/hil-$mode.out" 2> "$out/hil-$mode.err" &
-  pids+=($!)
+  hil_start "$out/hil-$mode.err" "$out/hil-$mode.out" --config config/simulated-drifting.yaml --ambient "$mode" \
+    --listen 127.0.0.1:0 --yes --out "$out/run-$mode" --clients 1
+  pids+=("$HIL_PID")
 done
-for mode in off cancel; do
-  for _ in $(seq 1 1200); do
-    grep -q "helmcal hil: serving on" "$out/hil-$mode.err" && break
-    sleep 0.1
-  done
-done
+for mode in off cancel; do hil_wait_serving "$out/hil-$mode.err"; done
 client() {  # mode
-  read -r address token < <(sed -n 's/.*listening on \([^ ]*\) (token \([0-9a-f]*\)).*/\1 \2/p' "$out/hil-$1.err")
+  read -r address token < <(hil_endpoint "$out/hil-$1.err")
   python3 - "$address" "$token" "$rate_hz" "$duration_s" <<'PY'
 import json, math, socket, sys, time
 host, port = sys.argv[1].rsplit(":", 1)

@@ -16,15 +16,13 @@ mkdir -p "$out"
 config_args=()
 [ -n "${CONFIG:-}" ] && config_args=(--config "$CONFIG")
 
-"$helmcal" hil "${config_args[@]}" --listen 127.0.0.1:0 --yes --out "$out/run" --clients 2 > "$out/hil.out" 2> "$out/hil.err" &
-hil=$!
+source scripts/hil-session.sh
+hil_start "$out/hil.err" "$out/hil.out" "${config_args[@]}" --listen 127.0.0.1:0 --yes --out "$out/run" --clients 2
+hil=$HIL_PID
 trap 'kill $hil 2>/dev/null || true' EXIT
-for _ in $(seq 1 600); do
-  grep -q "helmcal hil: serving on" "$out/hil.err" && break
-  sleep 0.1
-done
+hil_wait_serving "$out/hil.err"
 grep "update budget" "$out/hil.err"
-read -r address token < <(sed -n 's/.*listening on \([^ ]*\) (token \([0-9a-f]*\)).*/\1 \2/p' "$out/hil.err")
+read -r address token < <(hil_endpoint "$out/hil.err")
 
 python3 examples/hil_bdot.py "$address" "$token" --rate-hz "$rate_hz" --duration-s 60 | tail -n 1
 python3 - "$address" "$token" <<'PY'

@@ -14,17 +14,15 @@ sets=${SETS:-40}
 out=${1:-$(mktemp -d /tmp/hil-paced-XXXXXX)}
 mkdir -p "$out"
 
-"$helmcal" hil --config "$config" --listen 127.0.0.1:0 --yes --out "$out/run" --clients 1 > "$out/hil.out" 2> "$out/hil.err" &
-hil=$!
+source scripts/hil-session.sh
+hil_start "$out/hil.err" "$out/hil.out" --config "$config" --listen 127.0.0.1:0 --yes --out "$out/run" --clients 1
+hil=$HIL_PID
 trap 'kill $hil 2>/dev/null || true' EXIT
-for _ in $(seq 1 1200); do
-  grep -q "helmcal hil: serving on" "$out/hil.err" && break
-  sleep 0.1
-done
+hil_wait_serving "$out/hil.err"
 grep "update budget" "$out/hil.err"
 budget=$(sed -n 's/.*update budget \([0-9.]*\) per s.*/\1/p' "$out/hil.err" | head -n 1)
 rate=${RATE_HZ:-$budget}
-read -r address token < <(sed -n 's/.*listening on \([^ ]*\) (token \([0-9a-f]*\)).*/\1 \2/p' "$out/hil.err")
+read -r address token < <(hil_endpoint "$out/hil.err")
 
 python3 - "$address" "$token" "$rate" "$sets" <<'PY'
 import json, math, socket, sys, time
