@@ -19,6 +19,7 @@
 #include "hardware/modbus/modbus_link.hpp"
 #include "hardware/modbus/read_plan.hpp"
 #include "hardware/modbus/register_codec.hpp"
+#include "hardware/polarity.hpp"
 
 namespace helmcal::hardware {
 
@@ -398,15 +399,14 @@ struct ModbusCoilSupply::Impl {
     }
   }
 
-  bool needs_flip(const Vec3& target_a) const {
-    for (int i = 0; i < 3; ++i) {
-      if (config.channels[i].polarity && target_a(i) != 0 && (target_a(i) > 0 ? 1 : -1) != polarity_sign[i]) return true;
-    }
-    return false;
+  std::set<int> reversing(const Vec3& target_a) const {
+    const std::array<bool, 3> has_relay{config.channels[0].polarity.has_value(), config.channels[1].polarity.has_value(),
+                                        config.channels[2].polarity.has_value()};
+    return reversing_channels(has_relay, polarity_sign, target_a);
   }
 
   CommandedCurrents command_currents(const Vec3& target_a) {
-    if (!active || needs_flip(target_a)) {
+    if (!active || !reversing(target_a).empty()) {
       set_currents(target_a);
       return {settled_a, std::nullopt};
     }
@@ -436,12 +436,7 @@ struct ModbusCoilSupply::Impl {
     // Polarity relays are switched only at zero current with the output off: find the channels
     // that must change direction, and those sharing an output enable with them (the same register
     // of the same unit on the same link: three Riden units each have their own register 18).
-    std::set<int> flip;
-    for (int i = 0; i < 3; ++i) {
-      if (config.channels[i].polarity && target_a(i) != 0 && (target_a(i) > 0 ? 1 : -1) != polarity_sign[i]) {
-        flip.insert(i);
-      }
-    }
+    const std::set<int> flip = reversing(target_a);
     std::set<int> all{0, 1, 2};
     if (!flip.empty()) {
       std::set<int> zeroed = flip;

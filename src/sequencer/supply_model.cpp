@@ -1,5 +1,7 @@
 #include "sequencer/supply_model.hpp"
 
+#include "hardware/polarity.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -79,11 +81,7 @@ void SupplyModel::deactivate() {
 
 void SupplyModel::set_currents(const Vec3& to_a) {
   if (!active_) activate();
-  std::set<int> flip;
-  for (int i = 0; i < 3; ++i) {
-    const std::size_t c = static_cast<std::size_t>(i);
-    if (f_.polarity_link[c] >= 0 && to_a(i) != 0 && (to_a(i) > 0 ? 1 : -1) != sign_[c]) flip.insert(i);
-  }
+  const std::set<int> flip = hardware::reversing_channels(has_relay(), sign_, to_a);
   if (!flip.empty()) {
     std::set<int> zeroed;
     for (int i = 0; i < 3; ++i)
@@ -113,12 +111,7 @@ void SupplyModel::set_currents(const Vec3& to_a) {
 }
 
 void SupplyModel::command_currents(const Vec3& to_a) {
-  bool flip = false;
-  for (int i = 0; i < 3; ++i) {
-    const std::size_t c = static_cast<std::size_t>(i);
-    flip = flip || (f_.polarity_link[c] >= 0 && to_a(i) != 0 && (to_a(i) > 0 ? 1 : -1) != sign_[c]);
-  }
-  if (!active_ || flip) {
+  if (!active_ || !hardware::reversing_channels(has_relay(), sign_, to_a).empty()) {
     set_currents(to_a);
     return;
   }

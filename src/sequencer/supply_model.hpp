@@ -78,6 +78,9 @@ class SupplyModel {
   long flips_ = 0;
   double t_s_ = 0;
   Vec3 setpoint_a_ = Vec3::Zero();
+  std::array<bool, 3> has_relay() const {
+    return {f_.polarity_link[0] >= 0, f_.polarity_link[1] >= 0, f_.polarity_link[2] >= 0};
+  }
   std::array<int, 3> sign_{1, 1, 1};  // each polarity relay's direction; at rest after activation
   bool active_ = false;
   // The readback blocks of the figures, or one per channel on its channel_link when there are none.
