@@ -14,7 +14,7 @@ namespace {
 
 const char* kHelp =
     "commands: ping | help | orient initial|z180|y180|x180 | orientation? | supply? | relays? | field? [NAME] | "
-    "ambient? | faults? "
+    "ambient? | reference_at X,Y,Z | reference_at? | faults? "
     "| fault modbus [drop=P] [late=P] [late_ms=N] [exception=P] | fault modbus close "
     "| fault supply trip=BIT | fault sensor|sensor:NAME|reference [garbage=P] [partial=P] [stall=on|off] "
     "[unplug|replug] [overflow=on|off] | links? | fault link NAME [drop=P] [late=P] [late_ms=N] [exception=P] "
@@ -55,6 +55,21 @@ double probability(const std::string& key, const std::string& text) {
     throw Refusal{key + " must be a probability between 0 and 1 (got '" + text + "')"};
   }
   return v;
+}
+
+// "x,y,z" in metres from the coil centre; a place inside the cage's reach (a few metres at most).
+hardware::Vec3 place_m(const std::string& text) {
+  hardware::Vec3 p;
+  std::istringstream in(text);
+  char comma1 = 0, comma2 = 0;
+  in >> p(0) >> comma1 >> p(1) >> comma2 >> p(2);
+  if (!in || comma1 != ',' || comma2 != ',' || !in.eof()) {
+    throw Refusal{"reference_at needs a place as x,y,z in metres from the coil centre (got '" + text + "')"};
+  }
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 10.0) {
+    throw Refusal{"reference_at: the place must be within 10 m of the coil centre (got '" + text + "')"};
+  }
+  return p;
 }
 
 int integer(const std::string& key, const std::string& text, int lo, int hi) {
@@ -164,6 +179,12 @@ std::string dispatch(ControlTarget& t, const std::vector<std::string>& w) {
     t.set_orientation(*o);
     return "ok orientation " + std::string(hardware::to_string(*o));
   }
+  if (verb == "reference_at") {
+    if (w.size() != 2) throw Refusal{"reference_at needs one place, x,y,z in metres from the coil centre"};
+    t.set_reference_position(place_m(w[1]));
+    return "ok reference_at_m=" + vec(t.reference_position_m());
+  }
+  if (verb == "reference_at?" && w.size() == 1) return "ok reference_at_m=" + vec(t.reference_position_m());
   if (verb == "orientation?" && w.size() == 1) return "ok " + std::string(hardware::to_string(t.orientation()));
   if (verb == "supply?" && w.size() == 1) {
     const auto s = t.supply_state();

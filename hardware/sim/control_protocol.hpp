@@ -2,6 +2,7 @@
 // What the simulation control's request lines mean (docs/simulation.md, "Control protocol").
 // The interpreter works on a ControlTarget, so it is tested without sockets or a whole lab;
 // SimulatedLab is the real target.
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -37,6 +38,12 @@ class ControlTarget {
   virtual ~ControlTarget() = default;
   virtual void set_orientation(hardware::Orientation o) = 0;
   virtual hardware::Orientation orientation() const = 0;
+  // Where the reference magnetometer stands, metres from the coil centre, coil frame (an operator
+  // moves it, e.g. to a monitoring place). A target that cannot move it refuses.
+  virtual void set_reference_position(const hardware::Vec3& /*position_coil_m*/) {
+    throw std::runtime_error("this simulated lab cannot move its reference");
+  }
+  virtual hardware::Vec3 reference_position_m() const { return hardware::Vec3::Zero(); }
   virtual sim::SimSupplyState supply_state() const = 0;
   // A bipolar supply has no relays: the default.
   virtual sim::SimRelayState relay_state() const { return {}; }

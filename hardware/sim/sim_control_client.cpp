@@ -192,6 +192,14 @@ Orientation SimControlClient::orientation() {
   return *o;
 }
 
+void SimControlClient::set_reference_position(const Vec3& p) {
+  command("reference_at " + exact_number(p(0)) + "," + exact_number(p(1)) + "," + exact_number(p(2)));
+}
+
+Vec3 SimControlClient::reference_position_m() {
+  return parse_vec(field_of(command("reference_at?"), "reference_at_m"), "reference_at_m");
+}
+
 SimSupplyState SimControlClient::supply_state() {
   const std::string reply = command("supply?");
   SimSupplyState s;

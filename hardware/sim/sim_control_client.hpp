@@ -67,6 +67,11 @@ class SimControlClient final : public hardware::FixtureControl {
   void set_orientation(hardware::Orientation o) override;
   hardware::Orientation orientation() override;
 
+  // The simulated operator moves the reference magnetometer (metres from the coil centre, coil
+  // frame); it then reads the field there. And where it stands now.
+  void set_reference_position(const Vec3& position_coil_m);
+  Vec3 reference_position_m();
+
   SimSupplyState supply_state();
   SimRelayState relay_state();
   // The true field at the coil centre (coil frame) and in the sensor frame, uT.

@@ -49,7 +49,7 @@ struct SimReferenceDevice::Impl {
 
   void send_sample() {
     std::normal_distribution<double> noise(0.0, config.noise_ut);
-    Vec3 b = world.field_at_centre_ut() + config.offset_ut;
+    Vec3 b = world.field_at_reference_ut() + config.offset_ut;
     if (config.noise_ut > 0) b += Vec3(noise(rng), noise(rng), noise(rng));
     const Vec3 nt = b * 1000.0;
     char buffer[96];

@@ -1,6 +1,7 @@
 #pragma once
 // The reference magnetometer at the coil centre (the paper's VEMA), simulated on a
-// pseudo-terminal: World::field_at_centre_ut() + its offset + noise, in nT, speaking the reference
+// pseudo-terminal: the field where it stands (World::field_at_reference_ut(), the centre until
+// an operator moves it) + its offset + noise, in nT, speaking the reference
 // line protocol of docs/protocols.md. Its offset is the error that leaves the paper's residual.
 #include <cstdint>
 #include <memory>

@@ -261,6 +261,8 @@ struct SimulatedLab::Impl : ControlTarget {
   // --- ControlTarget: what the simulation control may do ---
   void set_orientation(hardware::Orientation o) override { world->set_orientation(o); }
   hardware::Orientation orientation() const override { return world->orientation(); }
+  void set_reference_position(const Vec3& p) override { world->set_reference_position(p); }
+  Vec3 reference_position_m() const override { return world->reference_position_m(); }
   sim::SimSupplyState supply_state() const override {
     if (per_axis) return per_axis->state();
     return {supply->outputs_on(), supply->setpoint_a(), supply->output_a(), supply->status_bits()};

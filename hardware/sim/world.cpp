@@ -78,4 +78,16 @@ Orientation World::orientation() const {
   return orientation_;
 }
 
+void World::set_reference_position(const Vec3& position_coil_m) {
+  std::lock_guard lock(mutex_);
+  reference_position_m_ = position_coil_m;
+}
+
+Vec3 World::reference_position_m() const {
+  std::lock_guard lock(mutex_);
+  return reference_position_m_;
+}
+
+Vec3 World::field_at_reference_ut() const { return field_at_cage_point_ut(reference_position_m()); }
+
 }  // namespace helmcal::sim

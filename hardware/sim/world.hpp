@@ -71,6 +71,13 @@ class World {
   void set_orientation(Orientation o);
   Orientation orientation() const;
 
+  // Where the reference magnetometer stands (metres from the coil centre, coil frame): the
+  // centre unless an operator moved it, e.g. to a monitoring place away from the test volume.
+  void set_reference_position(const Vec3& position_coil_m);
+  Vec3 reference_position_m() const;
+  // What the reference sees before its own errors: field_at_cage_point_ut at its place.
+  Vec3 field_at_reference_ut() const;
+
  private:
   Vec3 coil_current_locked(Clock::SteadyTime now) const;
 
@@ -82,6 +89,7 @@ class World {
   Clock::SteadyTime changed_at_;
   const Clock::SteadyTime started_at_;
   Orientation orientation_;
+  Vec3 reference_position_m_ = Vec3::Zero();
 };
 
 }  // namespace helmcal::sim
