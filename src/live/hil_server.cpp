@@ -289,6 +289,9 @@ class ClientSession {
       if (ended) record(*ended);
       refuse_set(hil::ErrorCode::fault, fmt::format("the supply failed: {}", e.what()));
       throw;
+    } catch (...) {
+      if (ended) record(*ended);  // whatever failed, the held field's row is not lost
+      throw;
     }
     ++s_.outcome.updates;
     recent_.push_back(received);
