@@ -226,8 +226,7 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
                      " has: " + names + "); name one of those, or add it to the lab config's sensors:");
   }
   if (p.ambient.mode != AmbientPolicy::Mode::off && !p.ambient_location.empty() && !limits.has_monitor) {
-    const std::string mode = p.ambient.mode == AmbientPolicy::Mode::cancel ? "cancel" : "watch";
-    throw InputError(p.ambient_location + ": ambient: " + mode + " needs a monitor magnetometer, and " + limits.config_path +
+    throw InputError(p.ambient_location + ": ambient: " + to_string(p.ambient.mode) + " needs a monitor magnetometer, and " + limits.config_path +
                      " has none: add its monitor: section (docs/lab-config.md), or remove ambient:");
   }
   const Mat3 inv = k.inverse();
