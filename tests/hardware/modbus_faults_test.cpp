@@ -28,11 +28,18 @@ using SteadyClock = std::chrono::steady_clock;
 // Guards against a hang, not a performance figure: far above the configured worst case.
 constexpr auto kHangGuard = 20s;
 
+// The lab's readback tolerance, and what a reading after the settle may add to it: the settle ends
+// on the first reading inside the tolerance while the coil is still closing in, so the next reading
+// can lie outside by its noise (SimSupplyRig::quiet, 0.2 mA rms; five sigma).
+constexpr double kToleranceA = 0.005;
+constexpr double kNextReadingMarginA = 5 * 0.0002;
+
 // A short sweep over a few points, as the sequencer would run it.
 void sweep(ModbusCoilSupply& supply) {
   for (const Vec3& p : {Vec3(0.2, 0.0, 0.0), Vec3(0.0, -0.3, 0.1), Vec3(-0.4, 0.2, 0.3), Vec3(0.0, 0.0, 0.0)}) {
     supply.set_currents(p);
-    EXPECT_LT((supply.read_currents() - p).cwiseAbs().maxCoeff(), 0.005);
+    EXPECT_LE((supply.settled_currents() - p).cwiseAbs().maxCoeff(), kToleranceA);
+    EXPECT_LT((supply.read_currents() - p).cwiseAbs().maxCoeff(), kToleranceA + kNextReadingMarginA);
   }
 }
 
