@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <future>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -226,16 +225,15 @@ void run_playback(int index, const PlaybackStep& s, const PlaybackInputs& in, St
       // ambient field before the first update (a 38 uT error in the calibration check when read
       // as new), is never taken for this update's, and nothing is flushed at any update.
       const auto settled = clock.now();
-      // The monitor on its own thread, so its slower stream does not hold up the update.
-      std::future<hardware::MagSample> monitor_sample;
-      if (with_ambient) {
-        monitor_sample =
-            std::async(std::launch::async, [&, settled] { return lab.monitor->read_after(settled, s.sample_timeout); });
-      }
       ref = lab.reference->read_after(settled, s.sample_timeout);
       sensor = lab.sensor->read_after(settled, s.sample_timeout);
+      // The monitor's sample is the first begun after both readings came in, so that it brackets
+      // them with the one the correction used: a step's edge anywhere between the two is seen here
+      // and the update taken again. Read beside the readings instead (on its own thread from the
+      // settle on), it missed every edge that fell between it and the reference's later sample
+      // (docs/ambient.md, "Cancelling"). It costs at most one monitor period per update.
       if (with_ambient) {
-        const hardware::MagSample m = monitor_sample.get();
+        const hardware::MagSample m = lab.monitor->read_after(clock.now(), s.sample_timeout);
         ambient = ambient_change_ut(*coils.monitor, m.field_ut, current);
         filter.add(*ambient, filter_time_s(m));
       }

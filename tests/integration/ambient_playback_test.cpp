@@ -1,20 +1,20 @@
 // `ambient: cancel` in a playback on the drifting simulated lab (config/simulated-drifting.yaml, its
-// lift's 0.45 uT step made to come for 1 s of every 2 s from 3 s on, so that an 8 s playback sees
-// four): the reference at the centre tracks the profile within the bound docs/ambient.md holds the
-// orbit's playback to (0.05 uT rms), while with `ambient: off` the step is in the tracking. The
+// lift's 0.45 uT step made to come for about 1 s of every 2 s from 3 s on, so that an 8 s playback
+// sees four): the reference at the centre tracks the profile within the bound docs/ambient.md holds
+// the orbit's playback to (0.05 uT rms), while with `ambient: off` the step is in the tracking. The
 // shipped lab, not sim-fast-ambient.yaml: its supply.readback_settle_ms (25 ms) lets the coils
 // settle before an update's readings, as the orbit's figure had them; without it the monitor's d
 // is read while the coils still move and carries that into the next update (0.063 uT rms measured
-// so at 10 updates per second). The bound holds when this test runs alone (0.021-0.029 uT rms, also
-// beside three busy loops), but within a full `ctest -j6` run cancel measured 0.147 uT rms in three
-// of five runs, even once when it ran first and alone; the cause is not found (docs/ambient.md). So
-// the test asserts what held in every run, that cancel takes most of the step out (under 0.6 of
-// off's rms), and prints the figure against the 0.05 uT bound.
+// so at 10 updates per second).
+// The step's period (2.025 s) and length (1.0125 s) put its edges at phases 12.5 ms
+// apart across the 100 ms between updates. With a period of exactly 2 s every edge fell at the same
+// phase, one that depended on how long the Earth-field estimate took: a monitor sample that did not
+// bracket the readings then missed all of them or none (0.143 uT rms or 0.02 from run to run); so
+// spread, that code measured 0.089 uT every time, and the bracketing one 0.019.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
-#include <iostream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -27,15 +27,15 @@ namespace ambient_playback_test {
 
 using test::SimCampaign;
 
-// config/simulated-drifting.yaml with its step faster, written into `dir`.
+// config/simulated-drifting.yaml with its step faster and out of step with the updates, written into `dir`.
 std::string drifting_lab(const std::string& dir) {
   const std::string source = std::string(HELMCAL_SOURCE_DIR) + "/config/";
   YAML::Node doc = YAML::LoadFile(source + "simulated-drifting.yaml");
   doc["supply"]["register_map"] = source + doc["supply"]["register_map"].as<std::string>();
   YAML::Node step = doc["simulation"]["ambient"]["steps"][0];
   step["at_s"] = 3.0;
-  step["for_s"] = 1.0;
-  step["every_s"] = 2.0;
+  step["for_s"] = 1.0125;
+  step["every_s"] = 2.025;
   YAML::Emitter out;
   out << doc;
   const std::string path = dir + "/drifting-fast.yaml";
@@ -92,9 +92,7 @@ TEST(AmbientPlayback, WithCancelTheStepIsTakenOutOfTheTrackingAndWithoutItIsInIt
   ASSERT_EQ(off.updates, 81);
   // The step is on half the time: its 0.45 uT alone gives about 0.32 uT rms.
   EXPECT_GT(off.rms_ut, 0.2);
-  EXPECT_LT(cancel.rms_ut, 0.6 * off.rms_ut) << "cancel did not take the step out";
-  std::cout << "playback tracking rms (reference - target) over " << cancel.updates << " updates: cancel "
-            << cancel.rms_ut << " uT (bound 0.05 uT), off " << off.rms_ut << " uT\n";
+  EXPECT_LT(cancel.rms_ut, 0.05) << "off: " << off.rms_ut << " uT rms";
 }
 
 }  // namespace ambient_playback_test
