@@ -41,6 +41,7 @@ struct PtyDevice::Impl {
   hardware::LineAssembler assembler;
   LineHandler on_line;
   TickHandler on_tick;
+  TickObserver observe_tick;
   SteadyClock::time_point next_tick;
   bool plugged = false;  // io thread only
 
@@ -163,6 +164,7 @@ struct PtyDevice::Impl {
       // error, from stop()'s final poll: it must not plug the device in again (it would make the
       // link anew after stop() removed it).
       if (ec || !is_running()) return;
+      if (observe_tick) observe_tick(next_tick, SteadyClock::now());
       apply_plug_state();
       const SerialFaults f = current_faults();
       if (plugged && !f.stalled && on_tick) on_tick();
@@ -271,6 +273,8 @@ void PtyDevice::set_tick_period(std::chrono::nanoseconds period) {
   std::lock_guard lock(impl_->mutex);
   impl_->period = period;
 }
+
+void PtyDevice::observe_ticks(TickObserver observer) { impl_->observe_tick = std::move(observer); }
 
 void PtyDevice::set_faults(const SerialFaults& faults) {
   {

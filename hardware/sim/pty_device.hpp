@@ -24,6 +24,10 @@ class PtyDevice {
  public:
   using LineHandler = std::function<void(const std::string& line)>;
   using TickHandler = std::function<void()>;
+  // When each tick was due and when its handler ran: for a soak that must tell a line made late by
+  // this thread's own scheduling from one the serial path held up (helmcal-flush-soak).
+  using TickObserver =
+      std::function<void(std::chrono::steady_clock::time_point due, std::chrono::steady_clock::time_point ran)>;
 
   // `link_path`, if not empty, is a symlink kept pointing at the current slave, so that a driver
   // reopening after an unplug finds the device again wherever the kernel put it.
@@ -41,6 +45,8 @@ class PtyDevice {
   std::string slave_path() const;
 
   void set_tick_period(std::chrono::nanoseconds period);
+  // Before start(): the observer runs on the device's thread at every tick, before the handler.
+  void observe_ticks(TickObserver observer);
   void set_faults(const SerialFaults& faults);
   SerialFaults faults() const;
 

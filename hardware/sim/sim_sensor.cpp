@@ -236,5 +236,6 @@ std::string SimSensorDevice::path() const { return impl_->pty.path(); }
 void SimSensorDevice::set_faults(const SerialFaults& f) { impl_->pty.set_faults(f); }
 SerialFaults SimSensorDevice::faults() const { return impl_->pty.faults(); }
 const SimSensorConfig& SimSensorDevice::config() const { return impl_->config; }
+void SimSensorDevice::observe_ticks(PtyDevice::TickObserver observer) { impl_->pty.observe_ticks(std::move(observer)); }
 
 }  // namespace helmcal::sim

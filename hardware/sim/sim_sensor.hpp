@@ -15,6 +15,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "calibration/constants.hpp"
+#include "hardware/sim/pty_device.hpp"
 #include "hardware/sim/serial_faults.hpp"
 #include "hardware/sim/world.hpp"
 
@@ -63,6 +64,8 @@ class SimSensorDevice {
   void set_faults(const SerialFaults& f);
   SerialFaults faults() const;
   const SimSensorConfig& config() const;
+  // Before start(): when each sample's tick was due and when it ran (PtyDevice::observe_ticks).
+  void observe_ticks(PtyDevice::TickObserver observer);
 
  private:
   struct Impl;

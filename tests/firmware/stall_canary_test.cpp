@@ -1,10 +1,16 @@
 // The flush soak's stall canary (hardware/sim_avr/tool/stall_canary.hpp): how much of a read's
-// window its recorded stalls cover, and when that makes a slow read the machine's.
+// window its recorded stalls cover, and when that makes a slow read the machine's; and the
+// simulated sensor's late ticks it counts beside them.
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <mutex>
+#include <thread>
+#include <utility>
 #include <vector>
 
+#include "hardware/sim/sim_sensor.hpp"
+#include "hardware/sim/world.hpp"
 #include "hardware/sim_avr/tool/stall_canary.hpp"
 
 namespace stall_canary_test {
@@ -46,6 +52,42 @@ TEST(StallCanary, ASlowReadIsTheMachinesOnlyWhenTheStallCoversItsExcess) {
   EXPECT_TRUE(helmcal::soak::slow_because_of_the_machine(40.0, 14.0, limit_ms));   // 26.0 ms without it
   EXPECT_FALSE(helmcal::soak::slow_because_of_the_machine(40.0, 13.0, limit_ms));  // 27.0 ms: still slow
   EXPECT_FALSE(helmcal::soak::slow_because_of_the_machine(2000.0, 0.0, limit_ms)); // a silence, canary on time
+}
+
+TEST(LateTicks, KeepsOnlyTicksLaterThanItsMarkAndCountsTheirLatenessInTheWindow) {
+  helmcal::soak::LateTicks late(500us);
+  late.record(t0 + 10ms, t0 + 10ms + 400us);  // within the timer's slack: not kept
+  late.record(t0 + 20ms, t0 + 28ms);          // the simulator's thread ran 8 ms late
+  EXPECT_EQ(late.count(), 1u);
+  EXPECT_DOUBLE_EQ(late.overdue_within(t0, t0 + 100ms).count(), 8.0);
+  EXPECT_DOUBLE_EQ(late.overdue_within(t0 + 24ms, t0 + 100ms).count(), 4.0);
+  EXPECT_DOUBLE_EQ(late.overdue_within(t0, t0 + 15ms).count(), 0.0);
+  EXPECT_DOUBLE_EQ(late.worst().count(), 8.0);
+}
+
+TEST(LateTicks, ASimulatedSensorReportsWhenEachTickWasDueAndRan) {
+  helmcal::sim::World world({});
+  helmcal::sim::SimSensorConfig c;
+  c.rate_hz = 200;
+  helmcal::sim::SimSensorDevice sensor(world, c);
+  std::mutex mutex;
+  std::vector<std::pair<Clock::time_point, Clock::time_point>> ticks;
+  sensor.observe_ticks([&](Clock::time_point due, Clock::time_point ran) {
+    std::lock_guard lock(mutex);
+    ticks.emplace_back(due, ran);
+  });
+  sensor.start();
+  std::this_thread::sleep_for(100ms);
+  sensor.stop();
+  std::lock_guard lock(mutex);
+  ASSERT_GE(ticks.size(), 2u);
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    EXPECT_GE(ticks[i].second, ticks[i].first) << "a tick ran before it was due";
+    // A period apart, or more when the device fell far behind and did not burst to catch up.
+    if (i > 0) {
+      EXPECT_GE(ticks[i].first - ticks[i - 1].first, std::chrono::microseconds(5000)) << "tick " << i;
+    }
+  }
 }
 
 }  // namespace stall_canary_test

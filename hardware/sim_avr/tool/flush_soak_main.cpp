@@ -4,7 +4,8 @@
 // thread of this process that every 1 ms wakes on the same clock and sends a byte through a pty of
 // its own, tells the machine's stalls from the line's: a slow read during which the canary was
 // overdue (late to wake, or its byte late out of the pty) for at least the read's excess over two
-// periods would not have been slow without the stall, and is reported as the machine's. The
+// periods would not have been slow without the stall, and is reported as the machine's; on the
+// simulated bridge, so is one that the simulator's own tick, run late, made slow (LateTicks). The
 // program exits 1 if there was a timeout or a slow read that was not the machine's.
 //   helmcal-flush-soak --device sim|avr --backend asio|serialport [--cycles N] [--rate-hz R]
 //                      [--drain-ms D] [--idle-ms I] [--seed S] [--select flush|after]
@@ -91,6 +92,7 @@ int main(int argc, char** argv) {
   if (o.idle_ms < 0) o.idle_ms = period_ms;
 
   helmcal::sim::World world({});
+  helmcal::soak::LateTicks late_ticks(500us);
   std::unique_ptr<helmcal::sim::SimSensorDevice> sim;
   std::unique_ptr<helmcal::sim_avr::EmulatedBridge> avr;
   std::string path;
@@ -98,6 +100,7 @@ int main(int argc, char** argv) {
     helmcal::sim::SimSensorConfig c;
     c.rate_hz = o.rate_hz;
     sim = std::make_unique<helmcal::sim::SimSensorDevice>(world, c);
+    sim->observe_ticks([&late_ticks](auto due, auto ran) { late_ticks.record(due, ran); });
     sim->start();
     path = sim->path();
   } else {
@@ -130,6 +133,7 @@ int main(int argc, char** argv) {
   long silences = 0;
   long machine_silences = 0;  // of the silences, those the canary's stall explains
   long wake_silences = 0;     // of those, the ones its late wakes alone explain
+  long tick_silences = 0;     // of those, the ones the simulator's late ticks explain and the canary does not
   double worst_line_ms = 0;    // the worst read that was not the machine's
   long timeouts = 0;
   const helmcal::soak::StallCanary canary(1ms, 500us);
@@ -168,11 +172,17 @@ int main(int argc, char** argv) {
       ++silences;
       const double overdue_ms = canary.overdue_within(t0, t1).count();
       const double waking_ms = canary.overdue_waking_within(t0, t1).count();
-      machines = helmcal::soak::slow_because_of_the_machine(ms, overdue_ms, 2 * period_ms);
+      // The larger of the two stalls, not their sum: they may be one stall seen twice.
+      const double tick_ms = late_ticks.overdue_within(t0, t1).count();
+      const bool canarys = helmcal::soak::slow_because_of_the_machine(ms, overdue_ms, 2 * period_ms);
+      machines = helmcal::soak::slow_because_of_the_machine(ms, std::max(overdue_ms, tick_ms), 2 * period_ms);
       if (machines) ++machine_silences;
+      if (machines && !canarys) ++tick_silences;
       if (helmcal::soak::slow_because_of_the_machine(ms, waking_ms, 2 * period_ms)) ++wake_silences;
-      fmt::print(stderr, "cycle {}: read took {:.1f} ms (period {:.2f} ms), canary overdue {:.1f} ms in it ({:.1f} of it late to wake): {}\n",
-                 k, ms, period_ms, overdue_ms, waking_ms, machines ? "the machine's" : "the line's");
+      fmt::print(stderr,
+                 "cycle {}: read took {:.1f} ms (period {:.2f} ms), canary overdue {:.1f} ms in it ({:.1f} of it late to "
+                 "wake), the simulator's ticks {:.1f} ms: {}\n",
+                 k, ms, period_ms, overdue_ms, waking_ms, tick_ms, machines ? "the machine's" : "the line's");
     }
     if (!machines) worst_line_ms = std::max(worst_line_ms, ms);
   }
@@ -190,11 +200,13 @@ int main(int argc, char** argv) {
       sum / static_cast<double>(sorted.size()),
       at(0.5), at(0.99), sorted.back(), sorted.back() / period_ms, stats.garbage_lines);
   fmt::print(
-      "  of the {} over 2 periods: {} the machine's (the canary overdue for the excess; {} by its late wakes alone), {} the "
-      "line's; worst read not the machine's {:.2f} ms ({:.2f} periods); canary{}: {} ticks over 0.5 ms late, worst wake "
-      "{:.1f} ms late, worst byte through its pty {:.1f} ms\n",
-      silences, machine_silences, wake_silences, silences - machine_silences, worst_line_ms, worst_line_ms / period_ms,
-      canary.has_pty() ? "" : " (no pty: wakes only)", canary.stalls(), canary.worst_wake().count(), canary.worst_pty().count());
+      "  of the {} over 2 periods: {} the machine's (the canary or the simulator's tick overdue for the excess; {} by the "
+      "canary's late wakes alone, {} by the simulator's late ticks and not the canary), {} the line's; worst read not the "
+      "machine's {:.2f} ms ({:.2f} periods); canary{}: {} ticks over 0.5 ms late, worst wake {:.1f} ms late, worst byte "
+      "through its pty {:.1f} ms; simulator: {} ticks over 0.5 ms late, worst {:.1f} ms\n",
+      silences, machine_silences, wake_silences, tick_silences, silences - machine_silences, worst_line_ms,
+      worst_line_ms / period_ms, canary.has_pty() ? "" : " (no pty: wakes only)", canary.stalls(),
+      canary.worst_wake().count(), canary.worst_pty().count(), late_ticks.count(), late_ticks.worst().count());
   sensor.close();
   return silences == machine_silences && timeouts == 0 ? 0 : 1;
 }

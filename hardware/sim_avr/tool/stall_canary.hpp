@@ -7,8 +7,8 @@
 // reader, the same worker the soak's line needs). On a machine shared with builds either part
 // can take tens of milliseconds; a read that spans such a stall is slow because of the machine,
 // not the line. The canary shares neither the serial backends nor the line layer nor the
-// simulator, so a read that was slow while the canary was on time is counted as the line's (that
-// includes a stall of the simulator's own thread alone, which errs against the code, not for it).
+// simulator, so a stall of the simulator's own thread alone is not the canary's to see: LateTicks
+// below records those from the simulated sensor's own ticks.
 #pragma once
 
 #include <fcntl.h>
@@ -139,6 +139,42 @@ class StallCanary {
   std::vector<Stall> stalls_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
+};
+
+// The simulated sensor's own late ticks (PtyDevice::observe_ticks): a sample written late because
+// the simulator's thread was not run when its tick was due. The canary cannot see those, since the
+// scheduler may run its thread and not the simulator's; a read that such a tick made slow is the
+// machine's as well.
+class LateTicks {
+ public:
+  using Millis = std::chrono::duration<double, std::milli>;
+  explicit LateTicks(std::chrono::microseconds record_over) : record_over_(record_over) {}
+
+  // On the simulator's thread.
+  void record(Clock::time_point due, Clock::time_point ran) {
+    if (ran - due <= record_over_) return;
+    std::lock_guard lock(mutex_);
+    late_.push_back({due, ran, ran});
+  }
+  Millis overdue_within(Clock::time_point from, Clock::time_point to) const {
+    std::lock_guard lock(mutex_);
+    return soak::overdue_within(late_, from, to);
+  }
+  std::size_t count() const {
+    std::lock_guard lock(mutex_);
+    return late_.size();
+  }
+  Millis worst() const {
+    std::lock_guard lock(mutex_);
+    Clock::duration w{};
+    for (const Stall& s : late_) w = std::max(w, s.woke - s.due);
+    return w;
+  }
+
+ private:
+  const std::chrono::microseconds record_over_;
+  mutable std::mutex mutex_;
+  std::vector<Stall> late_;
 };
 
 }  // namespace helmcal::soak
