@@ -91,7 +91,8 @@ std::vector<NamedPort> named_ports(const LabConfig& config, const YAML::Node& ro
     }
   }
   serial({"reference"}, "reference", config.reference.serial);
-  if (config.monitor) serial({"monitor"}, "monitor", config.monitor->line.serial);
+  // `use: reference` has no port of its own: the reference is the monitor.
+  if (config.monitor && !config.monitor->is_reference) serial({"monitor"}, "monitor", config.monitor->line.serial);
   for (auto& p : out) p.identity = port_identity(p.path);
   return out;
 }

@@ -115,7 +115,7 @@ std::vector<LockEndpoint> lab_endpoints(const LabConfig& config) {
   }
   for (const LabSensor& sensor : config.sensors) out.push_back(serial_endpoint(sensor.serial().path));
   out.push_back(serial_endpoint(config.reference.serial.path));
-  if (config.monitor) out.push_back(serial_endpoint(config.monitor->line.serial.path));
+  if (config.monitor && !config.monitor->is_reference) out.push_back(serial_endpoint(config.monitor->line.serial.path));
   return out;
 }
 

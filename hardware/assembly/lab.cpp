@@ -22,7 +22,10 @@ Lab make_lab(const LabConfig& config, DriverLog log) {
   lab.supply = std::make_unique<ModbusCoilSupply>(config.supply, real_clock(), std::move(log));
   for (const LabSensor& sensor : config.sensors) lab.sensors.push_back({sensor.name, make_sensor_driver(sensor)});
   lab.reference = std::make_unique<ReferenceMagnetometer>(config.reference);
-  if (config.monitor) lab.monitor = std::make_unique<ReferenceMagnetometer>(config.monitor->line);
+  // `use: reference`: lab.monitor stays null; the session lends the reference as the monitor.
+  if (config.monitor && !config.monitor->is_reference) {
+    lab.monitor = std::make_unique<ReferenceMagnetometer>(config.monitor->line);
+  }
   // lab.fixture stays null: a real lab has a person, whom the sequencer asks. A simulated lab's
   // operator comes from the simulator (sim::make_lab_with_operator).
   return lab;

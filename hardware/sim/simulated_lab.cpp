@@ -86,7 +86,14 @@ Settings parse_settings(const hardware::LabConfig& config) {
   s.supply = parse_sim_supply_config(f.get("supply"), file);
   s.sensors = parse_sensor_slots(config, f);
   s.reference = parse_sim_reference_config(f.get("reference"), file);
-  if (config.monitor) {
+  if (config.monitor && config.monitor->is_reference) {
+    // The simulated reference is the monitor, moved by the simulated operator: no second fluxgate.
+    if (f.has("monitor")) {
+      throw f.error_at(f.get("monitor"), "simulation.monitor describes a separate monitor, and the lab's monitor: "
+                                         "is use: reference (the simulated reference, moved to its place): remove "
+                                         "simulation.monitor, or give monitor: its own port");
+    }
+  } else if (config.monitor) {
     s.monitor = parse_sim_monitor_config(f.get("monitor"), file);
     // The lab says where its monitor stands; the simulation may put the true one elsewhere.
     if (!s.monitor->position_m) s.monitor->position_m = config.monitor->position_m;
@@ -526,7 +533,7 @@ hardware::LabConfig SimulatedLab::lab_config() const {
   }
   c.reference.serial.path = e.reference;
   c.reference.serial.backend = "auto";
-  if (c.monitor) {
+  if (c.monitor && !c.monitor->is_reference) {
     c.monitor->line.serial.path = e.monitor;
     c.monitor->line.serial.backend = "auto";
   }
