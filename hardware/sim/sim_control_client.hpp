@@ -66,6 +66,7 @@ class SimControlClient final : public hardware::FixtureControl {
   // FixtureControl
   void set_orientation(hardware::Orientation o) override;
   hardware::Orientation orientation() override;
+  void place_reference(const Vec3& position_coil_m) override { set_reference_position(position_coil_m); }
 
   // The simulated operator moves the reference magnetometer (metres from the coil centre, coil
   // frame); it then reads the field there. And where it stands now.

@@ -42,6 +42,7 @@ json monitor_json(const MonitorBaselineRecord& m) {
           {"coil_matrix_ut_per_a", mat3_json(m.coil_matrix_ut_per_a)},
           {"coil_matrix_sigma_ut_per_a", mat3_json(m.coil_matrix_sigma_ut_per_a)},
           {"samples", m.samples},
+          {"is_reference", m.is_reference},
           {"reversals", reversals_json(m.reversals, "monitor_ut")}};
 }
 
@@ -54,6 +55,8 @@ MonitorBaselineRecord monitor_from(const json& j) {
   m.coil_matrix_sigma_ut_per_a = mat3_from(j.at("coil_matrix_sigma_ut_per_a"));
   m.samples = j.at("samples").get<int>();
   m.reversals = reversals_from(j, "monitor_ut");
+  // Written before the reference could be the monitor: a separate instrument.
+  m.is_reference = j.contains("is_reference") && j.at("is_reference").get<bool>();
   return m;
 }
 

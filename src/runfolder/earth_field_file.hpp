@@ -41,6 +41,9 @@ struct MonitorBaselineRecord {
   Mat3 coil_matrix_sigma_ut_per_a = Mat3::Zero();
   int samples = 0;                                 // per reading
   std::vector<ReversalRecord> reversals;           // reference_ut holds the monitor's mean
+  // The monitor is the reference itself (`monitor: {use: reference}`), moved to position_m after
+  // the estimate at the centre: its reversals were run again there, after the reference's.
+  bool is_reference = false;
 };
 
 struct EarthFieldFile {

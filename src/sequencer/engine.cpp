@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <spdlog/fmt/fmt.h>
+
 #include "common/error.hpp"
 #include "common/version.hpp"
 #include "hardware/hardware_error.hpp"
@@ -175,6 +177,22 @@ void Engine::confirm(const std::string& instruction, std::optional<Orientation> 
   }
   std::string text = instruction;
   if (orientation) text += " [fixture: satellite " + std::string(hardware::describe(*orientation)) + "]";
+  ask_operator(text, instruction);
+}
+
+void Engine::move_reference(const std::string& instruction, const Vec3& position_coil_m) {
+  outputs_off("operator moves the reference magnetometer");
+  if (lab_.fixture) {
+    lab_.fixture->place_reference(position_coil_m);
+    log_->info("simulated operator: reference at ({:.3f}, {:.3f}, {:.3f}) m ({})", position_coil_m(0),
+               position_coil_m(1), position_coil_m(2), instruction);
+    options_.operator_io->tell("[simulated operator] " + instruction + " -> done");
+    return;
+  }
+  ask_operator(instruction, instruction);
+}
+
+void Engine::ask_operator(const std::string& text, const std::string& instruction) {
   log_->info("prompt: {}", text);
   notify([&](RunObserver& o) { o.on_prompt("confirm", text); });
   const bool confirmed = options_.operator_io->confirm(text);
@@ -210,7 +228,11 @@ void Engine::open_instruments() {
     const std::string ref_id = lab_.reference->open();
     instruments_.push_back({"reference", lab_.reference->describe(), ref_id});
   }
-  if (lab_.monitor) {
+  if (lab_.monitor && lab_.monitor == lab_.reference) {
+    // `use: reference`: the same instrument, its port already open.
+    instruments_.push_back({"monitor", "the reference (monitor: use: reference), at its monitoring place after "
+                                       "earth_field", instruments_.back().identification});
+  } else if (lab_.monitor) {
     const std::string monitor_id = lab_.monitor->open();
     instruments_.push_back({"monitor", lab_.monitor->describe(), monitor_id});
   }
@@ -371,6 +393,14 @@ RunSummary Engine::run() {
         confirm("Resuming run " + options_.run_dir + ": make sure the satellite is " +
                     std::string(hardware::describe(fixture)),
                 fixture);
+        // The reference as the monitor stays where the earth_field step left it.
+        if (lab_.monitor_is_reference && data_.coils && data_.coils->monitor) {
+          const Vec3& p = lab_.monitor_position_m;
+          move_reference(fmt::format("Resuming run {}: make sure the reference magnetometer is at its monitoring "
+                                     "place, ({:.3f}, {:.3f}, {:.3f}) m from the coil centre in the coil frame",
+                                     options_.run_dir, p(0), p(1), p(2)),
+                         p);
+        }
       }
       first_to_run = false;
       safe_point("before step " + std::to_string(index + 1) + " (" + step.kind() + ", " + step.location + ")");

@@ -108,6 +108,7 @@ class Engine : private StepControl {
   void outputs_off(const char* why) noexcept override;
   bool outputs_are_on() const override { return outputs_active_; }
   void confirm(const std::string& instruction, std::optional<Orientation> orientation) override;
+  void move_reference(const std::string& instruction, const Vec3& position_coil_m) override;
   // One observer that throws is dropped (logged once), never fails the run.
   void notify(const std::function<void(RunObserver&)>& call) noexcept override;
   void record_point(int step, const std::string& sweep, long point, const std::string& rows_csv) override;
@@ -115,6 +116,8 @@ class Engine : private StepControl {
   void point_done(int step, long point) override;
 
   // The run (engine.cpp).
+  // A prompt the operator confirms (Enter) or refuses (the run aborts, naming `instruction`).
+  void ask_operator(const std::string& text, const std::string& instruction);
   void open_instruments();
   void restore_from_journal();
   void restore_left_out_sensors();

@@ -48,6 +48,10 @@ struct EngineLab {
   // The monitor magnetometer at its own place in the cage (lab config monitor:), or null.
   hardware::Magnetometer* monitor = nullptr;
   Vec3 monitor_position_m = Vec3::Zero();         // coil frame
+  // The monitor is the reference itself (lab config `monitor: {use: reference}`; then monitor ==
+  // reference): earth_field moves it from the centre to monitor_position_m once E and K are known,
+  // and it stays there, so no later step may read it as the centre's field.
+  bool monitor_is_reference = false;
 
   std::vector<SensorUnderTest> all_sensors() const {
     if (!sensors.empty()) return sensors;
@@ -72,6 +76,9 @@ class StepControl {
   virtual bool outputs_are_on() const = 0;
   // Outputs off while the operator (or the simulated fixture) turns the satellite.
   virtual void confirm(const std::string& instruction, std::optional<Orientation> orientation) = 0;
+  // Outputs off while the operator (or the simulated operator) moves the reference magnetometer
+  // to `position_coil_m` (metres from the centre, coil frame): the reference as the monitor.
+  virtual void move_reference(const std::string& instruction, const Vec3& position_coil_m) = 0;
   // Tells the live view, if any; never fails the run.
   virtual void notify(const std::function<void(RunObserver&)>& call) = 0;
   // A sweep's point: its rows go to measurements.csv and the journal (fsync'd) before the next

@@ -2,7 +2,11 @@
 // checks, and a verification of the compensation with a few test vectors (zero among them). With
 // a monitor, the same reversals give its baseline E_m and coil matrix K_m at its own place: read
 // in the same settled windows as the reference, so d(t) = m(t) - K_m I(t) - E_m is zero then.
+// When the monitor is the reference itself (`monitor: {use: reference}`), it cannot be at both
+// places: once E, K and the verification are done at the centre, the operator moves it to the
+// monitor's place and the reversals are run again there for E_m and K_m.
 #include <Eigen/LU>
+#include <spdlog/fmt/fmt.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +36,38 @@ int monitor_samples_for(int reference_samples, const hardware::Magnetometer& ref
   const double ratio = reference.rate_hz() > 0 ? monitor.rate_hz() / reference.rate_hz() : 1.0;
   return std::max(3, static_cast<int>(std::lround(reference_samples * ratio)));
 }
+
+// The reference, moved to the monitor's place, reads the reversals again there: E_m and K_m.
+void run_reversals_at_monitor_place(const EarthFieldStep& s, StepContext& ctx,
+                                    std::array<calibration::ReversalReading, 3>& monitor_axes,
+                                    runfolder::MonitorBaselineRecord& monitor_file) {
+  const EngineLab& lab = ctx.lab;
+  const Vec3& p = lab.monitor_position_m;
+  ctx.control.move_reference(
+      fmt::format("Move the reference magnetometer to its monitoring place, ({:.3f}, {:.3f}, {:.3f}) m from the coil "
+                  "centre in the coil frame (the lab config's monitor: use: reference), keeping its axes as they were "
+                  "at the centre; it stays there for the rest of the campaign",
+                  p(0), p(1), p(2)),
+      p);
+  ctx.control.outputs_on();
+  for (int j = 0; j < 3; ++j) {
+    auto& m = monitor_axes[j];
+    m.current_a = s.current_a;
+    for (int sign : {+1, -1}) {
+      ctx.control.safe_point("in the Earth-field estimate at the monitor's place");
+      Vec3 current = Vec3::Zero();
+      current(j) = sign * s.current_a;
+      lab.supply->set_currents(current);
+      const ReferenceAverage a = read_reference(ctx, s.samples, s.settle);
+      (sign > 0 ? m.plus_ut : m.minus_ut) = a.mean_ut;
+      (sign > 0 ? m.plus_sem_ut : m.minus_sem_ut) = a.sem_ut;
+      monitor_file.reversals.push_back({hardware::kAxisNames[j], current(j), a.mean_ut, a.sem_ut, a.used});
+      ctx.log.info("earth_field: at the monitor's place, axis {} {:+.3f} A -> ({:.3f}, {:.3f}, {:.3f}) uT",
+                   hardware::kAxisNames[j], current(j), a.mean_ut(0), a.mean_ut(1), a.mean_ut(2));
+    }
+  }
+  lab.supply->set_currents(Vec3::Zero());
+}
 }  // namespace
 
 EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
@@ -45,7 +81,11 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
   std::array<calibration::ReversalReading, 3> monitor_axes;
   runfolder::EarthFieldFile file;
   runfolder::MonitorBaselineRecord monitor_file;
-  const int monitor_samples = lab.monitor ? monitor_samples_for(s.samples, *lab.reference, *lab.monitor) : 0;
+  // A separate monitor is read beside the reference; the reference as the monitor, after the move.
+  const bool separate_monitor = lab.monitor && !lab.monitor_is_reference;
+  const int monitor_samples = !lab.monitor             ? 0
+                              : lab.monitor_is_reference ? s.samples
+                                                         : monitor_samples_for(s.samples, *lab.reference, *lab.monitor);
   for (int j = 0; j < 3; ++j) {
     auto& r = axes[j];
     r.current_a = s.current_a;
@@ -55,7 +95,7 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
       current(j) = sign * s.current_a;
       lab.supply->set_currents(current);
       ReferenceAverage a;
-      if (lab.monitor) {
+      if (separate_monitor) {
         const ReferenceAndMonitor both = read_reference_and_monitor(ctx, s.samples, monitor_samples, s.settle);
         a = both.reference;
         auto& m = monitor_axes[j];
@@ -83,22 +123,6 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
 
   EarthFieldOutcome outcome;
   outcome.estimate = est;
-  if (lab.monitor) {
-    const calibration::EarthFieldEstimate m = calibration::estimate_earth_field(monitor_axes);
-    outcome.coils.monitor = MonitorBaseline{m.earth_field_ut, m.coil_matrix_ut_per_a};
-    monitor_file.position_m = lab.monitor_position_m;
-    monitor_file.earth_field_ut = m.earth_field_ut;
-    monitor_file.earth_field_sigma_ut = m.earth_field_sigma_ut;
-    monitor_file.coil_matrix_ut_per_a = m.coil_matrix_ut_per_a;
-    monitor_file.coil_matrix_sigma_ut_per_a = m.coil_matrix_sigma_ut_per_a;
-    monitor_file.samples = monitor_samples;
-    file.monitor = monitor_file;
-    ctx.log.info("earth_field: monitor E_m = ({:.3f}, {:.3f}, {:.3f}) +- ({:.4f}, {:.4f}, {:.4f}) uT, K_m diagonal "
-                 "({:.3f}, {:.3f}, {:.3f}) uT/A",
-                 m.earth_field_ut(0), m.earth_field_ut(1), m.earth_field_ut(2), m.earth_field_sigma_ut(0),
-                 m.earth_field_sigma_ut(1), m.earth_field_sigma_ut(2), m.coil_matrix_ut_per_a(0, 0),
-                 m.coil_matrix_ut_per_a(1, 1), m.coil_matrix_ut_per_a(2, 2));
-  }
   outcome.coils.earth_field_ut = est.earth_field_ut;
   outcome.coils.matrix_used_ut_per_a = s.use_estimated_matrix ? est.coil_matrix_ut_per_a : lab.configured_matrix_ut_per_a;
   const CoilModel& coils = outcome.coils;
@@ -134,6 +158,30 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
                         std::to_string(s.verify_ut.size()) + " vectors, limit " + std::to_string(s.max_error_ut) +
                         " uT (max_error_ut)"});
   outcome.max_verification_error_ut = max_error;
+
+  // The operator is not asked to move the reference for a run that stops at a failed check.
+  const bool stops = s.fail_on_check &&
+                     std::any_of(checks.begin(), checks.end(), [](const calibration::Check& c) { return !c.passed; });
+  const bool move_reference = lab.monitor_is_reference && !stops;
+  if (move_reference) run_reversals_at_monitor_place(s, ctx, monitor_axes, monitor_file);
+  if (separate_monitor || move_reference) {
+    const calibration::EarthFieldEstimate m = calibration::estimate_earth_field(monitor_axes);
+    outcome.coils.monitor = MonitorBaseline{m.earth_field_ut, m.coil_matrix_ut_per_a};
+    monitor_file.position_m = lab.monitor_position_m;
+    monitor_file.earth_field_ut = m.earth_field_ut;
+    monitor_file.earth_field_sigma_ut = m.earth_field_sigma_ut;
+    monitor_file.coil_matrix_ut_per_a = m.coil_matrix_ut_per_a;
+    monitor_file.coil_matrix_sigma_ut_per_a = m.coil_matrix_sigma_ut_per_a;
+    monitor_file.samples = monitor_samples;
+    monitor_file.is_reference = lab.monitor_is_reference;
+    file.monitor = monitor_file;
+    ctx.log.info("earth_field: {} E_m = ({:.3f}, {:.3f}, {:.3f}) +- ({:.4f}, {:.4f}, {:.4f}) uT, K_m diagonal "
+                 "({:.3f}, {:.3f}, {:.3f}) uT/A",
+                 lab.monitor_is_reference ? "the reference as the monitor" : "monitor", m.earth_field_ut(0),
+                 m.earth_field_ut(1), m.earth_field_ut(2), m.earth_field_sigma_ut(0), m.earth_field_sigma_ut(1),
+                 m.earth_field_sigma_ut(2), m.coil_matrix_ut_per_a(0, 0),
+                 m.coil_matrix_ut_per_a(1, 1), m.coil_matrix_ut_per_a(2, 2));
+  }
 
   file.earth_field_ut = est.earth_field_ut;
   file.earth_field_sigma_ut = est.earth_field_sigma_ut;

@@ -51,7 +51,10 @@ std::vector<std::string> LabSession::sensor_names() const {
   return out;
 }
 hardware::Magnetometer& LabSession::reference() { return *lab_->reference; }
-hardware::Magnetometer* LabSession::monitor() { return lab_->monitor.get(); }
+hardware::Magnetometer* LabSession::monitor() {
+  if (config().monitor && config().monitor->is_reference) return lab_->reference.get();
+  return lab_->monitor.get();
+}
 hardware::FixtureControl* LabSession::fixture() { return lab_->fixture.get(); }
 
 InstrumentSession::InstrumentSession(const std::optional<std::string>& config_path, const LabUser& user)
@@ -80,8 +83,11 @@ sequencer::EngineLab CoilSession::engine_lab() {
   lab.sensor = &lab_->sensor();
   for (const auto& s : lab_->sensors) lab.sensors.push_back({s.name, s.device.get()});
   lab.reference = lab_->reference.get();
-  lab.monitor = lab_->monitor.get();
-  if (config().monitor) lab.monitor_position_m = config().monitor->position_m;
+  lab.monitor = monitor();
+  if (config().monitor) {
+    lab.monitor_position_m = config().monitor->position_m;
+    lab.monitor_is_reference = config().monitor->is_reference;
+  }
   lab.fixture = lab_->fixture.get();
   lab.configured_matrix_ut_per_a = config().coils.matrix_ut_per_a;
   lab.earth_field_max_ut = config().coils.earth_field_max_ut;

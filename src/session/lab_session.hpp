@@ -72,7 +72,8 @@ class LabSession {
   hardware::Magnetometer& sensor(const std::string& name);
   std::vector<std::string> sensor_names() const;
   hardware::Magnetometer& reference();
-  // The monitor magnetometer (`monitor:` of the lab config), or null when the lab has none.
+  // The monitor magnetometer (`monitor:` of the lab config), or null when the lab has none. With
+  // `use: reference` it is the reference itself (the same object: one port, opened once).
   hardware::Magnetometer* monitor();
   hardware::FixtureControl* fixture();  // null unless a simulated operator turns it
 

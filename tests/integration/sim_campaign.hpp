@@ -36,7 +36,12 @@ class SimCampaign {
                             config_.coils.matrix_ut_per_a, config_.coils.earth_field_max_ut, {}};
     for (const auto& s : lab.sensors) el.sensors.push_back({s.name, s.device.get()});
     el.monitor = lab.monitor.get();
-    if (config_.monitor) el.monitor_position_m = config_.monitor->position_m;
+    if (config_.monitor) {
+      el.monitor_position_m = config_.monitor->position_m;
+      // `use: reference`: the reference itself, moved by the simulated operator (as the session lends it).
+      el.monitor_is_reference = config_.monitor->is_reference;
+      if (el.monitor_is_reference) el.monitor = el.reference;
+    }
     sequencer::EngineOptions o = test_support::engine_options(dir, op_, irq);
     o.resume = resume;
     o.config_text = "sim-fast";

@@ -70,6 +70,7 @@ class ProbeFixture final : public hardware::FixtureControl {
     inner_.set_orientation(o);
   }
   hardware::Orientation orientation() override { return inner_.orientation(); }
+  void place_reference(const hardware::Vec3& position_coil_m) override { inner_.place_reference(position_coil_m); }
 
  private:
   hardware::FixtureControl& inner_;

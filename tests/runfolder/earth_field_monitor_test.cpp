@@ -34,7 +34,7 @@ TEST(EarthFieldMonitor, WrittenAsVersionTwoWithItsKeysAndReadBackAsWritten) {
                         "monitor.earth_field_sigma_ut", "monitor.earth_field_ut", "monitor.position_m",
                         "monitor.reversals", "monitor.reversals[].axis", "monitor.reversals[].current_a",
                         "monitor.reversals[].monitor_ut", "monitor.reversals[].samples", "monitor.reversals[].sem_ut",
-                        "monitor.samples"}) {
+                        "monitor.samples", "monitor.is_reference"}) {
     expected.push_back(k);
   }
   std::sort(expected.begin(), expected.end());
@@ -48,6 +48,19 @@ TEST(EarthFieldMonitor, WrittenAsVersionTwoWithItsKeysAndReadBackAsWritten) {
   EXPECT_EQ(b.monitor->coil_matrix_sigma_ut_per_a, a.monitor->coil_matrix_sigma_ut_per_a);
   ASSERT_EQ(b.monitor->reversals.size(), 1u);
   EXPECT_EQ(b.monitor->reversals[0].reference_ut, a.monitor->reversals[0].reference_ut);
+  EXPECT_FALSE(b.monitor->is_reference);
+}
+
+TEST(EarthFieldMonitor, TheReferenceAsTheMonitorReadsBackAndAnOlderBlockIsASeparateMonitor) {
+  EarthFieldFile a = with_monitor();
+  a.monitor->is_reference = true;
+  const EarthFieldFile b = json::parse(file_text(a)).get<EarthFieldFile>();
+  ASSERT_TRUE(b.monitor.has_value());
+  EXPECT_TRUE(b.monitor->is_reference);
+  // A monitor block written before the key existed: a separate instrument.
+  json older = with_monitor();
+  older["monitor"].erase("is_reference");
+  EXPECT_FALSE(older.get<EarthFieldFile>().monitor->is_reference);
 }
 
 TEST(EarthFieldMonitor, AFileWithoutTheMonitorStaysVersionOneAndReads) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "calibration/constants.hpp"
 #include "calibration/inverse_model.hpp"
@@ -134,6 +135,11 @@ class FakeFixture : public hardware::FixtureControl {
     ++turns;
   }
   Orientation orientation() override { return w_.orientation; }
+  void place_reference(const Vec3& position_coil_m) override {
+    if (w_.outputs_on) outputs_on_while_turning = true;
+    reference_places.push_back(position_coil_m);
+  }
+  std::vector<Vec3> reference_places;
   int turns = 0;
   bool outputs_on_while_turning = false;
 

@@ -7,14 +7,19 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <set>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "calibration/constants.hpp"
 #include "calibration/inverse_model.hpp"
 #include "calibration/sphere_points.hpp"
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
+#include "runfolder/earth_field_file.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/calibrate_dataset.hpp"
 #include "sequencer/calibrate_options.hpp"
@@ -47,6 +52,14 @@ class RecordingControl : public StepControl {
   }
   bool outputs_are_on() const override { return on_; }
   void confirm(const std::string&, std::optional<Orientation>) override { ++confirms; }
+  // The reference as the monitor: where it was moved to, and whether the outputs were on then.
+  void move_reference(const std::string&, const Vec3& position_coil_m) override {
+    outputs_off("moving the reference");
+    moves.push_back(position_coil_m);
+    if (on_move) on_move();
+  }
+  std::vector<Vec3> moves;
+  std::function<void()> on_move;  // what the move changes in the fake world
   void notify(const std::function<void(RunObserver&)>& call) override {
     RunObserver nobody;
     call(nobody);
@@ -98,6 +111,52 @@ TEST(StepRunners, EarthFieldReturnsTheEstimateItMeasuredAndLeavesTheCoilsAtZero)
   EXPECT_TRUE(fs::exists(b.dir.path() / "earth_field.json"));
   EXPECT_TRUE(fs::exists(b.dir.path() / "cage.json"));
   for (const auto& c : out.checks) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
+}
+
+TEST(StepRunners, EarthFieldWithTheReferenceAsTheMonitorMeasuresAtTheCentreThenMovesItAndMeasuresThere) {
+  RunnerBench b;
+  b.lab.monitor = &b.reference;
+  b.lab.monitor_is_reference = true;
+  b.lab.monitor_position_m = Vec3(0.22, 0.0, -0.18);
+  const Mat3 k_centre = b.world.k;
+  // At the monitor's place the coils make less field, and the room's field is another.
+  b.control.on_move = [&] {
+    b.world.k *= 0.9;
+    b.world.earth_ut += Vec3(0.5, -0.3, 0.2);
+  };
+  StepContext ctx = b.context();
+  const EarthFieldOutcome out = run_earth_field(EarthFieldStep{}, ctx);
+  ASSERT_EQ(b.control.moves.size(), 1u);
+  EXPECT_EQ(b.control.moves[0], b.lab.monitor_position_m);
+  // E, K and the verification before the move; E_m and K_m after it.
+  EXPECT_LT((out.coils.matrix_used_ut_per_a - k_centre).norm(), 1e-9);
+  EXPECT_LT(out.max_verification_error_ut, 1e-6);
+  ASSERT_TRUE(out.coils.monitor.has_value());
+  EXPECT_LT((out.coils.monitor->coil_matrix_ut_per_a - 0.9 * k_centre).norm(), 1e-9);
+  EXPECT_LT((out.coils.monitor->earth_field_ut - (b.world.earth_ut + Vec3(0.2, -0.15, 0.1))).norm(), 1e-9);
+  EXPECT_TRUE(b.world.current_a.isZero());
+  EXPECT_EQ(b.control.safe_points, 6 + 4 + 6);
+  std::ifstream in(b.dir.path() / "earth_field.json");
+  const runfolder::EarthFieldFile file = nlohmann::json::parse(in).get<runfolder::EarthFieldFile>();
+  ASSERT_TRUE(file.monitor.has_value());
+  EXPECT_TRUE(file.monitor->is_reference);
+  EXPECT_EQ(file.monitor->reversals.size(), 6u);
+  EXPECT_EQ(file.reversals.size(), 6u);
+  EXPECT_EQ(file.monitor->position_m, b.lab.monitor_position_m);
+}
+
+TEST(StepRunners, EarthFieldDoesNotAskForTheMoveWhenAFailedCheckStopsTheRun) {
+  RunnerBench b;
+  b.lab.monitor = &b.reference;
+  b.lab.monitor_is_reference = true;
+  b.lab.monitor_position_m = Vec3(0.22, 0.0, -0.18);
+  StepContext ctx = b.context();
+  EarthFieldStep step;
+  step.matrix_tolerance = 1e-6;  // fails: the world's K is not the configured 40 uT/A identity
+  const EarthFieldOutcome out = run_earth_field(step, ctx);
+  EXPECT_TRUE(b.control.moves.empty());
+  EXPECT_FALSE(out.coils.monitor.has_value());
+  EXPECT_THROW(enforce_earth_field_checks(step, out, *b.log), JobError);
 }
 
 TEST(StepRunners, EarthFieldChecksFailTheStepOnlyWhenItSaysSo) {
