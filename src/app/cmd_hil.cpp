@@ -79,7 +79,14 @@ int run_hil(const HilArgs& a) {
     throw InputError("--ambient cancel with --cage: the cage file holds no monitor baseline (E_m and K_m come from "
                      "the earth_field step's reversals): leave --cage out, so the estimate runs and measures them");
   }
-  sequencer::check_physics(in.procedure, lab_limits(in.config));
+  if (a.ambient && *a.ambient != "off" && in.config.monitor->is_reference) {
+    throw InputError(fmt::format("--ambient {}: the monitor of {} is the reference magnetometer (monitor: use: "
+                                 "reference), and hil reads the reference at the coil centre for every set, so it "
+                                 "cannot watch the ambient field from the monitor's place: give the lab a separate "
+                                 "monitor magnetometer (docs/ambient.md), or leave --ambient out",
+                                 *a.ambient, in.recorded_config_path()));
+  }
+  sequencer::check_physics(in.procedure, lab_limits_reference_at_centre(in.config));
   std::optional<runfolder::CageFile> cage;
   if (a.cage) {
     cage = read_matching_cage(*a.cage, in.recorded_config_path(), in.config_text, "hil");
@@ -126,6 +133,7 @@ int run_hil(const HilArgs& a) {
   options.interrupts = &interrupts;
   options.tty_progress = ::isatty(STDERR_FILENO) == 1;
   sequencer::EngineLab engine_lab = lab->engine_lab();
+  keep_reference_at_centre(engine_lab);
   sequencer::RunSummary summary;
   {
     sequencer::Engine engine(in.procedure, engine_lab, options);

@@ -141,7 +141,7 @@ int run_play(const PlayArgs& a) {
     if (a.resume) check_profile_matches_copy(a.profile, *a.resume);
   }
   load_lab_inputs(in, a.config, a.resume ? *a.resume : std::string(), "play");
-  sequencer::check_physics(in.procedure, lab_limits(in.config));
+  sequencer::check_physics(in.procedure, lab_limits_reference_at_centre(in.config));
   std::optional<runfolder::CageFile> cage;
   if (cage_path) cage = read_matching_cage(*cage_path, in.recorded_config_path(), in.config_text, "play");
 
@@ -170,6 +170,7 @@ int run_play(const PlayArgs& a) {
   if (!a.resume) log->info("profile {} copied as {}", a.profile, (std::filesystem::path(run_dir) / runfolder::kPlaybackProfileFileName).string());
   const auto lab = open_run_lab(in.config_path, "play", run_dir, !a.resume, log, in.config_origin);
   sequencer::EngineLab engine_lab = lab->engine_lab();
+  keep_reference_at_centre(engine_lab);
 
   sequencer::SignalScope signals(interrupts);
   sequencer::ConsoleOperator console(std::cin, std::cerr, a.yes);

@@ -26,10 +26,26 @@ sequencer::LabLimits lab_limits(const hardware::LabConfig& config) {
   l.sensor_names.clear();
   for (const hardware::LabSensor& sensor : config.sensors) l.sensor_names.push_back(sensor.name);
   l.has_monitor = config.monitor.has_value();
+  l.monitor_is_reference = config.monitor && config.monitor->is_reference;
   const sequencer::CampaignFigures figures = campaign_figures(config);
   l.supply = figures.supply;
   l.reference_rate_hz = figures.reference_rate_hz;
   return l;
+}
+
+sequencer::LabLimits lab_limits_reference_at_centre(const hardware::LabConfig& config) {
+  sequencer::LabLimits l = lab_limits(config);
+  if (l.monitor_is_reference) {
+    l.has_monitor = false;
+    l.monitor_is_reference = false;
+  }
+  return l;
+}
+
+void keep_reference_at_centre(sequencer::EngineLab& lab) {
+  if (!lab.monitor_is_reference) return;
+  lab.monitor = nullptr;
+  lab.monitor_is_reference = false;
 }
 
 std::vector<runfolder::SensorEntry> sensor_placements(const hardware::LabConfig& config,

@@ -38,6 +38,12 @@ void load_lab_inputs(RunInputs& in, const std::optional<std::string>& config_pat
 
 sequencer::LabLimits lab_limits(const hardware::LabConfig& config);
 
+// `play` and `hil` read the reference as the field at the centre all through, so on a lab whose
+// monitor is the reference (monitor: use: reference) they run as on a lab without a monitor: the
+// reference is not moved and no ambient change is recorded. Both the limits and the engine's lab.
+sequencer::LabLimits lab_limits_reference_at_centre(const hardware::LabConfig& config);
+void keep_reference_at_centre(sequencer::EngineLab& lab);
+
 // The lab's figures the campaign-time estimate needs (supply slew, ramp step, polling, each
 // link's request budget, the sensor's and the reference's rates).
 sequencer::CampaignFigures campaign_figures(const hardware::LabConfig& config);

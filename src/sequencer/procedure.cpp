@@ -213,6 +213,37 @@ Procedure load_procedure(const std::string& path) {
   return parse_procedure(text.str(), path);
 }
 
+namespace {
+// With `monitor: {use: reference}` the first earth_field step moves the reference to the monitor's
+// place for the rest of the campaign. A step that reads the reference as the field at the centre
+// would then read it elsewhere: refused here rather than brought back with a prompt, since moving
+// it back would lose the monitor's place (and its K_m) for every sweep after.
+void check_reference_left_at_monitor(const Procedure& p, const LabLimits& limits) {
+  if (!limits.monitor_is_reference) return;
+  const Step* moved = nullptr;
+  for (const Step& step : p.steps) {
+    const bool earth_field = std::holds_alternative<EarthFieldStep>(step.body);
+    const bool playback = std::holds_alternative<PlaybackStep>(step.body);
+    if (moved && earth_field) {
+      throw InputError(step.location + ": a second earth_field: on this lab the monitor is the reference "
+                       "magnetometer (monitor: use: reference in " + limits.config_path + "), which the earth_field "
+                       "step at " + moved->location + " leaves at its monitoring place, and an earth_field step "
+                       "measures E and K with the reference at the coil centre: keep one earth_field step, or give "
+                       "the lab a separate monitor magnetometer (docs/ambient.md)");
+    }
+    if (moved && playback) {
+      throw InputError(step.location + ": playback after the earth_field step at " + moved->location +
+                       ": on this lab the monitor is the reference magnetometer (monitor: use: reference in " +
+                       limits.config_path + "), which that step leaves at its monitoring place, and a playback "
+                       "reads the reference as the field at the coil centre: play the profile with `helmcal play` "
+                       "(it keeps the reference at the centre on such a lab), or give the lab a separate monitor "
+                       "magnetometer (docs/ambient.md)");
+    }
+    if (earth_field && !moved) moved = &step;
+  }
+}
+}  // namespace
+
 void check_physics(const Procedure& p, const LabLimits& limits) {
   const Mat3& k = limits.matrix_ut_per_a;
   if (!k.allFinite() || std::abs(k.determinant()) < 1e-9) {
@@ -244,6 +275,7 @@ void check_physics(const Procedure& p, const LabLimits& limits) {
       }
     }
   };
+  check_reference_left_at_monitor(p, limits);
   for (const Step& step : p.steps) {
     if (const auto* ef = std::get_if<EarthFieldStep>(&step.body)) {
       over(step, "current_a", Vec3::Constant(ef->current_a));

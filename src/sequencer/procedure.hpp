@@ -193,11 +193,15 @@ struct LabLimits {
   std::string config_path;                          // for messages
   std::vector<std::string> sensor_names{"sensor"};  // the lab's sensors: those a procedure may name
   bool has_monitor = false;                         // the lab config has a monitor: section
+  // Its monitor is the reference (monitor: use: reference): the first earth_field step leaves the
+  // reference at the monitor's place, so no step after it may read the reference as the centre's.
+  bool monitor_is_reference = false;
 };
 
 // Every current any step can command must be within max_current_a (and a playback's current steps
 // within the slew limit) with the configured K and any
-// ambient field up to earth_field_max_ut; every sensor the procedure names is one of the lab's.
+// ambient field up to earth_field_max_ut; every sensor the procedure names is one of the lab's; on a
+// lab whose monitor is the reference, no earth_field or playback step after the first earth_field.
 // Throws InputError naming the step's file:line:column.
 void check_physics(const Procedure& procedure, const LabLimits& limits);
 
