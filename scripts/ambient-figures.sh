@@ -5,17 +5,19 @@
 # with `ambient: cancel`: each one's after std over its noise floor, its verdict, its constants
 # against the quiet run's (scripts/compare-calibrations.py), what the monitor recorded (d over the
 # campaign, the points the watch flagged), and the points cancel measured again.
+# `reference`: the quiet run, then the drifting lab with the reference as its monitor
+# (config/simulated-drifting-reference-monitor.yaml) under `ambient: watch` and `ambient: cancel`.
 # `playback`: a 10-minute orbit (ISS, 1 Hz, LVLH) played on the drifting lab with `ambient: off`
 # and with `ambient: cancel`, both at once, and the tracking rms of each (playback.json).
-#   scripts/ambient-figures.sh [OUT_DIR] [campaigns|playback|all]   (default campaigns;
+#   scripts/ambient-figures.sh [OUT_DIR] [campaigns|reference|playback|all]   (default campaigns;
 #                                             HELMCAL=path/to/helmcal to choose the binary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 helmcal=${HELMCAL:-build/src/app/helmcal}
 out=${1:-$(mktemp -d /tmp/ambient-XXXXXX)}
 what=${2:-campaigns}
-case "$what" in campaigns|playback|all) ;; *)
-  echo "ambient-figures.sh: the second argument is campaigns, playback or all (got $what)" >&2; exit 2 ;;
+case "$what" in campaigns|reference|playback|all) ;; *)
+  echo "ambient-figures.sh: the second argument is campaigns, reference, playback or all (got $what)" >&2; exit 2 ;;
 esac
 mkdir -p "$out"
 
@@ -80,6 +82,16 @@ print(f"{len(d)} points; |d| up to {max(d):.3f} uT, within a point up to {max(sp
 PY
 }
 
+reference() {
+procedure_with cancel > "$out/cancel.yaml"
+run quiet config/simulated.yaml procedures/four-orientation.yaml
+run refwatch config/simulated-drifting-reference-monitor.yaml procedures/four-orientation.yaml
+run refcancel config/simulated-drifting-reference-monitor.yaml "$out/cancel.yaml"
+echo "drifting, the reference as the monitor (ambient: cancel) against quiet:"
+python3 scripts/compare-calibrations.py "$out/run-quiet/calibration.json" "$out/run-refcancel/calibration.json" || true
+echo "points cancel measured again: $(grep -c 'measured again with the ambient change' "$out/run-refcancel/campaign.log" || true)"
+}
+
 playback() {
 # The playback: a 10-minute orbit (ISS, 1 Hz, LVLH) on the drifting lab, with `ambient: off` and
 # with `ambient: cancel`; the tracking rms (reference at the centre less the target) of each.
@@ -117,7 +129,8 @@ done
 
 case "$what" in
   campaigns) campaigns ;;
+  reference) reference ;;
   playback) playback ;;
-  all) campaigns; playback ;;
+  all) campaigns; reference; playback ;;
 esac
 echo "folders in $out"
