@@ -41,7 +41,7 @@ const std::map<std::string, std::vector<std::string>> kMeantFor = {
     {"example-riden-lab.yaml", kAllProcedures}, {"simulated.yaml", kAllProcedures},
     {"simulated-mounted.yaml", kAllProcedures}, {"simulated-relays.yaml", kAllProcedures},
     {"simulated-riden.yaml", kAllProcedures}, {"simulated-two-sensors.yaml", with_two_sensor_procedures()},
-    {"simulated-drifting.yaml", kAllProcedures},
+    {"simulated-drifting.yaml", kAllProcedures}, {"simulated-drifting-reference-monitor.yaml", kAllProcedures},
 };
 
 std::set<std::string> yaml_files_in(const fs::path& dir) {
