@@ -18,7 +18,8 @@ std::optional<LabMonitor> parse_lab_monitor(const yaml::Section& top, const std:
   const YAML::Node node = top.get("monitor");
   if (!node || node.IsNull()) {
     throw yaml::error(file, node, "the section 'monitor:' is empty: give its serial:, tag: and position_m: "
-                                  "(docs/lab-config.md), or remove it");
+                                  "(docs/lab-config.md), or use: reference and position_m: to use the "
+                                  "reference as the monitor, or remove it");
   }
   LabMonitor m;
   const yaml::Section f(file, node, "monitor");

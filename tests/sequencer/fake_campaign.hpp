@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -52,6 +53,8 @@ struct FakeCampaign {
   sequencer::RunObserver* observer = nullptr;
   // Set: a campaign of two sensors, "adcs" (`sensor`) and "boom" (this one).
   FakeMagnetometer* second_sensor = nullptr;
+  // Set: the reference is also the monitor (`monitor: {use: reference}`), moved to this place.
+  std::optional<sequencer::Vec3> reference_as_monitor_at_m;
 
   FakeCampaign(const std::string& name, const std::string& metadata = "metadata: {name: engine-test}")
       : procedure(sequencer::parse_procedure(fake_campaign_text(metadata), "engine-test.yaml")),
@@ -72,6 +75,11 @@ struct FakeCampaign {
     world.clock = clock;
     o.observer = observer;
     if (second_sensor) lab.sensors = {{"adcs", &sensor}, {"boom", second_sensor}};
+    if (reference_as_monitor_at_m) {
+      lab.monitor = &reference;
+      lab.monitor_is_reference = true;
+      lab.monitor_position_m = *reference_as_monitor_at_m;
+    }
     sequencer::Engine engine(procedure, lab, o);
     return engine.run();
   }
