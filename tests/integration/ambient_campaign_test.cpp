@@ -18,6 +18,7 @@
 #include "runfolder/earth_field_file.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/integration/step_edges.hpp"
 #include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -72,8 +73,7 @@ TEST(AmbientCampaign, TheMonitorsBaselineIsMeasuredAndItsStepShowsInDAtTheRightT
     last_point = row.point;
     const double t_s = std::chrono::duration<double>(test_support::parse_iso_ms(row.time) - wall_start).count();
     // Away from the step's edges by more than a point lasts and the clocks' disagreement.
-    const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
-    if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15 || t_s < step.at_s - 0.15) {
+    if (test::seconds_from_step_edge(step, t_s) < 0.15 || t_s < step.at_s - 0.15) {
       if (*row.ambient_spread_ut > 0.2) ++straddling;
       continue;
     }

@@ -14,6 +14,7 @@
 #include "hardware/sim/ambient_disturbance.hpp"
 #include "runfolder/measurements_file.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/integration/step_edges.hpp"
 #include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -62,8 +63,7 @@ TruthErrors run_campaign(const std::string& mode) {
     if (row.point == last_point) continue;
     last_point = row.point;
     const double t_s = std::chrono::duration<double>(test_support::parse_iso_ms(row.time) - wall_start).count();
-    const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
-    if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15) continue;
+    if (test::seconds_from_step_edge(step, t_s) < 0.15) continue;
     const Vec3 truth_ut =
         world.earth_field_ut + sim::ambient_change_ut(world.ambient, t_s) + world.coil_matrix_ut_per_a * row.set_a;
     (sim::step_is_on(step, t_s) ? out.inside : out.outside).push_back(truth_ut - row.target_coil_ut);

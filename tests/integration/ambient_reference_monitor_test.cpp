@@ -24,6 +24,7 @@
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/ambient_watch.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/integration/step_edges.hpp"
 #include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -102,8 +103,7 @@ Campaign run_campaign(const std::string& ambient, const std::string& name) {
     if (row.point == last_point) continue;
     last_point = row.point;
     const double t_s = std::chrono::duration<double>(test_support::parse_iso_ms(row.time) - wall_start).count();
-    const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
-    if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15) {
+    if (test::seconds_from_step_edge(step, t_s) < 0.15) {
       ++out.near_edge;
       continue;
     }

@@ -16,6 +16,7 @@
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/ambient_watch.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/integration/step_edges.hpp"
 #include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -75,8 +76,7 @@ TEST(AmbientRemeasure, ThePointsMeasuredAgainAreThoseFlaggedAndTheVerdictCountsT
   for (const auto& [point, tf] : point_of) {
     const auto [t_s, flagged] = tf;
     left_flagged += flagged;
-    const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
-    if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15) continue;  // either side
+    if (test::seconds_from_step_edge(step, t_s) < 0.15) continue;  // either side
     const bool on = sim::step_is_on(step, t_s);
     inside += on;
     // Inside a step: flagged, measured again, flagged again (the step lasts). Outside: neither.

@@ -18,6 +18,7 @@
 #include "runfolder/measurements_file.hpp"
 #include "sequencer/ambient_watch.hpp"
 #include "tests/integration/sim_campaign.hpp"
+#include "tests/integration/step_edges.hpp"
 #include "tests/support/iso_time.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -61,8 +62,7 @@ TEST(AmbientWatchCampaign, TheFlaggedPointsAreThoseInsideTheStepsAndTheVerdictSa
   // The baseline (the earth_field step, before every point) is quiet when the points clearly outside
   // the step are quiet; the lab's step starts at 3 s, after it.
   for (const auto& [t_s, is_flagged] : points) {
-    const double phase = std::fmod(t_s - step.at_s + 100 * step.every_s, step.every_s);
-    if (std::min({phase, std::abs(phase - step.for_s), step.every_s - phase}) < 0.15) {
+    if (test::seconds_from_step_edge(step, t_s) < 0.15) {
       ++near_edge;  // a point across an edge is flagged by its movement, or not, by where it fell
       continue;
     }
