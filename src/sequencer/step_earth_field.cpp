@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "common/error.hpp"
 #include "hardware/hardware_error.hpp"
@@ -37,6 +38,14 @@ int monitor_samples_for(int reference_samples, const hardware::Magnetometer& ref
   return std::max(3, static_cast<int>(std::lround(reference_samples * ratio)));
 }
 
+// One reversal's mean into its axis's reading (the + or - side by the current's sign) and its record.
+void record_reversal(int axis, double current_a, const ReferenceAverage& a, calibration::ReversalReading& reading,
+                     std::vector<runfolder::ReversalRecord>& records) {
+  (current_a > 0 ? reading.plus_ut : reading.minus_ut) = a.mean_ut;
+  (current_a > 0 ? reading.plus_sem_ut : reading.minus_sem_ut) = a.sem_ut;
+  records.push_back({hardware::kAxisNames[axis], current_a, a.mean_ut, a.sem_ut, a.used});
+}
+
 // The reference, moved to the monitor's place, reads the reversals again there: E_m and K_m.
 void run_reversals_at_monitor_place(const EarthFieldStep& s, StepContext& ctx,
                                     std::array<calibration::ReversalReading, 3>& monitor_axes,
@@ -59,9 +68,7 @@ void run_reversals_at_monitor_place(const EarthFieldStep& s, StepContext& ctx,
       current(j) = sign * s.current_a;
       lab.supply->set_currents(current);
       const ReferenceAverage a = read_reference(ctx, s.samples, s.settle);
-      (sign > 0 ? m.plus_ut : m.minus_ut) = a.mean_ut;
-      (sign > 0 ? m.plus_sem_ut : m.minus_sem_ut) = a.sem_ut;
-      monitor_file.reversals.push_back({hardware::kAxisNames[j], current(j), a.mean_ut, a.sem_ut, a.used});
+      record_reversal(j, current(j), a, m, monitor_file.reversals);
       ctx.log.info("earth_field: at the monitor's place, axis {} {:+.3f} A -> ({:.3f}, {:.3f}, {:.3f}) uT",
                    hardware::kAxisNames[j], current(j), a.mean_ut(0), a.mean_ut(1), a.mean_ut(2));
     }
@@ -98,18 +105,12 @@ EarthFieldOutcome run_earth_field(const EarthFieldStep& s, StepContext& ctx) {
       if (separate_monitor) {
         const ReferenceAndMonitor both = read_reference_and_monitor(ctx, s.samples, monitor_samples, s.settle);
         a = both.reference;
-        auto& m = monitor_axes[j];
-        m.current_a = s.current_a;
-        (sign > 0 ? m.plus_ut : m.minus_ut) = both.monitor.mean_ut;
-        (sign > 0 ? m.plus_sem_ut : m.minus_sem_ut) = both.monitor.sem_ut;
-        monitor_file.reversals.push_back(
-            {hardware::kAxisNames[j], current(j), both.monitor.mean_ut, both.monitor.sem_ut, both.monitor.used});
+        monitor_axes[j].current_a = s.current_a;
+        record_reversal(j, current(j), both.monitor, monitor_axes[j], monitor_file.reversals);
       } else {
         a = read_reference(ctx, s.samples, s.settle);
       }
-      (sign > 0 ? r.plus_ut : r.minus_ut) = a.mean_ut;
-      (sign > 0 ? r.plus_sem_ut : r.minus_sem_ut) = a.sem_ut;
-      file.reversals.push_back({hardware::kAxisNames[j], current(j), a.mean_ut, a.sem_ut, a.used});
+      record_reversal(j, current(j), a, r, file.reversals);
       ctx.log.info("earth_field: axis {} {:+.3f} A -> ({:.3f}, {:.3f}, {:.3f}) uT", hardware::kAxisNames[j], current(j),
                    a.mean_ut(0), a.mean_ut(1), a.mean_ut(2));
     }

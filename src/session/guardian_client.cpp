@@ -201,17 +201,19 @@ void GuardedSupply::deactivate() {
   if (guardian_) guardian_->report("outputs off");
 }
 
-void GuardedSupply::set_currents(const hardware::Vec3& current_a) {
+void GuardedSupply::report_currents(const hardware::Vec3& current_a) {
   if (guardian_) {
     guardian_->report(fmt::format("currents {:.4f} {:.4f} {:.4f} A", current_a(0), current_a(1), current_a(2)));
   }
+}
+
+void GuardedSupply::set_currents(const hardware::Vec3& current_a) {
+  report_currents(current_a);
   inner_->set_currents(current_a);
 }
 
 hardware::CommandedCurrents GuardedSupply::command_currents(const hardware::Vec3& current_a) {
-  if (guardian_) {
-    guardian_->report(fmt::format("currents {:.4f} {:.4f} {:.4f} A", current_a(0), current_a(1), current_a(2)));
-  }
+  report_currents(current_a);
   return inner_->command_currents(current_a);
 }
 

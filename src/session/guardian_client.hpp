@@ -75,6 +75,9 @@ class GuardedSupply final : public hardware::CoilSupply {
   void set_relay_at_rest(int channel, bool reversed) override { inner_->set_relay_at_rest(channel, reversed); }
 
  private:
+  // Tells the guardian the currents about to be asked for, before the supply is.
+  void report_currents(const hardware::Vec3& current_a);
+
   std::unique_ptr<hardware::CoilSupply> inner_;
   GuardianLaunch launch_;
   std::unique_ptr<Guardian> guardian_;
