@@ -27,6 +27,7 @@ struct StreamStats {
   std::uint64_t garbage_lines = 0;    // unparseable, partial or non-numeric
   std::uint64_t timeouts = 0;
   std::uint64_t reconnects = 0;
+  std::uint64_t held_up_waits = 0;    // waits this process slept through and started again (deadline.hpp)
 };
 
 struct SelfTestResult {

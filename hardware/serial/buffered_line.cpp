@@ -49,11 +49,12 @@ void BufferedLine::discard_input() {
   //   "nothing" only when the worker has run (a tty's poll and read wait for it), so draining
   //   drops them as well as a flush did, and nothing is cut.
   // A flush before every playback update once left the simulated stream silent for the whole 2 s
-  // sample timeout. The flush of that time (tcflush, the FIONREAD drain, the maybe-tail skip), the
-  // asio backend's cancelled reads and the simulator's writer were read for a path that swallows
-  // a flowing stream for that long and soaked on the playback's own sequence: none was found, and
-  // the silence did not recur. Its cause is not established; what was ruled out, and how, is in
-  // docs/reliability.md ("Flush and read").
+  // sample timeout. No path in this layer, the backends or the simulator's writer swallows a
+  // flowing stream for that long (read for one and soaked, docs/reliability.md "Flush and read").
+  // What does give that message on a flowing stream is this process being held up across a wait:
+  // the flush made every reading wait for the device's next line, and a stop of the process in
+  // that wait let the deadline pass before the simulator, stopped with it, could write. The
+  // drivers' SampleDeadline (deadline.hpp) no longer counts such a stop as the stream's silence.
   std::array<char, 512> buffer{};
   // Bounded: a device that streams faster than we drain must not keep us here. 128 kB is more
   // than a tty holds (4 kB in the line discipline, 64 kB of flip buffers).

@@ -199,13 +199,14 @@ MagSample Hmc5883lBridge::read_after(Clock::SteadyTime t, std::chrono::milliseco
 
 MagSample Hmc5883lBridge::read_sample(std::chrono::milliseconds timeout, std::optional<Clock::SteadyTime> not_before) {
   if (!line_) throw HardwareError(describe() + ": read before open()");
-  const auto deadline = Steady::now() + timeout;
+  SampleDeadline deadline(timeout, &stats_.held_up_waits);
   while (true) {
-    const milliseconds left = remaining_until(deadline);
+    const milliseconds left = deadline.remaining();
     if (left.count() <= 0) {
       ++stats_.timeouts;
       throw HardwareError(describe() + ": no sample within " + std::to_string(timeout.count()) +
-                          " ms (stream stalled): check the bridge is powered and streaming, the baud rate (" +
+                          " ms (stream stalled" + held_up_note(deadline) +
+                          "): check the bridge is powered and streaming, the baud rate (" +
                           std::to_string(config_.serial.baud) + ") and the cable");
     }
     std::optional<SerialLine::ReceivedLine> received;

@@ -162,16 +162,17 @@ MagSample ReferenceMagnetometer::read_after(Clock::SteadyTime t, std::chrono::mi
 MagSample ReferenceMagnetometer::read_sample(std::chrono::milliseconds timeout,
                                              std::optional<Clock::SteadyTime> not_before) {
   if (!line_) throw HardwareError(describe() + ": read before open()");
-  const auto deadline = Steady::now() + timeout;
+  SampleDeadline deadline(timeout, &stats_.held_up_waits);
   const bool polled = !config_.query.empty();
   auto next_query = Steady::now();
   while (true) {
     const auto now = Steady::now();
-    milliseconds left = remaining_until(deadline);
+    milliseconds left = deadline.remaining();
     if (left.count() <= 0) {
       ++stats_.timeouts;
       throw HardwareError(describe() + ": no sample within " + std::to_string(timeout.count()) +
-                          " ms (stream stalled): check the instrument is on and streaming" +
+                          " ms (stream stalled" + held_up_note(deadline) +
+                          "): check the instrument is on and streaming" +
                           (polled ? " and answers '" + config_.query + "'" : std::string()) +
                           ", the baud rate and the cable");
     }
