@@ -51,26 +51,23 @@ struct ChildReport {
   long held_up_waits = -1;  // the driver's count of waits it started again
 };
 
-// Runs in the child. `read_one` reads one sample with the timeout (throwing HardwareError on a
-// timeout) and returns the driver's count of held-up waits.
-void child_main(int ready_fd, int report_fd, const std::function<void()>& warm_up,
-                const std::function<long()>& read_one) {
+// Runs in the child, with the driver of a simulated device that streams at kRateHz.
+void child_main(int ready_fd, int report_fd, hardware::Magnetometer& driver) {
   FILE* report = ::fdopen(report_fd, "w");
   try {
-    long held_up = 0;
     for (int i = 0; i < kReads; ++i) {
       // Just after a sample of the steady stream, the next one is a whole period away. After a
       // stop the simulator sends the ticks it missed at once, so a sample that came quickly may be
       // one of those: read on until one came at the stream's pace.
       for (auto before = std::chrono::steady_clock::now();; before = std::chrono::steady_clock::now()) {
-        warm_up();
+        driver.read_after(real_clock().now(), kWarmUpTimeout);
         if (std::chrono::steady_clock::now() - before > kSteadyGap) break;
       }
       const char go = 'r';
       if (::write(ready_fd, &go, 1) != 1) ::_exit(3);
       const auto start = std::chrono::steady_clock::now();
       try {
-        held_up = read_one();
+        driver.read_after(real_clock().now(), kTimeout);
         const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - start);
         std::fprintf(report, "sample %lld\n", static_cast<long long>(took.count()));
       } catch (const hardware::HardwareError& e) {
@@ -78,7 +75,7 @@ void child_main(int ready_fd, int report_fd, const std::function<void()>& warm_u
       }
       std::fflush(report);
     }
-    std::fprintf(report, "held_up_waits %ld\n", held_up);
+    std::fprintf(report, "held_up_waits %llu\n", static_cast<unsigned long long>(driver.stats().held_up_waits));
     std::fclose(report);
     ::_exit(0);
   } catch (...) {
@@ -160,12 +157,7 @@ TEST(HeldUpProcess, TheSensorsStreamIsNotReportedStalledWhenTheProcessSleptThrou
     c.open_timeout = 2000ms;
     hardware::Hmc5883lBridge sensor(c);
     sensor.open();
-    child_main(
-        ready_fd, report_fd, [&] { sensor.read_after(real_clock().now(), kWarmUpTimeout); },
-        [&] {
-          sensor.read_after(real_clock().now(), kTimeout);
-          return static_cast<long>(sensor.stats().held_up_waits);
-        });
+    child_main(ready_fd, report_fd, sensor);
   });
   expect_every_read_a_sample(r);
 }
@@ -183,12 +175,7 @@ TEST(HeldUpProcess, TheReferencesStreamIsNotReportedStalledWhenTheProcessSleptTh
     c.open_timeout = 2000ms;
     hardware::ReferenceMagnetometer reference(c);
     reference.open();
-    child_main(
-        ready_fd, report_fd, [&] { reference.read_after(real_clock().now(), kWarmUpTimeout); },
-        [&] {
-          reference.read_after(real_clock().now(), kTimeout);
-          return static_cast<long>(reference.stats().held_up_waits);
-        });
+    child_main(ready_fd, report_fd, reference);
   });
   expect_every_read_a_sample(r);
 }
