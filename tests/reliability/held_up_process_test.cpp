@@ -3,10 +3,10 @@
 // run, stopping the process stops the device too; when both run again the reader used to find its
 // deadline passed before the device had written, and reported a flowing stream as stalled.
 //
-// Each test forks a child that runs a simulated device and its driver, as helmcal does. Before each
-// read the child tells the parent, which stops the child at once, for longer than the read's
-// timeout, and then lets it go on. The child reports every read: a sample and how long the read
-// took, or the driver's timeout message.
+// Each test forks a child that runs a simulated device and its driver, as helmcal does. In each
+// read the child stops itself (the whole process, the device with it) 20 ms into the wait for the
+// next sample, and the parent lets it go on after longer than the read's timeout. The child
+// reports every read: a sample and how long the read took, or the driver's timeout message.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -41,8 +41,9 @@ constexpr auto kHeldFor = 1500ms;
 // The first reads after opening wait for the device's discarded samples at the new settings, and
 // after a stop the simulator sends the ticks it missed at once: a fresh sample may take longer.
 constexpr auto kWarmUpTimeout = 3000ms;  // longer than the timeout: the whole wait is slept through
-// Slow, so that the parent's stop lands inside the wait for the next sample (500 ms away).
+// Slow, so that the stop 20 ms into a wait comes long before the next sample (500 ms away).
 constexpr double kRateHz = 2;
+constexpr auto kStopAfter = 20ms;
 constexpr auto kSteadyGap = 300ms;  // more than a burst's spacing, less than the 500 ms period
 
 struct ChildReport {
@@ -52,7 +53,7 @@ struct ChildReport {
 };
 
 // Runs in the child, with the driver of a simulated device that streams at kRateHz.
-void child_main(int ready_fd, int report_fd, hardware::Magnetometer& driver) {
+void child_main(int report_fd, hardware::Magnetometer& driver) {
   FILE* report = ::fdopen(report_fd, "w");
   try {
     for (int i = 0; i < kReads; ++i) {
@@ -63,8 +64,10 @@ void child_main(int ready_fd, int report_fd, hardware::Magnetometer& driver) {
         driver.read_after(real_clock().now(), kWarmUpTimeout);
         if (std::chrono::steady_clock::now() - before > kSteadyGap) break;
       }
-      const char go = 'r';
-      if (::write(ready_fd, &go, 1) != 1) ::_exit(3);
+      std::thread stopper([] {
+        std::this_thread::sleep_for(kStopAfter);
+        ::kill(::getpid(), SIGSTOP);
+      });
       const auto start = std::chrono::steady_clock::now();
       try {
         driver.read_after(real_clock().now(), kTimeout);
@@ -73,6 +76,7 @@ void child_main(int ready_fd, int report_fd, hardware::Magnetometer& driver) {
       } catch (const hardware::HardwareError& e) {
         std::fprintf(report, "%s\n", e.what());
       }
+      stopper.join();
       std::fflush(report);
     }
     std::fprintf(report, "held_up_waits %llu\n", static_cast<unsigned long long>(driver.stats().held_up_waits));
@@ -83,34 +87,29 @@ void child_main(int ready_fd, int report_fd, hardware::Magnetometer& driver) {
   }
 }
 
-ChildReport run_held_up(const std::function<void(int, int)>& child) {
-  int ready[2];
+ChildReport run_held_up(const std::function<void(int)>& child) {
   int report[2];
-  if (::pipe(ready) != 0 || ::pipe(report) != 0) throw std::runtime_error("pipe failed");
+  if (::pipe(report) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
-    ::close(ready[0]);
     ::close(report[0]);
-    child(ready[1], report[1]);
+    child(report[1]);
     ::_exit(4);
   }
-  ::close(ready[1]);
   ::close(report[1]);
-  for (int i = 0; i < kReads; ++i) {
-    char go = 0;
-    if (::read(ready[0], &go, 1) != 1) break;  // the child ended early: its report says why
-    ::kill(pid, SIGSTOP);
+  int status = 0;
+  int stops = 0;
+  while (::waitpid(pid, &status, WUNTRACED) == pid && WIFSTOPPED(status)) {
+    ++stops;
     std::this_thread::sleep_for(kHeldFor);
     ::kill(pid, SIGCONT);
   }
+  EXPECT_EQ(stops, kReads);
   std::string text;
   char buffer[512];
   for (ssize_t n; (n = ::read(report[0], buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<std::size_t>(n));
-  ::close(ready[0]);
   ::close(report[0]);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "child status " << status << ", report:\n" << text;
   ChildReport out;
   std::size_t start = 0;
@@ -131,9 +130,9 @@ ChildReport run_held_up(const std::function<void(int, int)>& child) {
 void expect_every_read_a_sample(const ChildReport& r) {
   ASSERT_EQ(r.reads.size(), static_cast<std::size_t>(kReads));
   for (const std::string& read : r.reads) EXPECT_EQ(read, "sample");
-  // A read proves something only if the stop fell inside it (it lasted through the stop). On a
-  // loaded machine the parent may stop the child a little late, after the sample came; most
-  // reads must still have been stopped inside.
+  // A read proves something only if the stop fell inside it (it lasted through the stop). The
+  // stop comes 20 ms into a wait for a sample 500 ms away; on a loaded machine the child may run
+  // late enough for a sample to come first, so most reads, not all.
   int stopped_inside = 0;
   for (const long ms : r.sample_read_ms) stopped_inside += ms >= kHeldFor.count() ? 1 : 0;
   EXPECT_GE(stopped_inside, kReads - 2);
@@ -144,7 +143,7 @@ void expect_every_read_a_sample(const ChildReport& r) {
 }
 
 TEST(HeldUpProcess, TheSensorsStreamIsNotReportedStalledWhenTheProcessSleptThroughTheWait) {
-  const ChildReport r = run_held_up([](int ready_fd, int report_fd) {
+  const ChildReport r = run_held_up([](int report_fd) {
     ManualClock clock;
     sim::World world(sim::WorldConfig{}, clock);
     sim::SimSensorConfig sc;
@@ -157,13 +156,13 @@ TEST(HeldUpProcess, TheSensorsStreamIsNotReportedStalledWhenTheProcessSleptThrou
     c.open_timeout = 2000ms;
     hardware::Hmc5883lBridge sensor(c);
     sensor.open();
-    child_main(ready_fd, report_fd, sensor);
+    child_main(report_fd, sensor);
   });
   expect_every_read_a_sample(r);
 }
 
 TEST(HeldUpProcess, TheReferencesStreamIsNotReportedStalledWhenTheProcessSleptThroughTheWait) {
-  const ChildReport r = run_held_up([](int ready_fd, int report_fd) {
+  const ChildReport r = run_held_up([](int report_fd) {
     ManualClock clock;
     sim::World world(sim::WorldConfig{}, clock);
     sim::SimReferenceConfig sc;
@@ -175,7 +174,7 @@ TEST(HeldUpProcess, TheReferencesStreamIsNotReportedStalledWhenTheProcessSleptTh
     c.open_timeout = 2000ms;
     hardware::ReferenceMagnetometer reference(c);
     reference.open();
-    child_main(ready_fd, report_fd, reference);
+    child_main(report_fd, reference);
   });
   expect_every_read_a_sample(r);
 }
