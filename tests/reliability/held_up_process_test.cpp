@@ -33,14 +33,14 @@ namespace held_up {
 
 using namespace std::chrono_literals;
 
-// On the old deadline a third to a half of such reads timed out (the simulator, stopped with the
-// reader, writes as soon as it runs again and sometimes beats the reader's check), so five.
+// On the old deadline most such reads timed out, not all (the simulator, stopped with the reader,
+// writes as soon as it runs again and sometimes beats the reader's check), so five.
 constexpr int kReads = 5;
 constexpr auto kTimeout = 1000ms;
-constexpr auto kHeldFor = 1500ms;
+constexpr auto kHeldFor = 1500ms;  // longer than the timeout: the whole wait is slept through
 // The first reads after opening wait for the device's discarded samples at the new settings, and
 // after a stop the simulator sends the ticks it missed at once: a fresh sample may take longer.
-constexpr auto kWarmUpTimeout = 3000ms;  // longer than the timeout: the whole wait is slept through
+constexpr auto kWarmUpTimeout = 3000ms;
 // Slow, so that the stop 20 ms into a wait comes long before the next sample (500 ms away).
 constexpr double kRateHz = 2;
 constexpr auto kStopAfter = 20ms;
